@@ -1,0 +1,123 @@
+/* libtrack: vehicle extraction by colour saturation.
+ *
+ * The paper's chain: the HSI saturation S = 1 - 3 min(R, G, B) / (R + G + B)
+ * of every pixel (0 for black), a low threshold that keeps saturated pixels
+ * and drops the grey road, a closing (dilation, then erosion) with a square
+ * element, 8-connected components, and a size filter on each component's
+ * bounding box.  The centre of gravity of each kept component is a detection.
+ *
+ * The saturation is compared exactly, in integers: a pixel is kept when
+ * (sum - 3 min) * 256 > q * sum, with sum = R + G + B and q =
+ * round(threshold * 256), so a threshold of t keeps S > q / 256.
+ * Morphology treats pixels outside the image as absent (they neither grow a
+ * dilation nor erode), as cv::dilate / cv::erode do by default.
+ * All memory is allocated by lt_extractor_new().
+ */
+#ifndef LIBTRACK_LT_EXTRACT_H
+#define LIBTRACK_LT_EXTRACT_H
+
+#include <libtrack/lt-common.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The default threshold: asphalt and concrete under daylight have an HSI
+ * saturation below about 0.1, and JPEG or sensor chroma noise adds a few
+ * hundredths, while painted cars (red, blue, yellow, green) sit above 0.3;
+ * 0.2 is midway, with margin on both sides.  Grey, white and black cars fall
+ * below it: that is the method's known blind spot. */
+#define LT_DEFAULT_SATURATION_THRESHOLD 0.2
+
+typedef struct {
+    int width, height;            /* frame size */
+    double saturation_threshold;  /* [0, 1] */
+    int morph_size;               /* side of the square element, odd, >= 1
+                                     (1 = no morphology) */
+    int morph_count;              /* dilations, then as many erosions, >= 0 */
+    /* Size filter on the bounding box, in pixels; 0 = the paper's rule:
+     * min W/10 x H/10, max W/3 x H/3.  A component is kept when
+     * min_width <= w <= max_width and min_height <= h <= max_height. */
+    int min_width, min_height, max_width, max_height;
+    int max_detections;           /* most detections returned, >= 1 */
+} lt_extract_config;
+
+/* Defaults: threshold 0.2, a 3 x 3 element applied twice (dilate, dilate,
+ * erode, erode), the paper's size rule, 256 detections. */
+LT_API void lt_extract_config_init(lt_extract_config *cfg, int width,
+                                   int height);
+
+/* One connected component. */
+typedef struct {
+    int x, y, width, height;   /* bounding box, pixels */
+    int area;                  /* pixel count */
+    double cx, cy;             /* centre of gravity (mean pixel coordinate) */
+} lt_blob;
+
+/* Stages that can be read out as images (the paper's figures 9-12). */
+typedef enum {
+    LT_STAGE_SATURATION = 0, /* round(255 * S), 0 for black */
+    LT_STAGE_MASK,           /* 255 where S passes the threshold, else 0 */
+    LT_STAGE_CLOSED,         /* the mask after dilation and erosion */
+    LT_STAGE_COMPONENTS,     /* 255 on pixels of components kept by the size
+                                filter, else 0 */
+    LT_STAGE_COUNT
+} lt_stage;
+
+typedef struct lt_extractor lt_extractor;
+
+LT_API int lt_extractor_new(const lt_extract_config *cfg, lt_extractor **out);
+LT_API void lt_extractor_free(lt_extractor *ex);
+
+/* The settings in force, with the 0 size bounds resolved to pixels. */
+LT_API int lt_extractor_get_config(const lt_extractor *ex,
+                                   lt_extract_config *cfg);
+
+/* Runs the chain on frame (an RGB-family view of the configured size) and
+ * writes up to max_out kept detections (and at most max_detections), in
+ * raster order of their first pixel, to out.  Returns how many were
+ * written.  If record_stages is non-zero, the stage images are kept for
+ * lt_extractor_stage(). */
+LT_API int lt_extract(lt_extractor *ex, const lt_image *frame,
+                      int record_stages, lt_blob *out, int max_out);
+
+/* Components found by the last lt_extract(), before the size filter. */
+LT_API int lt_extractor_component_count(const lt_extractor *ex);
+
+/* Writes a stage of the last lt_extract() (which must have recorded stages)
+ * as a GRAY8 image into dst (height rows of dst_stride bytes). */
+LT_API int lt_extractor_stage(const lt_extractor *ex, lt_stage stage,
+                              uint8_t *dst, int dst_stride);
+
+/* The building blocks, for tests and for other chains.  All work on 8-bit
+ * single-channel images of width x height; src and dst must not overlap. */
+
+/* dst = round(255 * S) per pixel of an RGB-family image. */
+LT_API int lt_saturation(const lt_image *src, uint8_t *dst, int dst_stride);
+
+/* dst = 255 where the pixel passes the saturation threshold (the exact
+ * integer test above), else 0. */
+LT_API int lt_saturation_mask(const lt_image *src, double threshold,
+                              uint8_t *dst, int dst_stride);
+
+/* Dilation / erosion of a 0/255 (or any 8-bit) image by a size x size square
+ * (size odd), pixels outside ignored. */
+LT_API int lt_dilate(const lt_image *src, int size, uint8_t *dst,
+                     int dst_stride);
+LT_API int lt_erode(const lt_image *src, int size, uint8_t *dst,
+                    int dst_stride);
+
+/* 8-connected components of the non-zero pixels of src (GRAY8).  labels
+ * (width * height int32, may be NULL) receives 0 for background and 1..N in
+ * raster order of each component's first pixel; blobs (up to max_blobs)
+ * their statistics in the same order.  Returns N (which may exceed
+ * max_blobs: only the first max_blobs are written).  Needs scratch memory:
+ * this one allocates; lt_extract() does not. */
+LT_API int lt_label(const lt_image *src, int32_t *labels, lt_blob *blobs,
+                    int max_blobs);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* LIBTRACK_LT_EXTRACT_H */

@@ -1,0 +1,137 @@
+/* libtrack: template update and the multi-target tracker.
+ *
+ * Each target holds an n x n template cut from the frame where it was
+ * designated.  Every frame, lt_tracker_update() searches each target's
+ * window with lt_sad_search(), moves the target to the best match and
+ * blends the matched patch into its template:
+ *     T(k+1) = a * Match(k) + (1 - a) * T(k).
+ * The template is stored in 8.8 fixed point, so that a small a (0.005 moves
+ * a template by 1/256 of a grey level per frame and per level of difference)
+ * still changes it; matching uses its rounding to 8 bits.
+ * A target is leaving the view, and is abandoned with its slot reused, when
+ * its best match touches the frame's edge (the search, clipped to the frame,
+ * cannot follow it further) or when its template, moved once more by the
+ * displacement of the last frame, would no longer lie wholly in the frame.  Ids count up from 1 and are never
+ * reused by one tracker.  All memory is allocated by lt_tracker_new().
+ */
+#ifndef LIBTRACK_LT_TRACKER_H
+#define LIBTRACK_LT_TRACKER_H
+
+#include <libtrack/lt-common.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define LT_DEFAULT_ALPHA 0.025
+
+/* One template in 8.8 fixed point.  Owned by the caller (or a tracker). */
+typedef struct {
+    int size;           /* n: the template is n x n */
+    uint16_t *acc;      /* n * n values, 256 * grey level */
+    uint8_t *pixels;    /* n * n values, the 8-bit rounding of acc */
+} lt_template;
+
+/* Allocates a template of n x n (1 <= n <= 255).  *out is owned by the caller
+ * and freed with lt_template_free(). */
+LT_API int lt_template_new(int n, lt_template **out);
+LT_API void lt_template_free(lt_template *t);
+
+/* Copies the n x n patch of frame (GRAY8) whose top-left corner is (x, y)
+ * into t (both the fixed-point and the 8-bit form).  The patch must lie in
+ * the frame. */
+LT_API int lt_template_set(lt_template *t, const lt_image *frame, int x, int y);
+
+/* T = a * patch + (1 - a) * T for the patch of frame at top-left (x, y);
+ * a in [0, 1].  In fixed point: acc += round(A * (256 * p - acc) / 65536)
+ * with A = round(a * 65536), rounding halves away from zero; pixels are
+ * (acc + 128) >> 8. */
+LT_API int lt_template_update(lt_template *t, const lt_image *frame, int x,
+                              int y, double a);
+
+/* Tracker settings.  Fill with lt_tracker_config_init(), then change. */
+typedef struct {
+    int width, height;   /* frame size the tracker works on */
+    int template_size;   /* N_t; 0 = lt_default_template_size() */
+    int search_size;     /* N_search; 0 = lt_default_search_size() */
+    double alpha;        /* template update rate a, [0, 1] */
+    int capacity;        /* most targets tracked at once, >= 1 */
+    double max_score;    /* abandon a target whose mean absolute difference
+                          * per pixel exceeds this (0 = never, 0..255) */
+} lt_tracker_config;
+
+/* Defaults for a width x height frame: the sizes above, a = 0.025, capacity
+ * 64, max_score 0. */
+LT_API void lt_tracker_config_init(lt_tracker_config *cfg, int width,
+                                   int height);
+
+/* One target's state, as reported after an update. */
+typedef struct {
+    int id;              /* >= 1, unique within the tracker's life */
+    int x, y;            /* template centre in frame pixels */
+    int vx, vy;          /* displacement over the last update, pixels */
+    uint32_t sad;        /* SAD of the last match (0 when just added) */
+    double score;        /* sad / (n * n): mean absolute difference, 0..255 */
+    int64_t first_frame; /* frame index at which it was added */
+    int64_t frames;      /* updates survived */
+} lt_track;
+
+/* Why a target ended. */
+typedef enum {
+    LT_END_REMOVED = 0,  /* lt_tracker_remove() or lt_tracker_clear() */
+    LT_END_LEFT_VIEW,    /* it touched the frame's edge or was heading out */
+    LT_END_LOST          /* its score exceeded max_score */
+} lt_end_reason;
+
+typedef struct lt_tracker lt_tracker;
+
+LT_API int lt_tracker_new(const lt_tracker_config *cfg, lt_tracker **out);
+LT_API void lt_tracker_free(lt_tracker *tr);
+
+/* The settings in force (sizes resolved from 0 to their defaults). */
+LT_API int lt_tracker_get_config(const lt_tracker *tr, lt_tracker_config *cfg);
+
+/* Changes alpha or max_score while running (other fields are ignored). */
+LT_API int lt_tracker_set_alpha(lt_tracker *tr, double alpha);
+LT_API int lt_tracker_set_max_score(lt_tracker *tr, double max_score);
+
+/* Adds a target centred on (x, y) of frame (GRAY8, the tracker's size),
+ * cutting its template there.  Returns its id (>= 1), or LT_ERROR_FULL,
+ * LT_ERROR_RANGE (the template would not fit in the frame there),
+ * LT_ERROR_MISMATCH (frame size), ... */
+LT_API int lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y);
+
+/* Removes a target by id: 0 or LT_ERROR_NOT_FOUND. */
+LT_API int lt_tracker_remove(lt_tracker *tr, int id);
+
+/* Removes every target; returns how many there were. */
+LT_API int lt_tracker_clear(lt_tracker *tr);
+
+/* Id of the target nearest (x, y) whose centre is within max_dist pixels
+ * (max_dist < 0: any distance), or LT_ERROR_NOT_FOUND. */
+LT_API int lt_tracker_find_nearest(const lt_tracker *tr, int x, int y,
+                                   int max_dist);
+
+/* Tracks every target into frame (GRAY8, the tracker's size).  Targets that
+ * end are reported through the callback, if set, before it returns.
+ * Returns the number of active targets. */
+typedef void (*lt_end_callback)(const lt_track *track, lt_end_reason reason,
+                                void *user_data);
+LT_API int lt_tracker_set_end_callback(lt_tracker *tr, lt_end_callback cb,
+                                       void *user_data);
+LT_API int lt_tracker_update(lt_tracker *tr, const lt_image *frame);
+
+/* Active targets, in the order they were added (oldest first). */
+LT_API int lt_tracker_count(const lt_tracker *tr);
+LT_API int lt_tracker_get(const lt_tracker *tr, int index, lt_track *out);
+/* The state of target id, or LT_ERROR_NOT_FOUND. */
+LT_API int lt_tracker_lookup(const lt_tracker *tr, int id, lt_track *out);
+
+/* Frames seen by lt_tracker_update() so far. */
+LT_API int64_t lt_tracker_frame(const lt_tracker *tr);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* LIBTRACK_LT_TRACKER_H */

@@ -1,0 +1,37 @@
+/* libtrack internals shared by the modules: error reporting and argument
+ * checks.  Not installed. */
+#ifndef LIBTRACK_LT_PRIVATE_H
+#define LIBTRACK_LT_PRIVATE_H
+
+#include <stdbool.h>
+
+#include "libtrack/libtrack.h"
+
+#if defined(__GNUC__)
+#define LT_PRINTF(f, a) __attribute__((format(printf, f, a)))
+#define LT_LIKELY(x) __builtin_expect(!!(x), 1)
+#define LT_UNLIKELY(x) __builtin_expect(!!(x), 0)
+#else
+#define LT_PRINTF(f, a)
+#define LT_LIKELY(x) (x)
+#define LT_UNLIKELY(x) (x)
+#endif
+
+/* Records a message for lt_last_error() on this thread and returns code,
+ * so that a check reads: return lt_fail(LT_ERROR_NULL, "%s: frame is NULL",
+ * __func__); */
+int lt_fail(int code, const char *fmt, ...) LT_PRINTF(2, 3);
+
+/* Checks a view as lt_image_check() does, naming fn and what in the
+ * message; want is the required format, or -1 for any RGB-family format. */
+int lt_check_image(const char *fn, const char *what, const lt_image *img,
+                   int want);
+
+/* Checks an output plane of width x height bytes. */
+int lt_check_plane(const char *fn, const char *what, const uint8_t *data,
+                   int stride, int width, int height);
+
+/* The kernel set in use, resolved (never LT_SIMD_AUTO). */
+lt_simd lt_simd_current(void);
+
+#endif /* LIBTRACK_LT_PRIVATE_H */

@@ -1,0 +1,207 @@
+/* libtrack: the SAD search driver: argument checks, clipping of the search
+ * window to the frame, tiling of the candidates into blocks that a kernel
+ * fills, and the arg-min with its tie rule. */
+#include "sad-private.h"
+
+/* Candidates of one block: a 16 KiB map on the stack. */
+#define BLOCK_CANDIDATES 4096
+#define BLOCK_COLS 256
+
+lt_sad_map_fn
+lt_sad_map_kernel(lt_simd simd)
+{
+    switch (simd) {
+    case LT_SIMD_C: return lt_sad_map_c;
+#if LT_HAVE_SSE2
+    case LT_SIMD_SSE2: return lt_sad_map_sse2;
+#endif
+#if LT_HAVE_AVX2
+    case LT_SIMD_AVX2: return lt_sad_map_avx2;
+#endif
+#if LT_HAVE_AVX512
+    case LT_SIMD_AVX512: return lt_sad_map_avx512;
+#endif
+#if LT_HAVE_NEON
+    case LT_SIMD_NEON: return lt_sad_map_neon;
+#endif
+    default: return NULL;
+    }
+}
+
+int
+lt_default_search_size(int width, int height)
+{
+    if (width < 1 || height < 1)
+        return lt_fail(LT_ERROR_SIZE, "lt_default_search_size: frame %dx%d "
+                       "is empty", width, height);
+    return width / 10 < 2 ? 2 : width / 10;
+}
+
+int
+lt_default_template_size(int width, int height)
+{
+    int n, side;
+
+    if (width < 1 || height < 1)
+        return lt_fail(LT_ERROR_SIZE, "lt_default_template_size: frame %dx%d "
+                       "is empty", width, height);
+    n = (width + 320) / 640;
+    n = 16 * (n < 1 ? 1 : n);
+    side = width < height ? width : height;
+    if (n > side)
+        n = side;
+    return n > 255 ? 255 : n;
+}
+
+static int
+check_template(const char *fn, const uint8_t *tmpl, int tmpl_stride, int n,
+               const lt_image *frame)
+{
+    if (!tmpl)
+        return lt_fail(LT_ERROR_NULL, "%s: tmpl is NULL", fn);
+    if (n < 1 || n > 255)
+        return lt_fail(LT_ERROR_SIZE, "%s: template size %d is outside "
+                       "1..255", fn, n);
+    if (tmpl_stride < n)
+        return lt_fail(LT_ERROR_STRIDE, "%s: template stride %d is smaller "
+                       "than its row of %d bytes", fn, tmpl_stride, n);
+    if (n > frame->width || n > frame->height)
+        return lt_fail(LT_ERROR_SIZE, "%s: template %dx%d is larger than the "
+                       "frame %dx%d", fn, n, n, frame->width, frame->height);
+    return LT_OK;
+}
+
+int
+lt_sad_map(const lt_image *frame, const uint8_t *tmpl, int tmpl_stride, int n,
+           int x0, int y0, int cols, int rows, uint32_t *map, int map_stride)
+{
+    int ret = lt_check_image(__func__, "frame", frame, LT_FORMAT_GRAY8);
+
+    if (ret < 0)
+        return ret;
+    ret = check_template(__func__, tmpl, tmpl_stride, n, frame);
+    if (ret < 0)
+        return ret;
+    if (!map)
+        return lt_fail(LT_ERROR_NULL, "lt_sad_map: map is NULL");
+    if (cols < 1 || rows < 1)
+        return lt_fail(LT_ERROR_SIZE, "lt_sad_map: %dx%d candidates", cols,
+                       rows);
+    if (map_stride < cols)
+        return lt_fail(LT_ERROR_STRIDE, "lt_sad_map: map stride %d is smaller "
+                       "than %d columns", map_stride, cols);
+    if (x0 < 0 || y0 < 0 || x0 > frame->width - n - (cols - 1) ||
+        y0 > frame->height - n - (rows - 1))
+        return lt_fail(LT_ERROR_RANGE, "lt_sad_map: patches from (%d,%d) over "
+                       "%dx%d positions leave the %dx%d frame", x0, y0, cols,
+                       rows, frame->width, frame->height);
+    lt_sad_map_kernel(lt_simd_current())(
+        frame->data + (ptrdiff_t)y0 * frame->stride + x0, frame->stride, tmpl,
+        tmpl_stride, n, cols, rows, map, map_stride);
+    return LT_OK;
+}
+
+/* True if candidate (sad, dx, dy) beats the best so far: smaller SAD, then
+ * closer to the centre, then smaller dy, then smaller dx.  A total order,
+ * so the result does not depend on the order candidates are visited in. */
+static inline bool
+better(uint32_t sad, int dx, int dy, const lt_match *best)
+{
+    int64_t d2, bd2;
+
+    if (sad != best->sad)
+        return sad < best->sad;
+    d2 = (int64_t)dx * dx + (int64_t)dy * dy;
+    bd2 = (int64_t)best->dx * best->dx + (int64_t)best->dy * best->dy;
+    if (d2 != bd2)
+        return d2 < bd2;
+    if (dy != best->dy)
+        return dy < best->dy;
+    return dx < best->dx;
+}
+
+int
+lt_sad_search(const lt_image *frame, const uint8_t *tmpl, int tmpl_stride,
+              int n, int cx, int cy, int search, lt_match *out)
+{
+    lt_sad_map_fn kernel;
+    uint32_t map[BLOCK_CANDIDATES];
+    int ret, r, half, x_lo, x_hi, y_lo, y_hi;
+    lt_match best;
+
+    ret = lt_check_image(__func__, "frame", frame, LT_FORMAT_GRAY8);
+    if (ret < 0)
+        return ret;
+    ret = check_template(__func__, tmpl, tmpl_stride, n, frame);
+    if (ret < 0)
+        return ret;
+    if (!out)
+        return lt_fail(LT_ERROR_NULL, "lt_sad_search: out is NULL");
+    if (search < 0 || search > 2 * 65536)
+        return lt_fail(LT_ERROR_SIZE, "lt_sad_search: search size %d is "
+                       "outside 0..131072", search);
+
+    r = search / 2;
+    half = n / 2;
+    /* Candidate top-left corners, clipped to patches inside the frame.
+     * Computed in 64 bits: cx and r may be anything an int holds. */
+    {
+        int64_t xl = (int64_t)cx - half - r, xh = (int64_t)cx - half + r;
+        int64_t yl = (int64_t)cy - half - r, yh = (int64_t)cy - half + r;
+        int64_t xmax = frame->width - n, ymax = frame->height - n;
+
+        if (xl < 0)
+            xl = 0;
+        if (yl < 0)
+            yl = 0;
+        if (xh > xmax)
+            xh = xmax;
+        if (yh > ymax)
+            yh = ymax;
+        if (xl > xh || yl > yh)
+            return lt_fail(LT_ERROR_RANGE, "lt_sad_search: no %dx%d patch "
+                           "within %d of (%d,%d) lies inside the %dx%d frame",
+                           n, n, r, cx, cy, frame->width, frame->height);
+        x_lo = (int)xl;
+        x_hi = (int)xh;
+        y_lo = (int)yl;
+        y_hi = (int)yh;
+    }
+
+    kernel = lt_sad_map_kernel(lt_simd_current());
+    /* Start worse than any candidate: maximal SAD at an impossible offset. */
+    best.sad = UINT32_MAX;
+    best.dx = best.dy = 1 << 20;
+    best.candidates = 0;
+
+    for (int bx = x_lo; bx <= x_hi; bx += BLOCK_COLS) {
+        int cols = x_hi - bx + 1 < BLOCK_COLS ? x_hi - bx + 1 : BLOCK_COLS;
+        int block_rows = BLOCK_CANDIDATES / cols;
+
+        for (int by = y_lo; by <= y_hi; by += block_rows) {
+            int rows = y_hi - by + 1 < block_rows ? y_hi - by + 1 : block_rows;
+
+            kernel(frame->data + (ptrdiff_t)by * frame->stride + bx,
+                   frame->stride, tmpl, tmpl_stride, n, cols, rows, map, cols);
+            for (int j = 0; j < rows; j++) {
+                int dy = by + j + half - cy;
+
+                for (int i = 0; i < cols; i++) {
+                    int dx = bx + i + half - cx;
+                    uint32_t sad = map[j * cols + i];
+
+                    if (better(sad, dx, dy, &best)) {
+                        best.sad = sad;
+                        best.dx = dx;
+                        best.dy = dy;
+                    }
+                }
+            }
+            best.candidates += cols * rows;
+        }
+    }
+    best.x = cx + best.dx;
+    best.y = cy + best.dy;
+    *out = best;
+    return LT_OK;
+}

@@ -1,0 +1,417 @@
+/* libtrack: the multi-target tracker.  Slots are allocated once, with their
+ * templates in two pools; an update searches each active target's window,
+ * moves it, abandons it if it left the view (or was lost), and blends the
+ * match into its template.  Cost is linear in the number of targets. */
+#include <limits.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "lt-private.h"
+#include "template-private.h"
+
+typedef struct {
+    bool active;
+    lt_track track;
+    lt_template tmpl;   /* acc and pixels point into the tracker's pools */
+} slot;
+
+struct lt_tracker {
+    lt_tracker_config cfg;   /* sizes resolved */
+    int32_t a_q16;
+    slot *slots;
+    int *order;              /* active slot indices, oldest first */
+    int count;
+    int next_id;
+    int64_t frame;
+    uint16_t *acc_pool;
+    uint8_t *pix_pool;
+    lt_end_callback end_cb;
+    void *end_data;
+};
+
+void
+lt_tracker_config_init(lt_tracker_config *cfg, int width, int height)
+{
+    if (!cfg)
+        return;
+    cfg->width = width;
+    cfg->height = height;
+    cfg->template_size = 0;
+    cfg->search_size = 0;
+    cfg->alpha = LT_DEFAULT_ALPHA;
+    cfg->capacity = 64;
+    cfg->max_score = 0;
+}
+
+static int
+check_config(const lt_tracker_config *cfg, lt_tracker_config *res)
+{
+    static const char fn[] = "lt_tracker_new";
+
+    if (!cfg)
+        return lt_fail(LT_ERROR_NULL, "%s: cfg is NULL", fn);
+    *res = *cfg;
+    if (cfg->width < 1 || cfg->height < 1 || cfg->width > 65536 ||
+        cfg->height > 65536)
+        return lt_fail(LT_ERROR_SIZE, "%s: frame size %dx%d is outside "
+                       "1x1..65536x65536", fn, cfg->width, cfg->height);
+    if (cfg->template_size == 0)
+        res->template_size = lt_default_template_size(cfg->width, cfg->height);
+    if (res->template_size < 1 || res->template_size > 255)
+        return lt_fail(LT_ERROR_SIZE, "%s: template size %d is outside 1..255",
+                       fn, res->template_size);
+    if (res->template_size > cfg->width || res->template_size > cfg->height)
+        return lt_fail(LT_ERROR_SIZE, "%s: template size %d is larger than "
+                       "the %dx%d frame", fn, res->template_size, cfg->width,
+                       cfg->height);
+    if (cfg->search_size == 0)
+        res->search_size = lt_default_search_size(cfg->width, cfg->height);
+    if (res->search_size < 0 || res->search_size > 2 * 65536)
+        return lt_fail(LT_ERROR_SIZE, "%s: search size %d is outside "
+                       "0..131072", fn, res->search_size);
+    if (!(cfg->alpha >= 0.0 && cfg->alpha <= 1.0))
+        return lt_fail(LT_ERROR_RANGE, "%s: alpha %g is outside [0, 1]", fn,
+                       cfg->alpha);
+    if (cfg->capacity < 1 || cfg->capacity > 65536)
+        return lt_fail(LT_ERROR_RANGE, "%s: capacity %d is outside 1..65536",
+                       fn, cfg->capacity);
+    if (!(cfg->max_score >= 0.0 && cfg->max_score <= 255.0))
+        return lt_fail(LT_ERROR_RANGE, "%s: max_score %g is outside [0, 255]",
+                       fn, cfg->max_score);
+    return LT_OK;
+}
+
+int
+lt_tracker_new(const lt_tracker_config *cfg, lt_tracker **out)
+{
+    lt_tracker_config res;
+    lt_tracker *tr;
+    size_t nn;
+    int ret;
+
+    if (!out)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_new: out is NULL");
+    *out = NULL;
+    ret = check_config(cfg, &res);
+    if (ret < 0)
+        return ret;
+
+    tr = calloc(1, sizeof *tr);
+    if (!tr)
+        return lt_fail(LT_ERROR_NO_MEMORY, "lt_tracker_new: out of memory");
+    tr->cfg = res;
+    tr->a_q16 = lt_alpha_q16(res.alpha);
+    tr->next_id = 1;
+    nn = (size_t)res.template_size * (size_t)res.template_size;
+    tr->slots = calloc((size_t)res.capacity, sizeof *tr->slots);
+    tr->order = calloc((size_t)res.capacity, sizeof *tr->order);
+    tr->acc_pool = calloc((size_t)res.capacity * nn, sizeof *tr->acc_pool);
+    tr->pix_pool = calloc((size_t)res.capacity * nn, 1);
+    if (!tr->slots || !tr->order || !tr->acc_pool || !tr->pix_pool) {
+        lt_tracker_free(tr);
+        return lt_fail(LT_ERROR_NO_MEMORY, "lt_tracker_new: out of memory for "
+                       "%d targets", res.capacity);
+    }
+    for (int i = 0; i < res.capacity; i++) {
+        tr->slots[i].tmpl.size = res.template_size;
+        tr->slots[i].tmpl.acc = tr->acc_pool + (size_t)i * nn;
+        tr->slots[i].tmpl.pixels = tr->pix_pool + (size_t)i * nn;
+    }
+    *out = tr;
+    return LT_OK;
+}
+
+void
+lt_tracker_free(lt_tracker *tr)
+{
+    if (!tr)
+        return;
+    free(tr->slots);
+    free(tr->order);
+    free(tr->acc_pool);
+    free(tr->pix_pool);
+    free(tr);
+}
+
+int
+lt_tracker_get_config(const lt_tracker *tr, lt_tracker_config *cfg)
+{
+    if (!tr || !cfg)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_get_config: %s is NULL",
+                       tr ? "cfg" : "tracker");
+    *cfg = tr->cfg;
+    return LT_OK;
+}
+
+int
+lt_tracker_set_alpha(lt_tracker *tr, double alpha)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_set_alpha: tracker is NULL");
+    if (!(alpha >= 0.0 && alpha <= 1.0))
+        return lt_fail(LT_ERROR_RANGE, "lt_tracker_set_alpha: alpha %g is "
+                       "outside [0, 1]", alpha);
+    tr->cfg.alpha = alpha;
+    tr->a_q16 = lt_alpha_q16(alpha);
+    return LT_OK;
+}
+
+int
+lt_tracker_set_max_score(lt_tracker *tr, double max_score)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_set_max_score: tracker is "
+                       "NULL");
+    if (!(max_score >= 0.0 && max_score <= 255.0))
+        return lt_fail(LT_ERROR_RANGE, "lt_tracker_set_max_score: %g is "
+                       "outside [0, 255]", max_score);
+    tr->cfg.max_score = max_score;
+    return LT_OK;
+}
+
+int
+lt_tracker_set_end_callback(lt_tracker *tr, lt_end_callback cb,
+                            void *user_data)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_set_end_callback: tracker "
+                       "is NULL");
+    tr->end_cb = cb;
+    tr->end_data = user_data;
+    return LT_OK;
+}
+
+static int
+check_frame(const char *fn, const lt_tracker *tr, const lt_image *frame)
+{
+    int ret;
+
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "%s: tracker is NULL", fn);
+    ret = lt_check_image(fn, "frame", frame, LT_FORMAT_GRAY8);
+    if (ret < 0)
+        return ret;
+    if (frame->width != tr->cfg.width || frame->height != tr->cfg.height)
+        return lt_fail(LT_ERROR_MISMATCH, "%s: frame is %dx%d, the tracker "
+                       "was made for %dx%d", fn, frame->width, frame->height,
+                       tr->cfg.width, tr->cfg.height);
+    return LT_OK;
+}
+
+int
+lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y)
+{
+    int ret, n, tx, ty, s;
+    slot *sl;
+
+    ret = check_frame(__func__, tr, frame);
+    if (ret < 0)
+        return ret;
+    n = tr->cfg.template_size;
+    tx = x - n / 2;
+    ty = y - n / 2;
+    if (x < 0 || y < 0 || tx < 0 || ty < 0 || tx > frame->width - n ||
+        ty > frame->height - n)
+        return lt_fail(LT_ERROR_RANGE, "lt_tracker_add: a %dx%d template "
+                       "centred on (%d,%d) does not fit in the %dx%d frame",
+                       n, n, x, y, frame->width, frame->height);
+    if (tr->count >= tr->cfg.capacity)
+        return lt_fail(LT_ERROR_FULL, "lt_tracker_add: all %d target slots "
+                       "are in use", tr->cfg.capacity);
+    if (tr->next_id == INT_MAX)
+        return lt_fail(LT_ERROR_FULL, "lt_tracker_add: target ids are "
+                       "exhausted");
+
+    for (s = 0; tr->slots[s].active; s++)
+        ;
+    sl = &tr->slots[s];
+    sl->active = true;
+    sl->track.id = tr->next_id++;
+    sl->track.x = x;
+    sl->track.y = y;
+    sl->track.vx = 0;
+    sl->track.vy = 0;
+    sl->track.sad = 0;
+    sl->track.score = 0;
+    sl->track.first_frame = tr->frame;
+    sl->track.frames = 0;
+    lt_template_set_patch(&sl->tmpl,
+                          frame->data + (ptrdiff_t)ty * frame->stride + tx,
+                          frame->stride);
+    tr->order[tr->count++] = s;
+    return sl->track.id;
+}
+
+/* Ends the target at position k of the order, telling the callback. */
+static void
+end_at(lt_tracker *tr, int k, lt_end_reason reason)
+{
+    slot *sl = &tr->slots[tr->order[k]];
+
+    sl->active = false;
+    for (int i = k + 1; i < tr->count; i++)
+        tr->order[i - 1] = tr->order[i];
+    tr->count--;
+    if (tr->end_cb)
+        tr->end_cb(&sl->track, reason, tr->end_data);
+}
+
+static int
+find(const lt_tracker *tr, int id)
+{
+    for (int k = 0; k < tr->count; k++)
+        if (tr->slots[tr->order[k]].track.id == id)
+            return k;
+    return -1;
+}
+
+int
+lt_tracker_remove(lt_tracker *tr, int id)
+{
+    int k;
+
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_remove: tracker is NULL");
+    k = find(tr, id);
+    if (k < 0)
+        return lt_fail(LT_ERROR_NOT_FOUND, "lt_tracker_remove: no target has "
+                       "id %d", id);
+    end_at(tr, k, LT_END_REMOVED);
+    return LT_OK;
+}
+
+int
+lt_tracker_clear(lt_tracker *tr)
+{
+    int n;
+
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_clear: tracker is NULL");
+    n = tr->count;
+    while (tr->count > 0)
+        end_at(tr, tr->count - 1, LT_END_REMOVED);
+    return n;
+}
+
+int
+lt_tracker_find_nearest(const lt_tracker *tr, int x, int y, int max_dist)
+{
+    int best = LT_ERROR_NOT_FOUND;
+    int64_t best_d2 = INT64_MAX, lim;
+
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_find_nearest: tracker is "
+                       "NULL");
+    lim = max_dist < 0 ? INT64_MAX : (int64_t)max_dist * max_dist;
+    for (int k = 0; k < tr->count; k++) {
+        const lt_track *t = &tr->slots[tr->order[k]].track;
+        int64_t dx = (int64_t)t->x - x, dy = (int64_t)t->y - y;
+        int64_t d2 = dx * dx + dy * dy;
+
+        /* Strictly nearer wins, so among equals the oldest target does. */
+        if (d2 <= lim && d2 < best_d2) {
+            best_d2 = d2;
+            best = t->id;
+        }
+    }
+    if (best < 0)
+        return lt_fail(LT_ERROR_NOT_FOUND, "lt_tracker_find_nearest: no "
+                       "target within %d of (%d,%d)", max_dist, x, y);
+    return best;
+}
+
+int
+lt_tracker_update(lt_tracker *tr, const lt_image *frame)
+{
+    int ret, n, k;
+
+    ret = check_frame(__func__, tr, frame);
+    if (ret < 0)
+        return ret;
+    n = tr->cfg.template_size;
+
+    for (k = 0; k < tr->count;) {
+        slot *sl = &tr->slots[tr->order[k]];
+        lt_match m;
+        int tx, ty;
+
+        ret = lt_sad_search(frame, sl->tmpl.pixels, n, n, sl->track.x,
+                            sl->track.y, tr->cfg.search_size, &m);
+        if (ret < 0)
+            return ret; /* cannot happen for a target that was inside */
+        sl->track.x = m.x;
+        sl->track.y = m.y;
+        sl->track.vx = m.dx;
+        sl->track.vy = m.dy;
+        sl->track.sad = m.sad;
+        sl->track.score = (double)m.sad / ((double)n * n);
+        sl->track.frames++;
+        tx = m.x - n / 2;
+        ty = m.y - n / 2;
+        /* A match against the edge is where a target that left the view
+         * stops, since the window is clipped to the frame; one more step
+         * at its speed tells a target on its way out before its template
+         * is cut and the search latches onto the ground instead. */
+        if (tx <= 0 || ty <= 0 || tx >= frame->width - n ||
+            ty >= frame->height - n || tx + m.dx < 0 || ty + m.dy < 0 ||
+            tx + m.dx > frame->width - n || ty + m.dy > frame->height - n) {
+            end_at(tr, k, LT_END_LEFT_VIEW);
+            continue;
+        }
+        if (tr->cfg.max_score > 0 && sl->track.score > tr->cfg.max_score) {
+            end_at(tr, k, LT_END_LOST);
+            continue;
+        }
+        lt_template_blend_patch(&sl->tmpl,
+                                frame->data + (ptrdiff_t)ty * frame->stride + tx,
+                                frame->stride, tr->a_q16);
+        k++;
+    }
+    tr->frame++;
+    return tr->count;
+}
+
+int
+lt_tracker_count(const lt_tracker *tr)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_count: tracker is NULL");
+    return tr->count;
+}
+
+int
+lt_tracker_get(const lt_tracker *tr, int index, lt_track *out)
+{
+    if (!tr || !out)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_get: %s is NULL",
+                       tr ? "out" : "tracker");
+    if (index < 0 || index >= tr->count)
+        return lt_fail(LT_ERROR_RANGE, "lt_tracker_get: index %d is outside "
+                       "0..%d", index, tr->count - 1);
+    *out = tr->slots[tr->order[index]].track;
+    return LT_OK;
+}
+
+int
+lt_tracker_lookup(const lt_tracker *tr, int id, lt_track *out)
+{
+    int k;
+
+    if (!tr || !out)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_lookup: %s is NULL",
+                       tr ? "out" : "tracker");
+    k = find(tr, id);
+    if (k < 0)
+        return lt_fail(LT_ERROR_NOT_FOUND, "lt_tracker_lookup: no target has "
+                       "id %d", id);
+    *out = tr->slots[tr->order[k]].track;
+    return LT_OK;
+}
+
+int64_t
+lt_tracker_frame(const lt_tracker *tr)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_frame: tracker is NULL");
+    return tr->frame;
+}

@@ -1,0 +1,43 @@
+#!/bin/sh
+# libtrack's whole test suite, as CI runs it: installs what is missing,
+# builds with -Werror, and runs every test
+#   1. with the fastest SIMD kernels this CPU has,
+#   2. again with the C reference kernels forced (LIBTRACK_SIMD=c),
+#   3. in an AddressSanitizer + UndefinedBehaviorSanitizer build,
+#   4. after a check that it installs and works as a Meson subproject,
+#   5. cross-built for aarch64 (NEON) and run under qemu-user.
+# Usage: scripts/test.sh      (build directories go under ./build-ci/)
+set -eu
+top=$(cd "$(dirname "$0")/.." && pwd)
+cd "$top"
+scripts/deps.sh build test
+
+out="$top/build-ci"
+mkdir -p "$out"
+
+setup() {
+  dir=$1; shift
+  if [ ! -f "$dir/build.ninja" ]; then
+    meson setup "$dir" -Dwerror=true "$@"
+  fi
+  meson compile -C "$dir"
+}
+
+echo "== native build, fastest kernels"
+setup "$out/native"
+meson test -C "$out/native" --print-errorlogs
+
+echo "== native build, C kernels forced"
+LIBTRACK_SIMD=c meson test -C "$out/native" --print-errorlogs
+
+echo "== install, pkg-config and Meson subproject use"
+scripts/check-install.sh "$out/native" "$out/install-check"
+
+echo "== AddressSanitizer + UndefinedBehaviorSanitizer"
+setup "$out/asan" -Db_sanitize=address,undefined -Db_lundef=false
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  meson test -C "$out/asan" --print-errorlogs
+
+echo "== aarch64 cross build under qemu-user"
+.ci/cross-aarch64 "$out/aarch64"

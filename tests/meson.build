@@ -1,0 +1,58 @@
+# Tests, all cmocka, all run by `meson test`.  Suites: unit (each module),
+# simd (every kernel set against the C reference), oracle (OpenCV as an
+# independent oracle), api (the public headers alone, from C99 and C++).
+
+lt_test_lib = static_library('lt-test', 'lt-test.c')
+test_deps = [libtrack_internal_dep, cmocka_dep, m_dep]
+
+# name : [sources, suite]
+c_tests = {
+  # common views, errors, grey conversion
+  'common' : [files('test-common.c'), 'unit'],
+  # SAD search driver, dispatcher, arg-min and tie rule
+  'sad' : [files('test-sad.c'), 'unit'],
+  # every SIMD SAD kernel against the C reference
+  'sad-simd' : [files('test-sad-simd.c'), 'simd'],
+  # template update and the multi-target tracker
+  'template' : [files('test-template.c'), 'unit'],
+  'tracker' : [files('test-tracker.c'), 'unit'],
+  # extraction: saturation, mask, morphology, labelling, size filter
+  'extract' : [files('test-extract.c'), 'unit'],
+  'extract-simd' : [files('test-extract-simd.c'), 'simd'],
+  # pan-tilt law and traffic measures
+  'pantilt' : [files('test-pantilt.c'), 'unit'],
+  'traffic' : [files('test-traffic.c'), 'unit'],
+}
+
+foreach name, t : c_tests
+  exe = executable('test-' + name, t[0],
+    include_directories : synth_inc,
+    link_with : [lt_test_lib, synth_lib],
+    dependencies : test_deps)
+  test(name, exe, suite : t[1], timeout : 300)
+endforeach
+
+# The public headers alone: C99 pedantic, and C++.
+test('headers-c99', executable('test-headers-c99', 'test-headers.c',
+    c_args : ['-std=c99', '-pedantic', '-Werror', '-Wall', '-Wextra'],
+    dependencies : [libtrack_dep, cmocka_dep]),
+  suite : 'api')
+if have_cpp
+  test('headers-cpp', executable('test-headers-cpp', 'test-headers-cpp.cpp',
+      cpp_args : ['-pedantic', '-Werror', '-Wall', '-Wextra'],
+      dependencies : [libtrack_dep, cmocka_dep]),
+    suite : 'api')
+endif
+
+if opencv_dep.found()
+  cpp_tests = {
+    'sad-opencv' : files('test-sad-opencv.cpp'),
+    'extract-opencv' : files('test-extract-opencv.cpp'),
+  }
+  foreach name, src : cpp_tests
+    exe = executable('test-' + name, src,
+      link_with : lt_test_lib,
+      dependencies : test_deps + [opencv_dep])
+    test(name, exe, suite : 'oracle', timeout : 300)
+  endforeach
+endif

@@ -1,0 +1,309 @@
+/* Tests of the multi-target tracker: configuration, adding and removing
+ * targets, following textured patches along known paths, abandoning those
+ * that leave the view, and ids that are never reused. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include <libtrack/libtrack.h>
+
+#include "lt-test.h"
+#include "synth.h"
+
+#define W 640
+#define H 480
+#define P 40
+
+typedef struct {
+    uint8_t *ground;
+    uint8_t *frame;
+    uint8_t patch[4][P * P];
+    lt_image img;
+} scene;
+
+static int
+setup(void **state)
+{
+    scene *s = calloc(1, sizeof *s);
+
+    s->ground = malloc(W * H);
+    s->frame = malloc(W * H);
+    synth_texture(s->ground, W, W, H, 10, 60, 160, 8, 7);
+    for (int i = 0; i < 4; i++)
+        synth_texture(s->patch[i], P, P, P, 5, 10, 245, 12, 50 + i);
+    lt_image_init(&s->img, s->frame, W, W, H, LT_FORMAT_GRAY8);
+    *state = s;
+    return 0;
+}
+
+static int
+teardown(void **state)
+{
+    scene *s = *state;
+
+    free(s->ground);
+    free(s->frame);
+    free(s);
+    return 0;
+}
+
+/* Draws the frame with patch i centred on (xs[i], ys[i]) for i < n. */
+static void
+draw(scene *s, const int *xs, const int *ys, int n, int noise, uint64_t seed)
+{
+    memcpy(s->frame, s->ground, W * H);
+    for (int i = 0; i < n; i++)
+        synth_paste(s->frame, W, W, H, s->patch[i], P, P, P, xs[i] - P / 2,
+                    ys[i] - P / 2);
+    synth_noise(s->frame, W, W, H, noise, seed);
+}
+
+static void
+test_config(void **state)
+{
+    lt_tracker_config cfg, got;
+    lt_tracker *tr = (lt_tracker *)1;
+
+    (void)state;
+    lt_tracker_config_init(&cfg, 1920, 1080);
+    assert_int_equal(cfg.capacity, 64);
+    assert_true(cfg.alpha == 0.025);
+    assert_int_equal(lt_tracker_new(&cfg, &tr), LT_OK);
+    assert_int_equal(lt_tracker_get_config(tr, &got), LT_OK);
+    assert_int_equal(got.template_size, 48);
+    assert_int_equal(got.search_size, 192);
+    assert_int_equal(lt_tracker_count(tr), 0);
+    lt_tracker_free(tr);
+
+#define REFUSED(field, value, code)                                        \
+    do {                                                                   \
+        lt_tracker_config c = cfg;                                         \
+        tr = (lt_tracker *)1;                                              \
+        c.field = value;                                                   \
+        assert_int_equal(lt_tracker_new(&c, &tr), code);                   \
+        assert_null(tr);                                                   \
+        assert_true(strstr(lt_last_error(), "lt_tracker_new") != NULL);    \
+    } while (0)
+    REFUSED(width, 0, LT_ERROR_SIZE);
+    REFUSED(height, -3, LT_ERROR_SIZE);
+    REFUSED(template_size, 256, LT_ERROR_SIZE);
+    REFUSED(template_size, -1, LT_ERROR_SIZE);
+    REFUSED(search_size, -2, LT_ERROR_SIZE);
+    REFUSED(alpha, 1.5, LT_ERROR_RANGE);
+    REFUSED(alpha, NAN, LT_ERROR_RANGE);
+    REFUSED(capacity, 0, LT_ERROR_RANGE);
+    REFUSED(max_score, -1, LT_ERROR_RANGE);
+#undef REFUSED
+    {
+        lt_tracker_config c;
+
+        lt_tracker_config_init(&c, 10, 10);
+        c.template_size = 11;
+        assert_int_equal(lt_tracker_new(&c, &tr), LT_ERROR_SIZE);
+    }
+    assert_int_equal(lt_tracker_new(NULL, &tr), LT_ERROR_NULL);
+    assert_int_equal(lt_tracker_new(&cfg, NULL), LT_ERROR_NULL);
+    lt_tracker_free(NULL);
+}
+
+static void
+test_add_remove(void **state)
+{
+    scene *s = *state;
+    lt_tracker_config cfg;
+    lt_tracker *tr;
+    lt_track t;
+    int xs[1] = { 100 }, ys[1] = { 100 };
+    uint8_t small[10 * 10] = { 0 };
+    lt_image wrong;
+
+    draw(s, xs, ys, 1, 0, 1);
+    lt_tracker_config_init(&cfg, W, H);
+    cfg.capacity = 3;
+    assert_int_equal(lt_tracker_new(&cfg, &tr), LT_OK);
+    /* Template 16: its centre must be 8..W-8 (top-left 0..W-16). */
+    assert_int_equal(lt_tracker_add(tr, &s->img, 7, 100), LT_ERROR_RANGE);
+    assert_int_equal(lt_tracker_add(tr, &s->img, 100, H - 7), LT_ERROR_RANGE);
+    assert_int_equal(lt_tracker_add(tr, &s->img, 8, 8), 1);
+    assert_int_equal(lt_tracker_add(tr, &s->img, W - 8, H - 8), 2);
+    assert_int_equal(lt_tracker_add(tr, &s->img, 100, 100), 3);
+    assert_int_equal(lt_tracker_add(tr, &s->img, 200, 200), LT_ERROR_FULL);
+    assert_int_equal(lt_tracker_count(tr), 3);
+    assert_int_equal(lt_tracker_get(tr, 0, &t), LT_OK);
+    assert_int_equal(t.id, 1);
+    assert_int_equal(t.x, 8);
+    assert_int_equal(lt_tracker_get(tr, 3, &t), LT_ERROR_RANGE);
+    assert_int_equal(lt_tracker_find_nearest(tr, 90, 95, 20), 3);
+    assert_int_equal(lt_tracker_find_nearest(tr, 300, 300, 20),
+                     LT_ERROR_NOT_FOUND);
+    assert_int_equal(lt_tracker_find_nearest(tr, 300, 300, -1), 3);
+    assert_int_equal(lt_tracker_remove(tr, 2), LT_OK);
+    assert_int_equal(lt_tracker_remove(tr, 2), LT_ERROR_NOT_FOUND);
+    assert_int_equal(lt_tracker_lookup(tr, 2, &t), LT_ERROR_NOT_FOUND);
+    /* The freed slot is reused, the id is not. */
+    assert_int_equal(lt_tracker_add(tr, &s->img, 300, 300), 4);
+    assert_int_equal(lt_tracker_get(tr, 2, &t), LT_OK);
+    assert_int_equal(t.id, 4);
+    assert_int_equal(lt_tracker_clear(tr), 3);
+    assert_int_equal(lt_tracker_count(tr), 0);
+    assert_int_equal(lt_tracker_add(tr, &s->img, 300, 300), 5);
+
+    lt_image_init(&wrong, small, 10, 10, 10, LT_FORMAT_GRAY8);
+    assert_int_equal(lt_tracker_add(tr, &wrong, 5, 5), LT_ERROR_MISMATCH);
+    assert_int_equal(lt_tracker_update(tr, &wrong), LT_ERROR_MISMATCH);
+    assert_int_equal(lt_tracker_update(NULL, &s->img), LT_ERROR_NULL);
+    assert_int_equal(lt_tracker_update(tr, NULL), LT_ERROR_NULL);
+    assert_int_equal(lt_tracker_set_alpha(tr, 2), LT_ERROR_RANGE);
+    assert_int_equal(lt_tracker_set_alpha(tr, 0.5), LT_OK);
+    assert_int_equal(lt_tracker_set_max_score(tr, 256), LT_ERROR_RANGE);
+    lt_tracker_free(tr);
+}
+
+/* Three patches on random walks with steps of up to W / 20 = 32 pixels a
+ * frame on each axis, with sensor noise, are followed within one pixel on
+ * every frame. */
+static void
+test_follows_random_walks(void **state)
+{
+    scene *s = *state;
+    lt_tracker_config cfg;
+    lt_tracker *tr;
+    lt_rng rng;
+    int xs[3] = { 120, 320, 520 }, ys[3] = { 120, 300, 200 }, ids[3];
+
+    lt_rng_seed(&rng, 42);
+    lt_tracker_config_init(&cfg, W, H);
+    assert_int_equal(lt_tracker_new(&cfg, &tr), LT_OK);
+    draw(s, xs, ys, 3, 3, 0);
+    for (int i = 0; i < 3; i++)
+        ids[i] = lt_tracker_add(tr, &s->img, xs[i], ys[i]);
+    for (int k = 1; k <= 200; k++) {
+        for (int i = 0; i < 3; i++) {
+            int dx = lt_rng_range(&rng, -32, 32);
+            int dy = lt_rng_range(&rng, -32, 32);
+
+            /* Stay clear of the edges and of each other's strip. */
+            if (xs[i] + dx < 60 + 200 * i || xs[i] + dx > 180 + 200 * i)
+                dx = -dx;
+            if (ys[i] + dy < 60 || ys[i] + dy > H - 60)
+                dy = -dy;
+            xs[i] += dx;
+            ys[i] += dy;
+        }
+        draw(s, xs, ys, 3, 3, (uint64_t)k);
+        assert_int_equal(lt_tracker_update(tr, &s->img), 3);
+        for (int i = 0; i < 3; i++) {
+            lt_track t;
+
+            assert_int_equal(lt_tracker_lookup(tr, ids[i], &t), LT_OK);
+            assert_in_range(t.x, xs[i] - 1, xs[i] + 1);
+            assert_in_range(t.y, ys[i] - 1, ys[i] + 1);
+            assert_int_equal(t.frames, k);
+        }
+    }
+    assert_int_equal(lt_tracker_frame(tr), 200);
+    lt_tracker_free(tr);
+}
+
+typedef struct {
+    int calls;
+    int id;
+    lt_end_reason reason;
+    int x;
+} ended;
+
+static void
+on_end(const lt_track *t, lt_end_reason reason, void *data)
+{
+    ended *e = data;
+
+    e->calls++;
+    e->id = t->id;
+    e->reason = reason;
+    e->x = t->x;
+}
+
+/* A patch driving west out of the view is abandoned when its match reaches
+ * the edge; its slot takes a new target with a new id. */
+static void
+test_leaves_view(void **state)
+{
+    scene *s = *state;
+    lt_tracker_config cfg;
+    lt_tracker *tr;
+    ended e = { 0, 0, LT_END_REMOVED, 0 };
+    int xs[1] = { 100 }, ys[1] = { 240 }, k, id;
+
+    lt_tracker_config_init(&cfg, W, H);
+    cfg.capacity = 1;
+    assert_int_equal(lt_tracker_new(&cfg, &tr), LT_OK);
+    assert_int_equal(lt_tracker_set_end_callback(tr, on_end, &e), LT_OK);
+    draw(s, xs, ys, 1, 2, 0);
+    assert_int_equal(lt_tracker_add(tr, &s->img, xs[0], ys[0]), 1);
+    for (k = 1; k < 100 && lt_tracker_count(tr) == 1; k++) {
+        xs[0] -= 6;
+        draw(s, xs, ys, 1, 2, (uint64_t)k);
+        lt_tracker_update(tr, &s->img);
+    }
+    /* At k = 15 the target is at x = 10 moving 6 a frame: one more step
+     * puts its template's left edge at 10 - 6 - 8 = -4, outside. */
+    assert_int_equal(k - 1, 15);
+    assert_int_equal(e.calls, 1);
+    assert_int_equal(e.id, 1);
+    assert_int_equal(e.reason, LT_END_LEFT_VIEW);
+    assert_int_equal(e.x, 10);
+    assert_int_equal(lt_tracker_count(tr), 0);
+    id = lt_tracker_add(tr, &s->img, 300, 300);
+    assert_int_equal(id, 2);
+    assert_int_equal(lt_tracker_remove(tr, id), LT_OK);
+    assert_int_equal(e.calls, 2);
+    assert_int_equal(e.reason, LT_END_REMOVED);
+    lt_tracker_free(tr);
+}
+
+/* With max_score set, a target whose patch is replaced by something else
+ * is dropped as lost. */
+static void
+test_lost(void **state)
+{
+    scene *s = *state;
+    lt_tracker_config cfg;
+    lt_tracker *tr;
+    ended e = { 0, 0, LT_END_REMOVED, 0 };
+    int xs[1] = { 320 }, ys[1] = { 240 };
+
+    lt_tracker_config_init(&cfg, W, H);
+    cfg.max_score = 20;
+    assert_int_equal(lt_tracker_new(&cfg, &tr), LT_OK);
+    lt_tracker_set_end_callback(tr, on_end, &e);
+    draw(s, xs, ys, 1, 0, 0);
+    assert_int_equal(lt_tracker_add(tr, &s->img, 320, 240), 1);
+    assert_int_equal(lt_tracker_update(tr, &s->img), 1);
+    /* A flat white square where the patch was, larger than the window. */
+    for (int y = 150; y < 330; y++)
+        memset(s->frame + y * W + 230, 255, 180);
+    assert_int_equal(lt_tracker_update(tr, &s->img), 0);
+    assert_int_equal(e.calls, 1);
+    assert_int_equal(e.reason, LT_END_LOST);
+    lt_tracker_free(tr);
+}
+
+int
+main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_config),
+        cmocka_unit_test(test_add_remove),
+        cmocka_unit_test(test_follows_random_walks),
+        cmocka_unit_test(test_leaves_view),
+        cmocka_unit_test(test_lost),
+    };
+
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
