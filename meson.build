@@ -38,6 +38,22 @@ host_cpu = host_machine.cpu_family()
 
 subdir('libtrack')
 
+# The GStreamer plugin (gst-plugin/), optional: -Dgst=enabled|disabled|auto.
+gst_opt = get_option('gst')
+gst_dep = dependency('gstreamer-1.0', version : '>= 1.22', required : gst_opt)
+gstbase_dep = dependency('gstreamer-base-1.0', version : '>= 1.22',
+  required : gst_opt)
+gstvideo_dep = dependency('gstreamer-video-1.0', version : '>= 1.22',
+  required : gst_opt)
+gst_found = gst_dep.found() and gstbase_dep.found() and gstvideo_dep.found()
+gstcheck_dep = dependency('', required : false)
+if gst_found
+  # The element tests' GstHarness.
+  gstcheck_dep = dependency('gstreamer-check-1.0', version : '>= 1.22',
+    required : false)
+  subdir('gst-plugin')
+endif
+
 # OpenCV is an independent oracle in tests and a peer in benchmarks, never
 # a dependency of libtrack.
 if have_cpp
@@ -57,4 +73,5 @@ summary({
   'SIMD kernels' : simd_summary,
   'OpenCV oracle / peer' : opencv_dep.found(),
   'tests' : cmocka_dep.found(),
+  'GStreamer plugin' : gst_found,
 }, section : 'libtrack')

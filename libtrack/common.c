@@ -4,7 +4,6 @@
 #include <string.h>
 
 #include "lt-private.h"
-#include "lt-config.h"
 
 static _Thread_local char last_error[256];
 

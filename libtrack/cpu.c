@@ -7,7 +7,6 @@
 #include <string.h>
 
 #include "lt-private.h"
-#include "lt-config.h"
 
 static const char *const simd_names[LT_SIMD_COUNT] = {
     [LT_SIMD_AUTO] = "auto", [LT_SIMD_C] = "c", [LT_SIMD_SSE2] = "sse2",

@@ -6,6 +6,7 @@
 #include <stdbool.h>
 
 #include "libtrack/libtrack.h"
+#include "lt-config.h"
 
 #if defined(__GNUC__)
 #define LT_PRINTF(f, a) __attribute__((format(printf, f, a)))

@@ -1,17 +1,21 @@
 #!/bin/sh
 # Installs the Debian 12 packages that libtrack needs and that are missing.
 # Usage: scripts/deps.sh GROUP...   with groups:
-#   build  compiler, Meson, ninja, pkg-config
-#   test   cmocka, OpenCV (the tests' oracle), a C++ compiler
+#   build  compiler, Meson, ninja, pkg-config, libusb (the Maestro's USB)
+#   test   cmocka, OpenCV (the tests' oracle), a C++ compiler, umockdev
+#          (an emulated Maestro for the USB servo test)
 #   bench  OpenCV (the benchmarks' peer)
+#   gst    GStreamer 1.22 development files, base and good plugins, the
+#          gst-launch-1.0 / gst-inspect-1.0 tools (the plugin and its tests)
 set -eu
 
 pkgs=""
 for group in "$@"; do
   case "$group" in
-    build) pkgs="$pkgs gcc meson ninja-build pkg-config" ;;
-    test) pkgs="$pkgs g++ libcmocka-dev libopencv-dev" ;;
+    build) pkgs="$pkgs gcc meson ninja-build pkg-config libusb-1.0-0-dev" ;;
+    test) pkgs="$pkgs g++ libcmocka-dev libopencv-dev libusb-1.0-0-dev libumockdev-dev umockdev" ;;
     bench) pkgs="$pkgs g++ libopencv-dev" ;;
+    gst) pkgs="$pkgs libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-tools" ;;
     *) echo "deps.sh: unknown group '$group'" >&2; exit 2 ;;
   esac
 done

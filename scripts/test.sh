@@ -10,7 +10,7 @@
 set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
-scripts/deps.sh build test
+scripts/deps.sh build test gst
 
 out="$top/build-ci"
 mkdir -p "$out"

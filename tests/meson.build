@@ -11,6 +11,8 @@ c_tests = {
   'common' : [files('test-common.c'), 'unit'],
   # SAD search driver, dispatcher, arg-min and tie rule
   'sad' : [files('test-sad.c'), 'unit'],
+  # LIBTRACK_SIMD, read in fresh child processes
+  'sad-env' : [files('test-sad-env.c'), 'unit'],
   # every SIMD SAD kernel against the C reference
   'sad-simd' : [files('test-sad-simd.c'), 'simd'],
   # template update and the multi-target tracker
@@ -22,6 +24,9 @@ c_tests = {
   # pan-tilt law and traffic measures
   'pantilt' : [files('test-pantilt.c'), 'unit'],
   'traffic' : [files('test-traffic.c'), 'unit'],
+  # servo protocols: encoders, device strings, serial backends through a
+  # pty byte for byte, reconnection, dry run and log
+  'servo' : [files('test-servo.c'), 'unit'],
 }
 
 foreach name, t : c_tests
@@ -31,6 +36,22 @@ foreach name, t : c_tests
     dependencies : test_deps)
   test(name, exe, suite : t[1], timeout : 300)
 endforeach
+
+# The Maestro's USB backend through the real libusb, against Maestros that
+# umockdev emulates in the test's process.  umockdev-wrapper preloads
+# libumockdev-preload, which comes before ASan's runtime in the library
+# order; ASan is told that this is fine.
+umockdev_dep = dependency('umockdev-1.0', required : false)
+umockdev_wrapper = find_program('umockdev-wrapper', required : false)
+if usb_dep.found() and umockdev_dep.found() and umockdev_wrapper.found()
+  servo_usb_env = environment()
+  servo_usb_env.append('ASAN_OPTIONS', 'verify_asan_link_order=0',
+    separator : ':')
+  test('servo-usb', umockdev_wrapper,
+    args : [executable('test-servo-usb', 'test-servo-usb.c',
+      dependencies : test_deps + [usb_dep, umockdev_dep])],
+    env : servo_usb_env, suite : 'unit', timeout : 120)
+endif
 
 # The public headers alone: C99 pedantic, and C++.
 test('headers-c99', executable('test-headers-c99', 'test-headers.c',
@@ -55,4 +76,9 @@ if opencv_dep.found()
       dependencies : test_deps + [opencv_dep])
     test(name, exe, suite : 'oracle', timeout : 300)
   endforeach
+endif
+
+# The GStreamer elements, through GstHarness.
+if gst_found and gstcheck_dep.found()
+  subdir('gst')
 endif

@@ -17,6 +17,14 @@
 
 #include "lt-private.h"
 
+/* Fully unrolls the next loop, whose trip count is a small constant once
+ * inlined, so that arrays of vectors indexed by it live in registers. */
+#if defined(__GNUC__)
+#define LT_UNROLL _Pragma("GCC unroll 16")
+#else
+#define LT_UNROLL
+#endif
+
 typedef void (*lt_sad_map_fn)(const uint8_t *src, ptrdiff_t src_stride,
                               const uint8_t *tmpl, ptrdiff_t tmpl_stride,
                               int n, int cols, int rows, uint32_t *map,

@@ -2,6 +2,7 @@
  * window to the frame, tiling of the candidates into blocks that a kernel
  * fills, and the arg-min with its tie rule. */
 #include "sad-private.h"
+#include "lt-config.h"
 
 /* Candidates of one block: a 16 KiB map on the stack. */
 #define BLOCK_CANDIDATES 4096

@@ -9,6 +9,7 @@
 #include <libtrack/lt-extract.h>
 #include <libtrack/lt-pantilt.h>
 #include <libtrack/lt-traffic.h>
+#include <libtrack/lt-servo.h>
 
 #ifdef __cplusplus
 extern "C" {

@@ -8,10 +8,18 @@
  *
  * The saturation is compared exactly, in integers: a pixel is kept when
  * (sum - 3 min) * 256 > q * sum, with sum = R + G + B and q =
- * round(threshold * 256), so a threshold of t keeps S > q / 256.
+ * floor(threshold * 256 + 0.5) (0..256), so a threshold of t keeps
+ * S > q / 256 (a threshold of exactly q / 256 gives that q: 0.25 keeps
+ * S > 0.25, and the default 0.2 keeps S > 51 / 256).
+ * Black (sum 0) is never kept, whatever the threshold.  The test is
+ * symmetric in R, G and B, and ignored bytes (X, A) play no part.
  * Morphology treats pixels outside the image as absent (they neither grow a
- * dilation nor erode), as cv::dilate / cv::erode do by default.
- * All memory is allocated by lt_extractor_new().
+ * dilation nor erode), as cv::dilate / cv::erode do by default.  So a
+ * closing reaches the border from a component that comes within the
+ * element's radius of it, as cv::morphologyEx does.
+ * All memory is allocated by lt_extractor_new(), so lt_extract() never
+ * allocates: about 10 bytes a pixel (20 MB at 1920 x 1080), mostly for the
+ * labeller's worst case (every other pixel set) and the stage images.
  */
 #ifndef LIBTRACK_LT_EXTRACT_H
 #define LIBTRACK_LT_EXTRACT_H
@@ -36,14 +44,19 @@ typedef struct {
                                      (1 = no morphology) */
     int morph_count;              /* dilations, then as many erosions, >= 0 */
     /* Size filter on the bounding box, in pixels; 0 = the paper's rule:
-     * min W/10 x H/10, max W/3 x H/3.  A component is kept when
-     * min_width <= w <= max_width and min_height <= h <= max_height. */
+     * min W/10 x H/10, max W/3 x H/3, exactly for whole pixels: a 0 min
+     * becomes ceil(W / 10) (resp. H), a 0 max floor(W / 3) (resp. H), so
+     * 640 x 480 gives 64..213 x 48..160.  A component is kept when
+     * min_width <= w <= max_width and min_height <= h <= max_height; after
+     * resolution each min must not exceed its max (so the paper's rule
+     * needs frames of at least 3 x 3). */
     int min_width, min_height, max_width, max_height;
     int max_detections;           /* most detections returned, >= 1 */
 } lt_extract_config;
 
 /* Defaults: threshold 0.2, a 3 x 3 element applied twice (dilate, dilate,
- * erode, erode), the paper's size rule, 256 detections. */
+ * erode, erode), the paper's size rule (bounds 0), 256 detections.  A NULL
+ * cfg is ignored. */
 LT_API void lt_extract_config_init(lt_extract_config *cfg, int width,
                                    int height);
 
@@ -66,6 +79,12 @@ typedef enum {
 
 typedef struct lt_extractor lt_extractor;
 
+/* Checks cfg (LT_ERROR_SIZE for a frame outside 1..65536 a side or over
+ * INT_MAX pixels, or a morph_size that is not odd and >= 1; LT_ERROR_RANGE
+ * for a threshold outside [0, 1], a negative count or bound, min > max, or
+ * max_detections < 1) and allocates everything the chain needs.  The
+ * kernel set (lt_simd_active()) is read here, once.  *out is NULL on
+ * failure. */
 LT_API int lt_extractor_new(const lt_extract_config *cfg, lt_extractor **out);
 LT_API void lt_extractor_free(lt_extractor *ex);
 
@@ -73,26 +92,32 @@ LT_API void lt_extractor_free(lt_extractor *ex);
 LT_API int lt_extractor_get_config(const lt_extractor *ex,
                                    lt_extract_config *cfg);
 
-/* Runs the chain on frame (an RGB-family view of the configured size) and
- * writes up to max_out kept detections (and at most max_detections), in
- * raster order of their first pixel, to out.  Returns how many were
- * written.  If record_stages is non-zero, the stage images are kept for
- * lt_extractor_stage(). */
+/* Runs the chain on frame (an RGB-family view of the configured size,
+ * else LT_ERROR_MISMATCH) and writes up to max_out kept detections (and at
+ * most max_detections), in raster order of their first pixel, to out (which
+ * may be NULL if max_out is 0).  Returns how many were written.  If
+ * record_stages is non-zero, the stage images are kept for
+ * lt_extractor_stage() (computing the saturation image costs extra time).
+ * A call that fails its argument checks changes nothing. */
 LT_API int lt_extract(lt_extractor *ex, const lt_image *frame,
                       int record_stages, lt_blob *out, int max_out);
 
 /* Components found by the last lt_extract(), before the size filter. */
 LT_API int lt_extractor_component_count(const lt_extractor *ex);
 
-/* Writes a stage of the last lt_extract() (which must have recorded stages)
- * as a GRAY8 image into dst (height rows of dst_stride bytes). */
+/* Writes a stage of the last lt_extract() as a GRAY8 image into dst
+ * (height rows of dst_stride bytes).  LT_ERROR_NOT_FOUND if that call did
+ * not record stages. */
 LT_API int lt_extractor_stage(const lt_extractor *ex, lt_stage stage,
                               uint8_t *dst, int dst_stride);
 
-/* The building blocks, for tests and for other chains.  All work on 8-bit
- * single-channel images of width x height; src and dst must not overlap. */
+/* The building blocks, for tests and for other chains.  Each writes an
+ * 8-bit single-channel image of src's width x height to dst; src and dst
+ * must not overlap (LT_ERROR_RANGE if they do). */
 
-/* dst = round(255 * S) per pixel of an RGB-family image. */
+/* dst = round(255 * S) per pixel of an RGB-family image, halves rounded
+ * up, computed exactly in integers:
+ * (510 (sum - 3 min) + sum) / (2 sum), 0 for black. */
 LT_API int lt_saturation(const lt_image *src, uint8_t *dst, int dst_stride);
 
 /* dst = 255 where the pixel passes the saturation threshold (the exact
@@ -100,8 +125,12 @@ LT_API int lt_saturation(const lt_image *src, uint8_t *dst, int dst_stride);
 LT_API int lt_saturation_mask(const lt_image *src, double threshold,
                               uint8_t *dst, int dst_stride);
 
-/* Dilation / erosion of a 0/255 (or any 8-bit) image by a size x size square
- * (size odd), pixels outside ignored. */
+/* Dilation / erosion of a 0/255 (or any 8-bit) GRAY8 image by a size x size
+ * square (size odd, >= 1; any size larger than the image acts as the whole
+ * image), pixels outside ignored: exactly cv::dilate / cv::erode with a
+ * MORPH_RECT element and the default border.  These allocate scratch
+ * memory (about 3 bytes a pixel at most; LT_ERROR_NO_MEMORY if that
+ * fails); lt_extract() has its own. */
 LT_API int lt_dilate(const lt_image *src, int size, uint8_t *dst,
                      int dst_stride);
 LT_API int lt_erode(const lt_image *src, int size, uint8_t *dst,

@@ -1,0 +1,120 @@
+/* libtrack plugin: ROI metadata helpers and format mapping (see gstltmeta.h). */
+#include "gstltmeta.h"
+
+gboolean
+gst_lt_format_from_video (GstVideoFormat format, lt_format * out)
+{
+  lt_format f;
+
+  switch (format) {
+    case GST_VIDEO_FORMAT_GRAY8: f = LT_FORMAT_GRAY8; break;
+    case GST_VIDEO_FORMAT_RGB: f = LT_FORMAT_RGB; break;
+    case GST_VIDEO_FORMAT_BGR: f = LT_FORMAT_BGR; break;
+    case GST_VIDEO_FORMAT_RGBx: f = LT_FORMAT_RGBX; break;
+    case GST_VIDEO_FORMAT_BGRx: f = LT_FORMAT_BGRX; break;
+    case GST_VIDEO_FORMAT_xRGB: f = LT_FORMAT_XRGB; break;
+    case GST_VIDEO_FORMAT_xBGR: f = LT_FORMAT_XBGR; break;
+    case GST_VIDEO_FORMAT_RGBA: f = LT_FORMAT_RGBA; break;
+    case GST_VIDEO_FORMAT_BGRA: f = LT_FORMAT_BGRA; break;
+    case GST_VIDEO_FORMAT_ARGB: f = LT_FORMAT_ARGB; break;
+    case GST_VIDEO_FORMAT_ABGR: f = LT_FORMAT_ABGR; break;
+    default: return FALSE;
+  }
+  *out = f;
+  return TRUE;
+}
+
+void
+gst_lt_image_from_frame (lt_image * img, const GstVideoFrame * frame,
+    lt_format format)
+{
+  lt_image_init (img, GST_VIDEO_FRAME_PLANE_DATA (frame, 0),
+      GST_VIDEO_FRAME_PLANE_STRIDE (frame, 0), GST_VIDEO_FRAME_WIDTH (frame),
+      GST_VIDEO_FRAME_HEIGHT (frame), format);
+}
+
+GstVideoRegionOfInterestMeta *
+gst_lt_add_vehicle_meta (GstBuffer * buffer, const lt_blob * blob, gint index)
+{
+  GstVideoRegionOfInterestMeta *meta;
+
+  meta = gst_buffer_add_video_region_of_interest_meta (buffer,
+      GST_LT_ROI_VEHICLE, blob->x, blob->y, blob->width, blob->height);
+  meta->id = index;
+  meta->parent_id = -1;
+  gst_video_region_of_interest_meta_add_param (meta,
+      gst_structure_new (GST_LT_VEHICLE_PARAMS,
+          "cx", G_TYPE_DOUBLE, blob->cx, "cy", G_TYPE_DOUBLE, blob->cy,
+          "area", G_TYPE_INT, blob->area, NULL));
+  return meta;
+}
+
+GstVideoRegionOfInterestMeta *
+gst_lt_add_track_meta (GstBuffer * buffer, gint id, gint x, gint y,
+    gint size, gdouble score)
+{
+  GstVideoRegionOfInterestMeta *meta;
+
+  /* libtrack keeps a template wholly inside the frame, so the box never
+   * has negative coordinates; MAX only guards the unsigned fields. */
+  meta = gst_buffer_add_video_region_of_interest_meta (buffer,
+      GST_LT_ROI_TRACK, MAX (x - size / 2, 0), MAX (y - size / 2, 0),
+      size, size);
+  meta->id = id;
+  meta->parent_id = -1;
+  gst_video_region_of_interest_meta_add_param (meta,
+      gst_structure_new (GST_LT_TRACK_PARAMS,
+          "id", G_TYPE_INT, id, "x", G_TYPE_INT, x, "y", G_TYPE_INT, y,
+          "score", G_TYPE_DOUBLE, score, NULL));
+  return meta;
+}
+
+gboolean
+gst_lt_meta_is (const GstVideoRegionOfInterestMeta * meta,
+    const gchar * roi_type)
+{
+  return meta->roi_type == g_quark_try_string (roi_type);
+}
+
+void
+gst_lt_vehicle_meta_get (GstVideoRegionOfInterestMeta * meta, gdouble * cx,
+    gdouble * cy, gint * area)
+{
+  GstStructure *s;
+
+  *cx = meta->x + ((gdouble) meta->w - 1) / 2.0;
+  *cy = meta->y + ((gdouble) meta->h - 1) / 2.0;
+  *area = (gint) MIN (meta->w * (guint64) meta->h, G_MAXINT);
+  s = gst_video_region_of_interest_meta_get_param (meta, GST_LT_VEHICLE_PARAMS);
+  if (s) {
+    gdouble x, y;
+    gint a;
+
+    /* A centre of gravity lies in its box; anything else (NaN included)
+     * is not trusted. */
+    if (gst_structure_get_double (s, "cx", &x) &&
+        gst_structure_get_double (s, "cy", &y) &&
+        x >= meta->x && x <= meta->x + (gdouble) meta->w - 1 &&
+        y >= meta->y && y <= meta->y + (gdouble) meta->h - 1) {
+      *cx = x;
+      *cy = y;
+    }
+    if (gst_structure_get_int (s, "area", &a))
+      *area = a;
+  }
+}
+
+gboolean
+gst_lt_track_meta_get (GstVideoRegionOfInterestMeta * meta, gint * id,
+    gint * x, gint * y, gdouble * score)
+{
+  GstStructure *s;
+
+  s = gst_video_region_of_interest_meta_get_param (meta, GST_LT_TRACK_PARAMS);
+  if (!s)
+    return FALSE;
+  return gst_structure_get_int (s, "id", id) &&
+      gst_structure_get_int (s, "x", x) &&
+      gst_structure_get_int (s, "y", y) &&
+      gst_structure_get_double (s, "score", score);
+}

@@ -1,0 +1,68 @@
+/* libtrack plugin: glue shared by the elements.
+ *
+ * The region-of-interest metadata the elements attach and read, so that any
+ * element or application can use them through GStreamer's standard
+ * GstVideoRegionOfInterestMeta:
+ *   - roi_type "vehicle" (vehicleextract): the bounding box of a detection,
+ *     meta->id its index in the frame, one parameter structure
+ *     "libtrack/vehicle" with cx, cy (G_TYPE_DOUBLE, centre of gravity in
+ *     frame pixels) and area (G_TYPE_INT, pixels);
+ *   - roi_type "track" (templatetrack): the template's box centred on the
+ *     tracked position, meta->id the track id, one parameter structure
+ *     "libtrack/track" with id (G_TYPE_INT), x, y (G_TYPE_INT, the tracked
+ *     centre) and score (G_TYPE_DOUBLE, mean absolute difference per pixel
+ *     of the last match, 0..255, lower is better).
+ * Also the mapping of GStreamer's video formats to libtrack's.
+ */
+#ifndef GST_LT_META_H
+#define GST_LT_META_H
+
+#include <gst/gst.h>
+#include <gst/video/video.h>
+#include <libtrack/libtrack.h>
+
+G_BEGIN_DECLS
+
+#define GST_LT_ROI_VEHICLE "vehicle"
+#define GST_LT_ROI_TRACK "track"
+#define GST_LT_VEHICLE_PARAMS "libtrack/vehicle"
+#define GST_LT_TRACK_PARAMS "libtrack/track"
+
+/* The packed RGB family that libtrack reads without conversion. */
+#define GST_LT_RGB_FORMATS \
+  "RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, ARGB, ABGR"
+
+/* libtrack's format for a GStreamer one: GRAY8 and the packed RGB family.
+ * FALSE for anything else. */
+gboolean gst_lt_format_from_video (GstVideoFormat format, lt_format * out);
+
+/* A view of plane 0 of a mapped frame, in the given libtrack format: the
+ * frame's own memory and stride, no copy. */
+void gst_lt_image_from_frame (lt_image * img, const GstVideoFrame * frame,
+    lt_format format);
+
+GstVideoRegionOfInterestMeta *gst_lt_add_vehicle_meta (GstBuffer * buffer,
+    const lt_blob * blob, gint index);
+
+/* The box is the size x size template centred on (x, y) as libtrack places
+ * it: its top-left pixel at (x - size / 2, y - size / 2). */
+GstVideoRegionOfInterestMeta *gst_lt_add_track_meta (GstBuffer * buffer,
+    gint id, gint x, gint y, gint size, gdouble score);
+
+gboolean gst_lt_meta_is (const GstVideoRegionOfInterestMeta * meta,
+    const gchar * roi_type);
+
+/* The centre of gravity of a "vehicle" meta (the box's centre if it carries
+ * no libtrack/vehicle parameters, or a centre outside the box) and its area
+ * (the box's area if not given). */
+void gst_lt_vehicle_meta_get (GstVideoRegionOfInterestMeta * meta,
+    gdouble * cx, gdouble * cy, gint * area);
+
+/* The id, centre and score of a "track" meta; FALSE if it has no
+ * libtrack/track parameters. */
+gboolean gst_lt_track_meta_get (GstVideoRegionOfInterestMeta * meta,
+    gint * id, gint * x, gint * y, gdouble * score);
+
+G_END_DECLS
+
+#endif /* GST_LT_META_H */

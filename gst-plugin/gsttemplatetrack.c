@@ -1,0 +1,1364 @@
+/* libtrack plugin: the templatetrack element (GObject glue around
+ * libtrack's lt_tracker and lt_traffic; the matching, the template update
+ * and the counting all live in libtrack). */
+
+/**
+ * SECTION:element-templatetrack
+ * @title: templatetrack
+ *
+ * Tracks any number of targets through the video by exhaustive template
+ * matching, as Kontitsis and Valavanis do from a small drone: each target's
+ * N_t x N_t grey template is compared, by the sum of absolute differences,
+ * with every patch of an N_search x N_search window around its last
+ * position, the best match becomes its position, and the template follows
+ * slow changes of appearance, T(k+1) = alpha Match(k) + (1 - alpha) T(k).
+ * A target whose template reaches the frame's edge has left the view and is
+ * dropped.  Matching runs on the luma plane of GRAY8, I420 and NV12 frames
+ * (a camera's native format needs no conversion) and on a grey copy of
+ * packed RGB frames.
+ *
+ * Targets come from a person or an application (#GstTemplateTrack:mode
+ * manual or both):
+ *
+ * * a left click in the video window (a GstNavigation mouse-button-press
+ *   event, button 1, that the video sink sends upstream, in video
+ *   coordinates) adds a target at that point, a right click (button 3)
+ *   removes the target nearest to it;
+ * * the "add-target" action signal (x, y in pixels) returns the new track's
+ *   id (or -1 if the point is outside the negotiated frame, or mode is
+ *   auto), "remove-target" (id) returns whether the id was active or
+ *   pending, "clear-targets" removes them all;
+ * * #GstTemplateTrack:targets, "x,y;x,y;...", adds targets on the first
+ *   frame after the element starts.  A malformed entry is reported as a
+ *   warning on the bus and skipped.
+ *
+ * Clicks and signals may come from any thread: they are queued and applied
+ * by the streaming thread at the start of the next frame, where the
+ * template is cut from that frame, so the new track is reported at exactly
+ * the requested point on that frame.  A target whose template does not fit
+ * in the frame at that point is refused with a warning on the bus.
+ *
+ * Targets come from a program (mode auto or both): every "vehicle"
+ * #GstVideoRegionOfInterestMeta of an upstream vehicleextract becomes a
+ * target at its centre of gravity, but never a second track for a vehicle
+ * already tracked: a vehicle is skipped when an active track's centre lies
+ * inside its bounding box or within template-size pixels of its centre.  A
+ * vehicle is taken only once it is wholly in view (its box touches no edge)
+ * and its template lies at least search-size / 2 + 1 pixels inside every
+ * edge, so that a vehicle on its way out, which the tracker has just
+ * dropped, is not taken again under a new id.
+ *
+ * Ids count up from 1 and are never reused by one element, across runs
+ * and renegotiations.  A change of frame size (caps renegotiation) resets
+ * the tracks: the tracker is made anew for the new size (tracked positions
+ * mean nothing in it) and the traffic measures close the old tracks.
+ *
+ * Output, in place on each buffer: one #GstVideoRegionOfInterestMeta of type
+ * "track" per active track, its box the template centred on the tracked
+ * position, its id the track's, with a "libtrack/track" parameter
+ * structure (id, x, y: int; score: double, mean absolute difference per
+ * pixel, 0..255, lower is better).  Upstream "vehicle" metas are kept, so
+ * that later elements see both the detections and the tracks.  With
+ * #GstTemplateTrack:draw, the boxes, ids and a short trail are drawn into
+ * the picture.
+ *
+ * With #GstTemplateTrack:post-messages, an element message named
+ * "templatetrack" is posted for every frame with these fields:
+ *
+ * * `frame` (guint64): the frame's number, counted from 1 since start;
+ * * `pts`, `running-time` (guint64, nanoseconds, GST_CLOCK_TIME_NONE if
+ *   unknown);
+ * * `in-view` (gint): tracks in this frame; `total` (gint64): distinct
+ *   tracks so far; `flow` (gdouble): tracks ended per minute over the last
+ *   60 s (libtrack's traffic measures);
+ * * `tracks` (GstValueArray of GstStructure "track", oldest first): id, x,
+ *   y (gint, template centre), score (gdouble).
+ *
+ * #GstTemplateTrack:tracks-location writes a MOTChallenge text file, one
+ * line per active track per frame, `frame,id,left,top,width,height,score,-1,-1,-1`:
+ * frame counted from 1, the box the template centred on the position, in
+ * 0-based pixel coordinates, the score as above.
+ *
+ * #GstTemplateTrack:stats-location writes a CSV file, one row per frame,
+ * `frame,pts,in_view,total,flow_per_minute,od_N_N,od_N_E,...,od_W_W`: pts in
+ * seconds (empty if unknown), then the origin-destination counts of the
+ * tracks that have ended, od_O_D counting those that entered by side O and
+ * left by side D (N top, E right, S bottom, W left).  Tracks still in view
+ * at the end of the stream are not in the table.
+ *
+ * Both files are opened when the element starts (an unwritable path is an
+ * error then), flushed at end of stream, and closed when it stops.
+ *
+ * Every frame is processed, late or not (#GstBaseTransform:qos is off by
+ * default): a dropped frame would be a jump the search might not cover and
+ * a hole in the files.
+ *
+ * ## Example launch line
+ * |[
+ * gst-launch-1.0 videotestsrc pattern=ball foreground-color=0xffff2020 background-color=0xff808080 ! video/x-raw,format=RGB,width=640,height=480 ! vehicleextract min-width=8 min-height=8 ! templatetrack draw=true tracks-location=tracks.txt stats-location=stats.csv ! videoconvert ! autovideosink
+ * ]|
+ */
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <gst/video/navigation.h>
+
+#include "gstltdraw.h"
+#include "gstltmeta.h"
+#include "gsttemplatetrack.h"
+
+GST_DEBUG_CATEGORY_STATIC (gst_template_track_debug);
+#define GST_CAT_DEFAULT gst_template_track_debug
+
+#define DEFAULT_ALPHA LT_DEFAULT_ALPHA
+#define DEFAULT_MAX_SCORE 0.0
+#define DEFAULT_TEMPLATE_SIZE 0
+#define DEFAULT_SEARCH_SIZE 0
+#define DEFAULT_MAX_TARGETS 64
+#define DEFAULT_MODE GST_TEMPLATE_TRACK_MODE_BOTH
+#define DEFAULT_TARGETS NULL
+#define DEFAULT_DRAW FALSE
+#define DEFAULT_TRACKS_LOCATION NULL
+#define DEFAULT_STATS_LOCATION NULL
+#define DEFAULT_POST_MESSAGES FALSE
+
+#define MAX_TEMPLATE_SIZE 255
+#define MAX_SEARCH_SIZE 65536
+#define MAX_TARGETS 4096
+
+/* Positions kept per track for the drawn trail. */
+#define TRAIL_LENGTH 32
+
+enum
+{
+  PROP_0,
+  PROP_ALPHA,
+  PROP_MAX_SCORE,
+  PROP_TEMPLATE_SIZE,
+  PROP_SEARCH_SIZE,
+  PROP_MAX_TARGETS,
+  PROP_MODE,
+  PROP_TARGETS,
+  PROP_DRAW,
+  PROP_TRACKS_LOCATION,
+  PROP_STATS_LOCATION,
+  PROP_POST_MESSAGES
+};
+
+enum
+{
+  SIGNAL_ADD_TARGET,
+  SIGNAL_REMOVE_TARGET,
+  SIGNAL_CLEAR_TARGETS,
+  LAST_SIGNAL
+};
+
+static guint signals[LAST_SIGNAL];
+
+/* A change of targets asked for by another thread, applied by the
+ * streaming thread on the next frame (libtrack is not thread-safe). */
+typedef enum
+{
+  OP_ADD,                       /* at (x, y), with the id already given out */
+  OP_REMOVE,                    /* track id */
+  OP_REMOVE_NEAREST,            /* the track nearest (x, y) */
+  OP_CLEAR
+} OpKind;
+
+typedef struct
+{
+  OpKind kind;
+  gint id;
+  gint x, y;
+} TargetOp;
+
+/* The element's side of a libtrack target: its public id and its trail. */
+typedef struct
+{
+  gint tracker_id;              /* lt_tracker's id */
+  gint id;                      /* the id the element reports */
+  gint trail_len, trail_head;
+  gint trail_x[TRAIL_LENGTH], trail_y[TRAIL_LENGTH];
+} TrackEntry;
+
+struct _GstTemplateTrack
+{
+  GstVideoFilter parent;
+
+  /* Properties, under the object lock. */
+  gdouble alpha;
+  gdouble max_score;
+  gint template_size;
+  gint search_size;
+  gint max_targets;
+  GstTemplateTrackMode mode;
+  gchar *targets;
+  gboolean targets_pending;     /* targets awaits the next frame */
+  gboolean draw;
+  gchar *tracks_location;
+  gchar *stats_location;
+  gboolean post_messages;
+
+  /* Shared with application and sink threads, under the object lock. */
+  GArray *pending;              /* TargetOp, applied on the next frame */
+  GArray *active;               /* gint ids of the tracks of the last frame */
+  gint width, height;           /* negotiated frame size, 0 before caps */
+  gint next_id;                 /* atomic; ids are never reused */
+
+  /* Streaming state: the streaming thread, and start / stop / set_info,
+   * which GstBaseTransform serialises with it. */
+  GArray *ops;                  /* the pending ops taken for this frame */
+  lt_tracker *tracker;
+  lt_traffic *traffic;
+  gint capacity;                /* max-targets when started */
+  /* One per active target, in the tracker's order (oldest first, which is
+   * increasing tracker id), so entries[i] goes with lt_tracker_get (i). */
+  TrackEntry *entries;
+  gint n_entries;
+  lt_track *tracks;             /* this frame's, with the element's ids */
+  gboolean need_grey;           /* RGB: match on a grey copy */
+  lt_format format;
+  guint8 *grey;
+  gint grey_stride;
+  gint n, search;               /* template and search size in force */
+  gint fps_n, fps_d;
+  guint64 frame_count;
+  gdouble last_time;
+  gdouble tracker_alpha, tracker_max_score;
+  FILE *tracks_file, *stats_file;
+  gchar *tracks_path, *stats_path;
+};
+
+#define VIDEO_CAPS \
+  GST_VIDEO_CAPS_MAKE ("{ " GST_LT_RGB_FORMATS ", GRAY8, I420, NV12 }")
+
+static GstStaticPadTemplate sink_template = GST_STATIC_PAD_TEMPLATE ("sink",
+    GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS (VIDEO_CAPS));
+static GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE ("src",
+    GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS (VIDEO_CAPS));
+
+#define gst_template_track_parent_class parent_class
+G_DEFINE_TYPE (GstTemplateTrack, gst_template_track, GST_TYPE_VIDEO_FILTER);
+GST_ELEMENT_REGISTER_DEFINE_WITH_CODE (templatetrack, "templatetrack",
+    GST_RANK_NONE, GST_TYPE_TEMPLATE_TRACK,
+    GST_DEBUG_CATEGORY_INIT (gst_template_track_debug, "templatetrack", 0,
+        "template tracking"));
+
+GType
+gst_template_track_mode_get_type (void)
+{
+  static GType type = 0;
+  static const GEnumValue values[] = {
+    {GST_TEMPLATE_TRACK_MODE_MANUAL,
+        "Targets from clicks, signals and the targets property", "manual"},
+    {GST_TEMPLATE_TRACK_MODE_AUTO,
+        "Targets from upstream \"vehicle\" metadata", "auto"},
+    {GST_TEMPLATE_TRACK_MODE_BOTH, "Both", "both"},
+    {0, NULL, NULL}
+  };
+
+  if (g_once_init_enter (&type)) {
+    GType t = g_enum_register_static ("GstTemplateTrackMode", values);
+
+    g_once_init_leave (&type, t);
+  }
+  return type;
+}
+
+static void
+gst_template_track_init (GstTemplateTrack * self)
+{
+  self->alpha = DEFAULT_ALPHA;
+  self->max_score = DEFAULT_MAX_SCORE;
+  self->template_size = DEFAULT_TEMPLATE_SIZE;
+  self->search_size = DEFAULT_SEARCH_SIZE;
+  self->max_targets = DEFAULT_MAX_TARGETS;
+  self->mode = DEFAULT_MODE;
+  self->targets = g_strdup (DEFAULT_TARGETS);
+  self->draw = DEFAULT_DRAW;
+  self->tracks_location = g_strdup (DEFAULT_TRACKS_LOCATION);
+  self->stats_location = g_strdup (DEFAULT_STATS_LOCATION);
+  self->post_messages = DEFAULT_POST_MESSAGES;
+  self->pending = g_array_new (FALSE, FALSE, sizeof (TargetOp));
+  self->ops = g_array_new (FALSE, FALSE, sizeof (TargetOp));
+  self->active = g_array_new (FALSE, FALSE, sizeof (gint));
+  self->next_id = 1;
+  gst_base_transform_set_in_place (GST_BASE_TRANSFORM (self), TRUE);
+  /* Tracking needs every frame: a dropped one is a jump the search may not
+   * cover, and a hole in the tracks and statistics files. */
+  gst_base_transform_set_qos_enabled (GST_BASE_TRANSFORM (self), FALSE);
+}
+
+static void
+gst_template_track_set_property (GObject * object, guint prop_id,
+    const GValue * value, GParamSpec * pspec)
+{
+  GstTemplateTrack *self = GST_TEMPLATE_TRACK (object);
+
+  GST_OBJECT_LOCK (self);
+  switch (prop_id) {
+    case PROP_ALPHA:
+      self->alpha = g_value_get_double (value);
+      break;
+    case PROP_MAX_SCORE:
+      self->max_score = g_value_get_double (value);
+      break;
+    case PROP_TEMPLATE_SIZE:
+      self->template_size = g_value_get_int (value);
+      break;
+    case PROP_SEARCH_SIZE:
+      self->search_size = g_value_get_int (value);
+      break;
+    case PROP_MAX_TARGETS:
+      self->max_targets = g_value_get_int (value);
+      break;
+    case PROP_MODE:
+      self->mode = g_value_get_enum (value);
+      break;
+    case PROP_TARGETS:
+      g_free (self->targets);
+      self->targets = g_value_dup_string (value);
+      self->targets_pending = self->targets != NULL;
+      break;
+    case PROP_DRAW:
+      self->draw = g_value_get_boolean (value);
+      break;
+    case PROP_TRACKS_LOCATION:
+      g_free (self->tracks_location);
+      self->tracks_location = g_value_dup_string (value);
+      break;
+    case PROP_STATS_LOCATION:
+      g_free (self->stats_location);
+      self->stats_location = g_value_dup_string (value);
+      break;
+    case PROP_POST_MESSAGES:
+      self->post_messages = g_value_get_boolean (value);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      break;
+  }
+  GST_OBJECT_UNLOCK (self);
+}
+
+static void
+gst_template_track_get_property (GObject * object, guint prop_id,
+    GValue * value, GParamSpec * pspec)
+{
+  GstTemplateTrack *self = GST_TEMPLATE_TRACK (object);
+
+  GST_OBJECT_LOCK (self);
+  switch (prop_id) {
+    case PROP_ALPHA:
+      g_value_set_double (value, self->alpha);
+      break;
+    case PROP_MAX_SCORE:
+      g_value_set_double (value, self->max_score);
+      break;
+    case PROP_TEMPLATE_SIZE:
+      g_value_set_int (value, self->template_size);
+      break;
+    case PROP_SEARCH_SIZE:
+      g_value_set_int (value, self->search_size);
+      break;
+    case PROP_MAX_TARGETS:
+      g_value_set_int (value, self->max_targets);
+      break;
+    case PROP_MODE:
+      g_value_set_enum (value, self->mode);
+      break;
+    case PROP_TARGETS:
+      g_value_set_string (value, self->targets);
+      break;
+    case PROP_DRAW:
+      g_value_set_boolean (value, self->draw);
+      break;
+    case PROP_TRACKS_LOCATION:
+      g_value_set_string (value, self->tracks_location);
+      break;
+    case PROP_STATS_LOCATION:
+      g_value_set_string (value, self->stats_location);
+      break;
+    case PROP_POST_MESSAGES:
+      g_value_set_boolean (value, self->post_messages);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      break;
+  }
+  GST_OBJECT_UNLOCK (self);
+}
+
+/* ---- targets asked for by other threads ---- */
+
+static void
+queue_op (GstTemplateTrack * self, OpKind kind, gint id, gint x, gint y)
+{
+  TargetOp op = { kind, id, x, y };
+
+  g_array_append_val (self->pending, op);
+}
+
+/* Called with the object lock held. */
+static gboolean
+point_in_frame (GstTemplateTrack * self, gint x, gint y)
+{
+  if (x < 0 || y < 0)
+    return FALSE;
+  /* Before caps the size is unknown: the streaming thread checks then. */
+  return self->width == 0 || (x < self->width && y < self->height);
+}
+
+static gint
+gst_template_track_add_target (GstTemplateTrack * self, gint x, gint y)
+{
+  gint id;
+
+  GST_OBJECT_LOCK (self);
+  if (self->mode == GST_TEMPLATE_TRACK_MODE_AUTO) {
+    GST_OBJECT_UNLOCK (self);
+    GST_WARNING_OBJECT (self, "add-target (%d, %d) refused: mode is auto", x,
+        y);
+    return -1;
+  }
+  if (!point_in_frame (self, x, y)) {
+    GST_OBJECT_UNLOCK (self);
+    GST_WARNING_OBJECT (self, "add-target (%d, %d) refused: outside the "
+        "frame", x, y);
+    return -1;
+  }
+  id = g_atomic_int_add (&self->next_id, 1);
+  queue_op (self, OP_ADD, id, x, y);
+  GST_OBJECT_UNLOCK (self);
+  GST_DEBUG_OBJECT (self, "target %d at (%d, %d) queued", id, x, y);
+  return id;
+}
+
+static gboolean
+gst_template_track_remove_target (GstTemplateTrack * self, gint id)
+{
+  gboolean found = FALSE;
+  guint i;
+
+  GST_OBJECT_LOCK (self);
+  /* A target not yet added is simply dropped from the queue. */
+  for (i = 0; i < self->pending->len; i++) {
+    TargetOp *op = &g_array_index (self->pending, TargetOp, i);
+
+    if (op->kind == OP_ADD && op->id == id) {
+      g_array_remove_index (self->pending, i);
+      found = TRUE;
+      break;
+    }
+  }
+  for (i = 0; !found && i < self->active->len; i++)
+    if (g_array_index (self->active, gint, i) == id) {
+      queue_op (self, OP_REMOVE, id, 0, 0);
+      found = TRUE;
+    }
+  GST_OBJECT_UNLOCK (self);
+  return found;
+}
+
+static void
+gst_template_track_clear_targets (GstTemplateTrack * self)
+{
+  GST_OBJECT_LOCK (self);
+  g_array_set_size (self->pending, 0);
+  queue_op (self, OP_CLEAR, 0, 0, 0);
+  GST_OBJECT_UNLOCK (self);
+}
+
+static gboolean
+gst_template_track_src_event (GstBaseTransform * trans, GstEvent * event)
+{
+  GstTemplateTrack *self = GST_TEMPLATE_TRACK (trans);
+  gint button;
+  gdouble fx, fy;
+
+  if (GST_EVENT_TYPE (event) == GST_EVENT_NAVIGATION &&
+      gst_navigation_event_get_type (event) ==
+      GST_NAVIGATION_EVENT_MOUSE_BUTTON_PRESS &&
+      gst_navigation_event_parse_mouse_button_event (event, &button, &fx,
+          &fy)) {
+    /* Sink coordinates are continuous: pixel i spans [i, i + 1). */
+    gint x = (gint) floor (fx), y = (gint) floor (fy);
+
+    GST_OBJECT_LOCK (self);
+    if (button == 1 && self->mode != GST_TEMPLATE_TRACK_MODE_AUTO &&
+        point_in_frame (self, x, y)) {
+      gint id = g_atomic_int_add (&self->next_id, 1);
+
+      queue_op (self, OP_ADD, id, x, y);
+      GST_DEBUG_OBJECT (self, "click: target %d at (%d, %d) queued", id, x,
+          y);
+    } else if (button == 3) {
+      queue_op (self, OP_REMOVE_NEAREST, 0, x, y);
+      GST_DEBUG_OBJECT (self, "click: removal near (%d, %d) queued", x, y);
+    }
+    GST_OBJECT_UNLOCK (self);
+  }
+  /* Passed on: other elements may want the pointer too. */
+  return GST_BASE_TRANSFORM_CLASS (parent_class)->src_event (trans, event);
+}
+
+/* ---- the tracker's side ---- */
+
+/* The index of the entry of a tracker id (binary search), or -1. */
+static gint
+entry_index (GstTemplateTrack * self, gint tracker_id)
+{
+  gint lo = 0, hi = self->n_entries - 1;
+
+  while (lo <= hi) {
+    gint mid = lo + (hi - lo) / 2;
+    gint t = self->entries[mid].tracker_id;
+
+    if (t == tracker_id)
+      return mid;
+    if (t < tracker_id)
+      lo = mid + 1;
+    else
+      hi = mid - 1;
+  }
+  return -1;
+}
+
+static void
+on_track_end (const lt_track * track, lt_end_reason reason, void *user_data)
+{
+  static const gchar *const why[] = { "removed", "left the view", "lost" };
+  GstTemplateTrack *self = user_data;
+  gint k = entry_index (self, track->id);
+
+  if (k < 0)
+    return;
+  GST_DEBUG_OBJECT (self, "track %d ended at (%d, %d): %s",
+      self->entries[k].id, track->x, track->y, why[reason]);
+  /* The tracker closes the gap in its list the same way. */
+  memmove (&self->entries[k], &self->entries[k + 1],
+      sizeof *self->entries * (self->n_entries - k - 1));
+  self->n_entries--;
+}
+
+/* Adds a target at (x, y) of grey with the given id (0: the next one).
+ * Returns the id, or a negative lt_error. */
+static gint
+add_target (GstTemplateTrack * self, const lt_image * grey, gint x, gint y,
+    gint id)
+{
+  TrackEntry *e;
+  gint tid;
+
+  tid = lt_tracker_add (self->tracker, grey, x, y);
+  if (tid < 0)
+    return tid;
+  /* The new target is the tracker's newest, with its largest id: it goes
+   * last, and there is room since the entries are as many as its slots. */
+  g_assert (self->n_entries < self->capacity);
+  e = &self->entries[self->n_entries++];
+  e->tracker_id = tid;
+  e->id = id > 0 ? id : g_atomic_int_add (&self->next_id, 1);
+  e->trail_len = 1;
+  e->trail_head = 0;
+  e->trail_x[0] = x;
+  e->trail_y[0] = y;
+  GST_DEBUG_OBJECT (self, "track %d added at (%d, %d)", e->id, x, y);
+  return e->id;
+}
+
+static void
+add_manual_target (GstTemplateTrack * self, const lt_image * grey, gint x,
+    gint y, gint id)
+{
+  if (add_target (self, grey, x, y, id) < 0)
+    GST_ELEMENT_WARNING (self, LIBRARY, SETTINGS,
+        ("Could not add a target at (%d, %d): %s.", x, y, lt_last_error ()),
+        (NULL));
+}
+
+/* Parses "x,y" with optional spaces around the numbers. */
+static gboolean
+parse_point (const gchar * s, gint * x, gint * y)
+{
+  gchar *end;
+  gint64 vx, vy;
+
+  vx = g_ascii_strtoll (s, &end, 10);
+  if (end == s)
+    return FALSE;
+  while (g_ascii_isspace (*end))
+    end++;
+  if (*end != ',')
+    return FALSE;
+  s = end + 1;
+  vy = g_ascii_strtoll (s, &end, 10);
+  if (end == s)
+    return FALSE;
+  while (g_ascii_isspace (*end))
+    end++;
+  if (*end != '\0' || vx < 0 || vy < 0 || vx > G_MAXINT || vy > G_MAXINT)
+    return FALSE;
+  *x = (gint) vx;
+  *y = (gint) vy;
+  return TRUE;
+}
+
+static void
+add_targets_from_string (GstTemplateTrack * self, const lt_image * grey,
+    const gchar * str)
+{
+  gchar **items = g_strsplit (str, ";", -1);
+  gchar **item;
+
+  for (item = items; *item; item++) {
+    gint x, y;
+
+    g_strstrip (*item);
+    if (**item == '\0')
+      continue;
+    if (!parse_point (*item, &x, &y)) {
+      GST_ELEMENT_WARNING (self, LIBRARY, SETTINGS,
+          ("Ignoring \"%s\" in the targets property: each target is x,y in "
+              "pixels, targets are separated by ';'.", *item), (NULL));
+      continue;
+    }
+    add_manual_target (self, grey, x, y, 0);
+  }
+  g_strfreev (items);
+}
+
+static void
+apply_ops (GstTemplateTrack * self, const lt_image * grey)
+{
+  guint i;
+
+  for (i = 0; i < self->ops->len; i++) {
+    const TargetOp *op = &g_array_index (self->ops, TargetOp, i);
+    gint k, tid;
+
+    switch (op->kind) {
+      case OP_ADD:
+        add_manual_target (self, grey, op->x, op->y, op->id);
+        break;
+      case OP_REMOVE:
+        for (k = 0; k < self->n_entries; k++)
+          if (self->entries[k].id == op->id) {
+            lt_tracker_remove (self->tracker, self->entries[k].tracker_id);
+            break;
+          }
+        break;
+      case OP_REMOVE_NEAREST:
+        tid = lt_tracker_find_nearest (self->tracker, op->x, op->y, -1);
+        if (tid > 0)
+          lt_tracker_remove (self->tracker, tid);
+        break;
+      case OP_CLEAR:
+        lt_tracker_clear (self->tracker);
+        break;
+    }
+  }
+  g_array_set_size (self->ops, 0);
+}
+
+/* Whether a vehicle is already followed: a track's centre inside its box
+ * or within a template size of its centre. */
+static gboolean
+vehicle_tracked (GstTemplateTrack * self,
+    const GstVideoRegionOfInterestMeta * roi, gint x, gint y)
+{
+  gint i, count = lt_tracker_count (self->tracker);
+
+  if (lt_tracker_find_nearest (self->tracker, x, y, self->n) > 0)
+    return TRUE;
+  for (i = 0; i < count; i++) {
+    lt_track t;
+
+    lt_tracker_get (self->tracker, i, &t);
+    if (t.x >= (gint) roi->x && t.x < (gint) (roi->x + roi->w) &&
+        t.y >= (gint) roi->y && t.y < (gint) (roi->y + roi->h))
+      return TRUE;
+  }
+  return FALSE;
+}
+
+static void
+add_targets_from_vehicles (GstTemplateTrack * self, const lt_image * grey,
+    GstBuffer * buffer)
+{
+  gint w = grey->width, h = grey->height, n = self->n;
+  gint margin = self->search / 2 + 1;
+  gpointer state = NULL;
+  GstMeta *meta;
+
+  while ((meta = gst_buffer_iterate_meta_filtered (buffer, &state,
+              GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE))) {
+    GstVideoRegionOfInterestMeta *roi = (GstVideoRegionOfInterestMeta *) meta;
+    gdouble cx, cy;
+    gint area, x, y, tx, ty, id;
+
+    if (!gst_lt_meta_is (roi, GST_LT_ROI_VEHICLE))
+      continue;
+    /* Wholly in view, and far enough from the edges that the tracker can
+     * follow it for a frame (see the element's documentation). */
+    if (roi->w == 0 || roi->h == 0 || roi->x == 0 || roi->y == 0 ||
+        (gint64) roi->x + roi->w >= w || (gint64) roi->y + roi->h >= h)
+      continue;
+    gst_lt_vehicle_meta_get (roi, &cx, &cy, &area);
+    x = (gint) floor (cx + 0.5);
+    y = (gint) floor (cy + 0.5);
+    tx = x - n / 2;
+    ty = y - n / 2;
+    if (tx < margin || ty < margin || tx + n + margin > w ||
+        ty + n + margin > h)
+      continue;
+    if (vehicle_tracked (self, roi, x, y))
+      continue;
+    id = add_target (self, grey, x, y, 0);
+    if (id == LT_ERROR_FULL) {
+      GST_DEBUG_OBJECT (self, "all %d targets in use", self->capacity);
+      break;
+    }
+  }
+}
+
+/* ---- output ---- */
+
+static void
+push_trail (TrackEntry * e, gint x, gint y)
+{
+  e->trail_head = (e->trail_head + 1) % TRAIL_LENGTH;
+  e->trail_x[e->trail_head] = x;
+  e->trail_y[e->trail_head] = y;
+  if (e->trail_len < TRAIL_LENGTH)
+    e->trail_len++;
+}
+
+static void
+draw_tracks (GstTemplateTrack * self, GstVideoFrame * frame, gint count)
+{
+  static const guint8 palette[][3] = {
+    {255, 48, 48}, {48, 255, 48}, {64, 128, 255}, {255, 255, 0},
+    {255, 0, 255}, {0, 255, 255}, {255, 140, 0}, {255, 255, 255},
+  };
+  gint side = MIN (GST_VIDEO_FRAME_WIDTH (frame),
+      GST_VIDEO_FRAME_HEIGHT (frame));
+  gint thick = MAX (1, side / 240), scale = MAX (1, side / 160);
+  gint n = self->n, i, k;
+
+  for (i = 0; i < count; i++) {
+    const lt_track *t = &self->tracks[i];
+    const TrackEntry *e = &self->entries[i];
+    const guint8 *rgb = palette[t->id % G_N_ELEMENTS (palette)];
+    gint left = t->x - n / 2, top = t->y - n / 2, ty;
+    GstLtPaint paint;
+
+    gst_lt_paint_init (&paint, frame, rgb[0], rgb[1], rgb[2]);
+    for (k = 1; k < e->trail_len; k++) {
+      gint a = (e->trail_head - k + TRAIL_LENGTH) % TRAIL_LENGTH;
+      gint b = (a + 1) % TRAIL_LENGTH;
+
+      gst_lt_draw_line (frame, &paint, e->trail_x[a], e->trail_y[a],
+          e->trail_x[b], e->trail_y[b], MAX (1, thick / 2));
+    }
+    gst_lt_draw_box (frame, &paint, left, top, n, n, thick);
+    /* The id above the box, or below it at the top of the frame. */
+    ty = top - thick - GST_LT_DIGIT_HEIGHT * scale;
+    if (ty < 0)
+      ty = top + n + thick;
+    gst_lt_draw_number (frame, &paint, left, ty, scale, (guint) t->id);
+  }
+}
+
+static void
+write_tracks_file (GstTemplateTrack * self, gint count)
+{
+  gint i;
+
+  for (i = 0; i < count; i++) {
+    const lt_track *t = &self->tracks[i];
+    gchar score[G_ASCII_DTOSTR_BUF_SIZE];
+
+    /* g_ascii_formatd: a '.' whatever the locale. */
+    g_ascii_formatd (score, sizeof score, "%.3f", t->score);
+    fprintf (self->tracks_file, "%" G_GUINT64_FORMAT ",%d,%d,%d,%d,%d,%s,"
+        "-1,-1,-1\n", self->frame_count, t->id, t->x - self->n / 2,
+        t->y - self->n / 2, self->n, self->n, score);
+  }
+}
+
+static void
+write_stats_header (FILE * f)
+{
+  static const char sides[] = "NESW";
+  gint o, d;
+
+  fputs ("frame,pts,in_view,total,flow_per_minute", f);
+  for (o = 0; o < LT_SIDE_COUNT; o++)
+    for (d = 0; d < LT_SIDE_COUNT; d++)
+      fprintf (f, ",od_%c_%c", sides[o], sides[d]);
+  fputc ('\n', f);
+}
+
+static void
+write_stats_row (GstTemplateTrack * self, GstClockTime pts,
+    const lt_traffic_stats * st)
+{
+  gchar pts_text[G_ASCII_DTOSTR_BUF_SIZE] = "";
+  gchar flow[G_ASCII_DTOSTR_BUF_SIZE];
+  gint o, d;
+
+  if (GST_CLOCK_TIME_IS_VALID (pts))
+    g_ascii_formatd (pts_text, sizeof pts_text, "%.9f",
+        (gdouble) pts / GST_SECOND);
+  g_ascii_formatd (flow, sizeof flow, "%.3f", st->flow_per_minute);
+  fprintf (self->stats_file, "%" G_GUINT64_FORMAT ",%s,%d,%" G_GINT64_FORMAT
+      ",%s", self->frame_count, pts_text, st->in_view, st->total, flow);
+  for (o = 0; o < LT_SIDE_COUNT; o++)
+    for (d = 0; d < LT_SIDE_COUNT; d++)
+      fprintf (self->stats_file, ",%" G_GINT64_FORMAT, st->od[o][d]);
+  fputc ('\n', self->stats_file);
+}
+
+static void
+post_tracks (GstTemplateTrack * self, GstClockTime pts, gint count,
+    const lt_traffic_stats * st)
+{
+  GstBaseTransform *trans = GST_BASE_TRANSFORM (self);
+  GValue list = G_VALUE_INIT;
+  GstStructure *s;
+  gint i;
+
+  g_value_init (&list, GST_TYPE_ARRAY);
+  for (i = 0; i < count; i++) {
+    const lt_track *t = &self->tracks[i];
+    GValue v = G_VALUE_INIT;
+
+    g_value_init (&v, GST_TYPE_STRUCTURE);
+    g_value_take_boxed (&v, gst_structure_new ("track",
+            "id", G_TYPE_INT, t->id, "x", G_TYPE_INT, t->x,
+            "y", G_TYPE_INT, t->y, "score", G_TYPE_DOUBLE, t->score, NULL));
+    gst_value_array_append_and_take_value (&list, &v);
+  }
+  s = gst_structure_new ("templatetrack",
+      "frame", G_TYPE_UINT64, self->frame_count,
+      "pts", G_TYPE_UINT64, pts,
+      "running-time", G_TYPE_UINT64,
+      gst_segment_to_running_time (&trans->segment, GST_FORMAT_TIME, pts),
+      "in-view", G_TYPE_INT, st->in_view,
+      "total", G_TYPE_INT64, st->total,
+      "flow", G_TYPE_DOUBLE, st->flow_per_minute, NULL);
+  gst_structure_take_value (s, "tracks", &list);
+  gst_element_post_message (GST_ELEMENT (self),
+      gst_message_new_element (GST_OBJECT (self), s));
+}
+
+/* The frame's time in seconds for the traffic measures, never going back
+ * (after a seek the counts go on from where they were). */
+static gdouble
+frame_time (GstTemplateTrack * self, GstClockTime pts)
+{
+  gdouble t;
+
+  if (GST_CLOCK_TIME_IS_VALID (pts))
+    t = (gdouble) pts / GST_SECOND;
+  else if (self->fps_n > 0)
+    t = (gdouble) (self->frame_count - 1) * self->fps_d / self->fps_n;
+  else
+    t = self->last_time;
+  if (t < self->last_time)
+    t = self->last_time;
+  self->last_time = t;
+  return t;
+}
+
+static GstFlowReturn
+check_files (GstTemplateTrack * self)
+{
+  if (self->tracks_file && ferror (self->tracks_file)) {
+    GST_ELEMENT_ERROR (self, RESOURCE, WRITE,
+        ("Could not write to file \"%s\".", self->tracks_path),
+        GST_ERROR_SYSTEM);
+    return GST_FLOW_ERROR;
+  }
+  if (self->stats_file && ferror (self->stats_file)) {
+    GST_ELEMENT_ERROR (self, RESOURCE, WRITE,
+        ("Could not write to file \"%s\".", self->stats_path),
+        GST_ERROR_SYSTEM);
+    return GST_FLOW_ERROR;
+  }
+  return GST_FLOW_OK;
+}
+
+static GstFlowReturn
+gst_template_track_transform_frame_ip (GstVideoFilter * filter,
+    GstVideoFrame * frame)
+{
+  GstTemplateTrack *self = GST_TEMPLATE_TRACK (filter);
+  GstBuffer *buffer = frame->buffer;
+  GstClockTime pts = GST_BUFFER_PTS (buffer);
+  gdouble alpha, max_score;
+  GstTemplateTrackMode mode;
+  gboolean draw, post;
+  gchar *targets = NULL;
+  lt_traffic_stats st;
+  lt_image grey;
+  GArray *swap;
+  gint count, i, ret;
+
+  GST_OBJECT_LOCK (self);
+  alpha = self->alpha;
+  max_score = self->max_score;
+  mode = self->mode;
+  draw = self->draw;
+  post = self->post_messages;
+  if (self->targets_pending) {
+    targets = g_strdup (self->targets);
+    self->targets_pending = FALSE;
+  }
+  /* Take the queued ops; the emptied array takes new ones. */
+  swap = self->ops;
+  self->ops = self->pending;
+  self->pending = swap;
+  GST_OBJECT_UNLOCK (self);
+
+  if (self->need_grey) {
+    lt_image rgb;
+
+    gst_lt_image_from_frame (&rgb, frame, self->format);
+    lt_image_to_gray (&rgb, self->grey, self->grey_stride);
+    lt_image_init (&grey, self->grey, self->grey_stride, rgb.width,
+        rgb.height, LT_FORMAT_GRAY8);
+  } else {
+    /* GRAY8, or the luma plane of I420 / NV12, in place. */
+    gst_lt_image_from_frame (&grey, frame, LT_FORMAT_GRAY8);
+  }
+
+  if (alpha != self->tracker_alpha) {
+    lt_tracker_set_alpha (self->tracker, alpha);
+    self->tracker_alpha = alpha;
+  }
+  if (max_score != self->tracker_max_score) {
+    lt_tracker_set_max_score (self->tracker, max_score);
+    self->tracker_max_score = max_score;
+  }
+
+  /* Existing tracks move into this frame first, so that new targets are
+   * checked against where the tracks are now. */
+  ret = lt_tracker_update (self->tracker, &grey);
+  if (ret < 0) {
+    g_free (targets);
+    GST_ELEMENT_ERROR (self, STREAM, FAILED, (NULL),
+        ("lt_tracker_update: %s", lt_last_error ()));
+    return GST_FLOW_ERROR;
+  }
+  count = lt_tracker_count (self->tracker);
+  for (i = 0; i < count; i++) {
+    lt_track t;
+
+    lt_tracker_get (self->tracker, i, &t);
+    push_trail (&self->entries[i], t.x, t.y);
+  }
+  self->frame_count++;
+
+  if (targets) {
+    if (mode != GST_TEMPLATE_TRACK_MODE_AUTO)
+      add_targets_from_string (self, &grey, targets);
+    else
+      GST_INFO_OBJECT (self, "mode is auto: targets \"%s\" ignored", targets);
+    g_free (targets);
+  }
+  apply_ops (self, &grey);
+  if (mode != GST_TEMPLATE_TRACK_MODE_MANUAL)
+    add_targets_from_vehicles (self, &grey, buffer);
+
+  count = lt_tracker_count (self->tracker);
+  g_assert (count == self->n_entries);
+  for (i = 0; i < count; i++) {
+    lt_track *t = &self->tracks[i];
+
+    lt_tracker_get (self->tracker, i, t);
+    t->id = self->entries[i].id;
+    gst_lt_add_track_meta (buffer, t->id, t->x, t->y, self->n, t->score);
+  }
+
+  if (lt_traffic_update (self->traffic, (int64_t) self->frame_count,
+          frame_time (self, pts), grey.width, grey.height, self->tracks,
+          count) < 0)
+    GST_WARNING_OBJECT (self, "lt_traffic_update: %s", lt_last_error ());
+  lt_traffic_get_stats (self->traffic, &st);
+
+  if (self->tracks_file)
+    write_tracks_file (self, count);
+  if (self->stats_file)
+    write_stats_row (self, pts, &st);
+  if (draw)
+    draw_tracks (self, frame, count);
+  if (post)
+    post_tracks (self, pts, count, &st);
+
+  GST_OBJECT_LOCK (self);
+  g_array_set_size (self->active, count);
+  for (i = 0; i < count; i++)
+    g_array_index (self->active, gint, i) = self->tracks[i].id;
+  GST_OBJECT_UNLOCK (self);
+
+  GST_LOG_OBJECT (self, "frame %" G_GUINT64_FORMAT ": %d tracks",
+      self->frame_count, count);
+  return check_files (self);
+}
+
+/* ---- negotiation and life cycle ---- */
+
+static gboolean
+make_tracker (GstTemplateTrack * self, gint width, gint height)
+{
+  lt_tracker_config cfg;
+
+  lt_tracker_config_init (&cfg, width, height);
+  GST_OBJECT_LOCK (self);
+  cfg.template_size = self->template_size;
+  cfg.search_size = self->search_size;
+  cfg.alpha = self->alpha;
+  cfg.max_score = self->max_score;
+  GST_OBJECT_UNLOCK (self);
+  cfg.capacity = self->capacity;
+
+  if (lt_tracker_new (&cfg, &self->tracker) < 0) {
+    GST_ELEMENT_ERROR (self, LIBRARY, SETTINGS,
+        ("Could not set up tracking for %dx%d video: %s. Check the "
+            "template-size, search-size and alpha properties.", width,
+            height, lt_last_error ()), (NULL));
+    return FALSE;
+  }
+  lt_tracker_set_end_callback (self->tracker, on_track_end, self);
+  lt_tracker_get_config (self->tracker, &cfg);
+  self->n = cfg.template_size;
+  self->search = cfg.search_size;
+  self->tracker_alpha = cfg.alpha;
+  self->tracker_max_score = cfg.max_score;
+  GST_DEBUG_OBJECT (self, "tracker for %dx%d: template %d, search %d, "
+      "%d targets", width, height, self->n, self->search, cfg.capacity);
+  return TRUE;
+}
+
+static void
+free_tracker (GstTemplateTrack * self)
+{
+  lt_tracker_free (self->tracker);
+  self->tracker = NULL;
+  self->n_entries = 0;
+}
+
+static gboolean
+gst_template_track_set_info (GstVideoFilter * filter, GstCaps * incaps,
+    GstVideoInfo * in_info, GstCaps * outcaps, GstVideoInfo * out_info)
+{
+  GstTemplateTrack *self = GST_TEMPLATE_TRACK (filter);
+  gint width = GST_VIDEO_INFO_WIDTH (in_info);
+  gint height = GST_VIDEO_INFO_HEIGHT (in_info);
+  lt_tracker_config cur;
+
+  (void) incaps;
+  (void) outcaps;
+  (void) out_info;
+
+  self->need_grey = gst_lt_format_from_video (GST_VIDEO_INFO_FORMAT (in_info),
+      &self->format) && self->format != LT_FORMAT_GRAY8;
+
+  /* Positions mean nothing in a frame of another size: the tracks end
+   * (and are counted as ended by the traffic measures), and a tracker for
+   * the new size takes over.  A new format of the same size keeps them. */
+  if (self->tracker) {
+    lt_tracker_get_config (self->tracker, &cur);
+    if (cur.width != width || cur.height != height) {
+      GST_INFO_OBJECT (self, "frame size %dx%d -> %dx%d: tracks reset",
+          cur.width, cur.height, width, height);
+      free_tracker (self);
+      lt_traffic_flush (self->traffic);
+    }
+  }
+  if (!self->tracker && !make_tracker (self, width, height))
+    return FALSE;
+
+  g_clear_pointer (&self->grey, g_free);
+  if (self->need_grey) {
+    self->grey_stride = width;
+    self->grey = g_malloc ((gsize) width * height);
+  }
+  self->fps_n = GST_VIDEO_INFO_FPS_N (in_info);
+  self->fps_d = GST_VIDEO_INFO_FPS_D (in_info);
+
+  GST_OBJECT_LOCK (self);
+  self->width = width;
+  self->height = height;
+  GST_OBJECT_UNLOCK (self);
+  return TRUE;
+}
+
+static gboolean
+open_file (GstTemplateTrack * self, const gchar * path, FILE ** f)
+{
+  *f = fopen (path, "w");
+  if (!*f) {
+    GST_ELEMENT_ERROR (self, RESOURCE, OPEN_WRITE,
+        ("Could not open file \"%s\" for writing.", path), GST_ERROR_SYSTEM);
+    return FALSE;
+  }
+  return TRUE;
+}
+
+static gboolean
+close_file (GstTemplateTrack * self, const gchar * path, FILE ** f)
+{
+  gboolean ok;
+
+  if (!*f)
+    return TRUE;
+  ok = fflush (*f) == 0 && !ferror (*f);
+  ok = fclose (*f) == 0 && ok;
+  *f = NULL;
+  if (!ok)
+    GST_ELEMENT_ERROR (self, RESOURCE, WRITE,
+        ("Could not write to file \"%s\".", path), GST_ERROR_SYSTEM);
+  return ok;
+}
+
+static gboolean
+gst_template_track_stop (GstBaseTransform * trans)
+{
+  GstTemplateTrack *self = GST_TEMPLATE_TRACK (trans);
+  gboolean ok;
+
+  ok = close_file (self, self->tracks_path, &self->tracks_file);
+  ok = close_file (self, self->stats_path, &self->stats_file) && ok;
+  g_clear_pointer (&self->tracks_path, g_free);
+  g_clear_pointer (&self->stats_path, g_free);
+  free_tracker (self);
+  lt_traffic_free (self->traffic);
+  self->traffic = NULL;
+  g_clear_pointer (&self->entries, g_free);
+  g_clear_pointer (&self->tracks, g_free);
+  g_clear_pointer (&self->grey, g_free);
+  self->capacity = 0;
+
+  GST_OBJECT_LOCK (self);
+  g_array_set_size (self->pending, 0);
+  g_array_set_size (self->active, 0);
+  self->width = self->height = 0;
+  GST_OBJECT_UNLOCK (self);
+  return ok;
+}
+
+static gboolean
+gst_template_track_start (GstBaseTransform * trans)
+{
+  GstTemplateTrack *self = GST_TEMPLATE_TRACK (trans);
+  lt_traffic_config tcfg;
+
+  GST_OBJECT_LOCK (self);
+  self->capacity = self->max_targets;
+  self->tracks_path = g_strdup (self->tracks_location);
+  self->stats_path = g_strdup (self->stats_location);
+  self->targets_pending = self->targets != NULL;
+  GST_OBJECT_UNLOCK (self);
+
+  if ((self->tracks_path && *self->tracks_path &&
+          !open_file (self, self->tracks_path, &self->tracks_file)) ||
+      (self->stats_path && *self->stats_path &&
+          !open_file (self, self->stats_path, &self->stats_file)))
+    goto fail;
+  if (self->stats_file)
+    write_stats_header (self->stats_file);
+
+  lt_traffic_config_init (&tcfg);
+  tcfg.capacity = self->capacity;
+  if (lt_traffic_new (&tcfg, &self->traffic) < 0) {
+    GST_ELEMENT_ERROR (self, LIBRARY, INIT, (NULL),
+        ("lt_traffic_new: %s", lt_last_error ()));
+    goto fail;
+  }
+  self->entries = g_new0 (TrackEntry, self->capacity);
+  self->tracks = g_new0 (lt_track, self->capacity);
+  self->frame_count = 0;
+  self->last_time = 0;
+  return TRUE;
+
+fail:
+  gst_template_track_stop (trans);
+  return FALSE;
+}
+
+static gboolean
+gst_template_track_sink_event (GstBaseTransform * trans, GstEvent * event)
+{
+  GstTemplateTrack *self = GST_TEMPLATE_TRACK (trans);
+
+  /* Whoever reads the files after end of stream finds them complete. */
+  if (GST_EVENT_TYPE (event) == GST_EVENT_EOS) {
+    if (self->tracks_file)
+      fflush (self->tracks_file);
+    if (self->stats_file)
+      fflush (self->stats_file);
+  }
+  return GST_BASE_TRANSFORM_CLASS (parent_class)->sink_event (trans, event);
+}
+
+static void
+gst_template_track_finalize (GObject * object)
+{
+  GstTemplateTrack *self = GST_TEMPLATE_TRACK (object);
+
+  lt_tracker_free (self->tracker);
+  lt_traffic_free (self->traffic);
+  if (self->tracks_file)
+    fclose (self->tracks_file);
+  if (self->stats_file)
+    fclose (self->stats_file);
+  g_free (self->tracks_path);
+  g_free (self->stats_path);
+  g_free (self->entries);
+  g_free (self->tracks);
+  g_free (self->grey);
+  g_free (self->targets);
+  g_free (self->tracks_location);
+  g_free (self->stats_location);
+  g_array_unref (self->pending);
+  g_array_unref (self->ops);
+  g_array_unref (self->active);
+  G_OBJECT_CLASS (parent_class)->finalize (object);
+}
+
+static void
+gst_template_track_class_init (GstTemplateTrackClass * klass)
+{
+  GObjectClass *gobject_class = G_OBJECT_CLASS (klass);
+  GstElementClass *element_class = GST_ELEMENT_CLASS (klass);
+  GstBaseTransformClass *trans_class = GST_BASE_TRANSFORM_CLASS (klass);
+  GstVideoFilterClass *filter_class = GST_VIDEO_FILTER_CLASS (klass);
+  const GParamFlags rw = G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS;
+
+  gobject_class->set_property = gst_template_track_set_property;
+  gobject_class->get_property = gst_template_track_get_property;
+  gobject_class->finalize = gst_template_track_finalize;
+
+  g_object_class_install_property (gobject_class, PROP_ALPHA,
+      g_param_spec_double ("alpha", "Alpha",
+          "Template update rate a: T(k+1) = a Match(k) + (1 - a) T(k) "
+          "(0 = never update)", 0.0, 1.0, DEFAULT_ALPHA,
+          rw | GST_PARAM_MUTABLE_PLAYING | GST_PARAM_CONTROLLABLE));
+  g_object_class_install_property (gobject_class, PROP_MAX_SCORE,
+      g_param_spec_double ("max-score", "Maximum score",
+          "Drop a track whose mean absolute difference per pixel exceeds "
+          "this (0 = never)", 0.0, 255.0, DEFAULT_MAX_SCORE,
+          rw | GST_PARAM_MUTABLE_PLAYING | GST_PARAM_CONTROLLABLE));
+  g_object_class_install_property (gobject_class, PROP_TEMPLATE_SIZE,
+      g_param_spec_int ("template-size", "Template size",
+          "Side N_t of the square template in pixels (0 = libtrack's "
+          "default: 16 x round(width / 640), at least 16, at most the "
+          "frame's smaller side); read when the frame size is negotiated", 0, MAX_TEMPLATE_SIZE, DEFAULT_TEMPLATE_SIZE,
+          rw | GST_PARAM_MUTABLE_READY));
+  g_object_class_install_property (gobject_class, PROP_SEARCH_SIZE,
+      g_param_spec_int ("search-size", "Search size",
+          "Side N_search of the square search window in pixels (0 = width "
+          "/ 10); read when the frame size is negotiated",
+          0, MAX_SEARCH_SIZE, DEFAULT_SEARCH_SIZE,
+          rw | GST_PARAM_MUTABLE_READY));
+  g_object_class_install_property (gobject_class, PROP_MAX_TARGETS,
+      g_param_spec_int ("max-targets", "Maximum targets",
+          "Most targets tracked at once; read when the element starts",
+          1, MAX_TARGETS, DEFAULT_MAX_TARGETS, rw | GST_PARAM_MUTABLE_READY));
+  g_object_class_install_property (gobject_class, PROP_MODE,
+      g_param_spec_enum ("mode", "Mode",
+          "Where targets come from: a person or application (clicks, "
+          "signals, targets), upstream \"vehicle\" metadata, or both",
+          GST_TYPE_TEMPLATE_TRACK_MODE, DEFAULT_MODE,
+          rw | GST_PARAM_MUTABLE_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_TARGETS,
+      g_param_spec_string ("targets", "Targets",
+          "Targets to add on the first frame (or the next one, if set while "
+          "playing), \"x,y;x,y;...\" in pixels; a malformed entry is "
+          "skipped with a warning",
+          DEFAULT_TARGETS, rw | GST_PARAM_MUTABLE_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_DRAW,
+      g_param_spec_boolean ("draw", "Draw",
+          "Draw each track's box, id and recent trail into the picture",
+          DEFAULT_DRAW, rw | GST_PARAM_MUTABLE_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_TRACKS_LOCATION,
+      g_param_spec_string ("tracks-location", "Tracks location",
+          "File to write the tracks to, in MOTChallenge text format "
+          "(frame,id,left,top,width,height,score,-1,-1,-1; NULL = none)",
+          DEFAULT_TRACKS_LOCATION, rw | GST_PARAM_MUTABLE_READY));
+  g_object_class_install_property (gobject_class, PROP_STATS_LOCATION,
+      g_param_spec_string ("stats-location", "Statistics location",
+          "CSV file to write the traffic measures of every frame to (in "
+          "view, total, flow per minute, origin-destination counts; NULL = "
+          "none)", DEFAULT_STATS_LOCATION, rw | GST_PARAM_MUTABLE_READY));
+  g_object_class_install_property (gobject_class, PROP_POST_MESSAGES,
+      g_param_spec_boolean ("post-messages", "Post messages",
+          "Post a \"templatetrack\" element message on the bus for every "
+          "frame, listing the tracks", DEFAULT_POST_MESSAGES,
+          rw | GST_PARAM_MUTABLE_PLAYING));
+
+  /**
+   * GstTemplateTrack::add-target:
+   * @templatetrack: the element
+   * @x: column, pixels
+   * @y: row, pixels
+   *
+   * Adds a target centred on (x, y) of the next frame (of the first one,
+   * if called before the element starts).  Any thread may call it.
+   *
+   * Returns: the new track's id, or -1 if the point is outside the frame
+   * or the mode is auto.
+   */
+  signals[SIGNAL_ADD_TARGET] = g_signal_new_class_handler ("add-target",
+      G_TYPE_FROM_CLASS (klass), G_SIGNAL_RUN_LAST | G_SIGNAL_ACTION,
+      G_CALLBACK (gst_template_track_add_target), NULL, NULL, NULL,
+      G_TYPE_INT, 2, G_TYPE_INT, G_TYPE_INT);
+  /**
+   * GstTemplateTrack::remove-target:
+   * @templatetrack: the element
+   * @id: a track id
+   *
+   * Removes a track on the next frame.
+   *
+   * Returns: whether the id was active or waiting to be added.
+   */
+  signals[SIGNAL_REMOVE_TARGET] = g_signal_new_class_handler ("remove-target",
+      G_TYPE_FROM_CLASS (klass), G_SIGNAL_RUN_LAST | G_SIGNAL_ACTION,
+      G_CALLBACK (gst_template_track_remove_target), NULL, NULL, NULL,
+      G_TYPE_BOOLEAN, 1, G_TYPE_INT);
+  /**
+   * GstTemplateTrack::clear-targets:
+   * @templatetrack: the element
+   *
+   * Removes every track, and the targets waiting to be added, on the next
+   * frame.
+   */
+  signals[SIGNAL_CLEAR_TARGETS] = g_signal_new_class_handler ("clear-targets",
+      G_TYPE_FROM_CLASS (klass), G_SIGNAL_RUN_LAST | G_SIGNAL_ACTION,
+      G_CALLBACK (gst_template_track_clear_targets), NULL, NULL, NULL,
+      G_TYPE_NONE, 0);
+
+  gst_element_class_set_static_metadata (element_class,
+      "Template tracker", "Filter/Analyzer/Video",
+      "Tracks targets by exhaustive SAD template matching, attaches them as "
+      "\"track\" region-of-interest metadata and counts traffic (libtrack)",
+      "libtrack developers");
+  gst_element_class_add_static_pad_template (element_class, &sink_template);
+  gst_element_class_add_static_pad_template (element_class, &src_template);
+
+  trans_class->start = GST_DEBUG_FUNCPTR (gst_template_track_start);
+  trans_class->stop = GST_DEBUG_FUNCPTR (gst_template_track_stop);
+  trans_class->src_event = GST_DEBUG_FUNCPTR (gst_template_track_src_event);
+  trans_class->sink_event = GST_DEBUG_FUNCPTR (gst_template_track_sink_event);
+  filter_class->set_info = GST_DEBUG_FUNCPTR (gst_template_track_set_info);
+  filter_class->transform_frame_ip =
+      GST_DEBUG_FUNCPTR (gst_template_track_transform_frame_ip);
+
+  gst_type_mark_as_plugin_api (GST_TYPE_TEMPLATE_TRACK_MODE, 0);
+}

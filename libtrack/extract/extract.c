@@ -1,0 +1,380 @@
+/* libtrack: vehicle extraction: configuration, the extractor and its chain
+ * (saturation mask -> closing -> labelling -> size filter), its stage
+ * images, and the saturation building blocks.
+ *
+ * Inside lt_extract() the mask is a bit plane from the start: the kernel
+ * tests each pixel's saturation straight from the frame (no float, no HSV
+ * image) and packs the answers 64 to a word, the closing works on words,
+ * and the labeller reads runs off the words.  The 0 / 255 byte images of
+ * the stages are only made when asked for.
+ */
+#include <limits.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "extract-private.h"
+
+struct lt_extractor {
+    lt_extract_config cfg; /* bounds resolved */
+    int q;                 /* threshold in 1/256 */
+    int radius;            /* of the single square the closing amounts to */
+    int nw;                /* words per bit-plane row */
+    lt_satmask_fn mask_row;
+    uint64_t *mask, *dilated, *closed_buf, *scratch;
+    const uint64_t *closed; /* closed_buf, or mask if there is no closing */
+    uint8_t *sat;           /* the saturation stage */
+    uint32_t recip[LT_SAT_RECIP_SIZE];
+    lt_labeller lb;
+    int64_t *sx, *sy;       /* moments of the detections */
+    int nslots;
+    int ncomps;
+    bool recorded;
+};
+
+void
+lt_extract_config_init(lt_extract_config *cfg, int width, int height)
+{
+    if (!cfg)
+        return;
+    memset(cfg, 0, sizeof *cfg);
+    cfg->width = width;
+    cfg->height = height;
+    cfg->saturation_threshold = LT_DEFAULT_SATURATION_THRESHOLD;
+    cfg->morph_size = 3;
+    cfg->morph_count = 2;
+    cfg->max_detections = 256;
+}
+
+/* Checks cfg and writes it with the 0 bounds resolved to res. */
+static int
+resolve_config(const char *fn, const lt_extract_config *cfg,
+               lt_extract_config *res)
+{
+    int w = cfg->width, h = cfg->height;
+    double t = cfg->saturation_threshold;
+
+    if (w < 1 || h < 1 || w > (1 << 16) || h > (1 << 16))
+        return lt_fail(LT_ERROR_SIZE, "%s: frame %dx%d is not within "
+                       "1..65536 on each side", fn, w, h);
+    if ((int64_t)w * h > INT_MAX)
+        return lt_fail(LT_ERROR_SIZE, "%s: frame %dx%d has more than %d "
+                       "pixels", fn, w, h, INT_MAX);
+    if (!(t >= 0 && t <= 1))
+        return lt_fail(LT_ERROR_RANGE, "%s: saturation_threshold %g is "
+                       "outside [0, 1]", fn, t);
+    if (cfg->morph_size < 1 || cfg->morph_size % 2 == 0)
+        return lt_fail(LT_ERROR_SIZE, "%s: morph_size %d is not an odd "
+                       "number >= 1", fn, cfg->morph_size);
+    if (cfg->morph_count < 0)
+        return lt_fail(LT_ERROR_RANGE, "%s: morph_count %d is negative", fn,
+                       cfg->morph_count);
+    if (cfg->min_width < 0 || cfg->min_height < 0 || cfg->max_width < 0 ||
+        cfg->max_height < 0)
+        return lt_fail(LT_ERROR_RANGE, "%s: size bounds %d..%d x %d..%d "
+                       "must not be negative", fn, cfg->min_width,
+                       cfg->max_width, cfg->min_height, cfg->max_height);
+    if (cfg->max_detections < 1)
+        return lt_fail(LT_ERROR_RANGE, "%s: max_detections %d is not >= 1",
+                       fn, cfg->max_detections);
+
+    *res = *cfg;
+    /* The paper's rule, exactly for whole pixels: w >= W / 10 is
+     * w >= ceil(W / 10), and w <= W / 3 is w <= floor(W / 3). */
+    if (!res->min_width)
+        res->min_width = (w + 9) / 10;
+    if (!res->min_height)
+        res->min_height = (h + 9) / 10;
+    if (!res->max_width)
+        res->max_width = w / 3;
+    if (!res->max_height)
+        res->max_height = h / 3;
+    if (res->min_width > res->max_width)
+        return lt_fail(LT_ERROR_RANGE, "%s: min_width %d is more than "
+                       "max_width %d (0 bounds resolved for a %dx%d frame)",
+                       fn, res->min_width, res->max_width, w, h);
+    if (res->min_height > res->max_height)
+        return lt_fail(LT_ERROR_RANGE, "%s: min_height %d is more than "
+                       "max_height %d (0 bounds resolved for a %dx%d frame)",
+                       fn, res->min_height, res->max_height, w, h);
+    return LT_OK;
+}
+
+void
+lt_extractor_free(lt_extractor *ex)
+{
+    if (!ex)
+        return;
+    free(ex->mask);
+    free(ex->dilated);
+    free(ex->closed_buf);
+    free(ex->scratch);
+    free(ex->sat);
+    free(ex->sx);
+    free(ex->sy);
+    lt_labeller_release(&ex->lb);
+    free(ex);
+}
+
+int
+lt_extractor_new(const lt_extract_config *cfg, lt_extractor **out)
+{
+    lt_extract_config res;
+    lt_extractor *ex;
+    int64_t radius, worst_comps;
+    size_t plane;
+    int ret, w, h;
+
+    if (!out)
+        return lt_fail(LT_ERROR_NULL, "lt_extractor_new: out is NULL");
+    *out = NULL;
+    if (!cfg)
+        return lt_fail(LT_ERROR_NULL, "lt_extractor_new: cfg is NULL");
+    ret = resolve_config(__func__, cfg, &res);
+    if (ret < 0)
+        return ret;
+    w = res.width;
+    h = res.height;
+
+    ex = calloc(1, sizeof *ex);
+    if (!ex)
+        return lt_fail(LT_ERROR_NO_MEMORY, "lt_extractor_new: no memory");
+    ex->cfg = res;
+    ex->q = lt_saturation_q(res.saturation_threshold);
+    /* k dilations by a (2 r + 1)-square are one by a (2 k r + 1)-square,
+     * and so for erosions: a clipped window of a window is the clipped
+     * larger window.  Beyond the frame's side it changes nothing. */
+    radius = (int64_t)res.morph_count * (res.morph_size / 2);
+    ex->radius = (int)(radius < (w > h ? w : h) ? radius : (w > h ? w : h));
+    ex->nw = lt_bits_words(w);
+    ex->mask_row = lt_satmask_best(lt_simd_current());
+    lt_saturation_recip(ex->recip);
+
+    plane = (size_t)ex->nw * (size_t)h;
+    ex->mask = malloc(plane * sizeof *ex->mask);
+    ex->sat = malloc((size_t)w * (size_t)h);
+    if (ex->radius > 0) {
+        ex->dilated = malloc(plane * sizeof *ex->dilated);
+        ex->closed_buf = malloc(plane * sizeof *ex->closed_buf);
+        ex->scratch = malloc(lt_bits_morph_scratch_words(w, h, ex->radius) *
+                             sizeof *ex->scratch);
+        ex->closed = ex->closed_buf;
+    } else {
+        ex->closed = ex->mask;
+    }
+    worst_comps = (int64_t)((w + 1) / 2) * ((h + 1) / 2);
+    ex->nslots = res.max_detections < worst_comps ? res.max_detections
+                                                  : (int)worst_comps;
+    ex->sx = malloc((size_t)ex->nslots * sizeof *ex->sx);
+    ex->sy = malloc((size_t)ex->nslots * sizeof *ex->sy);
+    ret = lt_labeller_init(&ex->lb, w, h,
+                           (int)lt_labeller_worst_runs(w, h));
+    if (ret < 0 || !ex->mask || !ex->sat || !ex->sx || !ex->sy ||
+        (ex->radius > 0 && (!ex->dilated || !ex->closed_buf ||
+                            !ex->scratch))) {
+        lt_extractor_free(ex);
+        return lt_fail(LT_ERROR_NO_MEMORY, "lt_extractor_new: no memory "
+                       "for a %dx%d frame", w, h);
+    }
+    *out = ex;
+    return LT_OK;
+}
+
+int
+lt_extractor_get_config(const lt_extractor *ex, lt_extract_config *cfg)
+{
+    if (!ex)
+        return lt_fail(LT_ERROR_NULL, "lt_extractor_get_config: ex is NULL");
+    if (!cfg)
+        return lt_fail(LT_ERROR_NULL, "lt_extractor_get_config: cfg is "
+                       "NULL");
+    *cfg = ex->cfg;
+    return LT_OK;
+}
+
+int
+lt_extract(lt_extractor *ex, const lt_image *frame, int record_stages,
+           lt_blob *out, int max_out)
+{
+    const lt_extract_config *cfg;
+    int ret, w, h, n, limit, kept = 0;
+
+    if (!ex)
+        return lt_fail(LT_ERROR_NULL, "lt_extract: ex is NULL");
+    ret = lt_check_image(__func__, "frame", frame, -1);
+    if (ret < 0)
+        return ret;
+    cfg = &ex->cfg;
+    w = cfg->width;
+    h = cfg->height;
+    if (frame->width != w || frame->height != h)
+        return lt_fail(LT_ERROR_MISMATCH, "lt_extract: frame is %dx%d, the "
+                       "extractor %dx%d", frame->width, frame->height, w, h);
+    if (max_out < 0)
+        return lt_fail(LT_ERROR_RANGE, "lt_extract: max_out %d is negative",
+                       max_out);
+    if (max_out > 0 && !out)
+        return lt_fail(LT_ERROR_NULL, "lt_extract: out is NULL");
+
+    ex->recorded = false;
+    for (int y = 0; y < h; y++)
+        ex->mask_row(frame->data + (size_t)y * frame->stride, w,
+                     frame->format, ex->q, ex->mask + (size_t)y * ex->nw);
+    if (record_stages)
+        for (int y = 0; y < h; y++)
+            lt_saturation_row_c(frame->data + (size_t)y * frame->stride, w,
+                                frame->format, ex->recip,
+                                ex->sat + (size_t)y * w);
+    if (ex->radius > 0) {
+        lt_bits_morph(ex->mask, ex->dilated, w, h, ex->radius, false,
+                      ex->scratch);
+        lt_bits_morph(ex->dilated, ex->closed_buf, w, h, ex->radius, true,
+                      ex->scratch);
+    }
+
+    n = lt_labeller_run_bits(&ex->lb, ex->closed);
+    limit = max_out < cfg->max_detections ? max_out : cfg->max_detections;
+    for (int i = 0; i < n; i++) {
+        lt_comp *c = &ex->lb.comps[i];
+        int bw = c->x1 - c->x0 + 1, bh = c->y1 - c->y0 + 1;
+
+        if (bw < cfg->min_width || bw > cfg->max_width ||
+            bh < cfg->min_height || bh > cfg->max_height)
+            c->slot = LT_SLOT_DROPPED;
+        else
+            c->slot = kept < limit ? kept++ : LT_SLOT_UNSLOTTED;
+    }
+    lt_labeller_moments(&ex->lb, ex->sx, ex->sy, kept);
+    for (int i = 0; i < n; i++) {
+        const lt_comp *c = &ex->lb.comps[i];
+
+        if (c->slot >= 0)
+            lt_comp_to_blob(c, ex->sx[c->slot], ex->sy[c->slot],
+                            &out[c->slot]);
+    }
+    ex->ncomps = n;
+    ex->recorded = record_stages != 0;
+    return kept;
+}
+
+int
+lt_extractor_component_count(const lt_extractor *ex)
+{
+    if (!ex)
+        return lt_fail(LT_ERROR_NULL, "lt_extractor_component_count: ex is "
+                       "NULL");
+    return ex->ncomps;
+}
+
+int
+lt_extractor_stage(const lt_extractor *ex, lt_stage stage, uint8_t *dst,
+                   int dst_stride)
+{
+    const lt_labeller *lb;
+    int ret, w, h;
+
+    if (!ex)
+        return lt_fail(LT_ERROR_NULL, "lt_extractor_stage: ex is NULL");
+    if ((int)stage < 0 || stage >= LT_STAGE_COUNT)
+        return lt_fail(LT_ERROR_RANGE, "lt_extractor_stage: stage %d is not "
+                       "a stage", (int)stage);
+    w = ex->cfg.width;
+    h = ex->cfg.height;
+    ret = lt_check_plane(__func__, "dst", dst, dst_stride, w, h);
+    if (ret < 0)
+        return ret;
+    if (!ex->recorded)
+        return lt_fail(LT_ERROR_NOT_FOUND, "lt_extractor_stage: the last "
+                       "lt_extract() recorded no stages");
+
+    lb = &ex->lb;
+    for (int y = 0; y < h; y++) {
+        uint8_t *d = dst + (size_t)y * dst_stride;
+
+        switch (stage) {
+        case LT_STAGE_SATURATION:
+            memcpy(d, ex->sat + (size_t)y * w, (size_t)w);
+            break;
+        case LT_STAGE_MASK:
+            lt_bits_to_bytes(ex->mask + (size_t)y * ex->nw, w, d);
+            break;
+        case LT_STAGE_CLOSED:
+            lt_bits_to_bytes(ex->closed + (size_t)y * ex->nw, w, d);
+            break;
+        default:
+            memset(d, 0, (size_t)w);
+            for (int r = lb->row_start[y]; r < lb->row_start[y + 1]; r++)
+                if (lb->comps[lb->parent[r] - 1].slot != LT_SLOT_DROPPED)
+                    memset(d + lb->x0[r], 255,
+                           (size_t)(lb->x1[r] - lb->x0[r] + 1));
+            break;
+        }
+    }
+    return LT_OK;
+}
+
+static bool
+overlaps(const lt_image *src, const uint8_t *dst, int dst_stride)
+{
+    size_t slen = (size_t)(src->height - 1) * (size_t)src->stride +
+                  (size_t)src->width * (size_t)lt_format_bpp(src->format);
+    size_t dlen = (size_t)(src->height - 1) * (size_t)dst_stride +
+                  (size_t)src->width;
+
+    return lt_ranges_overlap(src->data, slen, dst, dlen);
+}
+
+static int
+check_saturation_args(const char *fn, const lt_image *src, uint8_t *dst,
+                      int dst_stride)
+{
+    int ret = lt_check_image(fn, "src", src, -1);
+
+    if (ret < 0)
+        return ret;
+    ret = lt_check_plane(fn, "dst", dst, dst_stride, src->width,
+                         src->height);
+    if (ret < 0)
+        return ret;
+    if (overlaps(src, dst, dst_stride))
+        return lt_fail(LT_ERROR_RANGE, "%s: dst overlaps src", fn);
+    return LT_OK;
+}
+
+int
+lt_saturation(const lt_image *src, uint8_t *dst, int dst_stride)
+{
+    int ret = check_saturation_args(__func__, src, dst, dst_stride);
+    uint32_t recip[LT_SAT_RECIP_SIZE];
+
+    if (ret < 0)
+        return ret;
+    lt_saturation_recip(recip);
+    for (int y = 0; y < src->height; y++)
+        lt_saturation_row_c(src->data + (size_t)y * src->stride, src->width,
+                            src->format, recip, dst + (size_t)y * dst_stride);
+    return LT_OK;
+}
+
+int
+lt_saturation_mask(const lt_image *src, double threshold, uint8_t *dst,
+                   int dst_stride)
+{
+    uint64_t bits[(1 << 16) / 64];
+    lt_satmask_fn fn;
+    int ret, q;
+
+    ret = check_saturation_args(__func__, src, dst, dst_stride);
+    if (ret < 0)
+        return ret;
+    if (!(threshold >= 0 && threshold <= 1))
+        return lt_fail(LT_ERROR_RANGE, "lt_saturation_mask: threshold %g is "
+                       "outside [0, 1]", threshold);
+    q = lt_saturation_q(threshold);
+    fn = lt_satmask_best(lt_simd_current());
+    for (int y = 0; y < src->height; y++) {
+        fn(src->data + (size_t)y * src->stride, src->width, src->format, q,
+           bits);
+        lt_bits_to_bytes(bits, src->width, dst + (size_t)y * dst_stride);
+    }
+    return LT_OK;
+}

@@ -1,0 +1,570 @@
+/* libtrack: traffic measures (see lt-traffic.h for the definitions).
+ *
+ * The open tracks are kept sorted by id.  Each update sorts the new list's
+ * ids (usually already in order) and merges the two sorted lists: an id in
+ * both continues, one only in the old list has ended, one only in the new
+ * list has started.  The merge writes into scratch arrays and the state is
+ * only changed once every check has passed, so a failed update changes
+ * nothing. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lt-private.h"
+
+#define MAX_CAPACITY (1 << 20)
+#define MAX_RING (1 << 24)
+
+typedef struct {
+    int id;
+    int index;          /* position in the caller's list */
+} track_key;
+
+typedef struct {
+    int id;
+    lt_side origin;
+    int first_x, first_y, last_x, last_y;
+    int64_t first_frame;
+    double first_time;
+} open_track;
+
+/* The tracks that ended in frames whose last-seen timestamp was time. */
+typedef struct {
+    double time;
+    int64_t count;
+} flow_entry;
+
+struct lt_traffic {
+    lt_traffic_config cfg;
+    lt_traffic_end_callback cb;
+    void *cb_data;
+
+    open_track *open, *next;    /* capacity each; open sorted by id */
+    int n_open;
+    track_key *keys;            /* capacity */
+    lt_traffic_path *ended;     /* capacity: the current update's endings */
+
+    flow_entry *flow;           /* ring of flow_capacity, oldest first */
+    int flow_head, flow_len;
+    int64_t flow_sum;           /* sum of the ring's counts */
+
+    int *ids;                   /* ring of id_memory ended ids */
+    int ids_head, ids_len;
+
+    int64_t frames, frame;
+    double time, first_time;
+    int width, height;          /* size of the last frame */
+    int in_view;
+    int64_t total, completed;
+    int64_t od[LT_SIDE_COUNT][LT_SIDE_COUNT];
+};
+
+static const char *const side_names[LT_SIDE_COUNT] = {
+    [LT_SIDE_NORTH] = "north", [LT_SIDE_EAST] = "east",
+    [LT_SIDE_SOUTH] = "south", [LT_SIDE_WEST] = "west",
+};
+
+const char *
+lt_traffic_side_name(lt_side side)
+{
+    if ((int)side < 0 || (int)side >= LT_SIDE_COUNT)
+        return NULL;
+    return side_names[side];
+}
+
+/* The nearest side of a point inside the frame; ties to the first in
+ * north, east, south, west order (strict < keeps the earlier one). */
+static lt_side
+nearest_side(int width, int height, int x, int y)
+{
+    int d[LT_SIDE_COUNT] = {
+        [LT_SIDE_NORTH] = y, [LT_SIDE_EAST] = width - 1 - x,
+        [LT_SIDE_SOUTH] = height - 1 - y, [LT_SIDE_WEST] = x,
+    };
+    int best = LT_SIDE_NORTH;
+
+    for (int s = LT_SIDE_EAST; s < LT_SIDE_COUNT; s++)
+        if (d[s] < d[best])
+            best = s;
+    return (lt_side)best;
+}
+
+static int
+check_frame_size(const char *fn, int width, int height)
+{
+    if (width < 1 || height < 1 || width > 65536 || height > 65536)
+        return lt_fail(LT_ERROR_SIZE, "%s: frame %dx%d is outside "
+                       "1x1..65536x65536", fn, width, height);
+    return LT_OK;
+}
+
+int
+lt_traffic_nearest_side(int width, int height, int x, int y)
+{
+    int ret = check_frame_size(__func__, width, height);
+
+    if (ret < 0)
+        return ret;
+    if (x < 0 || x >= width || y < 0 || y >= height)
+        return lt_fail(LT_ERROR_RANGE, "lt_traffic_nearest_side: (%d,%d) is "
+                       "outside the %dx%d frame", x, y, width, height);
+    return (int)nearest_side(width, height, x, y);
+}
+
+void
+lt_traffic_config_init(lt_traffic_config *cfg)
+{
+    if (!cfg)
+        return;
+    cfg->capacity = 64;
+    cfg->flow_window = LT_DEFAULT_FLOW_WINDOW;
+    cfg->flow_capacity = 8192;
+    cfg->id_memory = 1024;
+}
+
+static void
+clear_state(lt_traffic *tr)
+{
+    tr->n_open = 0;
+    tr->flow_head = tr->flow_len = 0;
+    tr->flow_sum = 0;
+    tr->ids_head = tr->ids_len = 0;
+    tr->frames = tr->frame = 0;
+    tr->time = tr->first_time = 0.0;
+    tr->width = tr->height = 0;
+    tr->in_view = 0;
+    tr->total = tr->completed = 0;
+    memset(tr->od, 0, sizeof tr->od);
+}
+
+void
+lt_traffic_free(lt_traffic *tr)
+{
+    if (!tr)
+        return;
+    free(tr->open);
+    free(tr->next);
+    free(tr->keys);
+    free(tr->ended);
+    free(tr->flow);
+    free(tr->ids);
+    free(tr);
+}
+
+int
+lt_traffic_new(const lt_traffic_config *cfg, lt_traffic **out)
+{
+    lt_traffic *tr;
+    size_t cap;
+
+    if (!out)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_new: out is NULL");
+    *out = NULL;
+    if (!cfg)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_new: cfg is NULL");
+    if (cfg->capacity < 1 || cfg->capacity > MAX_CAPACITY)
+        return lt_fail(LT_ERROR_RANGE, "lt_traffic_new: capacity %d is "
+                       "outside 1..%d", cfg->capacity, MAX_CAPACITY);
+    /* Written so that NaN fails too. */
+    if (!(cfg->flow_window > 0.0 && isfinite(cfg->flow_window)))
+        return lt_fail(LT_ERROR_RANGE, "lt_traffic_new: flow_window %g must "
+                       "be positive and finite", cfg->flow_window);
+    if (cfg->flow_capacity < 1 || cfg->flow_capacity > MAX_RING)
+        return lt_fail(LT_ERROR_RANGE, "lt_traffic_new: flow_capacity %d is "
+                       "outside 1..%d", cfg->flow_capacity, MAX_RING);
+    if (cfg->id_memory < 0 || cfg->id_memory > MAX_RING)
+        return lt_fail(LT_ERROR_RANGE, "lt_traffic_new: id_memory %d is "
+                       "outside 0..%d", cfg->id_memory, MAX_RING);
+
+    tr = calloc(1, sizeof *tr);
+    if (!tr)
+        return lt_fail(LT_ERROR_NO_MEMORY, "lt_traffic_new: out of memory");
+    tr->cfg = *cfg;
+    cap = (size_t)cfg->capacity;
+    tr->open = calloc(cap, sizeof *tr->open);
+    tr->next = calloc(cap, sizeof *tr->next);
+    tr->keys = calloc(cap, sizeof *tr->keys);
+    tr->ended = calloc(cap, sizeof *tr->ended);
+    tr->flow = calloc((size_t)cfg->flow_capacity, sizeof *tr->flow);
+    /* calloc(0) may return NULL: keep one slot so NULL means failure. */
+    tr->ids = calloc(cfg->id_memory ? (size_t)cfg->id_memory : 1,
+                     sizeof *tr->ids);
+    if (!tr->open || !tr->next || !tr->keys || !tr->ended || !tr->flow ||
+        !tr->ids) {
+        lt_traffic_free(tr);
+        return lt_fail(LT_ERROR_NO_MEMORY, "lt_traffic_new: out of memory "
+                       "for capacity %d, flow_capacity %d, id_memory %d",
+                       cfg->capacity, cfg->flow_capacity, cfg->id_memory);
+    }
+    clear_state(tr);
+    *out = tr;
+    return LT_OK;
+}
+
+int
+lt_traffic_get_config(const lt_traffic *tr, lt_traffic_config *cfg)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_get_config: tr is NULL");
+    if (!cfg)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_get_config: cfg is NULL");
+    *cfg = tr->cfg;
+    return LT_OK;
+}
+
+int
+lt_traffic_set_end_callback(lt_traffic *tr, lt_traffic_end_callback cb,
+                            void *user_data)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_set_end_callback: tr is "
+                       "NULL");
+    tr->cb = cb;
+    tr->cb_data = user_data;
+    return LT_OK;
+}
+
+int
+lt_traffic_reset(lt_traffic *tr)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_reset: tr is NULL");
+    clear_state(tr);
+    return LT_OK;
+}
+
+/* Heap sort by id: in place and without allocation (qsort may allocate). */
+static void
+sift_down(track_key *k, int root, int n)
+{
+    for (;;) {
+        int child = 2 * root + 1;
+        track_key t;
+
+        if (child >= n)
+            return;
+        if (child + 1 < n && k[child + 1].id > k[child].id)
+            child++;
+        if (k[root].id >= k[child].id)
+            return;
+        t = k[root];
+        k[root] = k[child];
+        k[child] = t;
+        root = child;
+    }
+}
+
+static void
+sort_keys(track_key *k, int n)
+{
+    bool sorted = true;
+
+    for (int i = 1; i < n && sorted; i++)
+        sorted = k[i - 1].id <= k[i].id;
+    if (sorted)
+        return;
+    for (int i = n / 2 - 1; i >= 0; i--)
+        sift_down(k, i, n);
+    for (int i = n - 1; i > 0; i--) {
+        track_key t = k[0];
+
+        k[0] = k[i];
+        k[i] = t;
+        sift_down(k, 0, i);
+    }
+}
+
+static bool
+id_remembered(const lt_traffic *tr, int id)
+{
+    for (int i = 0; i < tr->ids_len; i++)
+        if (tr->ids[i] == id)
+            return true;
+    return false;
+}
+
+static void
+remember_id(lt_traffic *tr, int id)
+{
+    if (tr->cfg.id_memory == 0)
+        return;
+    tr->ids[tr->ids_head] = id;
+    tr->ids_head = (tr->ids_head + 1) % tr->cfg.id_memory;
+    if (tr->ids_len < tr->cfg.id_memory)
+        tr->ids_len++;
+}
+
+/* How many of the oldest flow entries fall out of the window ending at
+ * time now. */
+static int
+flow_expired(const lt_traffic *tr, double now)
+{
+    double edge = now - tr->cfg.flow_window;
+    int n = 0;
+
+    while (n < tr->flow_len &&
+           tr->flow[(tr->flow_head + n) % tr->cfg.flow_capacity].time <= edge)
+        n++;
+    return n;
+}
+
+static void
+flow_drop(lt_traffic *tr, int n)
+{
+    for (int i = 0; i < n; i++) {
+        tr->flow_sum -= tr->flow[tr->flow_head].count;
+        tr->flow_head = (tr->flow_head + 1) % tr->cfg.flow_capacity;
+        tr->flow_len--;
+    }
+}
+
+/* Whether adding an entry at time t needs a new slot (the newest one has
+ * another time). */
+static bool
+flow_needs_slot(const lt_traffic *tr, int expired, double t)
+{
+    int newest;
+
+    if (tr->flow_len - expired == 0)
+        return true;
+    newest = (tr->flow_head + tr->flow_len - 1) % tr->cfg.flow_capacity;
+    return tr->flow[newest].time != t;
+}
+
+static void
+flow_add(lt_traffic *tr, double t, int count)
+{
+    if (flow_needs_slot(tr, 0, t)) {
+        int slot = (tr->flow_head + tr->flow_len) % tr->cfg.flow_capacity;
+
+        tr->flow[slot].time = t;
+        tr->flow[slot].count = 0;
+        tr->flow_len++;
+    }
+    tr->flow[(tr->flow_head + tr->flow_len - 1) % tr->cfg.flow_capacity]
+        .count += count;
+    tr->flow_sum += count;
+}
+
+/* Fills the path of an open track ending now, after the last frame. */
+static void
+end_path(const lt_traffic *tr, const open_track *o, lt_traffic_path *p)
+{
+    p->id = o->id;
+    p->origin = o->origin;
+    p->destination = nearest_side(tr->width, tr->height, o->last_x,
+                                  o->last_y);
+    p->first_x = o->first_x;
+    p->first_y = o->first_y;
+    p->last_x = o->last_x;
+    p->last_y = o->last_y;
+    p->first_frame = o->first_frame;
+    p->first_time = o->first_time;
+    p->last_frame = tr->frame;
+    p->last_time = tr->time;
+}
+
+/* Accounts the n paths in tr->ended, whose end time is the last frame's
+ * (the caller has made sure the flow ring has room). */
+static void
+commit_ended(lt_traffic *tr, int n, double now)
+{
+    for (int i = 0; i < n; i++) {
+        tr->od[tr->ended[i].origin][tr->ended[i].destination]++;
+        remember_id(tr, tr->ended[i].id);
+    }
+    tr->completed += n;
+    /* An end time already out of the window (a gap of more than w between
+     * two frames) is counted in the table but not in the flow. */
+    if (n > 0 && tr->time > now - tr->cfg.flow_window)
+        flow_add(tr, tr->time, n);
+}
+
+static void
+report_ended(const lt_traffic *tr, int n)
+{
+    if (tr->cb)
+        for (int i = 0; i < n; i++)
+            tr->cb(&tr->ended[i], tr->cb_data);
+}
+
+static int
+check_update(const lt_traffic *tr, int64_t frame, double timestamp, int width,
+             int height, const lt_track *tracks, int count)
+{
+    const char *fn = "lt_traffic_update";
+    int ret;
+
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "%s: tr is NULL", fn);
+    if (count < 0)
+        return lt_fail(LT_ERROR_SIZE, "%s: count %d is negative", fn, count);
+    if (count > tr->cfg.capacity)
+        return lt_fail(LT_ERROR_FULL, "%s: %d tracks exceed the capacity of "
+                       "%d", fn, count, tr->cfg.capacity);
+    if (!tracks && count > 0)
+        return lt_fail(LT_ERROR_NULL, "%s: tracks is NULL with count %d", fn,
+                       count);
+    if ((ret = check_frame_size(fn, width, height)) < 0)
+        return ret;
+    if (!isfinite(timestamp))
+        return lt_fail(LT_ERROR_RANGE, "%s: timestamp %g is not finite", fn,
+                       timestamp);
+    if (tr->frames > 0 && frame <= tr->frame)
+        return lt_fail(LT_ERROR_RANGE, "%s: frame %lld does not follow frame "
+                       "%lld", fn, (long long)frame, (long long)tr->frame);
+    if (tr->frames > 0 && timestamp < tr->time)
+        return lt_fail(LT_ERROR_RANGE, "%s: timestamp %.9g is before the "
+                       "previous frame's %.9g", fn, timestamp, tr->time);
+    for (int i = 0; i < count; i++) {
+        const lt_track *t = &tracks[i];
+
+        if (t->id < 1)
+            return lt_fail(LT_ERROR_RANGE, "%s: tracks[%d].id %d is below 1",
+                           fn, i, t->id);
+        if (t->x < 0 || t->x >= width || t->y < 0 || t->y >= height)
+            return lt_fail(LT_ERROR_RANGE, "%s: tracks[%d] (id %d) at "
+                           "(%d,%d) is outside the %dx%d frame", fn, i,
+                           t->id, t->x, t->y, width, height);
+    }
+    return LT_OK;
+}
+
+int
+lt_traffic_update(lt_traffic *tr, int64_t frame, double timestamp, int width,
+                  int height, const lt_track *tracks, int count)
+{
+    int ret, i, j, n_next = 0, n_ended = 0, expired;
+    int64_t new_ids = 0;
+
+    ret = check_update(tr, frame, timestamp, width, height, tracks, count);
+    if (ret < 0)
+        return ret;
+
+    for (i = 0; i < count; i++) {
+        tr->keys[i].id = tracks[i].id;
+        tr->keys[i].index = i;
+    }
+    sort_keys(tr->keys, count);
+    for (i = 1; i < count; i++) {
+        if (tr->keys[i].id == tr->keys[i - 1].id) {
+            int a = tr->keys[i - 1].index, b = tr->keys[i].index;
+
+            return lt_fail(LT_ERROR_RANGE, "lt_traffic_update: id %d appears "
+                           "twice (tracks[%d] and tracks[%d])",
+                           tr->keys[i].id, a < b ? a : b, a < b ? b : a);
+        }
+    }
+
+    /* Merge the open tracks and the new list, both sorted by id, into the
+     * scratch arrays next and ended. */
+    i = j = 0;
+    while (i < tr->n_open || j < count) {
+        if (j == count || (i < tr->n_open && tr->open[i].id < tr->keys[j].id)) {
+            end_path(tr, &tr->open[i++], &tr->ended[n_ended++]);
+        } else {
+            const lt_track *t = &tracks[tr->keys[j].index];
+            open_track *o = &tr->next[n_next++];
+
+            if (i < tr->n_open && tr->open[i].id == t->id) {
+                *o = tr->open[i++];
+            } else {
+                o->id = t->id;
+                o->origin = nearest_side(width, height, t->x, t->y);
+                o->first_x = t->x;
+                o->first_y = t->y;
+                o->first_frame = frame;
+                o->first_time = timestamp;
+                if (!id_remembered(tr, t->id))
+                    new_ids++;
+            }
+            o->last_x = t->x;
+            o->last_y = t->y;
+            j++;
+        }
+    }
+
+    /* The endings need a flow entry if their end time is still in the
+     * window and does not share the newest entry. */
+    expired = flow_expired(tr, timestamp);
+    if (n_ended > 0 && tr->time > timestamp - tr->cfg.flow_window &&
+        tr->flow_len - expired == tr->cfg.flow_capacity &&
+        flow_needs_slot(tr, expired, tr->time))
+        return lt_fail(LT_ERROR_FULL, "lt_traffic_update: the flow window "
+                       "already holds flow_capacity %d frames with ended "
+                       "tracks", tr->cfg.flow_capacity);
+
+    /* Every check has passed: commit. */
+    flow_drop(tr, expired);
+    commit_ended(tr, n_ended, timestamp);
+    {
+        open_track *t = tr->open;
+
+        tr->open = tr->next;
+        tr->next = t;
+    }
+    tr->n_open = n_next;
+    tr->total += new_ids;
+    if (tr->frames == 0)
+        tr->first_time = timestamp;
+    tr->frames++;
+    tr->frame = frame;
+    tr->time = timestamp;
+    tr->width = width;
+    tr->height = height;
+    tr->in_view = count;
+    report_ended(tr, n_ended);
+    return n_ended;
+}
+
+int
+lt_traffic_flush(lt_traffic *tr)
+{
+    int n;
+
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_flush: tr is NULL");
+    n = tr->n_open;
+    if (n == 0)
+        return 0;
+    /* The window already ends at the last frame's time: nothing expires. */
+    if (tr->flow_len == tr->cfg.flow_capacity &&
+        flow_needs_slot(tr, 0, tr->time))
+        return lt_fail(LT_ERROR_FULL, "lt_traffic_flush: the flow window "
+                       "already holds flow_capacity %d frames with ended "
+                       "tracks", tr->cfg.flow_capacity);
+    for (int i = 0; i < n; i++)
+        end_path(tr, &tr->open[i], &tr->ended[i]);
+    commit_ended(tr, n, tr->time);
+    tr->n_open = 0;
+    tr->in_view = 0;
+    report_ended(tr, n);
+    return n;
+}
+
+int
+lt_traffic_get_stats(const lt_traffic *tr, lt_traffic_stats *out)
+{
+    double span;
+
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_get_stats: tr is NULL");
+    if (!out)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_get_stats: out is NULL");
+    memset(out, 0, sizeof *out);
+    out->frames = tr->frames;
+    out->frame = tr->frame;
+    out->time = tr->time;
+    out->in_view = tr->in_view;
+    out->total = tr->total;
+    out->completed = tr->completed;
+    out->flow_count = tr->flow_sum;
+    span = tr->time - tr->first_time;
+    if (span > tr->cfg.flow_window)
+        span = tr->cfg.flow_window;
+    out->flow_span = span;
+    out->flow_per_minute = span > 0.0 ? (double)tr->flow_sum * 60.0 / span
+                                      : 0.0;
+    memcpy(out->od, tr->od, sizeof out->od);
+    return LT_OK;
+}

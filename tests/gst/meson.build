@@ -1,0 +1,29 @@
+# Element tests: cmocka with GstHarness, against the plugin as built here.
+# Each test has a registry of its own in the build directory and sees only
+# this plugin and the system's, so neither the user's registry nor an
+# installed copy of libtrack's plugin takes part.
+gst_test_lib = static_library('lt-gst-test', 'gst-test.c',
+  dependencies : [gst_dep, gstvideo_dep, gstcheck_dep, cmocka_dep])
+gst_test_deps = [libtrack_dep, gst_dep, gstbase_dep, gstvideo_dep,
+  gstcheck_dep, cmocka_dep, m_dep]
+
+foreach name : ['vehicleextract', 'templatetrack']
+  env = environment()
+  env.set('GST_PLUGIN_PATH', gst_plugin_build_dir)
+  env.set('GST_PLUGIN_SYSTEM_PATH', gst_dep.get_variable('pluginsdir'))
+  env.set('GST_REGISTRY', meson.current_build_dir() / 'registry-' + name + '.bin')
+  # Scanning in this process: an ASan-built plugin cannot be loaded by the
+  # uninstrumented gst-plugin-scanner.
+  env.set('GST_REGISTRY_FORK', 'no')
+  # Under -Db_sanitize: what the registry scan of system plugins leaves is
+  # not ours (lsan.supp); the full unwinder lets LSan see where it was.
+  env.set('LSAN_OPTIONS', 'suppressions=' + meson.current_source_dir() / 'lsan.supp')
+  env.append('ASAN_OPTIONS', 'fast_unwind_on_malloc=0', separator : ':')
+  # Files the tests write and read back.
+  env.set('LT_GST_TEST_DIR', meson.current_build_dir())
+  exe = executable('test-' + name, 'test-' + name + '.c',
+    link_with : gst_test_lib,
+    dependencies : gst_test_deps)
+  test(name, exe, suite : 'gst', env : env, depends : gst_plugin,
+    timeout : 300)
+endforeach

@@ -1,0 +1,189 @@
+/* OpenCV as an independent oracle for the SAD search: at every offset of
+ * the window, cv::norm(patch, template, NORM_L1) must equal lt_sad_map's
+ * value, and lt_sad_search's match must be the arg-min of that oracle map
+ * under the tie rule (smallest SAD, then closest to the centre, then
+ * smaller dy, then smaller dx), for every kernel set, with windows clipped
+ * at the frame's borders. */
+#include <cstdint>
+#include <cstdlib>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+extern "C" {
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+
+#include <cmocka.h>
+
+#include <libtrack/libtrack.h>
+
+#include "lt-test.h"
+}
+
+static const lt_simd all_sets[] = { LT_SIMD_C, LT_SIMD_SSE2, LT_SIMD_AVX2,
+                                    LT_SIMD_AVX512, LT_SIMD_NEON };
+
+struct oracle_match {
+    int dx, dy;
+    double sad;
+    int candidates;
+};
+
+/* The oracle's arg-min over every candidate of the clipped window. */
+static oracle_match
+oracle_search(const cv::Mat &frame, const cv::Mat &tmpl, int cx, int cy,
+              int search)
+{
+    int n = tmpl.cols, r = search / 2, half = n / 2;
+    oracle_match best = { 0, 0, -1, 0 };
+
+    for (int dy = -r; dy <= r; dy++) {
+        for (int dx = -r; dx <= r; dx++) {
+            int x0 = cx - half + dx, y0 = cy - half + dy;
+            double sad, d2, bd2;
+
+            if (x0 < 0 || y0 < 0 || x0 + n > frame.cols || y0 + n > frame.rows)
+                continue;
+            sad = cv::norm(frame(cv::Rect(x0, y0, n, n)), tmpl, cv::NORM_L1);
+            d2 = (double)dx * dx + (double)dy * dy;
+            bd2 = (double)best.dx * best.dx + (double)best.dy * best.dy;
+            best.candidates++;
+            if (best.sad < 0 || sad < best.sad ||
+                (sad == best.sad &&
+                 (d2 < bd2 || (d2 == bd2 && (dy < best.dy ||
+                                             (dy == best.dy &&
+                                              dx < best.dx)))))) {
+                best.sad = sad;
+                best.dx = dx;
+                best.dy = dy;
+            }
+        }
+    }
+    return best;
+}
+
+static cv::Mat
+random_mat(lt_rng *rng, int w, int h, int levels)
+{
+    cv::Mat m(h, w, CV_8UC1);
+
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+            m.at<uint8_t>(y, x) = (uint8_t)(lt_rng_u32(rng) % (unsigned)levels);
+    return m;
+}
+
+/* The whole map of a window against cv::norm at every offset. */
+static void
+test_map_vs_norm(void **state)
+{
+    static const int ns[] = { 1, 4, 7, 16, 17, 32, 33, 48, 5, 16, 24, 64 };
+    lt_rng rng;
+
+    (void)state;
+    lt_rng_seed(&rng, 77);
+    for (int i = 0; i < 12; i++) {
+        int n = ns[i];
+        int w = 90 + i * 7, h = 80 + i * 3;
+        cv::Mat frame = random_mat(&rng, w, h, 256);
+        cv::Mat tmpl = random_mat(&rng, n, n, 256);
+        int cols = w - n + 1 < 70 ? w - n + 1 : 70;
+        int rows = h - n + 1 < 9 ? h - n + 1 : 9;
+        int x0 = lt_rng_range(&rng, 0, w - n + 1 - cols);
+        int y0 = lt_rng_range(&rng, 0, h - n + 1 - rows);
+        std::vector<uint32_t> map((size_t)cols * rows);
+        lt_image img;
+
+        lt_image_init(&img, frame.data, (int)frame.step, w, h,
+                      LT_FORMAT_GRAY8);
+        for (lt_simd s : all_sets) {
+            if (!lt_simd_available(s))
+                continue;
+            assert_int_equal(lt_simd_select(s), LT_OK);
+            assert_int_equal(lt_sad_map(&img, tmpl.data, (int)tmpl.step, n,
+                                        x0, y0, cols, rows, map.data(), cols),
+                             LT_OK);
+            for (int j = 0; j < rows; j++) {
+                for (int k = 0; k < cols; k++) {
+                    double want = cv::norm(frame(cv::Rect(x0 + k, y0 + j, n,
+                                                          n)),
+                                           tmpl, cv::NORM_L1);
+
+                    if ((double)map[(size_t)j * cols + k] != want)
+                        fail_msg("%s n %d at (%d,%d): %u, cv::norm %.0f",
+                                 lt_simd_name(s), n, x0 + k, y0 + j,
+                                 map[(size_t)j * cols + k], want);
+                }
+            }
+        }
+    }
+    lt_simd_select(LT_SIMD_AUTO);
+}
+
+/* The search's match is the oracle's arg-min, windows clipped or not. */
+static void
+test_argmin_vs_norm(void **state)
+{
+    static const int ns[] = { 16, 9, 5, 24 };
+    lt_rng rng;
+
+    (void)state;
+    lt_rng_seed(&rng, 78);
+    for (int i = 0; i < 40; i++) {
+        int w = 120, h = 90;
+        int n = ns[i % 4];
+        /* Random texture, a planted copy of the template, and every fourth
+         * frame low-contrast so that ties happen. */
+        int levels = i % 4 == 3 ? 2 : 256;
+        cv::Mat frame = random_mat(&rng, w, h, levels);
+        cv::Mat tmpl = random_mat(&rng, n, n, levels);
+        int cx = lt_rng_range(&rng, -10, w + 10);
+        int cy = lt_rng_range(&rng, -10, h + 10);
+        int search = lt_rng_range(&rng, 4, 64);
+        int px = lt_rng_range(&rng, 0, w - n);
+        int py = lt_rng_range(&rng, 0, h - n);
+        oracle_match want;
+        lt_image img;
+
+        if (i % 2 == 0)
+            tmpl.copyTo(frame(cv::Rect(px, py, n, n)));
+        want = oracle_search(frame, tmpl, cx, cy, search);
+        lt_image_init(&img, frame.data, (int)frame.step, w, h,
+                      LT_FORMAT_GRAY8);
+        for (lt_simd s : all_sets) {
+            lt_match m;
+            int ret;
+
+            if (!lt_simd_available(s))
+                continue;
+            assert_int_equal(lt_simd_select(s), LT_OK);
+            ret = lt_sad_search(&img, tmpl.data, (int)tmpl.step, n, cx, cy,
+                                search, &m);
+            if (want.candidates == 0) {
+                assert_int_equal(ret, LT_ERROR_RANGE);
+                continue;
+            }
+            assert_int_equal(ret, LT_OK);
+            assert_int_equal(m.dx, want.dx);
+            assert_int_equal(m.dy, want.dy);
+            assert_int_equal(m.x, cx + want.dx);
+            assert_int_equal(m.y, cy + want.dy);
+            assert_true((double)m.sad == want.sad);
+            assert_int_equal(m.candidates, want.candidates);
+        }
+    }
+    lt_simd_select(LT_SIMD_AUTO);
+}
+
+int
+main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_map_vs_norm),
+        cmocka_unit_test(test_argmin_vs_norm),
+    };
+
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
