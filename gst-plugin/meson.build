@@ -8,6 +8,7 @@ gst_plugin_sources = files(
   'gstltdraw.c',
   'gstvehicleextract.c',
   'gsttemplatetrack.c',
+  'gstpantiltsink.c',
 )
 gst_plugin_deps = [libtrack_dep, gst_dep, gstbase_dep, gstvideo_dep, m_dep]
 

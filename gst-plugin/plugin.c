@@ -5,7 +5,8 @@
 
 #define LIBTRACK_ELEMENTS(E) \
   E (vehicleextract) \
-  E (templatetrack)
+  E (templatetrack) \
+  E (pantiltsink)
 
 #define DECLARE_ELEMENT(name) GST_ELEMENT_REGISTER_DECLARE (name);
 #define REGISTER_ELEMENT(name) ret |= GST_ELEMENT_REGISTER (name, plugin);

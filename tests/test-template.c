@@ -127,7 +127,8 @@ test_update_limits_of_a(void **state)
     fill_frame(0);
     assert_int_equal(lt_template_update(t, &img, 2, 2, -0.001), LT_ERROR_RANGE);
     assert_int_equal(lt_template_update(t, &img, 2, 2, 1.001), LT_ERROR_RANGE);
-    assert_int_equal(lt_template_update(t, &img, 2, 2, NAN), LT_ERROR_RANGE);
+    assert_int_equal(lt_template_update(t, &img, 2, 2, (double)NAN),
+                     LT_ERROR_RANGE);
     assert_int_equal(lt_template_update(t, &img, FW - 5, 0, 0.5),
                      LT_ERROR_RANGE);
     assert_int_equal(t->pixels[0], 250);

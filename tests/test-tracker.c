@@ -96,7 +96,7 @@ test_config(void **state)
     REFUSED(template_size, -1, LT_ERROR_SIZE);
     REFUSED(search_size, -2, LT_ERROR_SIZE);
     REFUSED(alpha, 1.5, LT_ERROR_RANGE);
-    REFUSED(alpha, NAN, LT_ERROR_RANGE);
+    REFUSED(alpha, (double)NAN, LT_ERROR_RANGE);
     REFUSED(capacity, 0, LT_ERROR_RANGE);
     REFUSED(max_score, -1, LT_ERROR_RANGE);
 #undef REFUSED

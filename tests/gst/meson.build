@@ -6,8 +6,16 @@ gst_test_lib = static_library('lt-gst-test', 'gst-test.c',
   dependencies : [gst_dep, gstvideo_dep, gstcheck_dep, cmocka_dep])
 gst_test_deps = [libtrack_dep, gst_dep, gstbase_dep, gstvideo_dep,
   gstcheck_dep, cmocka_dep, m_dep]
+# pantiltsink's test also drives Pololu Maestros that umockdev emulates: a
+# second run with --usb under umockdev-wrapper, as tests/meson.build runs
+# servo-usb (libumockdev-preload then comes before ASan's runtime).
+gst_test_usb = {}
+if usb_dep.found() and umockdev_dep.found() and umockdev_wrapper.found()
+  gst_test_usb = { 'pantiltsink' : files('../maestro-emu.c') }
+endif
 
-foreach name : ['vehicleextract', 'templatetrack']
+foreach name : ['vehicleextract', 'templatetrack', 'pantiltsink']
+  usb = name in gst_test_usb
   env = environment()
   env.set('GST_PLUGIN_PATH', gst_plugin_build_dir)
   env.set('GST_PLUGIN_SYSTEM_PATH', gst_dep.get_variable('pluginsdir'))
@@ -21,9 +29,18 @@ foreach name : ['vehicleextract', 'templatetrack']
   env.append('ASAN_OPTIONS', 'fast_unwind_on_malloc=0', separator : ':')
   # Files the tests write and read back.
   env.set('LT_GST_TEST_DIR', meson.current_build_dir())
+  if usb
+    env.append('ASAN_OPTIONS', 'verify_asan_link_order=0', separator : ':')
+  endif
   exe = executable('test-' + name, 'test-' + name + '.c',
+    gst_test_usb.get(name, []),
     link_with : gst_test_lib,
-    dependencies : gst_test_deps)
+    c_args : usb ? ['-DLT_TEST_UMOCKDEV=1'] : [],
+    dependencies : gst_test_deps + (usb ? [usb_dep, umockdev_dep] : []))
   test(name, exe, suite : 'gst', env : env, depends : gst_plugin,
     timeout : 300)
+  if usb
+    test(name + '-usb', umockdev_wrapper, args : [exe, '--usb'],
+      suite : 'gst', env : env, depends : gst_plugin, timeout : 300)
+  endif
 endforeach

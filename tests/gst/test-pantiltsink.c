@@ -1,0 +1,1390 @@
+/* Element tests of pantiltsink: buffers carrying "track" region-of-interest
+ * metadata (as templatetrack writes them) pushed through GstHarness, and
+ * what the sink sent read back exactly: the dry run's CSV log (pan steps,
+ * pulses by the documented mapping, the dead band, limits, inverted
+ * servos, target selection, renegotiation, every format), the Maestro's
+ * compact protocol and the SSC-32's text protocol byte for byte through
+ * real pseudo-terminals, a serial controller lost and found again, errors
+ * at start that say what was looked for, and the properties and their
+ * ranges.
+ *
+ * With --usb (under umockdev-wrapper, as tests/gst/meson.build runs it):
+ * against Pololu Maestros that umockdev emulates (../maestro-emu.h), every
+ * control transfer (request, channel in wIndex, value in quarter-
+ * microseconds) for a target that moves off centre, a device unplugged
+ * while playing and plugged back in, and no device at all. */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include <cmocka.h>
+#include <glib/gstdio.h>
+
+#include <libtrack/libtrack.h>
+
+#include "gst-test.h"
+#ifdef LT_TEST_UMOCKDEV
+#include "../maestro-emu.h"
+#endif
+
+#define W 640
+#define H 480
+#define FRAME_NS (40 * GST_MSECOND)
+
+/* ---- a sink in a harness ---- */
+
+typedef struct
+{
+  GstHarness *h;
+  GstBus *bus;
+  GstVideoInfo info;
+  gint64 n;                     /* buffers pushed */
+} Sink;
+
+/* The element with properties set (most are read when it starts). */
+static GstElement *
+element_new (const gchar * first_prop, va_list ap)
+{
+  GstElement *e = gst_element_factory_make ("pantiltsink", NULL);
+
+  assert_non_null (e);
+  if (first_prop)
+    g_object_set_valist (G_OBJECT (e), first_prop, ap);
+  return e;
+}
+
+/* A playing sink (started, so its device is open) fed with caps for a
+ * w x h frame of fmt; its bus set before it starts. */
+static void
+sink_start_caps (Sink * s, GstVideoFormat fmt, gint w, gint h,
+    const gchar * first_prop, ...)
+{
+  GstElement *e;
+  gchar *caps;
+  va_list ap;
+
+  memset (s, 0, sizeof *s);
+  va_start (ap, first_prop);
+  e = element_new (first_prop, ap);
+  va_end (ap);
+  s->bus = gt_bus (e);
+  s->h = gst_harness_new_with_element (e, "sink", NULL);
+  gst_object_unref (e);
+  caps = gt_caps (fmt, w, h);
+  gst_harness_set_src_caps_str (s->h, caps);
+  g_free (caps);
+  gst_video_info_set_format (&s->info, fmt, w, h);
+}
+
+#define sink_start(s, ...) \
+  sink_start_caps (s, GST_VIDEO_FORMAT_GRAY8, W, H, __VA_ARGS__)
+
+/* Stops the sink (home-on-stop sends then) and frees it all. */
+static void
+sink_stop (Sink * s)
+{
+  gst_harness_teardown (s->h);
+  gst_bus_set_flushing (s->bus, TRUE);
+  gst_object_unref (s->bus);
+  s->h = NULL;
+}
+
+/* An empty frame for the negotiated format, 25 frames a second. */
+static GstBuffer *
+frame_new (Sink * s)
+{
+  GstBuffer *buf = gst_buffer_new_allocate (NULL, s->info.size, NULL);
+
+  GST_BUFFER_PTS (buf) = (GstClockTime) s->n * FRAME_NS;
+  GST_BUFFER_DURATION (buf) = FRAME_NS;
+  s->n++;
+  return buf;
+}
+
+/* A track as templatetrack attaches it: its 16 x 16 template box centred
+ * on (x, y), the id, and a libtrack/track parameter structure. */
+static void
+add_track (GstBuffer * buf, gint id, gint x, gint y)
+{
+  GstVideoRegionOfInterestMeta *m;
+
+  m = gst_buffer_add_video_region_of_interest_meta (buf, "track",
+      MAX (x - 8, 0), MAX (y - 8, 0), 16, 16);
+  m->id = id;
+  m->parent_id = -1;
+  gst_video_region_of_interest_meta_add_param (m,
+      gst_structure_new ("libtrack/track", "id", G_TYPE_INT, id, "x",
+          G_TYPE_INT, x, "y", G_TYPE_INT, y, "score", G_TYPE_DOUBLE, 1.5,
+          NULL));
+}
+
+/* Pushes a frame with one track, id 1, at (x, y) (x < 0: no track). */
+static void
+push_at (Sink * s, gint x, gint y)
+{
+  GstBuffer *buf = frame_new (s);
+
+  if (x >= 0)
+    add_track (buf, 1, x, y);
+  assert_int_equal (gst_harness_push (s->h, buf), GST_FLOW_OK);
+}
+
+static void
+push (Sink * s, GstBuffer * buf)
+{
+  assert_int_equal (gst_harness_push (s->h, buf), GST_FLOW_OK);
+}
+
+/* The number of messages of type on the bus (popped), the text of the
+ * first one in *text if text is not NULL (g_free it). */
+static gint
+pop_messages (GstBus * bus, GstMessageType type, gchar ** text)
+{
+  GstMessage *msg;
+  gint n = 0;
+
+  if (text)
+    *text = NULL;
+  while ((msg = gst_bus_pop_filtered (bus, type))) {
+    GError *err = NULL;
+    gchar *dbg = NULL;
+
+    if (type == GST_MESSAGE_ERROR)
+      gst_message_parse_error (msg, &err, &dbg);
+    else if (type == GST_MESSAGE_WARNING)
+      gst_message_parse_warning (msg, &err, &dbg);
+    else if (type == GST_MESSAGE_INFO)
+      gst_message_parse_info (msg, &err, &dbg);
+    if (text && !*text && err)
+      *text = g_strdup (err->message);
+    g_clear_error (&err);
+    g_free (dbg);
+    gst_message_unref (msg);
+    n++;
+  }
+  return n;
+}
+
+static void
+assert_contains (const gchar * text, const gchar * want)
+{
+  if (!text || !strstr (text, want))
+    fail_msg ("\"%s\" not in \"%s\"", want, text ? text : "(null)");
+}
+
+/* Starts an element that must fail to start; returns the text of its
+ * error message (g_free it). */
+static gchar *
+start_error_valist (const gchar * first_prop, va_list ap)
+{
+  GstElement *e = element_new (first_prop, ap);
+  GstBus *bus = gt_bus (e);
+  gchar *text;
+
+  assert_int_equal (gst_element_set_state (e, GST_STATE_PAUSED),
+      GST_STATE_CHANGE_FAILURE);
+  /* The element's own error first; GstBaseSink's "Failed to start" after
+   * it. */
+  assert_int_equal (pop_messages (bus, GST_MESSAGE_ERROR, &text), 2);
+  assert_non_null (text);
+  gst_element_set_state (e, GST_STATE_NULL);
+  gst_bus_set_flushing (bus, TRUE);
+  gst_object_unref (bus);
+  gst_object_unref (e);
+  return text;
+}
+
+static gchar *
+start_error (const gchar * first_prop, ...)
+{
+  gchar *text;
+  va_list ap;
+
+  va_start (ap, first_prop);
+  text = start_error_valist (first_prop, ap);
+  va_end (ap);
+  return text;
+}
+
+/* The element fails to start with an error that says want. */
+static void
+expect_start_error (const gchar * want, const gchar * first_prop, ...)
+{
+  gchar *text;
+  va_list ap;
+
+  va_start (ap, first_prop);
+  text = start_error_valist (first_prop, ap);
+  va_end (ap);
+  assert_contains (text, want);
+  g_free (text);
+}
+
+/* ---- the dry run's log ---- */
+
+typedef struct
+{
+  guint64 frame;
+  gchar *event;
+  gint id;                      /* -1: empty */
+  gdouble err_x, err_y;         /* 0 when empty */
+  gdouble pan, tilt;
+  gint pan_qus, tilt_qus;       /* the pulses, parsed as microseconds */
+  gint result;
+} Row;
+
+static gdouble
+parse_double (const gchar * s)
+{
+  gchar *end;
+  gdouble v = g_ascii_strtod (s, &end);
+
+  assert_true (*s != '\0' && *end == '\0');
+  return v;
+}
+
+/* A pulse written in microseconds with two decimals, in quarters. */
+static gint
+parse_pulse (const gchar * s)
+{
+  gdouble v = parse_double (s) * 4;
+
+  assert_true (v == (gint) v);
+  return (gint) v;
+}
+
+static void
+parse_row (const gchar * line, Row * r)
+{
+  gchar **f = g_strsplit (line, ",", -1);
+  gchar *end;
+
+  assert_int_equal (g_strv_length (f), 10);
+  r->frame = g_ascii_strtoull (f[0], &end, 10);
+  assert_true (*f[0] && *end == '\0');
+  r->event = g_strdup (f[1]);
+  if (*f[2]) {
+    r->id = (gint) g_ascii_strtoll (f[2], &end, 10);
+    assert_true (*end == '\0');
+    r->err_x = parse_double (f[3]);
+    r->err_y = parse_double (f[4]);
+  } else {
+    /* No target: no error either. */
+    assert_string_equal (f[3], "");
+    assert_string_equal (f[4], "");
+    r->id = -1;
+    r->err_x = r->err_y = 0;
+  }
+  r->pan = parse_double (f[5]);
+  r->tilt = parse_double (f[6]);
+  r->pan_qus = parse_pulse (f[7]);
+  r->tilt_qus = parse_pulse (f[8]);
+  r->result = (gint) g_ascii_strtoll (f[9], &end, 10);
+  assert_true (*f[9] && *end == '\0');
+  g_strfreev (f);
+}
+
+/* Row i of the log is exactly this (result 0). */
+static void
+expect_row (gchar ** lines, guint i, guint64 frame, const gchar * event,
+    gint id, gdouble err_x, gdouble err_y, gdouble pan, gdouble tilt,
+    gint pan_qus, gint tilt_qus)
+{
+  Row r;
+
+  assert_true (i < g_strv_length (lines));
+  parse_row (lines[i], &r);
+  assert_int_equal (r.frame, frame);
+  assert_string_equal (r.event, event);
+  assert_int_equal (r.id, id);
+  assert_true (r.err_x == err_x);
+  assert_true (r.err_y == err_y);
+  assert_true (r.pan == pan);
+  assert_true (r.tilt == tilt);
+  assert_int_equal (r.pan_qus, pan_qus);
+  assert_int_equal (r.tilt_qus, tilt_qus);
+  assert_int_equal (r.result, 0);
+  g_free (r.event);
+}
+
+static const gchar header[] =
+    "frame,event,target_id,err_x,err_y,pan,tilt,pan_us,tilt_us,result";
+
+/* The lines of the log at path, which has n rows after the header. */
+static gchar **
+read_log (const gchar * path, guint n)
+{
+  gchar **lines = gt_read_lines (path);
+
+  assert_int_equal (g_strv_length (lines), n + 1);
+  assert_string_equal (lines[0], header);
+  return lines;
+}
+
+/* qus of a servo at angle a with the default mapping: 1500 us + 10 us a
+ * degree, in quarter-microseconds. */
+#define QUS(a) (6000 + 40 * (a))
+
+/* ---- properties ---- */
+
+/* The class whose properties are checked. */
+static GObjectClass *klass;
+
+static GParamSpec *
+prop (const gchar * name)
+{
+  GParamSpec *p = g_object_class_find_property (klass, name);
+
+  if (!p)
+    fail_msg ("no property %s", name);
+  /* Documented for gst-inspect-1.0 (GstBaseSink's own, too). */
+  assert_true (strlen (g_param_spec_get_blurb (p)) > 10);
+  return p;
+}
+
+static void
+expect_int (const gchar * name, gint min, gint max, gint def)
+{
+  GParamSpecInt *p = G_PARAM_SPEC_INT (prop (name));
+
+  assert_int_equal (p->minimum, min);
+  assert_int_equal (p->maximum, max);
+  assert_int_equal (p->default_value, def);
+}
+
+static void
+expect_double (const gchar * name, gdouble min, gdouble max, gdouble def)
+{
+  GParamSpecDouble *p = G_PARAM_SPEC_DOUBLE (prop (name));
+
+  assert_true (p->minimum == min);
+  assert_true (p->maximum == max);
+  assert_true (p->default_value == def);
+}
+
+static void
+expect_boolean (const gchar * name, gboolean def)
+{
+  assert_int_equal (G_PARAM_SPEC_BOOLEAN (prop (name))->default_value, def);
+}
+
+static void
+test_property_docs_and_defaults (void **state)
+{
+  lt_pantilt_config cfg;
+  lt_servo_map map;
+  const gchar *axis[2] = { "pan", "tilt" };
+  GstElement *e = gst_element_factory_make ("pantiltsink", NULL);
+  gboolean sync = TRUE;
+  GParamSpec *p;
+  gint a;
+
+  (void) state;
+  klass = G_OBJECT_GET_CLASS (e);
+  /* The defaults are libtrack's. */
+  lt_pantilt_config_init (&cfg, W, H);
+  lt_servo_map_init (&map);
+
+  p = prop ("device");
+  assert_string_equal (G_PARAM_SPEC_STRING (p)->default_value, "usb");
+  assert_true (p->flags & GST_PARAM_MUTABLE_READY);
+  p = prop ("log-location");
+  assert_null (G_PARAM_SPEC_STRING (p)->default_value);
+  expect_int ("target-id", -1, G_MAXINT, -1);
+  assert_true (prop ("target-id")->flags & GST_PARAM_MUTABLE_PLAYING);
+  expect_int ("pan-channel", 0, 31, 0);
+  expect_int ("tilt-channel", 0, 31, 1);
+  expect_double ("deadband", 0.0, 65536.0, 0.0);
+  assert_true (prop ("deadband")->flags & GST_PARAM_CONTROLLABLE);
+  expect_double ("step", 0.01, 180.0, cfg.step);
+  assert_true (cfg.step == 5.0);
+  assert_true (prop ("step")->flags & GST_PARAM_MUTABLE_PLAYING);
+  expect_double ("pan-min", -180.0, 0.0, cfg.pan_min);
+  expect_double ("pan-max", 0.0, 180.0, cfg.pan_max);
+  expect_double ("tilt-min", -180.0, 0.0, cfg.tilt_min);
+  expect_double ("tilt-max", 0.0, 180.0, cfg.tilt_max);
+  for (a = 0; a < 2; a++) {
+    gchar *n;
+
+    n = g_strdup_printf ("%s-min-pulse", axis[a]);
+    expect_int (n, 1, 20000, map.min_us);
+    g_free (n);
+    n = g_strdup_printf ("%s-max-pulse", axis[a]);
+    expect_int (n, 1, 20000, map.max_us);
+    g_free (n);
+    n = g_strdup_printf ("%s-neutral", axis[a]);
+    expect_int (n, 1, 20000, map.neutral_us);
+    g_free (n);
+    n = g_strdup_printf ("%s-us-per-degree", axis[a]);
+    expect_double (n, 0.01, 1000.0, map.us_per_degree);
+    g_free (n);
+    n = g_strdup_printf ("%s-invert", axis[a]);
+    expect_boolean (n, FALSE);
+    g_free (n);
+  }
+  expect_int ("speed", -1, 16383, -1);
+  expect_int ("acceleration", -1, 255, -1);
+  expect_boolean ("home-on-stop", TRUE);
+  /* A control loop does not wait for the clock: GstBaseSink's spec says
+   * TRUE, the element's instances start with FALSE. */
+  expect_boolean ("sync", TRUE);
+  g_object_get (e, "sync", &sync, NULL);
+  assert_false (sync);
+  gst_object_unref (e);
+  klass = NULL;
+}
+
+static void
+test_property_ranges (void **state)
+{
+  GstElement *e = gst_element_factory_make ("pantiltsink", NULL);
+  gint warnings = gt_warnings (), i;
+  gdouble d;
+  gchar *s;
+
+  (void) state;
+  /* Out of range: refused with a GLib warning, the value unchanged. */
+  g_object_set (e, "pan-channel", 32, NULL);
+  g_object_set (e, "target-id", -2, NULL);
+  g_object_set (e, "step", 0.0, NULL);
+  g_object_set (e, "step", 180.5, NULL);
+  g_object_set (e, "deadband", -1.0, NULL);
+  g_object_set (e, "pan-min", 1.0, NULL);
+  g_object_set (e, "tilt-max", -1.0, NULL);
+  g_object_set (e, "pan-max-pulse", 20001, NULL);
+  g_object_set (e, "tilt-min-pulse", 0, NULL);
+  g_object_set (e, "tilt-us-per-degree", 0.0, NULL);
+  g_object_set (e, "speed", 16384, NULL);
+  g_object_set (e, "acceleration", 256, NULL);
+  assert_int_equal (gt_warnings (), warnings + 12);
+  g_object_get (e, "pan-channel", &i, NULL);
+  assert_int_equal (i, 0);
+  g_object_get (e, "target-id", &i, NULL);
+  assert_int_equal (i, -1);
+  g_object_get (e, "step", &d, NULL);
+  assert_true (d == 5.0);
+  g_object_get (e, "tilt-us-per-degree", &d, NULL);
+  assert_true (d == 10.0);
+  g_object_get (e, "acceleration", &i, NULL);
+  assert_int_equal (i, -1);
+
+  /* In range: read back. */
+  g_object_set (e, "pan-channel", 31, "tilt-channel", 30, "target-id", 7,
+      "step", 0.01, "deadband", 65536.0, "pan-min", -180.0, "tilt-max",
+      180.0, "pan-max-pulse", 20000, "tilt-min-pulse", 1,
+      "tilt-us-per-degree", 1000.0, "speed", 16383, "acceleration", 255,
+      "device", "maestro:/dev/ttyACM3", "log-location", "/tmp/x.csv", NULL);
+  assert_int_equal (gt_warnings (), warnings + 12);
+  g_object_get (e, "tilt-channel", &i, NULL);
+  assert_int_equal (i, 30);
+  g_object_get (e, "deadband", &d, NULL);
+  assert_true (d == 65536.0);
+  g_object_get (e, "tilt-us-per-degree", &d, NULL);
+  assert_true (d == 1000.0);
+  g_object_get (e, "device", &s, NULL);
+  assert_string_equal (s, "maestro:/dev/ttyACM3");
+  g_free (s);
+  gst_object_unref (e);
+}
+
+/* ---- the law, through the dry run's log ---- */
+
+static void
+test_dry_run_moves (void **state)
+{
+  gchar *path = gt_path ("pantilt-moves.csv");
+  gchar **lines;
+  Sink s;
+
+  (void) state;
+  sink_start (&s, "device", "dry-run", "log-location", path, NULL);
+  /* 640 x 480: centre (319.5, 239.5), dead band min(640, 480) / 10 = 48. */
+  push_at (&s, 600, 240);       /* right: pan +5 each frame */
+  push_at (&s, 600, 240);
+  push_at (&s, 600, 400);       /* right and down: both step */
+  push_at (&s, 320, 240);       /* centred: no command */
+  push_at (&s, 367, 287);       /* 47.5 off on both axes: inside */
+  push_at (&s, -1, -1);         /* no track: the camera holds */
+  push_at (&s, 271, 191);       /* 48.5 off, left and up: both step */
+  push_at (&s, 0, 0);           /* the corner */
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_WARNING, NULL), 0);
+  sink_stop (&s);
+
+  lines = read_log (path, 7);
+  /* The format itself, once. */
+  assert_string_equal (lines[1], "0,start,,,,0.000,0.000,1500.00,1500.00,0");
+  assert_string_equal (lines[2],
+      "1,track,1,280.5,0.5,5.000,0.000,1550.00,1500.00,0");
+  expect_row (lines, 1, 0, "start", -1, 0, 0, 0, 0, QUS (0), QUS (0));
+  expect_row (lines, 2, 1, "track", 1, 280.5, 0.5, 5, 0, QUS (5), QUS (0));
+  expect_row (lines, 3, 2, "track", 1, 280.5, 0.5, 10, 0, QUS (10), QUS (0));
+  expect_row (lines, 4, 3, "track", 1, 280.5, 160.5, 15, 5, QUS (15),
+      QUS (5));
+  expect_row (lines, 5, 7, "track", 1, -48.5, -48.5, 10, 0, QUS (10),
+      QUS (0));
+  expect_row (lines, 6, 8, "track", 1, -319.5, -239.5, 5, -5, QUS (5),
+      QUS (-5));
+  /* home-on-stop. */
+  expect_row (lines, 7, 8, "stop", -1, 0, 0, 0, 0, QUS (0), QUS (0));
+  g_strfreev (lines);
+  g_unlink (path);
+  g_free (path);
+}
+
+/* To a limit and no further: the pulse range (+-50 degrees at 10 us a
+ * degree) limits pan before pan-max does; tilt stops at tilt-max.  At a
+ * limit the law does not move, so nothing is sent; no home at stop when
+ * asked not to. */
+static void
+test_dry_run_limits (void **state)
+{
+  gchar *path = gt_path ("pantilt-limits.csv");
+  gchar **lines;
+  Sink s;
+  gint i;
+
+  (void) state;
+  sink_start (&s, "device", "dry-run", "log-location", path, "step", 20.0,
+      "tilt-max", 30.0, "home-on-stop", FALSE, NULL);
+  for (i = 0; i < 5; i++)
+    push_at (&s, 639, 479);
+  sink_stop (&s);
+  lines = read_log (path, 4);
+  expect_row (lines, 1, 0, "start", -1, 0, 0, 0, 0, QUS (0), QUS (0));
+  expect_row (lines, 2, 1, "track", 1, 319.5, 239.5, 20, 20, QUS (20),
+      QUS (20));
+  expect_row (lines, 3, 2, "track", 1, 319.5, 239.5, 40, 30, QUS (40),
+      QUS (30));
+  expect_row (lines, 4, 3, "track", 1, 319.5, 239.5, 50, 30, 8000, QUS (30));
+  g_strfreev (lines);
+  g_unlink (path);
+  g_free (path);
+}
+
+/* The mapping from the per-servo properties: pan on a reversed servo
+ * with 1400 us neutral, 12.5 us a degree and 1350 us its shortest pulse
+ * (so pan reaches 4 degrees at most), tilt at 7.3 us a degree up to
+ * tilt-max 4; a 2.5 degree step.  Pulses in quarter-microseconds, rounded
+ * away from neutral. */
+static void
+test_dry_run_mapping (void **state)
+{
+  gchar *path = gt_path ("pantilt-mapping.csv");
+  gchar **lines;
+  Sink s;
+
+  (void) state;
+  sink_start (&s, "device", "dry-run", "log-location", path, "step", 2.5,
+      "pan-neutral", 1400, "pan-us-per-degree", 12.5, "pan-invert", TRUE,
+      "pan-min-pulse", 1350, "tilt-us-per-degree", 7.3, "tilt-max", 4.0,
+      "home-on-stop", FALSE, NULL);
+  push_at (&s, 600, 400);
+  push_at (&s, 600, 400);
+  push_at (&s, 600, 400);       /* both at their limits: no command */
+  push_at (&s, 0, 240);
+  sink_stop (&s);
+  lines = read_log (path, 4);
+  /* 1400 - 2.5 x 12.5 = 1368.75; 1500 + round(4 x 2.5 x 7.3) / 4 = 1518.25 */
+  expect_row (lines, 1, 0, "start", -1, 0, 0, 0, 0, 5600, 6000);
+  expect_row (lines, 2, 1, "track", 1, 280.5, 160.5, 2.5, 2.5, 5475, 6073);
+  /* pan 4 (the pulse limit): 1350; tilt 4: 1500 + round(116.8) / 4 */
+  expect_row (lines, 3, 2, "track", 1, 280.5, 160.5, 4, 4, 5400, 6117);
+  /* 1400 - 1.5 x 12.5 = 1381.25 */
+  expect_row (lines, 4, 4, "track", 1, -319.5, 0.5, 1.5, 4, 5525, 6117);
+  g_strfreev (lines);
+  g_unlink (path);
+  g_free (path);
+}
+
+/* deadband and step, set before and changed while playing; 0 gives back
+ * libtrack's default for the frame. */
+static void
+test_dry_run_deadband_step (void **state)
+{
+  gchar *path = gt_path ("pantilt-deadband.csv");
+  gchar **lines;
+  Sink s;
+
+  (void) state;
+  sink_start (&s, "device", "dry-run", "log-location", path, "deadband",
+      100.0, "step", 2.5, NULL);
+  push_at (&s, 419, 240);       /* 99.5: inside */
+  push_at (&s, 420, 240);       /* 100.5: outside */
+  push_at (&s, 219, 240);       /* -100.5 */
+  push_at (&s, 220, 240);       /* -99.5 */
+  g_object_set (s.h->element, "deadband", 0.0, NULL);
+  push_at (&s, 220, 240);       /* outside the default, 48 */
+  g_object_set (s.h->element, "step", 7.5, "deadband", 99.0, NULL);
+  push_at (&s, 419, 240);
+  sink_stop (&s);
+  lines = read_log (path, 6);
+  expect_row (lines, 2, 2, "track", 1, 100.5, 0.5, 2.5, 0, QUS (2.5),
+      QUS (0));
+  expect_row (lines, 3, 3, "track", 1, -100.5, 0.5, 0, 0, QUS (0), QUS (0));
+  expect_row (lines, 4, 5, "track", 1, -99.5, 0.5, -2.5, 0, QUS (-2.5),
+      QUS (0));
+  expect_row (lines, 5, 6, "track", 1, 99.5, 0.5, 5, 0, QUS (5), QUS (0));
+  expect_row (lines, 6, 6, "stop", -1, 0, 0, 0, 0, QUS (0), QUS (0));
+  g_strfreev (lines);
+  g_unlink (path);
+  g_free (path);
+}
+
+/* Any raw format, any size: only the caps' size and the metadata are
+ * read.  An odd 33 x 17 frame has its centre at (16, 8) and the default
+ * dead band 1.7. */
+static void
+test_any_format (void **state)
+{
+  static const GstVideoFormat formats[] = {
+    GST_VIDEO_FORMAT_GRAY8, GST_VIDEO_FORMAT_RGB, GST_VIDEO_FORMAT_BGRx,
+    GST_VIDEO_FORMAT_I420, GST_VIDEO_FORMAT_NV12, GST_VIDEO_FORMAT_YUY2,
+    GST_VIDEO_FORMAT_GRAY16_LE,
+  };
+  gchar *path = gt_path ("pantilt-formats.csv");
+  guint f;
+
+  (void) state;
+  for (f = 0; f < G_N_ELEMENTS (formats); f++) {
+    gchar **lines;
+    Sink s;
+
+    sink_start_caps (&s, formats[f], 33, 17, "device", "dry-run",
+        "log-location", path, NULL);
+    push_at (&s, 17, 9);        /* 1 off: inside */
+    push_at (&s, 18, 8);        /* 2 off: pan */
+    push_at (&s, 16, 6);        /* -2: tilt up */
+    sink_stop (&s);
+    lines = read_log (path, 4);
+    expect_row (lines, 2, 2, "track", 1, 2, 0, 5, 0, QUS (5), QUS (0));
+    expect_row (lines, 3, 3, "track", 1, 0, -2, 5, -5, QUS (5), QUS (-5));
+    g_strfreev (lines);
+  }
+  g_unlink (path);
+  g_free (path);
+}
+
+/* A new frame size changes the centre and the default dead band; the
+ * camera stays where it points. */
+static void
+test_renegotiate (void **state)
+{
+  gchar *path = gt_path ("pantilt-renegotiate.csv");
+  gchar **lines;
+  Sink s;
+
+  (void) state;
+  sink_start (&s, "device", "dry-run", "log-location", path, NULL);
+  push_at (&s, 600, 240);
+  push_at (&s, 350, 240);       /* 30.5: inside 48 */
+  gst_harness_set_src_caps_str (s.h,
+      "video/x-raw,format=GRAY8,width=320,height=240,framerate=25/1");
+  gst_video_info_set_format (&s.info, GST_VIDEO_FORMAT_GRAY8, 320, 240);
+  push_at (&s, 190, 120);       /* 30.5: outside 24 */
+  sink_stop (&s);
+  lines = read_log (path, 4);
+  expect_row (lines, 2, 1, "track", 1, 280.5, 0.5, 5, 0, QUS (5), QUS (0));
+  expect_row (lines, 3, 3, "track", 1, 30.5, 0.5, 10, 0, QUS (10), QUS (0));
+  g_strfreev (lines);
+  g_unlink (path);
+  g_free (path);
+}
+
+/* ---- which track ---- */
+
+/* A frame with tracks (id, x, y), n of them. */
+static GstBuffer *
+frame_with (Sink * s, gint n, ...)
+{
+  GstBuffer *buf = frame_new (s);
+  va_list ap;
+  gint i;
+
+  va_start (ap, n);
+  for (i = 0; i < n; i++) {
+    gint id = va_arg (ap, gint), x = va_arg (ap, gint), y = va_arg (ap, gint);
+
+    add_track (buf, id, x, y);
+  }
+  va_end (ap);
+  return buf;
+}
+
+static void
+test_target_selection (void **state)
+{
+  gchar *path = gt_path ("pantilt-select.csv");
+  GstVideoRegionOfInterestMeta *m;
+  GstBuffer *buf;
+  gchar **lines;
+  Sink s;
+
+  (void) state;
+  sink_start (&s, "device", "dry-run", "log-location", path, NULL);
+  /* -1: the oldest, the smallest id, wherever it is in the list. */
+  push (&s, frame_with (&s, 3, 3, 600, 240, 1, 20, 240, 2, 320, 400));
+  /* A chosen id. */
+  g_object_set (s.h->element, "target-id", 2, NULL);
+  push (&s, frame_with (&s, 3, 3, 600, 240, 1, 20, 240, 2, 320, 400));
+  /* Id 2 is not in this frame: the oldest instead... */
+  push (&s, frame_with (&s, 2, 3, 600, 240, 1, 20, 240));
+  /* ... and 2 again as soon as it is back, though older ones come after
+   * it. */
+  push (&s, frame_with (&s, 3, 2, 320, 400, 3, 600, 240, 1, 20, 240));
+  /* -1 again, with the oldest gone: the oldest of the others. */
+  g_object_set (s.h->element, "target-id", -1, NULL);
+  push (&s, frame_with (&s, 2, 3, 600, 240, 2, 320, 400));
+
+  /* A "track" meta without libtrack's parameters counts by its meta id
+   * and the centre of its box; other ROI types do not count, even with
+   * a smaller id. */
+  g_object_set (s.h->element, "target-id", 7, NULL);
+  buf = frame_with (&s, 1, 2, 320, 400);
+  m = gst_buffer_add_video_region_of_interest_meta (buf, "vehicle", 0, 0,
+      9, 9);
+  m->id = 0;
+  m = gst_buffer_add_video_region_of_interest_meta (buf, "track", 590, 230,
+      21, 21);
+  m->id = 7;
+  push (&s, buf);
+  g_object_set (s.h->element, "target-id", -1, NULL);
+  buf = frame_new (&s);
+  m = gst_buffer_add_video_region_of_interest_meta (buf, "vehicle", 0, 0,
+      9, 9);
+  m->id = 0;
+  add_track (buf, 5, 600, 20);
+  push (&s, buf);
+  /* A foreign box reaching past the frame: its centre, (649.5, 489.5),
+   * is taken at the nearest pixel of the frame, (639, 479). */
+  buf = frame_new (&s);
+  m = gst_buffer_add_video_region_of_interest_meta (buf, "track", 630, 470,
+      40, 40);
+  m->id = 9;
+  push (&s, buf);
+  sink_stop (&s);
+
+  lines = read_log (path, 10);
+  expect_row (lines, 2, 1, "track", 1, -299.5, 0.5, -5, 0, QUS (-5),
+      QUS (0));
+  expect_row (lines, 3, 2, "track", 2, 0.5, 160.5, -5, 5, QUS (-5), QUS (5));
+  expect_row (lines, 4, 3, "track", 1, -299.5, 0.5, -10, 5, QUS (-10),
+      QUS (5));
+  expect_row (lines, 5, 4, "track", 2, 0.5, 160.5, -10, 10, QUS (-10),
+      QUS (10));
+  expect_row (lines, 6, 5, "track", 2, 0.5, 160.5, -10, 15, QUS (-10),
+      QUS (15));
+  /* The box (590, 230) 21 x 21: centre (600, 240). */
+  expect_row (lines, 7, 6, "track", 7, 280.5, 0.5, -5, 15, QUS (-5),
+      QUS (15));
+  expect_row (lines, 8, 7, "track", 5, 280.5, -219.5, 0, 10, QUS (0),
+      QUS (10));
+  expect_row (lines, 9, 8, "track", 9, 319.5, 239.5, 5, 15, QUS (5),
+      QUS (15));
+  g_strfreev (lines);
+  g_unlink (path);
+  g_free (path);
+}
+
+/* ---- errors at start ---- */
+
+static void
+test_start_errors (void **state)
+{
+  gchar *text, *path = gt_path ("pantilt-errors.csv");
+
+  (void) state;
+  expect_start_error ("No servo controller for device "
+      "\"ssc32:/nonexistent/ttyUSB9\": cannot open /nonexistent/ttyUSB9 "
+      "(SSC-32): No such file or directory.", "device",
+      "ssc32:/nonexistent/ttyUSB9", NULL);
+  expect_start_error ("No servo controller for device "
+      "\"maestro:/nonexistent/ttyACM0@115200\": cannot open "
+      "/nonexistent/ttyACM0 (Maestro)", "device",
+      "maestro:/nonexistent/ttyACM0@115200", NULL);
+  text = start_error ("device", "servo:/dev/ttyS0", NULL);
+  assert_contains (text, "Could not use device \"servo:/dev/ttyS0\": "
+      "unknown device");
+  assert_contains (text, "dry-run");    /* the accepted forms */
+  g_free (text);
+  expect_start_error ("No device given", "device", "", NULL);
+  expect_start_error ("No device given", "device", NULL, NULL);
+  expect_start_error ("pan-channel and tilt-channel are both 3", "device",
+      "dry-run", "pan-channel", 3, "tilt-channel", 3, NULL);
+  expect_start_error ("Invalid pan-tilt settings: pan_servo.neutral_us 2500 "
+      "is outside min_us..max_us (1000..2000)", "device", "dry-run",
+      "pan-neutral", 2500, NULL);
+  expect_start_error ("tilt_servo.max_us 900 is outside", "device",
+      "dry-run", "tilt-max-pulse", 900, NULL);
+  /* A Maestro takes targets up to 16383 quarter-microseconds. */
+  expect_start_error ("pan-min-pulse..pan-max-pulse (1000..4096 us) is "
+      "outside what dry run (sends nothing) accepts (0..4095 us)", "device",
+      "dry-run", "pan-max-pulse", 4096, NULL);
+  expect_start_error ("Could not open file \"/nonexistent/pantilt.csv\" for "
+      "writing.", "device", "dry-run", "log-location",
+      "/nonexistent/pantilt.csv", NULL);
+  /* Nothing half done is left: the log a failed start opened is closed
+   * (only its header), and the element starts once the fault is gone. */
+  expect_start_error ("No servo controller", "device",
+      "ssc32:/nonexistent/ttyUSB9", "log-location", path, NULL);
+  {
+    gchar **lines = read_log (path, 0);
+
+    g_strfreev (lines);
+  }
+  g_unlink (path);
+  g_free (path);
+}
+
+/* ---- serial controllers through a pty ---- */
+
+typedef struct
+{
+  int master;
+  int slave;                    /* held open, so that the master never sees
+                                   a hang-up when the element closes */
+  char name[64];
+} Pty;
+
+static void
+pty_open (Pty * p, gboolean hold_slave)
+{
+  p->master = posix_openpt (O_RDWR | O_NOCTTY | O_CLOEXEC);
+  assert_true (p->master >= 0);
+  assert_int_equal (grantpt (p->master), 0);
+  assert_int_equal (unlockpt (p->master), 0);
+  assert_int_equal (ptsname_r (p->master, p->name, sizeof p->name), 0);
+  p->slave = hold_slave ? open (p->name, O_RDWR | O_NOCTTY | O_CLOEXEC) : -1;
+  assert_true (!hold_slave || p->slave >= 0);
+}
+
+static void
+pty_close (Pty * p)
+{
+  if (p->slave >= 0)
+    close (p->slave);
+  if (p->master >= 0)
+    close (p->master);
+  p->slave = p->master = -1;
+}
+
+/* The next n bytes from the controller's side are exactly want; a later
+ * command checked this way also proves that nothing came in between.  The
+ * bound on the wait only guards against a hang. */
+static void
+pty_expect (Pty * p, const void *want, gsize n)
+{
+  guint8 got[256];
+  gsize have = 0;
+
+  assert_true (n <= sizeof got);
+  while (have < n) {
+    struct pollfd pfd = { p->master, POLLIN, 0 };
+    ssize_t r;
+
+    assert_int_equal (poll (&pfd, 1, 5000), 1);
+    r = read (p->master, got + have, n - have);
+    assert_true (r > 0);
+    have += (gsize) r;
+  }
+  assert_memory_equal (got, want, n);
+}
+
+static void
+pty_expect_text (Pty * p, const gchar * want)
+{
+  pty_expect (p, want, strlen (want));
+}
+
+/* The Maestro's compact protocol: set target 0x84, channel, the target's
+ * low and high 7 bits. */
+#define TARGET(ch, qus) 0x84, (ch), (qus) & 0x7f, (qus) >> 7
+
+static void
+test_maestro_serial (void **state)
+{
+  Pty p;
+  Sink s;
+  gchar *device;
+
+  (void) state;
+  pty_open (&p, TRUE);
+  device = g_strdup_printf ("maestro:%s", p.name);
+  sink_start (&s, "device", device, "pan-channel", 2, "tilt-channel", 5,
+      "speed", 20, "acceleration", 3, NULL);
+  /* At start: speed (0x87) and acceleration (0x89) of each servo, then
+   * home, pan and tilt in one write. */
+  pty_expect (&p, (guint8[]) {
+      0x87, 2, 20, 0, 0x89, 2, 3, 0, 0x87, 5, 20, 0, 0x89, 5, 3, 0}, 16);
+  pty_expect (&p, (guint8[]) {
+      TARGET (2, 6000), TARGET (5, 6000)}, 8);
+  push_at (&s, 600, 240);
+  pty_expect (&p, (guint8[]) {
+      TARGET (2, 6200), TARGET (5, 6000)}, 8);
+  push_at (&s, 320, 240);       /* inside: nothing... */
+  push_at (&s, 20, 20);         /* ... so these are the next bytes */
+  pty_expect (&p, (guint8[]) {
+      TARGET (2, 6000), TARGET (5, 5800)}, 8);
+  sink_stop (&s);
+  pty_expect (&p, (guint8[]) {
+      TARGET (2, 6000), TARGET (5, 6000)}, 8);
+  g_free (device);
+  pty_close (&p);
+}
+
+static void
+test_ssc32_serial (void **state)
+{
+  Pty p;
+  Sink s;
+  gchar *device, *text;
+
+  (void) state;
+  pty_open (&p, TRUE);
+  device = g_strdup_printf ("ssc32:%s@115200", p.name);
+  /* The SSC-32 has no speed setting of its own: libtrack sends it with
+   * each move, 25 us/s a Maestro unit. */
+  sink_start (&s, "device", device, "tilt-channel", 16, "speed", 4, NULL);
+  pty_expect_text (&p, "#0P1500S100#16P1500S100\r");
+  push_at (&s, 600, 400);
+  pty_expect_text (&p, "#0P1550S100#16P1550S100\r");
+  push_at (&s, 600, 240);
+  pty_expect_text (&p, "#0P1600S100#16P1550S100\r");
+  sink_stop (&s);
+  pty_expect_text (&p, "#0P1500S100#16P1500S100\r");
+
+  /* What an SSC-32 cannot do is refused when the element starts. */
+  text = start_error ("device", device, "acceleration", 3, NULL);
+  assert_contains (text, "Could not set the pan servo's speed or "
+      "acceleration on Lynxmotion SSC-32 on ");
+  assert_contains (text, "has no acceleration limit");
+  g_free (text);
+  expect_start_error ("speed 2622 is outside 0..2621", "device", device,
+      "speed", 2622, NULL);
+  expect_start_error ("tilt-min-pulse..tilt-max-pulse (400..2000 us) is "
+      "outside what Lynxmotion SSC-32", "device", device, "tilt-min-pulse",
+      400, "tilt-neutral", 1000, NULL);
+  g_free (device);
+  pty_close (&p);
+}
+
+/* A Maestro on a serial port that goes away while playing (its pty's
+ * master closes: writes fail) and comes back under the same name, as
+ * /dev/serial/by-id gives one. */
+static void
+test_serial_lost_and_back (void **state)
+{
+  gchar *dir, *link, *device, *path = gt_path ("pantilt-lost.csv");
+  gchar *text, **lines;
+  Pty p;
+  Sink s;
+  gint i;
+
+  (void) state;
+  dir = g_dir_make_tmp ("lt-pantilt-XXXXXX", NULL);
+  assert_non_null (dir);
+  link = g_build_filename (dir, "ttyACM0", NULL);
+  pty_open (&p, FALSE);
+  assert_int_equal (symlink (p.name, link), 0);
+  device = g_strdup_printf ("maestro:%s", link);
+  sink_start (&s, "device", device, "log-location", path, NULL);
+  pty_expect (&p, (guint8[]) {
+      TARGET (0, 6000), TARGET (1, 6000)}, 8);
+  push_at (&s, 600, 240);       /* frame 1, 0 ms */
+  pty_expect (&p, (guint8[]) {
+      TARGET (0, 6200), TARGET (1, 6000)}, 8);
+
+  /* Gone. */
+  pty_close (&p);
+  g_unlink (link);
+  push_at (&s, 600, 240);       /* frame 2, 40 ms: the command fails */
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_WARNING, &text), 1);
+  assert_contains (text, "Lost the servo controller Pololu Maestro, "
+      "compact protocol on ");
+  assert_contains (text, "Input/output error");
+  g_free (text);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_ERROR, NULL), 0);
+  /* Buffers are still taken; the device is looked for a second later,
+   * at frame 27 (1040 ms), in vain. */
+  for (i = 3; i <= 27; i++)
+    push_at (&s, 600, 240);
+
+  /* Back: found at the next attempt, a second after the last one (frame
+   * 52), not before: the first bytes the new port sees are the
+   * reconnection's. */
+  pty_open (&p, TRUE);
+  assert_int_equal (symlink (p.name, link), 0);
+  for (i = 28; i <= 51; i++)
+    push_at (&s, 600, 240);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_INFO, NULL), 0);
+  /* Frame 52: reconnected.  The target is centred now, so the law does
+   * not move, but the position is sent all the same: the controller may
+   * have lost power.  The law held while lost, at pan 10, where the
+   * failed command of frame 2 left it. */
+  push_at (&s, 320, 240);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_INFO, &text), 1);
+  assert_contains (text, "Reconnected to the servo controller Pololu "
+      "Maestro, compact protocol on ");
+  g_free (text);
+  pty_expect (&p, (guint8[]) {
+      TARGET (0, 6400), TARGET (1, 6000)}, 8);
+  push_at (&s, 600, 240);
+  pty_expect (&p, (guint8[]) {
+      TARGET (0, 6600), TARGET (1, 6000)}, 8);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_WARNING, NULL), 0);
+  sink_stop (&s);
+  pty_expect (&p, (guint8[]) {
+      TARGET (0, 6000), TARGET (1, 6000)}, 8);
+
+  lines = read_log (path, 6);
+  {
+    Row r;
+
+    parse_row (lines[3], &r);
+    assert_int_equal (r.frame, 2);
+    assert_int_equal (r.result, LT_ERROR_NO_DEVICE);
+    g_free (r.event);
+  }
+  expect_row (lines, 4, 52, "reconnect", 1, 0.5, 0.5, 10, 0, QUS (10),
+      QUS (0));
+  expect_row (lines, 5, 53, "track", 1, 280.5, 0.5, 15, 0, QUS (15),
+      QUS (0));
+  expect_row (lines, 6, 53, "stop", -1, 0, 0, 0, 0, QUS (0), QUS (0));
+  g_strfreev (lines);
+
+  pty_close (&p);
+  g_unlink (link);
+  g_rmdir (dir);
+  g_unlink (path);
+  g_free (path);
+  g_free (device);
+  g_free (link);
+  g_free (dir);
+}
+
+static void
+test_no_glib_criticals (void **state)
+{
+  (void) state;
+  assert_int_equal (gt_criticals (), 0);
+}
+
+/* ---- the Maestro's native USB, emulated by umockdev ---- */
+
+#ifdef LT_TEST_UMOCKDEV
+
+static const gchar mini12[] = "Pololu Mini Maestro 12 (USB 1ffb:008a, serial "
+    "00012345)";
+
+typedef struct
+{
+  UMockdevTestbed *testbed;
+  maestro_emu a, b;
+} Fixture;
+
+static int
+usb_setup (void **state)
+{
+  Fixture *f = g_new0 (Fixture, 1);
+
+  f->testbed = umockdev_testbed_new ();
+  emu_init (&f->a, "/devices/pci0000:00/0000:00:14.0/usb1/1-2", 1, 5,
+      0x008a, 12, "00012345",
+      "Pololu Mini Maestro 12-Channel USB Servo Controller");
+  emu_init (&f->b, "/devices/pci0000:00/0000:00:14.0/usb1/1-3", 1, 6,
+      0x0089, 6, "00099999", "Pololu Micro Maestro 6-Servo Controller");
+  *state = f;
+  return 0;
+}
+
+static int
+usb_teardown (void **state)
+{
+  Fixture *f = *state;
+
+  g_clear_object (&f->testbed);
+  emu_clear (&f->a);
+  emu_clear (&f->b);
+  g_free (f);
+  return 0;
+}
+
+static void
+test_usb_environment (void **state)
+{
+  (void) state;
+  /* Without the preload library the tests would reach the real bus. */
+  assert_true (umockdev_in_mock_environment ());
+}
+
+/* Every control transfer for a target that moves off centre: set target
+ * (0x85) with the channel in wIndex and quarter-microseconds in wValue. */
+static void
+test_usb_commands (void **state)
+{
+  Fixture *f = *state;
+  gint from;
+  Sink s;
+
+  emu_add (f->testbed, &f->a);
+  sink_start (&s, "device", "usb", "pan-channel", 4, "tilt-channel", 11,
+      "speed", 20, "acceleration", 3, NULL);
+  from = 0;
+  /* Speed (0x84, wIndex = channel) and acceleration (0x84, wIndex =
+   * channel | 0x80) of each servo, then home. */
+  emu_expect_vendor (&f->a, &from, 0x84, 20, 4);
+  emu_expect_vendor (&f->a, &from, 0x84, 3, 0x84);
+  emu_expect_vendor (&f->a, &from, 0x84, 20, 11);
+  emu_expect_vendor (&f->a, &from, 0x84, 3, 0x8b);
+  emu_expect_vendor (&f->a, &from, 0x85, 6000, 4);
+  emu_expect_vendor (&f->a, &from, 0x85, 6000, 11);
+  emu_expect_no_more (&f->a, from);
+
+  push_at (&s, 600, 240);
+  emu_expect_vendor (&f->a, &from, 0x85, 6200, 4);
+  emu_expect_vendor (&f->a, &from, 0x85, 6000, 11);
+  push_at (&s, 600, 240);
+  emu_expect_vendor (&f->a, &from, 0x85, 6400, 4);
+  emu_expect_vendor (&f->a, &from, 0x85, 6000, 11);
+  push_at (&s, 600, 20);
+  emu_expect_vendor (&f->a, &from, 0x85, 6600, 4);
+  emu_expect_vendor (&f->a, &from, 0x85, 5800, 11);
+  /* Inside the dead band, or no track: no transfer at all. */
+  push_at (&s, 320, 240);
+  push_at (&s, -1, -1);
+  emu_expect_no_more (&f->a, from);
+  assert_int_equal (f->a.target[4], 6600);
+  assert_int_equal (f->a.target[11], 5800);
+  assert_int_equal (f->a.speed[11], 20);
+  assert_int_equal (f->a.accel[4], 3);
+  /* The kernel's serial ports stay: no interface was claimed. */
+  assert_int_equal (f->a.claims, 0);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_WARNING, NULL), 0);
+  sink_stop (&s);
+  emu_expect_vendor (&f->a, &from, 0x85, 6000, 4);
+  emu_expect_vendor (&f->a, &from, 0x85, 6000, 11);
+  emu_expect_no_more (&f->a, from);
+}
+
+/* Unplugged while playing: a warning on the bus, buffers still accepted,
+ * nothing sent while it is away; plugged back in: found at the next
+ * attempt (once a second of running time), an info message, and commands
+ * resume where the law is. */
+static void
+test_usb_unplug_and_replug (void **state)
+{
+  Fixture *f = *state;
+  gint from, before, i;
+  gchar *text, *want;
+  Sink s;
+
+  emu_add (f->testbed, &f->a);
+  sink_start (&s, "device", "usb", NULL);
+  push_at (&s, 600, 240);       /* frame 1 */
+  from = 0;
+  emu_expect_vendor (&f->a, &from, 0x85, 6000, 0);
+  emu_expect_vendor (&f->a, &from, 0x85, 6000, 1);
+  emu_expect_vendor (&f->a, &from, 0x85, 6200, 0);
+  emu_expect_vendor (&f->a, &from, 0x85, 6000, 1);
+
+  /* The cable goes: the next transfer fails with ENODEV, then the device
+   * leaves sysfs. */
+  emu_set_unplugged (&f->a, true);
+  push_at (&s, 600, 240);       /* frame 2, 40 ms */
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_WARNING, &text), 1);
+  want = g_strdup_printf ("Lost the servo controller %s: ", mini12);
+  assert_contains (text, want);
+  assert_contains (text, "No such device");
+  g_free (want);
+  g_free (text);
+  emu_remove (f->testbed, &f->a);
+  before = emu_submits (&f->a);
+  for (i = 3; i <= 27; i++)     /* an attempt at frame 27, in vain */
+    push_at (&s, 600, 240);
+  assert_int_equal (emu_submits (&f->a), before);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_WARNING, NULL), 0);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_ERROR, NULL), 0);
+
+  /* Back, after a power cycle. */
+  emu_set_unplugged (&f->a, false);
+  emu_add (f->testbed, &f->a);
+  from = emu_log_len (&f->a);
+  for (i = 28; i <= 51; i++)    /* no attempt before frame 52 */
+    push_at (&s, 600, 240);
+  emu_expect_no_more (&f->a, from);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_INFO, NULL), 0);
+  push_at (&s, 600, 240);       /* frame 52 */
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_INFO, &text), 1);
+  want = g_strdup_printf ("Reconnected to the servo controller %s.", mini12);
+  assert_contains (text, want);
+  g_free (want);
+  g_free (text);
+  /* Pan 10 when lost, one step further now. */
+  emu_expect_vendor (&f->a, &from, 0x85, 6600, 0);
+  emu_expect_vendor (&f->a, &from, 0x85, 6000, 1);
+  push_at (&s, 600, 240);
+  emu_expect_vendor (&f->a, &from, 0x85, 6800, 0);
+  emu_expect_vendor (&f->a, &from, 0x85, 6000, 1);
+  emu_expect_no_more (&f->a, from);
+  assert_int_equal (f->a.target[0], 6800);
+  sink_stop (&s);
+  emu_expect_vendor (&f->a, &from, 0x85, 6000, 0);
+  emu_expect_vendor (&f->a, &from, 0x85, 6000, 1);
+}
+
+/* A request the controller refuses is an I/O error, not a lost device:
+ * one warning for a run of them, the next command goes out as usual. */
+static void
+test_usb_stall (void **state)
+{
+  Fixture *f = *state;
+  gint from;
+  gchar *text;
+  Sink s;
+
+  emu_add (f->testbed, &f->a);
+  sink_start (&s, "device", "usb", NULL);
+  from = emu_log_len (&f->a);
+  g_mutex_lock (&f->a.lock);
+  f->a.stall_next = true;
+  g_mutex_unlock (&f->a.lock);
+  push_at (&s, 600, 240);
+  emu_expect_vendor (&f->a, &from, 0x85, 6200, 0);      /* stalled */
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_WARNING, &text), 1);
+  assert_contains (text, "Could not send a command to the servo "
+      "controller Pololu Mini Maestro 12");
+  assert_contains (text, "Pipe error");
+  g_free (text);
+  g_mutex_lock (&f->a.lock);
+  f->a.stall_next = true;
+  g_mutex_unlock (&f->a.lock);
+  push_at (&s, 600, 240);
+  emu_expect_vendor (&f->a, &from, 0x85, 6400, 0);      /* stalled again */
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_WARNING, NULL), 0);
+  push_at (&s, 600, 240);
+  emu_expect_vendor (&f->a, &from, 0x85, 6600, 0);
+  emu_expect_vendor (&f->a, &from, 0x85, 6000, 1);
+  assert_int_equal (f->a.target[0], 6600);
+  /* After a success, a new run of failures is reported again. */
+  g_mutex_lock (&f->a.lock);
+  f->a.stall_next = true;
+  g_mutex_unlock (&f->a.lock);
+  push_at (&s, 600, 240);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_WARNING, NULL), 1);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_INFO, NULL), 0);
+  sink_stop (&s);
+}
+
+static void
+test_usb_no_device (void **state)
+{
+  Fixture *f = *state;
+
+  expect_start_error ("No servo controller for device \"usb\": no Pololu "
+      "Maestro (USB 1ffb:0089/008a/008b/008c) found.", "device", "usb",
+      NULL);
+  emu_add (f->testbed, &f->a);
+  expect_start_error ("No servo controller for device \"usb:00099999\": no "
+      "Pololu Maestro with serial number 00099999 found (found: 00012345)",
+      "device", "usb:00099999", NULL);
+  /* A channel the Maestro found does not have. */
+  emu_add (f->testbed, &f->b);
+  expect_start_error ("tilt-channel 6 is not a channel of Pololu Micro "
+      "Maestro 6 (USB 1ffb:0089, serial 00099999), which has channels 0..5.",
+      "device", "usb:00099999", "tilt-channel", 6, NULL);
+  /* None of this reached a device. */
+  emu_expect_no_more (&f->a, 0);
+  emu_expect_no_more (&f->b, 0);
+}
+
+/* By serial number, among two; speed 0 (no limit); home-on-stop off sends
+ * nothing at stop. */
+static void
+test_usb_by_serial (void **state)
+{
+  Fixture *f = *state;
+  gint from = 0;
+  Sink s;
+
+  emu_add (f->testbed, &f->a);
+  emu_add (f->testbed, &f->b);
+  sink_start (&s, "device", "usb:00099999", "pan-channel", 5,
+      "tilt-channel", 0, "home-on-stop", FALSE, "speed", 0, NULL);
+  push_at (&s, 320, 479);
+  sink_stop (&s);
+  /* Speed 0, no limit, is sent; acceleration -1 is not. */
+  emu_expect_vendor (&f->b, &from, 0x84, 0, 5);
+  emu_expect_vendor (&f->b, &from, 0x84, 0, 0);
+  emu_expect_vendor (&f->b, &from, 0x85, 6000, 5);
+  emu_expect_vendor (&f->b, &from, 0x85, 6000, 0);
+  emu_expect_vendor (&f->b, &from, 0x85, 6000, 5);
+  emu_expect_vendor (&f->b, &from, 0x85, 6200, 0);
+  emu_expect_no_more (&f->b, from);
+  emu_expect_no_more (&f->a, 0);
+}
+
+#endif /* LT_TEST_UMOCKDEV */
+
+int
+main (int argc, char **argv)
+{
+  const struct CMUnitTest tests[] = {
+    cmocka_unit_test (test_property_docs_and_defaults),
+    cmocka_unit_test (test_property_ranges),
+    cmocka_unit_test (test_dry_run_moves),
+    cmocka_unit_test (test_dry_run_limits),
+    cmocka_unit_test (test_dry_run_mapping),
+    cmocka_unit_test (test_dry_run_deadband_step),
+    cmocka_unit_test (test_any_format),
+    cmocka_unit_test (test_renegotiate),
+    cmocka_unit_test (test_target_selection),
+    cmocka_unit_test (test_start_errors),
+    cmocka_unit_test (test_maestro_serial),
+    cmocka_unit_test (test_ssc32_serial),
+    cmocka_unit_test (test_serial_lost_and_back),
+    cmocka_unit_test (test_no_glib_criticals),
+  };
+
+  gt_init ("pantiltsink");
+  if (argc > 1 && strcmp (argv[1], "--usb") == 0) {
+#ifdef LT_TEST_UMOCKDEV
+    const struct CMUnitTest usb_tests[] = {
+      cmocka_unit_test_setup_teardown (test_usb_environment, usb_setup,
+          usb_teardown),
+      cmocka_unit_test_setup_teardown (test_usb_commands, usb_setup,
+          usb_teardown),
+      cmocka_unit_test_setup_teardown (test_usb_unplug_and_replug,
+          usb_setup, usb_teardown),
+      cmocka_unit_test_setup_teardown (test_usb_stall, usb_setup,
+          usb_teardown),
+      cmocka_unit_test_setup_teardown (test_usb_no_device, usb_setup,
+          usb_teardown),
+      cmocka_unit_test_setup_teardown (test_usb_by_serial, usb_setup,
+          usb_teardown),
+      cmocka_unit_test (test_no_glib_criticals),
+    };
+
+    /* Not umockdev_in_mock_environment(): it answers for the testbed in
+     * place at its first call, and caches that answer. */
+    if (!g_getenv ("LD_PRELOAD") ||
+        !strstr (g_getenv ("LD_PRELOAD"), "libumockdev-preload")) {
+      fprintf (stderr, "test-pantiltsink --usb: run me under "
+          "umockdev-wrapper, as meson test does\n");
+      return 1;
+    }
+    return cmocka_run_group_tests_name ("pantiltsink-usb", usb_tests, NULL,
+        NULL);
+#else
+    fprintf (stderr, "test-pantiltsink: built without umockdev\n");
+    return 77;
+#endif
+  }
+  return cmocka_run_group_tests (tests, NULL, NULL);
+}
