@@ -355,9 +355,10 @@ main(void)
                     "%.1f | | %.1f | | | | 1.0x |\n", w, h, n, search,
                     side * side, t_cv * 1e6, bytes / (t_cv * tsc));
         std::printf("| %dx%d | %d | %d | %d | cv::matchTemplate, %d threads "
-                    "| %.1f | | %.1f | | | | %.1fx |\n", w, h, n, search,
-                    side * side, default_threads, t_cv_default * 1e6,
-                    bytes / (t_cv_default * tsc), t_cv / t_cv_default);
+                    "(OpenCV's default) | %.1f | | %.1f | | | | %.1fx |\n", w,
+                    h, n, search, side * side, default_threads,
+                    t_cv_default * 1e6, bytes / (t_cv_default * tsc),
+                    t_cv / t_cv_default);
     }
     lt_simd_select(LT_SIMD_AUTO);
     std::printf("\nsearch: lt_sad_search (kernel, clipping, arg-min with the "
@@ -366,6 +367,9 @@ main(void)
                 "cycle at one instruction per cycle: psadbw of the set's "
                 "width, and the instruction the kernel is built on "
                 "(vmpsadbw and vdbpsadbw compare 4-byte quads at 8 or 4 "
-                "offsets, twice the bytes of a psadbw of the same width).\n");
+                "offsets, twice the bytes of a psadbw of the same width). "
+                "The last column is the single-threaded matchTemplate time "
+                "over the search time; on the default-threads row, over "
+                "matchTemplate's own time with those threads.\n");
     return 0;
 }

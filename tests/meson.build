@@ -11,8 +11,6 @@ c_tests = {
   'common' : [files('test-common.c'), 'unit'],
   # SAD search driver, dispatcher, arg-min and tie rule
   'sad' : [files('test-sad.c'), 'unit'],
-  # LIBTRACK_SIMD, read in fresh child processes
-  'sad-env' : [files('test-sad-env.c'), 'unit'],
   # every SIMD SAD kernel against the C reference
   'sad-simd' : [files('test-sad-simd.c'), 'simd'],
   # template update and the multi-target tracker
@@ -48,10 +46,21 @@ if usb_dep.found() and umockdev_dep.found() and umockdev_wrapper.found()
   servo_usb_env.append('ASAN_OPTIONS', 'verify_asan_link_order=0',
     separator : ':')
   test('servo-usb', umockdev_wrapper,
-    args : [executable('test-servo-usb', 'test-servo-usb.c',
+    args : [executable('test-servo-usb', 'test-servo-usb.c', 'maestro-emu.c',
       dependencies : test_deps + [usb_dep, umockdev_dep])],
     env : servo_usb_env, suite : 'unit', timeout : 120)
 endif
+
+# LIBTRACK_SIMD, read on first use: one process per value (set by the test
+# itself before its first libtrack call), so each choice is made afresh.
+sad_env_exe = executable('test-sad-env', 'test-sad-env.c',
+  link_with : lt_test_lib,
+  dependencies : test_deps)
+foreach name, value : {'c' : 'c', 'sse2' : 'sse2', 'avx2' : 'avx2',
+    'avx512' : 'avx512', 'neon' : 'neon', 'auto' : 'auto', 'empty' : '',
+    'unset' : '--unset', 'bad' : 'AVX2'}
+  test('sad-env-' + name, sad_env_exe, args : [value], suite : 'unit')
+endforeach
 
 # The public headers alone: C99 pedantic, and C++.
 test('headers-c99', executable('test-headers-c99', 'test-headers.c',
@@ -78,7 +87,9 @@ if opencv_dep.found()
   endforeach
 endif
 
-# The GStreamer elements, through GstHarness.
+# The GStreamer elements, through GstHarness; the pipelines/ scripts and
+# the example applications, as a person runs them.
 if gst_found and gstcheck_dep.found()
   subdir('gst')
+  subdir('pipelines')
 endif

@@ -1,8 +1,10 @@
-/* LIBTRACK_SIMD, read once when libtrack first needs a kernel set: each
- * value is tried in a child forked before this process makes any libtrack
- * call that would choose a set, so every child chooses afresh.  A child
- * reports the set it got and what libtrack wrote on stderr. */
+/* LIBTRACK_SIMD, read once when libtrack first needs a kernel set.  Each run
+ * of this program tests one value, given as its argument ("--unset" for
+ * none): main() sets the variable before any libtrack call, so the choice
+ * is made afresh, and libtrack's stderr is captured while it chooses.
+ * tests/meson.build runs it once per value. */
 #define _DEFAULT_SOURCE
+#include <fcntl.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -10,67 +12,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmocka.h>
 
 #include <libtrack/libtrack.h>
 
-typedef struct {
-    int simd;        /* the set in use, or -1 */
-    int search_ok;   /* a search with it returned LT_OK */
-    char err[256];   /* stderr */
-} report;
-
-/* In a fresh child: sets LIBTRACK_SIMD to value (unset if NULL), and
- * reports what libtrack chose. */
-static report
-try_value(const char *value)
-{
-    int out[2], err[2];
-    pid_t pid;
-    report r;
-    ssize_t len = 0, got;
-    int status;
-
-    memset(&r, 0, sizeof r);
-    assert_int_equal(pipe(out), 0);
-    assert_int_equal(pipe(err), 0);
-    pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        uint8_t frame[32 * 32] = { 0 }, tmpl[8 * 8] = { 0 };
-        lt_image img;
-        lt_match m;
-        report c;
-
-        memset(&c, 0, sizeof c);
-        if (value)
-            setenv("LIBTRACK_SIMD", value, 1);
-        else
-            unsetenv("LIBTRACK_SIMD");
-        dup2(err[1], 2);
-        c.simd = (int)lt_simd_active();
-        lt_image_init(&img, frame, 32, 32, 32, LT_FORMAT_GRAY8);
-        c.search_ok = lt_sad_search(&img, tmpl, 8, 8, 16, 16, 8, &m) ==
-                      LT_OK && m.sad == 0 && m.dx == 0 && m.dy == 0;
-        if (write(out[1], &c, sizeof c) != (ssize_t)sizeof c)
-            _exit(2);
-        _exit(0);
-    }
-    close(out[1]);
-    close(err[1]);
-    assert_int_equal(read(out[0], &r, sizeof r), (ssize_t)sizeof r);
-    memset(r.err, 0, sizeof r.err);
-    while ((got = read(err[0], r.err + len, sizeof r.err - 1 - len)) > 0)
-        len += got;
-    close(out[0]);
-    close(err[0]);
-    assert_int_equal(waitpid(pid, &status, 0), pid);
-    assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
-    return r;
-}
+static const char *value; /* NULL: unset */
 
 static lt_simd
 fastest(void)
@@ -84,65 +32,83 @@ fastest(void)
     return LT_SIMD_C;
 }
 
-static void
-test_named_sets(void **state)
+/* What libtrack must choose for value, and what it must say. */
+static lt_simd
+expected(char *msg, size_t size)
 {
-    int refused = 0;
-
-    (void)state;
+    msg[0] = 0;
+    if (!value || !*value || strcmp(value, "auto") == 0)
+        return fastest();
     for (int s = LT_SIMD_C; s < LT_SIMD_COUNT; s++) {
-        const char *name = lt_simd_name((lt_simd)s);
-        report r = try_value(name);
-        char want[256];
-
-        assert_true(r.search_ok);
-        if (lt_simd_available((lt_simd)s)) {
-            assert_int_equal(r.simd, s);
-            assert_string_equal(r.err, "");
-        } else {
-            /* Refused with a message; the C kernels are used. */
-            assert_int_equal(r.simd, LT_SIMD_C);
-            snprintf(want, sizeof want, "libtrack: LIBTRACK_SIMD=%s is not "
-                     "available on this CPU or in this build; using the C "
-                     "kernels\n", name);
-            assert_string_equal(r.err, want);
-            refused++;
-        }
+        if (strcmp(value, lt_simd_name((lt_simd)s)) != 0)
+            continue;
+        if (lt_simd_available((lt_simd)s))
+            return (lt_simd)s;
+        snprintf(msg, size, "libtrack: LIBTRACK_SIMD=%s is not available on "
+                 "this CPU or in this build; using the C kernels\n", value);
+        return LT_SIMD_C;
     }
-    /* x86-64 builds lack NEON, AArch64 ones the x86 sets. */
-    assert_true(refused >= 1);
+    snprintf(msg, size, "libtrack: LIBTRACK_SIMD=%s is not one of c, sse2, "
+             "avx2, avx512, neon, auto; using the C kernels\n", value);
+    return LT_SIMD_C;
 }
 
 static void
-test_auto_and_bad(void **state)
+test_choice(void **state)
 {
-    report r;
+    uint8_t frame[32 * 32] = { 0 }, tmpl[8 * 8] = { 0 };
+    char want_msg[256], got_msg[256] = { 0 };
+    int fds[2], saved;
+    lt_simd want, got;
+    lt_image img;
+    lt_match m;
+    ssize_t len;
 
     (void)state;
-    r = try_value(NULL);
-    assert_int_equal(r.simd, fastest());
-    assert_string_equal(r.err, "");
-    r = try_value("");
-    assert_int_equal(r.simd, fastest());
-    assert_string_equal(r.err, "");
-    r = try_value("auto");
-    assert_int_equal(r.simd, fastest());
-    assert_string_equal(r.err, "");
-    r = try_value("AVX2");
-    assert_int_equal(r.simd, LT_SIMD_C);
-    assert_string_equal(r.err, "libtrack: LIBTRACK_SIMD=AVX2 is not one of "
-                        "c, sse2, avx2, avx512, neon, auto; using the C "
-                        "kernels\n");
-    assert_true(r.search_ok);
+    /* lt_simd_available() and lt_simd_name() do not choose a set. */
+    want = expected(want_msg, sizeof want_msg);
+
+    assert_int_equal(pipe(fds), 0);
+    assert_int_equal(fcntl(fds[0], F_SETFL, O_NONBLOCK), 0);
+    fflush(stderr);
+    saved = dup(2);
+    assert_true(saved >= 0);
+    assert_int_equal(dup2(fds[1], 2), 2);
+    got = lt_simd_active();
+    assert_int_equal(dup2(saved, 2), 2);
+    close(saved);
+    close(fds[1]);
+    len = read(fds[0], got_msg, sizeof got_msg - 1);
+    close(fds[0]);
+    got_msg[len > 0 ? len : 0] = 0;
+
+    assert_string_equal(got_msg, want_msg);
+    assert_int_equal(got, want);
+    /* Chosen once: asking again says nothing more and changes nothing. */
+    assert_int_equal(lt_simd_active(), want);
+    /* The chosen set searches. */
+    lt_image_init(&img, frame, 32, 32, 32, LT_FORMAT_GRAY8);
+    assert_int_equal(lt_sad_search(&img, tmpl, 8, 8, 16, 16, 8, &m), LT_OK);
+    assert_int_equal(m.sad, 0);
+    assert_int_equal(m.dx, 0);
+    assert_int_equal(m.candidates, 81);
 }
 
 int
-main(void)
+main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_named_sets),
-        cmocka_unit_test(test_auto_and_bad),
+        cmocka_unit_test(test_choice),
     };
 
+    if (argc != 2) {
+        fprintf(stderr, "usage: %s VALUE|--unset\n", argv[0]);
+        return 2;
+    }
+    value = strcmp(argv[1], "--unset") == 0 ? NULL : argv[1];
+    if (value)
+        setenv("LIBTRACK_SIMD", value, 1);
+    else
+        unsetenv("LIBTRACK_SIMD");
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,12 +1,17 @@
 /* libtrack: the SAD search driver: argument checks, clipping of the search
  * window to the frame, tiling of the candidates into blocks that a kernel
  * fills, and the arg-min with its tie rule. */
+#include <string.h>
+
 #include "sad-private.h"
 #include "lt-config.h"
 
 /* Candidates of one block: a 16 KiB map on the stack. */
 #define BLOCK_CANDIDATES 4096
 #define BLOCK_COLS 256
+/* Block rows are a multiple of this when there are more: the kernels do
+ * four candidate rows at a time. */
+#define BLOCK_ROW_STEP 4
 
 lt_sad_map_fn
 lt_sad_map_kernel(lt_simd simd)
@@ -121,6 +126,40 @@ better(uint32_t sad, int dx, int dy, const lt_match *best)
     return dx < best->dx;
 }
 
+/* The smallest of v[0 .. count - 1].  A SAD is below 2^24, so signed lanes
+ * do; vector extensions let GCC and Clang use whatever SIMD the target
+ * has without per-set code, which matters: a search compares tens of
+ * thousands of candidates and this runs over every one. */
+static uint32_t
+row_min(const uint32_t *v, int count)
+{
+    int32_t m = INT32_MAX;
+    int i = 0;
+
+#if defined(__GNUC__)
+    typedef int32_t v4i __attribute__((vector_size(16)));
+    v4i m0 = { INT32_MAX, INT32_MAX, INT32_MAX, INT32_MAX }, m1 = m0;
+
+    for (; i + 8 <= count; i += 8) {
+        v4i a, b, ka, kb;
+
+        memcpy(&a, v + i, sizeof a);
+        memcpy(&b, v + i + 4, sizeof b);
+        ka = a < m0;
+        kb = b < m1;
+        m0 = (a & ka) | (m0 & ~ka);
+        m1 = (b & kb) | (m1 & ~kb);
+    }
+    for (int k = 0; k < 4; k++) {
+        m = m0[k] < m ? m0[k] : m;
+        m = m1[k] < m ? m1[k] : m;
+    }
+#endif
+    for (; i < count; i++)
+        m = (int32_t)v[i] < m ? (int32_t)v[i] : m;
+    return (uint32_t)m;
+}
+
 int
 lt_sad_search(const lt_image *frame, const uint8_t *tmpl, int tmpl_stride,
               int n, int cx, int cy, int search, lt_match *out)
@@ -179,20 +218,27 @@ lt_sad_search(const lt_image *frame, const uint8_t *tmpl, int tmpl_stride,
         int cols = x_hi - bx + 1 < BLOCK_COLS ? x_hi - bx + 1 : BLOCK_COLS;
         int block_rows = BLOCK_CANDIDATES / cols;
 
+        if (block_rows > BLOCK_ROW_STEP)
+            block_rows -= block_rows % BLOCK_ROW_STEP;
         for (int by = y_lo; by <= y_hi; by += block_rows) {
             int rows = y_hi - by + 1 < block_rows ? y_hi - by + 1 : block_rows;
 
             kernel(frame->data + (ptrdiff_t)by * frame->stride + bx,
                    frame->stride, tmpl, tmpl_stride, n, cols, rows, map, cols);
             for (int j = 0; j < rows; j++) {
+                const uint32_t *row = map + j * cols;
+                uint32_t m = row_min(row, cols);
                 int dy = by + j + half - cy;
 
+                /* Only a row's smallest SAD can improve on the best, and
+                 * only if it is no worse; most rows are skipped whole. */
+                if (m > best.sad)
+                    continue;
                 for (int i = 0; i < cols; i++) {
                     int dx = bx + i + half - cx;
-                    uint32_t sad = map[j * cols + i];
 
-                    if (better(sad, dx, dy, &best)) {
-                        best.sad = sad;
+                    if (row[i] == m && better(m, dx, dy, &best)) {
+                        best.sad = m;
                         best.dx = dx;
                         best.dy = dy;
                     }

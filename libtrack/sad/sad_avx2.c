@@ -6,12 +6,12 @@
  * broadcast to every dword, a 32-byte load at column f + x serves the
  * candidates f .. f + 7 (low lane) and f + 16 .. f + 23 (high lane) for the
  * quad at template column x, and, with the source offset of 4 the
- * instruction can apply, for the quad at x + 4 too.  The same load, seen
- * from the candidates f + 8 .., serves the quads at x - 8 and x - 4.  So a
- * group of 32 candidate columns takes 2 * nq vmpsadbw and nq / 2 + 1 loads
- * per template row (nq = n / 4 quads), four template quads at a time in
- * registers, shared by ROWS candidate rows.  The 16-bit sums are widened
- * to 32 bits before they can overflow (64 quads of at most 1020 each).
+ * instruction can apply, for the quad at x + 4 too.  The load at f + x + 8
+ * does the same for the candidates f + 8 .. 15 and f + 24 .. 31.  So a
+ * group of 32 candidate columns takes, per template row and pair of quads,
+ * two loads and four vmpsadbw, and each pair of broadcast quads serves
+ * ROWS candidate rows.  The 16-bit sums are widened to 32 bits before they
+ * can overflow (64 quads of at most 1020 each).
  *
  * A template whose width is not a multiple of 4 leaves 1 to 3 columns,
  * added per candidate with byte absolute differences (lanes = candidates).

@@ -4,22 +4,26 @@
  * quads that start at 4 consecutive bytes, in each 64-bit lane: 32
  * candidates x 4 bytes per instruction, twice what vpsadbw does with a zmm.
  * With a template quad broadcast to every dword and the dword selections
- * 0x94 (dwords 0,1,1,2) or 0xe9 (1,2,2,3), each 128-bit lane of a 64-byte
- * load at column f + x gives 8 consecutive candidates: f + 16k .. +7 for
- * the quad at template column x, and for the quad at x + 4.  The same load
- * serves the candidates f + 16k + 8 .. +15 for the quads at x - 8 and
- * x - 4.  So a group of 64 candidate columns takes 2 * nq vdbpsadbw and
- * nq / 2 + 1 loads per template row (nq = n / 4 quads), up to 12 template
- * quads at a time in registers, shared by ROWS candidate rows.  The 16-bit
- * sums are widened to 32 bits before they can overflow (64 quads of at
- * most 1020 each).
+ * 0x94 (dwords 0,1,1,2) or 0xe9 (1,2,2,3), each 128-bit lane k of a 64-byte
+ * load at column f + x gives 8 consecutive candidates, f + 16k .. +7, for
+ * the quad at template column x (0x94) and for the quad at x + 4 (0xe9).
+ * The load at f + x + 8 does the same for the candidates f + 16k + 8 ..
+ * 15.  So a group of 64 candidate columns takes, per template row and pair
+ * of quads, two loads and four vdbpsadbw, and each pair of broadcast quads
+ * serves ROWS candidate rows.  The 16-bit sums are widened to 32 bits
+ * before they can overflow (64 quads of at most 1020 each).
+ *
+ * One vpaddw per vdbpsadbw remains, and with 512-bit operations in flight
+ * both compete for the same two vector ports: the kernel runs at about two
+ * thirds of one vdbpsadbw per cycle, still above vpsadbw's peak.
  *
  * A template whose width is not a multiple of 4 leaves 1 to 3 columns,
  * added per candidate with byte absolute differences (lanes = candidates).
  *
- * Every load is masked to the bytes the contract allows (masked-off bytes
- * are not read and cannot fault), so the right edge and maps narrower than
- * a group need no other code; stores are masked to the map's columns.
+ * Loads that could pass the last byte the contract allows, at the right
+ * edge, are masked (masked-off bytes are not read and cannot fault); a map
+ * narrower than a group is one group stored in part, and a few columns
+ * left over past the last whole group go to the SSE2 kernel.
  */
 #include <immintrin.h>
 #include <string.h>
@@ -28,9 +32,9 @@
 
 #define GROUP 64 /* candidate columns of a group */
 #define ROWS 4   /* candidate rows sharing each template quad load */
-/* Columns left over past the last whole group that SSE2 does instead:
- * a group costs 2 * (n / 4) * n vdbpsadbw per row whatever its width, a
- * candidate about n * n / 16 psadbw, and SSE2 runs at half the rate. */
+/* Columns left over past the last whole group that SSE2 does instead: a
+ * group costs 2 * (n / 4) * n vdbpsadbw per row whatever its width, one
+ * candidate n * n / 16 psadbw, so up to 8 columns SSE2 costs less. */
 #define SSE2_COLS 8
 /* Loads of a group per source row, at most: 8-byte steps over the quads,
  * plus one. */
@@ -323,7 +327,7 @@ lt_sad_map_avx512(const uint8_t *src, ptrdiff_t src_stride,
     /* A group costs the same whatever its width: a few columns left over
      * are cheaper per candidate in SSE2; more, in a group overlapping the
      * one before it, or stored in part if there is no group before. */
-    if (full && left <= SSE2_COLS)
+    if (left <= SSE2_COLS)
         lt_sad_map_sse2(src + full, src_stride, tmpl, tmpl_stride, n, left,
                         rows, map + full, map_stride);
     else if (full)

@@ -1,21 +1,20 @@
 /* libtrack: the SSE2 SAD map kernel.
  *
  * psadbw compares 16 bytes of one candidate's row with 16 template bytes and
- * leaves two partial sums; eight horizontally neighbouring candidates share
- * each template load, so a template row chunk is read once per eight
- * psadbw.  A template row that is not a multiple of 16 ends in a chunk whose
- * extra bytes are masked to zero on both sides.
+ * leaves two partial sums; eight neighbouring candidates (along a row, or
+ * down a column when the map is narrower than 8) share each template load.
+ * A template row that is not a multiple of 16 ends in a chunk whose extra
+ * bytes are masked to zero on both sides.
  *
  * Loads of 16 bytes may reach past a candidate's row into the bytes after
  * it, which the contract allows everywhere except past the very last patch
- * byte: rows whose loads could reach that far (only the last source row, or
- * a few more on frames narrower than 16 bytes) take a checked load.  The
- * template is read strictly inside its n x n bytes: the partial chunks are
- * copied once per call.
+ * byte: the template rows whose loads could reach that far (in the last
+ * few source rows only) take checked loads.  The template is read strictly
+ * inside its n x n bytes: the partial chunks are copied once per call.
  *
- * Besides being the SSE2 set, this kernel also serves the AVX2 kernel for
- * the few columns at the right edge that its 32-byte loads cannot reach
- * without overrunning.
+ * Besides being the SSE2 set, this kernel serves the AVX2 and AVX-512
+ * kernels for the few columns at the right edge that their groups would
+ * cover only at a loss.
  */
 #include <emmintrin.h>
 #include <string.h>
