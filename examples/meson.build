@@ -2,3 +2,10 @@ executable('track-synthetic', 'track-synthetic.c',
   include_directories : synth_inc,
   link_with : synth_lib,
   dependencies : [libtrack_dep, m_dep])
+
+# Embedding the GStreamer elements: a pipeline, a target added by signal,
+# the per-frame "templatetrack" messages (track-app.py does it in Python).
+if gst_found
+  track_app_exe = executable('track-app', 'track-app.c',
+    dependencies : [gst_dep])
+endif

@@ -35,6 +35,13 @@ foreach name, t : c_tests
   test(name, exe, suite : t[1], timeout : 300)
 endforeach
 
+# The synthetic aerial scene (bench/scene.c) and its CLI, bench/scenegen.
+test('scenegen', executable('test-scenegen', 'test-scenegen.c',
+    include_directories : synth_inc,
+    link_with : scene_lib,
+    dependencies : [cmocka_dep, m_dep]),
+  args : [scenegen_exe], suite : 'unit', timeout : 300)
+
 # The Maestro's USB backend through the real libusb, against Maestros that
 # umockdev emulates in the test's process.  umockdev-wrapper preloads
 # libumockdev-preload, which comes before ASan's runtime in the library

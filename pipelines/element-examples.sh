@@ -1,0 +1,52 @@
+#!/bin/sh
+# The example launch line that ends each element's documentation
+# (gst-inspect-1.0 and the doc blocks in gst-plugin/), runnable as it is
+# written there, on videotestsrc's moving ball (no camera needed):
+#   vehicleextract  the extraction's mask in place of the picture, and the
+#                   per-frame "vehicleextract" messages (gst-launch -m);
+#   templatetrack   the ball found and tracked, drawn, with the tracks and
+#                   statistics files tracks.txt and stats.csv;
+#   pantiltsink     a dry run of the pan-tilt head following the ball,
+#                   every command in pantilt.csv.
+# The files are written to the current directory.
+#
+# Usage: pipelines/element-examples.sh vehicleextract|templatetrack|pantiltsink
+# Environment (and pipelines/common.sh's):
+#   SINK         instead of autovideosink, e.g. fakesink
+#   NUM_BUFFERS  frames to play (default: without end, or as written)
+set -eu
+. "$(dirname "$0")/common.sh"
+
+# Kept word for word as in the doc blocks; a test checks that they agree.
+case "${1:-}" in
+  vehicleextract)
+    line='gst-launch-1.0 -m videotestsrc pattern=ball foreground-color=0xffff2020 background-color=0xff808080 ! video/x-raw,format=RGB,width=640,height=480 ! vehicleextract min-width=8 min-height=8 show=mask post-messages=true ! videoconvert ! autovideosink'
+    ;;
+  templatetrack)
+    line='gst-launch-1.0 videotestsrc pattern=ball foreground-color=0xffff2020 background-color=0xff808080 ! video/x-raw,format=RGB,width=640,height=480 ! vehicleextract min-width=8 min-height=8 ! templatetrack draw=true tracks-location=tracks.txt stats-location=stats.csv ! videoconvert ! autovideosink'
+    ;;
+  pantiltsink)
+    line='gst-launch-1.0 videotestsrc pattern=ball foreground-color=0xffff2020 background-color=0xff808080 num-buffers=250 ! video/x-raw,format=RGB,width=640,height=480 ! vehicleextract min-width=8 min-height=8 ! templatetrack ! pantiltsink device=dry-run log-location=pantilt.csv'
+    ;;
+  *)
+    echo "usage: $(basename "$0") vehicleextract|templatetrack|pantiltsink" >&2
+    exit 2
+    ;;
+esac
+need_elements "$1"
+
+# The overrides, as words replaced in the line.  A num-buffers written in
+# the line comes after the inserted one, and wins.
+# shellcheck disable=SC2086
+set -- $line
+shift
+out=""
+for word in "$@"; do
+  case "$word" in
+    autovideosink) [ -n "${SINK:-}" ] && word=$SINK ;;
+    videotestsrc) [ -n "${NUM_BUFFERS:-}" ] && word="videotestsrc num-buffers=$NUM_BUFFERS" ;;
+  esac
+  out="$out $word"
+done
+# shellcheck disable=SC2086
+launch $out
