@@ -5,6 +5,17 @@
 synth_lib = static_library('lt-synth', 'synth.c')
 synth_inc = include_directories('.')
 
+# The synthetic aerial traffic scene and its CLI (bench/scenegen): plain C
+# and libm, no libtrack, no OpenCV, built always (the main job's input
+# clip, the tests, the evaluation).  No contracted multiply-adds, so the
+# bytes do not depend on the target's FMA.
+scene_lib = static_library('lt-scene', 'scene.c',
+  c_args : cc.get_supported_arguments(['-ffp-contract=off']),
+  dependencies : m_dep)
+scenegen_exe = executable('scenegen', 'scenegen.c',
+  link_with : scene_lib,
+  dependencies : m_dep)
+
 if opencv_dep.found() and get_option('bench').allowed()
   bench_common = static_library('bench-common', 'bench-common.c',
     include_directories : lt_inc)
