@@ -627,6 +627,7 @@ struct scene {
     tree *trees;
     int ntrees, captrees;
     int occ_tree;               /* index of the occlusion tree, or -1 */
+    bool oom;                   /* an item or tree could not be stored */
     double occ_achieved;
 
     /* World raster: pixel (X, Y) has its centre at world (x0 + X / ppm,
@@ -1541,7 +1542,8 @@ traffic_step(scene *s, traffic *tr)
                      STREAM_TRAFFIC + 100);
             move = pick_move(&mr, e, v.kind);
             /* The traffic scenario shows one u-turn for sure: the first car
-             * from the east on the inner lane 12 s before the middle. */
+             * from the east on the inner lane from 12 s before the target
+             * enters. */
             forced = s->uturn_path >= 0 && !tr->uturn_forced && e == L_E0 &&
                      t > tt - 12.0 && v.kind == SCENE_CAR;
 
@@ -1682,8 +1684,10 @@ new_item(scene *s, int type)
         int cap = s->capitems ? s->capitems * 2 : 256;
         item *n = realloc(s->items, (size_t)cap * sizeof *n);
 
-        if (n == NULL)
+        if (n == NULL) {
+            s->oom = true;
             return NULL;
+        }
         s->items = n;
         s->capitems = cap;
     }
@@ -1702,8 +1706,10 @@ new_tree(scene *s, double x, double y, double r, rng *rg)
         int cap = s->captrees ? s->captrees * 2 : 256;
         tree *n = realloc(s->trees, (size_t)cap * sizeof *n);
 
-        if (n == NULL)
+        if (n == NULL) {
+            s->oom = true;
             return NULL;
+        }
         s->trees = n;
         s->captrees = cap;
     }
@@ -1764,134 +1770,154 @@ make_lot(scene *s, const lot *L, rng *r, bool street_tree_overhang)
     double ph = side * (L->front / 2 - hw / 2 - rng_range(r, 1.0, 2.0));
     double pd = -side * (L->front / 2 - 2.6), back = sb + hd;
     double clutter = s->cfg.clutter;
+    /* Each feature draws from its own stream: clutter's chances or one
+     * feature's presence move nothing else. */
+    uint64_t base = rng_next(r);
     item *it;
     obox b;
+    rng f;
 
+    rng_init(&f, base, 1);
     /* Driveway from the curb (across the sidewalk) to beside the house. */
     lot_box(L, &b, pd, (sb + 6.0 - SIDEWALK) / 2, 3.2, sb + 6.0 + SIDEWALK,
             0.3);
     if ((it = new_item(s, ITEM_DRIVEWAY)) != NULL) {
         it->box = b;
-        it->seed = rng_next(r);
+        it->seed = rng_next(&f);
     }
+    rng_init(&f, base, 2);
     /* The house. */
     lot_box(L, &b, ph, sb + hd / 2, hw, hd, 0.05);
     if ((it = new_item(s, ITEM_HOUSE)) != NULL) {
-        double u = rng_unit(r);
+        double u = rng_unit(&f);
 
         it->box = b;
         it->roof = u < 0.42 ? ROOF_GABLE : u < 0.85 ? ROOF_HIP : ROOF_FLAT;
-        if (rng_chance(r, 0.35 * clutter))
-            memcpy(it->col, roof_sat[rng_below(r, (int)(sizeof roof_sat /
+        if (rng_chance(&f, 0.35 * clutter))
+            memcpy(it->col, roof_sat[rng_below(&f, (int)(sizeof roof_sat /
                                        sizeof roof_sat[0]))], sizeof it->col);
         else
-            memcpy(it->col, roof_plain[rng_below(r, (int)(sizeof roof_plain /
+            memcpy(it->col, roof_plain[rng_below(&f, (int)(sizeof roof_plain /
                                        sizeof roof_plain[0]))],
                    sizeof it->col);
-        it->height = it->roof == ROOF_FLAT ? rng_range(r, 3.5, 6.5) :
-            rng_range(r, 5.0, 7.0);
-        it->seed = rng_next(r);
-        it->extra = (unsigned)(rng_next(r) & 15u);
+        it->height = it->roof == ROOF_FLAT ? rng_range(&f, 3.5, 6.5) :
+            rng_range(&f, 5.0, 7.0);
+        it->seed = rng_next(&f);
+        it->extra = (unsigned)(rng_next(&f) & 15u);
+        /* Solar panels are dark blue, saturated clutter too. */
+        if (!rng_chance(&f, clutter))
+            it->extra &= ~(unsigned)EXTRA_SOLAR;
         if (it->roof == ROOF_FLAT)
             it->extra |= EXTRA_AC;
     }
+    rng_init(&f, base, 3);
     /* Backyard: patio, maybe a pool, a shed, a trampoline, trees. */
     lot_box(L, &b, ph, back + 1.5, hw * 0.6, 3.0, 0.1);
-    if (rng_chance(r, 0.6) && (it = new_item(s, ITEM_PATIO)) != NULL) {
+    if (rng_chance(&f, 0.6) && (it = new_item(s, ITEM_PATIO)) != NULL) {
         it->box = b;
-        it->seed = rng_next(r);
+        it->seed = rng_next(&f);
     }
-    if (rng_chance(r, 0.4 * clutter) && L->depth - back > 10.0) {
-        double pw = rng_range(r, 3.5, 5.0), pl = rng_range(r, 6.0, 9.0);
+    rng_init(&f, base, 4);
+    if (rng_chance(&f, 0.4 * clutter) && L->depth - back > 10.0) {
+        double pw = rng_range(&f, 3.5, 5.0), pl = rng_range(&f, 6.0, 9.0);
 
-        lot_box(L, &b, ph + rng_range(r, -1.5, 1.5), back + 4.0 + pw / 2,
+        lot_box(L, &b, ph + rng_range(&f, -1.5, 1.5), back + 4.0 + pw / 2,
                 pl, pw, 1.0);
         if ((it = new_item(s, ITEM_POOL)) != NULL) {
             it->box = b;
-            it->seed = rng_next(r);
+            it->seed = rng_next(&f);
         }
     }
-    if (rng_chance(r, 0.5)) {
-        double sw = rng_range(r, 2.2, 3.5);
+    rng_init(&f, base, 5);
+    if (rng_chance(&f, 0.5)) {
+        double sw = rng_range(&f, 2.2, 3.5);
 
         lot_box(L, &b, -side * (L->front / 2 - sw / 2 - 1.0),
-                L->depth - sw / 2 - 1.0, sw, rng_range(r, 2.0, 3.0), 0.05);
+                L->depth - sw / 2 - 1.0, sw, rng_range(&f, 2.0, 3.0), 0.05);
         if ((it = new_item(s, ITEM_SHED)) != NULL) {
             static const double shed_col[][3] = {
                 { 140, 130, 115 }, { 90, 95, 90 }, { 150, 40, 35 },
                 { 60, 110, 70 }, { 170, 165, 150 },
             };
-            int k = rng_chance(r, clutter) ? rng_below(r, 5) :
-                (rng_chance(r, 0.5) ? 0 : 1);
+            int k = rng_chance(&f, clutter) ? rng_below(&f, 5) :
+                (rng_chance(&f, 0.5) ? 0 : 1);
 
             it->box = b;
             it->roof = ROOF_FLAT;
             memcpy(it->col, shed_col[k], sizeof it->col);
             it->height = 2.3;
-            it->seed = rng_next(r);
+            it->seed = rng_next(&f);
         }
     }
-    if (rng_chance(r, 0.2 * clutter)) {
+    rng_init(&f, base, 6);
+    if (rng_chance(&f, 0.2 * clutter)) {
         lot_box(L, &b, -side * L->front / 4, L->depth - 6.0, 3.6, 3.6, 1.8);
         if ((it = new_item(s, ITEM_TRAMPOLINE)) != NULL) {
             it->box = b;
             it->height = 1.0;
-            it->seed = rng_next(r);
+            it->seed = rng_next(&f);
         }
     }
-    if (rng_chance(r, 0.25 * clutter)) {
+    rng_init(&f, base, 7);
+    if (rng_chance(&f, 0.25 * clutter)) {
         static const double toy[][3] = {
             { 220, 60, 30 }, { 230, 200, 40 }, { 40, 90, 190 },
             { 230, 120, 30 },
         };
 
-        lot_box(L, &b, ph + rng_range(r, -3.0, 3.0), back + 2.5,
-                rng_range(r, 1.2, 2.6), rng_range(r, 1.2, 2.0), 0.3);
+        lot_box(L, &b, ph + rng_range(&f, -3.0, 3.0), back + 2.5,
+                rng_range(&f, 1.2, 2.6), rng_range(&f, 1.2, 2.0), 0.3);
         if ((it = new_item(s, ITEM_TOY)) != NULL) {
             it->box = b;
-            memcpy(it->col, toy[rng_below(r, 4)], sizeof it->col);
+            memcpy(it->col, toy[rng_below(&f, 4)], sizeof it->col);
             it->height = 1.5;
-            it->seed = rng_next(r);
+            it->seed = rng_next(&f);
         }
     }
+    rng_init(&f, base, 8);
     /* A hedge on one lot line, sometimes. */
-    if (rng_chance(r, 0.35)) {
+    if (rng_chance(&f, 0.35)) {
         lot_box(L, &b, side * (L->front / 2 - 0.5), (sb + L->depth) / 2,
                 0.9, L->depth - sb, 0.4);
         if ((it = new_item(s, ITEM_HEDGE)) != NULL) {
             it->box = b;
             it->height = 1.4;
-            it->seed = rng_next(r);
+            it->seed = rng_next(&f);
         }
     }
-    for (int k = rng_below(r, 3); k > 0; k--) {
-        double tr = rng_range(r, 2.0, 4.0);
-        double p = rng_range(r, -L->front / 2 + tr, L->front / 2 - tr);
-        double q = rng_range(r, back + tr, L->depth - tr * 0.5);
+    rng_init(&f, base, 9);
+    for (int k = rng_below(&f, 3); k > 0; k--) {
+        double tr = rng_range(&f, 2.0, 4.0);
+        double p = rng_range(&f, -L->front / 2 + tr, L->front / 2 - tr);
+        double q = rng_range(&f, back + tr, L->depth - tr * 0.5);
 
         new_tree(s, L->fx + p * L->ax + q * L->nx,
-                 L->fy + p * L->ay + q * L->ny, tr, r);
+                 L->fy + p * L->ay + q * L->ny, tr, &f);
     }
+    rng_init(&f, base, 10);
     /* A front yard tree, away from the driveway. */
-    if (rng_chance(r, 0.35)) {
-        double tr = rng_range(r, 2.0, 3.5);
+    if (rng_chance(&f, 0.35)) {
+        double tr = rng_range(&f, 2.0, 3.5);
 
         new_tree(s, L->fx + ph * L->ax + (sb * 0.5 + 0.5) * L->nx +
                  side * 1.5 * L->ax,
                  L->fy + ph * L->ay + (sb * 0.5 + 0.5) * L->ny +
-                 side * 1.5 * L->ay, tr * 0.8, r);
+                 side * 1.5 * L->ay, tr * 0.8, &f);
     }
-    /* A street tree in the sidewalk: its crown reaches over the outer lane
-     * (traffic scenario) or stays over the sidewalk and lawn. */
-    if (rng_chance(r, 0.6)) {
-        double tr = rng_range(r, 2.6, 4.0);
+    rng_init(&f, base, 11);
+    /* Street trees in the sidewalk, two places a lot: their crowns reach
+     * over the outer lane (traffic scenario) or stay over the sidewalk and
+     * lawn. */
+    for (int k = 0; k < 2; k++) {
+        double tr = rng_range(&f, 2.6, 4.0);
         double q = street_tree_overhang ? -SIDEWALK + 1.2 :
             -SIDEWALK + tr + 0.3;
-        double p = rng_range(r, -L->front / 2 + 1.0, L->front / 2 - 1.0);
+        double p = -L->front / 2 + L->front * (k + 0.5) / 2 +
+                   rng_range(&f, -1.5, 1.5);
 
-        if (fabs(p - pd) > 2.5)
+        if (rng_chance(&f, 0.65) && fabs(p - pd) > 2.8)
             new_tree(s, L->fx + p * L->ax + q * L->nx,
-                     L->fy + p * L->ay + q * L->ny, tr, r);
+                     L->fy + p * L->ay + q * L->ny, tr, &f);
     }
 }
 
@@ -1981,6 +2007,19 @@ tree_alpha(const scene *s, const tree *t, double x, double y)
 /* Shadow offset per metre of height: the sun high in the south-west. */
 #define SHADOW_X 0.30
 #define SHADOW_Y -0.36
+
+/* Vegetation as it is (lawns and crowns have an HSI saturation of about
+ * 0.3, above the paper's threshold), except with cfg.clutter 0, where it
+ * turns a dull grey-green (S about 0.05, so that noise does not push it
+ * over the threshold either): then only vehicles are saturated. */
+static void
+vegetation(const scene *s, double c[3])
+{
+    double k = s->cfg.clutter > 0.0 ? 1.0 : 0.15, m = (c[0] + c[1] + c[2]) / 3;
+
+    for (int q = 0; q < 3; q++)
+        c[q] = m + (c[q] - m) * k;
+}
 
 /* Signed depth (metres) into the blocks beside the roads: < 0 on the
  * road, 0 at the curb; the corners rounded with radius CURB_R. */
@@ -2103,6 +2142,7 @@ ground_colour(const scene *s, double x, double y, int X, int Y, double c[3])
         c[0] = 118.0 - 40.0 * lush + 18.0 * f + 6.0 * g;
         c[1] = 126.0 - 12.0 * lush + 20.0 * f + 6.0 * g;
         c[2] = 70.0 - 18.0 * lush + 10.0 * f + 5.0 * g;
+        vegetation(s, c);
     }
 }
 
@@ -2136,7 +2176,7 @@ raster_rect(const scene *s, double x0, double y0, double x1, double y1,
 
 /* The colour of an item's surface at local (u, v), d its signed distance. */
 static void
-item_colour(const item *it, double x, double y, double u,
+item_colour(const scene *s, const item *it, double x, double y, double u,
             double v, double d, int X, int Y, double c[3])
 {
     uint64_t sd = it->seed;
@@ -2184,6 +2224,7 @@ item_colour(const item *it, double x, double y, double u,
         c[0] = 40 + 22 * n + 4 * g;
         c[1] = 66 + 28 * n + 4 * g;
         c[2] = 32 + 12 * n + 3 * g;
+        vegetation(s, c);
         break;
     }
     case ITEM_TRAMPOLINE: {
@@ -2327,7 +2368,7 @@ paint_items(scene *s, bool roofs)
                 cov = clampd(0.5 - d * s->ppm, 0.0, 1.0);
                 if (cov <= 0.0)
                     continue;
-                item_colour(it, x, y, u, v, d, X, Y, c);
+                item_colour(s, it, x, y, u, v, d, X, Y, c);
                 for (int k = 0; k < 3; k++)
                     px[k] = to8(px[k] + (c[k] - px[k]) * cov);
             }
@@ -2461,6 +2502,7 @@ paint_trees(scene *s)
                                                0.5);
                     for (int q = 0; q < 3; q++)
                         c[q] = t->col[q] * k + 4.0 * grain(t->seed, X, Y);
+                    vegetation(s, c);
                 }
                 /* Over other crowns: the new one on top. */
                 na = a * 255.0;
@@ -3158,13 +3200,6 @@ scene_new(const scene_config *cfg, scene **out, char *err, size_t errlen)
 
     make_layout(s, s->x0, s->y0, s->x0 + s->rw / s->ppm,
                 s->y0 + s->rh / s->ppm);
-    if (s->items == NULL || s->trees == NULL) {
-        /* Nothing laid out can only mean no memory. */
-        if (s->nitems == 0 && s->ntrees == 0) {
-            scene_free(s);
-            return fail(err, errlen, "out of memory");
-        }
-    }
 
     /* A first run of the traffic: where the target is in view, where it
      * passes its key point, and where the occlusion tree must go. */
@@ -3214,6 +3249,10 @@ scene_new(const scene_config *cfg, scene **out, char *err, size_t errlen)
         if (seen_key)
             place_occlusion_tree(s, kx, ky, khx, khy, s->target.key_frame);
         s->target.occlusion = s->occ_tree >= 0 ? s->occ_achieved : 0.0;
+    }
+    if (s->oom) {
+        scene_free(s);
+        return fail(err, errlen, "out of memory");
     }
 
     paint_world(s);

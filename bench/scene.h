@@ -2,26 +2,64 @@
  * bench/scenegen (an independent generator: it uses nothing of libtrack).
  *
  * The world is laid out in metres, x east and y south, the intersection's
- * centre at the origin: an east-west main road (two lanes each way) crossing
- * a north-south road (one lane each way) at a signalled intersection, with
- * asphalt, lane marks, stop lines, crosswalks, sidewalks, lawns, houses with
- * gable, hip and flat roofs, driveways, pools, sheds and trees, all with their
- * shadows.  It is rasterised once, at the camera's resolution (world pixels
- * of 1 / pixels-per-metre), over the area the camera will ever see.
- * Vehicles (cars, vans, buses, trucks) follow lane paths (straight, right
- * and left turns, u-turns) under a car-following law (the intelligent driver
- * model): stop-and-go at the signal, queues, close following, yielding.
- * Every frame they are drawn into the world raster under the trees, the
- * raster is warped into the camera of a hovering, unstabilised drone (hover
- * drift, gusts, vibration, slow yaw and zoom) with bilinear interpolation
- * (inverse mapping, incremental affine stepping in fixed point), then
- * lighting drift, cloud shadows, vignetting and sensor noise are applied.
+ * centre at the origin: an east-west main road (two lanes each way, |y| <=
+ * 7; eastbound lanes at y = 1.75 and 5.25) crossing a north-south road (one
+ * lane each way, |x| <= 4) at a signalled intersection, with asphalt, white
+ * lane marks, stop lines, crosswalks, curbs, sidewalks, lawns, houses with
+ * gable, hip and flat roofs (chimneys, solar panels, air conditioners),
+ * driveways, patios, pools, sheds, hedges, toys and trees (street trees
+ * whose crowns reach over the outer lanes in the traffic scenario), all
+ * with their shadows.  Roofs are static and mostly larger than vehicles
+ * (8..12 m houses against 4..5 m cars).  The world is rasterised once, at
+ * the camera's resolution (world pixels of 1 / pixels-per-metre), over the
+ * area the camera will ever see in the clip.
  *
- * Determinism: everything comes from the integer seed through splitmix64;
- * the code uses no libm function but sqrt and floor (its own polynomial for
- * sine and cosine), pixels are warped in integer fixed point, and the
- * library is built with -ffp-contract=off, so the same configuration gives
- * the same bytes with any compiler for IEEE doubles.
+ * Vehicles (cars 84%, vans, and on the main road buses and trucks, which
+ * only go straight) follow lane paths: straight on, right and left turns,
+ * u-turns.  They drive by the intelligent driver model (a fifth of the
+ * drivers follow closely, 0.55..0.8 s), brake for curves, stop at the
+ * signal (a 39.5 s cycle: each road's through traffic 12 s (east-west) or
+ * 8 s (north-south) green, then its left turns alone), queue and start
+ * again, and yield: left-turners and u-turners to oncoming traffic, anyone
+ * to a vehicle already in the intersection on a crossing path.  Paint:
+ * 40% saturated (red, blue, yellow, green, orange, teal), 22% grey, 22%
+ * white, 16% black.
+ *
+ * Every frame the vehicles (body with a darker outline, windscreen, rear
+ * and side windows, roof, lights, sunroofs, roof rails; van, bus and truck
+ * details) and their shadows are drawn into the world raster under the tree
+ * crowns; the raster is warped into the camera of a hovering, unstabilised
+ * drone (hover drift, gusts, vibration, slow yaw and zoom) with bilinear
+ * interpolation (inverse mapping per pixel, incremental affine stepping in
+ * 16.16 fixed point, no trigonometry per pixel); then lighting drift
+ * (brightness and white balance), moving cloud shadows, vignetting and
+ * sensor noise are applied.  About 4.5 ms a frame at 640 x 480 and 14 ms at
+ * 1280 x 720 on one core (x86-64, -O2).
+ *
+ * Determinism: everything comes from the integer seed through splitmix64,
+ * one stream per aspect (camera, layout, each lane's arrivals, each
+ * vehicle, light, noise), so changing the jitter or the occlusion changes
+ * nothing else; the code uses no libm function but the exact sqrt, floor,
+ * ceil and fabs (its own polynomials for sine, cosine and arc tangent),
+ * pixels are warped in integer fixed point, and the library is built with
+ * -ffp-contract=off.  The same configuration gives the same bytes whatever
+ * the compiler and optimisation (checked: gcc -O0, gcc -O3 -march=native,
+ * clang -O2 and -O3 -march=native on x86-64, gcc -O2 on AArch64 under
+ * qemu).
+ *
+ * Scale and the paper's size filter: at vehicle_scale 1 a 4.5 m x 1.85 m
+ * car is 53 x 22 pixels at 640 x 480 (W/12 x W/29: real proportions, so
+ * narrower than W/20), a box of about 55 x 26 with the camera's few
+ * degrees of yaw, so it does NOT pass the paper's size filter (W/10 x H/10 .. W/3 x H/3 = 64..213 x
+ * 48..160 at 640 x 480, on the blob after the closing, which keeps the
+ * body's outline): the paper's filter assumes blobs near W/10 on both axes,
+ * a camera much lower than one that sees a whole intersection.  Measured
+ * with libtrack's vehicleextract: an east-west car passes from
+ * vehicle_scale 2 (111 x 51 pixels); a north-south car needs its width to
+ * reach W/10 as well, about vehicle_scale 2.9, where its length reaches the
+ * H/3 bound (so a scale that passes cars of both orientations barely
+ * exists).  With scale 1, a size filter of 16 x 16 pixels and up keeps cars
+ * and rejects speckle.
  *
  * Image coordinates (scene_box, scene_world_to_image): pixel (i, j) has its
  * centre at (i, j) and covers [i - 0.5, i + 0.5] x [j - 0.5, j + 0.5]; a
@@ -65,17 +103,24 @@ extern "C" {
 #endif
 
 typedef enum {
-    SCENE_TRAFFIC = 0, /* the intersection with mixed traffic; the target is
-                          a red car driving east straight across, at the
-                          intersection's centre at the middle frame */
-    SCENE_UTURN,       /* a red car coming from the east makes a u-turn in
-                          the intersection, mid-turn at the middle frame
-                          (the paper's figure 7); light traffic on the lanes
-                          that do not cross its path */
-    SCENE_SINGLE,      /* one red car driving east on a straight stretch of
-                          the main road, crossing the image centre at the
-                          middle frame, nothing else moving, no tree over
-                          its lane (for clean jitter and occlusion sweeps) */
+    SCENE_TRAFFIC = 0, /* the intersection with mixed traffic (and one
+                          u-turn for sure); the target is a red car driving
+                          east straight across on the inner lane, at the
+                          intersection's centre at the middle frame.  The
+                          camera hovers over the origin. */
+    SCENE_UTURN,       /* a red car coming from the east on the inner lane
+                          makes a u-turn in the intersection (radius 3.5 m)
+                          into the outer eastbound lane, mid-turn at the
+                          middle frame (the paper's figure 7); light traffic
+                          on the lanes that do not cross its path.  The
+                          camera hovers over (0, 1.75). */
+    SCENE_SINGLE,      /* one red car driving east on the outer lane of a
+                          straight stretch of the main road, crossing the
+                          image centre at the middle frame, nothing else
+                          moving, no tree over the road (for clean jitter
+                          and occlusion sweeps).  The camera hovers over
+                          (-(W / ppm / 2 + 25), 5.25), out of sight of the
+                          intersection. */
     SCENE_SCENARIO_COUNT
 } scene_scenario;
 
@@ -126,27 +171,34 @@ typedef struct {
     /* Slow zoom (altitude breathing): amplitude as a fraction of the scale,
      * period 20 s.  Default 0.03. */
     double zoom;
-    /* Fraction in [0, 1] of the target's template (template_size square
-     * centred on its image centre) that a tree crown covers when the target
-     * is at its key point (scene_target.key_frame); 0: no such tree. */
+    /* Fraction in [0, 1] of the target's template (the template_size
+     * square centred on the pixel nearest its image centre) that a tree
+     * crown covers when the target is at its key point
+     * (scene_target.key_frame); 0: no such tree.  The tree stands 0.8 m
+     * past the curb at the point nearest the target (its right first), its
+     * crown's radius set by bisection, so the cover peaks at the key frame
+     * and falls off as the target drives on. */
     double occlusion;
     int template_size;     /* 0: libtrack's default,
                               16 * max(1, (width + 320) / 640) capped by
                               the smaller side */
     /* Vehicle size, as the camera's altitude: pixels per metre =
      * width * vehicle_scale / 54 at zoom 1, for the whole world, so at 1 a
-     * 4.5 m car is width / 12 pixels long (53 at 640) and about width / 29
-     * wide (22 at 640).  0.25..8, default 1. */
+     * 4.5 m car is width / 12 pixels long (53 at 640) and width / 29 wide
+     * (22 at 640), a bus 12 m (142), a truck 8.5..10 m.  0.25..8, default
+     * 1. */
     double vehicle_scale;
     double noise;          /* sensor noise, standard deviation in grey
                               levels per channel (default 2), 0..64 */
     double lighting;       /* strength of the lighting drift, cloud shadows
                               and vignetting, 0 = constant light (default
                               1), 0..4 */
-    /* Saturated clutter: the share of roofs, pools, awnings and toys in
-     * saturated colours compared with a realistic suburb (1, the default);
-     * 0 gives grey and brown roofs only (lawns and trees stay green).
-     * 0..1. */
+    /* Saturated clutter, relative to a realistic suburb (1, the default):
+     * the chance of saturated roofs (35% at 1), solar panels, pools,
+     * trampolines, toys and coloured sheds.  0 also greys the lawns, hedges
+     * and crowns (HSI saturation 0.3 at 1, about 0.05 at 0), so that only
+     * vehicles are saturated.  The layout (where every house, tree and pool
+     * would be) does not change.  0..1. */
     double clutter;
     /* Traffic density relative to the default (1): arrival rates of the
      * vehicles other than the target.  0 = the target alone.  0..3. */

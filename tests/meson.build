@@ -40,7 +40,9 @@ test('scenegen', executable('test-scenegen', 'test-scenegen.c',
     include_directories : synth_inc,
     link_with : scene_lib,
     dependencies : [cmocka_dep, m_dep]),
-  args : [scenegen_exe], suite : 'unit', timeout : 300)
+  # A cross build's scenegen cannot be spawned here: its CLI test skips.
+  args : meson.is_cross_build() ? [] : [scenegen_exe],
+  suite : 'unit', timeout : 300)
 
 # The Maestro's USB backend through the real libusb, against Maestros that
 # umockdev emulates in the test's process.  umockdev-wrapper preloads

@@ -3,7 +3,8 @@
  * for the same arguments (library and CLI), the frame count, ids stable and
  * handed out in order of appearance, truth consistent with the pixels
  * (colours at the centres, the body inside its box), the world-to-image
- * mapping of a still camera, the gusts' exact size, the occlusion tree,
+ * mapping of a still camera, the gusts' exact size (and that they move
+ * only the camera), the occlusion tree,
  * the truth file's format, and the configuration checks. */
 #include <math.h>
 #include <setjmp.h>
@@ -160,6 +161,11 @@ test_cli(void **state)
     int last = 0, lines = 0;
 
     (void)state;
+    if (!scenegen_path) {
+        fprintf(stderr, "test_cli: no scenegen path given (cross build): "
+                "skipped\n");
+        skip();
+    }
     assert_non_null(mkdtemp(dir));
     snprintf(v1, sizeof v1, "%s/a.rgb", dir);
     snprintf(v2, sizeof v2, "%s/b.rgb", dir);
@@ -420,9 +426,11 @@ test_render_position(void **state)
             }
         assert_true(n > 50);
         /* Windows and lights are not paint, so the centroid is not
-         * exactly the centre; a pixel and a half is. */
-        assert_true(fabs(sx / n - b[0].cx) < 1.5);
-        assert_true(fabs(sy / n - b[0].cy) < 1.0);
+         * exactly the centre (it lies 0.8 pixel behind it, the windscreen
+         * being larger than the rear window); within a pixel along the car
+         * and half a pixel across it. */
+        assert_true(fabs(sx / n - b[0].cx) < 1.0);
+        assert_true(fabs(sy / n - b[0].cy) < 0.5);
         assert_true(x0 >= b[0].left - 0.5 && x1 <= b[0].left + b[0].width);
         assert_true(y0 >= b[0].top - 0.5 && y1 <= b[0].top + b[0].height);
         checked++;
@@ -459,6 +467,41 @@ test_jitter(void **state)
     }
     assert_true(fabs(top - 16.0) < 1e-6);
     scene_free(s);
+}
+
+/* The camera's shake changes the camera only: the target (and all the
+ * traffic) drives the same way with and without gusts. */
+static void
+test_jitter_keeps_traffic(void **state)
+{
+    scene_config cfg;
+    scene *a = NULL, *b = NULL;
+    scene_target ta, tb;
+    int both = 0;
+
+    (void)state;
+    small_config(&cfg, 320, 240, 150);
+    cfg.jitter = 0.0;
+    assert_int_equal(scene_new(&cfg, &a, NULL, 0), 0);
+    cfg.jitter = 16.0;
+    assert_int_equal(scene_new(&cfg, &b, NULL, 0), 0);
+    scene_get_target(a, &ta);
+    scene_get_target(b, &tb);
+    assert_int_equal(ta.key_frame, tb.key_frame);
+    for (int f = 0; f < cfg.frames; f++) {
+        scene_box ba[MAXB], bb[MAXB];
+        int na = scene_next(a, NULL, 0, ba, MAXB);
+        int nb = scene_next(b, NULL, 0, bb, MAXB);
+
+        if (na > 0 && nb > 0 && ba[0].id == 1 && bb[0].id == 1) {
+            assert_true(ba[0].x_m == bb[0].x_m && ba[0].y_m == bb[0].y_m);
+            assert_true(ba[0].speed == bb[0].speed);
+            both++;
+        }
+    }
+    assert_true(both > 50);
+    scene_free(a);
+    scene_free(b);
 }
 
 /* The occlusion tree covers the asked fraction of the target's template at
@@ -593,15 +636,18 @@ main(int argc, char **argv)
         cmocka_unit_test(test_world_to_image),
         cmocka_unit_test(test_render_position),
         cmocka_unit_test(test_jitter),
+        cmocka_unit_test(test_jitter_keeps_traffic),
         cmocka_unit_test(test_occlusion),
         cmocka_unit_test(test_truth_format),
         cmocka_unit_test(test_config_checks),
     };
 
-    if (argc < 2) {
-        fprintf(stderr, "usage: %s PATH-TO-SCENEGEN\n", argv[0]);
+    /* Without the CLI's path (a cross build, whose scenegen this machine
+     * cannot run from system()), test_cli is skipped. */
+    if (argc > 2) {
+        fprintf(stderr, "usage: %s [PATH-TO-SCENEGEN]\n", argv[0]);
         return 2;
     }
-    scenegen_path = argv[1];
+    scenegen_path = argc == 2 ? argv[1] : NULL;
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
