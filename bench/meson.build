@@ -16,6 +16,13 @@ scenegen_exe = executable('scenegen', 'scenegen.c',
   link_with : scene_lib,
   dependencies : m_dep)
 
+# Tracks against ground truth (bench/evaluate; the measures in eval.c, which
+# the tests call directly): plain C and libm, built always.
+eval_lib = static_library('lt-eval', 'eval.c', dependencies : m_dep)
+evaluate_exe = executable('evaluate', 'evaluate.c',
+  link_with : eval_lib,
+  dependencies : m_dep)
+
 if opencv_dep.found() and get_option('bench').allowed()
   bench_common = static_library('bench-common', 'bench-common.c',
     include_directories : lt_inc)

@@ -44,6 +44,13 @@ test('scenegen', executable('test-scenegen', 'test-scenegen.c',
   args : meson.is_cross_build() ? [] : [scenegen_exe],
   suite : 'unit', timeout : 300)
 
+# The evaluation measures (bench/eval.c).
+test('eval', executable('test-eval', 'test-eval.c',
+    include_directories : synth_inc,
+    link_with : eval_lib,
+    dependencies : [cmocka_dep, m_dep]),
+  suite : 'unit')
+
 # The Maestro's USB backend through the real libusb, against Maestros that
 # umockdev emulates in the test's process.  umockdev-wrapper preloads
 # libumockdev-preload, which comes before ASan's runtime in the library

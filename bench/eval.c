@@ -1,0 +1,1104 @@
+/* Tracking evaluation: readers and measures (see eval.h). */
+#include "eval.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <float.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_FIELDS 32
+/* NaN as a double (NAN is a float). */
+#define DNAN ((double)NAN)
+#define DINF ((double)INFINITY)
+
+static void
+set_err(char *err, size_t errlen, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+static void
+set_err(char *err, size_t errlen, const char *fmt, ...)
+{
+    va_list ap;
+
+    if (err == NULL || errlen == 0)
+        return;
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+}
+
+void
+eval_seq_init(eval_seq *s)
+{
+    memset(s, 0, sizeof(*s));
+}
+
+void
+eval_seq_free(eval_seq *s)
+{
+    if (s == NULL)
+        return;
+    free(s->box);
+    free(s->first);
+    eval_seq_init(s);
+}
+
+int
+eval_seq_add(eval_seq *s, const eval_box *b)
+{
+    if (s == NULL || b == NULL || b->frame < 1)
+        return -1;
+    if (s->n == s->cap) {
+        size_t cap = s->cap ? s->cap * 2 : 256;
+        eval_box *nb = realloc(s->box, cap * sizeof(*nb));
+
+        if (nb == NULL)
+            return -1;
+        s->box = nb;
+        s->cap = cap;
+    }
+    s->box[s->n++] = *b;
+    return 0;
+}
+
+static int
+box_cmp(const void *pa, const void *pb)
+{
+    const eval_box *a = pa, *b = pb;
+
+    if (a->frame != b->frame)
+        return a->frame < b->frame ? -1 : 1;
+    if (a->id != b->id)
+        return a->id < b->id ? -1 : 1;
+    return (a->line > b->line) - (a->line < b->line);
+}
+
+int
+eval_seq_finish(eval_seq *s, const char *name, char *err, size_t errlen)
+{
+    int last = 0;
+    size_t i;
+
+    if (s == NULL)
+        return -1;
+    if (s->n > 0)
+        qsort(s->box, s->n, sizeof(*s->box), box_cmp);
+    for (i = 0; i < s->n; i++) {
+        if (i > 0 && s->box[i].frame == s->box[i - 1].frame &&
+            s->box[i].id == s->box[i - 1].id) {
+            set_err(err, errlen, "%s:%d: frame %d has id %d twice (also "
+                    "line %d)", name, s->box[i].line, s->box[i].frame,
+                    s->box[i].id, s->box[i - 1].line);
+            return -1;
+        }
+        if (s->box[i].frame > last)
+            last = s->box[i].frame;
+    }
+    free(s->first);
+    s->first = malloc(((size_t)last + 2) * sizeof(*s->first));
+    if (s->first == NULL) {
+        set_err(err, errlen, "%s: out of memory", name);
+        return -1;
+    }
+    /* first[f] = index of the first box of frame >= f */
+    i = 0;
+    for (int f = 0; f <= last + 1; f++) {
+        while (i < s->n && s->box[i].frame < f)
+            i++;
+        s->first[f] = i;
+    }
+    s->last_frame = last;
+    return 0;
+}
+
+size_t
+eval_seq_frame(const eval_seq *s, int f, const eval_box **boxes)
+{
+    if (s == NULL || s->first == NULL || f < 1 || f > s->last_frame) {
+        *boxes = NULL;
+        return 0;
+    }
+    *boxes = s->box + s->first[f];
+    return s->first[f + 1] - s->first[f];
+}
+
+eval_format
+eval_format_from_name(const char *name)
+{
+    static const char *const names[EVAL_FORMAT_COUNT] = {
+        "scenegen", "mot", "tracks", "uav123"
+    };
+
+    for (int i = 0; name != NULL && i < EVAL_FORMAT_COUNT; i++)
+        if (strcmp(name, names[i]) == 0)
+            return (eval_format)i;
+    return EVAL_FORMAT_COUNT;
+}
+
+/* Splits line in place at the separators; returns the number of fields
+ * (at most MAX_FIELDS + 1, which means too many). */
+static int
+split(char *line, const char *seps, bool merge, char **field)
+{
+    int n = 0;
+    char *p = line;
+
+    if (merge)
+        p += strspn(p, seps);
+    for (;;) {
+        if (n == MAX_FIELDS + 1)
+            return n;
+        field[n++] = p;
+        p += strcspn(p, seps);
+        if (*p == '\0')
+            break;
+        *p++ = '\0';
+        if (merge) {
+            p += strspn(p, seps);
+            if (*p == '\0')
+                break;
+        }
+    }
+    return n;
+}
+
+static char *
+trim(char *s)
+{
+    char *e;
+
+    while (isspace((unsigned char)*s))
+        s++;
+    e = s + strlen(s);
+    while (e > s && isspace((unsigned char)e[-1]))
+        *--e = '\0';
+    return s;
+}
+
+static bool
+parse_double(char *s, double *out)
+{
+    char *end;
+
+    s = trim(s);
+    if (*s == '\0')
+        return false;
+    errno = 0;
+    *out = strtod(s, &end);
+    return *end == '\0' && errno != ERANGE;
+}
+
+static bool
+parse_int(char *s, long lo, long hi, int *out)
+{
+    char *end;
+    long v;
+
+    s = trim(s);
+    if (*s == '\0')
+        return false;
+    errno = 0;
+    v = strtol(s, &end, 10);
+    if (*end != '\0' || errno == ERANGE || v < lo || v > hi)
+        return false;
+    *out = (int)v;
+    return true;
+}
+
+/* One line of a MOT-like format into b; false with a message. */
+static bool
+parse_mot_line(char *line, eval_format fmt, eval_box *b, char *why,
+               size_t whylen)
+{
+    static const char *const names[] = {
+        "frame", "id", "left", "top", "width", "height", "visible", "cx",
+        "cy"
+    };
+    char *field[MAX_FIELDS + 1];
+    int need = fmt == EVAL_SCENEGEN ? 10 : 6;
+    int n = split(line, ",", false, field);
+    double v[9];
+    int nv = fmt == EVAL_SCENEGEN ? 9 : 6;
+
+    if (n < need || (fmt == EVAL_SCENEGEN && n > need) || n > MAX_FIELDS) {
+        snprintf(why, whylen, "expected %s%d comma-separated fields, found "
+                 "%s%d", fmt == EVAL_SCENEGEN ? "" : "at least ", need,
+                 n > MAX_FIELDS ? "more than " : "", n > MAX_FIELDS ?
+                 MAX_FIELDS : n);
+        return false;
+    }
+    if (!parse_int(field[0], 1, INT32_MAX, &b->frame)) {
+        snprintf(why, whylen, "frame must be an integer >= 1, not '%s'",
+                 trim(field[0]));
+        return false;
+    }
+    if (!parse_int(field[1], 0, INT32_MAX, &b->id)) {
+        snprintf(why, whylen, "id must be an integer >= 0, not '%s'",
+                 trim(field[1]));
+        return false;
+    }
+    for (int i = 2; i < nv; i++) {
+        if (!parse_double(field[i], &v[i]) || !isfinite(v[i])) {
+            snprintf(why, whylen, "%s must be a finite number, not '%s'",
+                     names[i], trim(field[i]));
+            return false;
+        }
+    }
+    if (v[4] < 0 || v[5] < 0) {
+        snprintf(why, whylen, "width and height must not be negative");
+        return false;
+    }
+    b->left = v[2];
+    b->top = v[3];
+    b->width = v[4];
+    b->height = v[5];
+    b->cx = v[2] + v[4] / 2;
+    b->cy = v[3] + v[5] / 2;
+    b->visible = 1;
+    if (fmt == EVAL_SCENEGEN) {
+        if (v[6] < 0 || v[6] > 1) {
+            snprintf(why, whylen, "visible must be in 0..1, not %g", v[6]);
+            return false;
+        }
+        b->visible = v[6];
+        b->cx = v[7];
+        b->cy = v[8];
+    } else if (fmt == EVAL_MOT && n >= 9) {
+        double vis;
+
+        if (!parse_double(field[8], &vis) || !(vis >= 0 && vis <= 1)) {
+            snprintf(why, whylen, "visibility must be in 0..1, not '%s'",
+                     trim(field[8]));
+            return false;
+        }
+        b->visible = vis;
+    }
+    return true;
+}
+
+/* One UAV123 line; *present false for a NaN or empty box. */
+static bool
+parse_uav_line(char *line, eval_box *b, bool *present, char *why,
+               size_t whylen)
+{
+    static const char *const names[] = { "x", "y", "w", "h" };
+    char *field[MAX_FIELDS + 1];
+    int n = split(line, ", \t", true, field);
+    double v[4];
+    bool nan = false;
+
+    if (n != 4) {
+        snprintf(why, whylen, "expected 4 fields x,y,w,h, found %s%d",
+                 n > MAX_FIELDS ? "more than " : "",
+                 n > MAX_FIELDS ? MAX_FIELDS : n);
+        return false;
+    }
+    for (int i = 0; i < 4; i++) {
+        if (!parse_double(field[i], &v[i]) || isinf(v[i])) {
+            snprintf(why, whylen, "%s must be a number or NaN, not '%s'",
+                     names[i], trim(field[i]));
+            return false;
+        }
+        nan |= isnan(v[i]);
+    }
+    *present = !nan && v[2] > 0 && v[3] > 0;
+    b->id = 1;
+    b->left = v[0];
+    b->top = v[1];
+    b->width = v[2];
+    b->height = v[3];
+    b->cx = v[0] + v[2] / 2;
+    b->cy = v[1] + v[3] / 2;
+    b->visible = 1;
+    return true;
+}
+
+int
+eval_read(FILE *f, const char *name, eval_format fmt, int frame_offset,
+          eval_seq *out, char *err, size_t errlen)
+{
+    char *line = NULL;
+    size_t cap = 0;
+    ssize_t len;
+    int lineno = 0, blank_at = 0, rc = -1;
+    char why[160];
+
+    if (f == NULL || out == NULL || fmt < 0 || fmt >= EVAL_FORMAT_COUNT ||
+        frame_offset < 0) {
+        set_err(err, errlen, "eval_read: bad argument");
+        return -1;
+    }
+    if (name == NULL)
+        name = "(input)";
+    while ((len = getline(&line, &cap, f)) >= 0) {
+        eval_box b;
+        bool present = true;
+        char *t;
+
+        lineno++;
+        if ((size_t)len != strlen(line)) {
+            set_err(err, errlen, "%s:%d: NUL byte in the line", name, lineno);
+            goto out;
+        }
+        t = trim(line);
+        if (*t == '\0') {
+            if (blank_at == 0)
+                blank_at = lineno;
+            continue;
+        }
+        /* A line is a frame in UAV123: a blank one would shift the rest. */
+        if (fmt == EVAL_UAV123 && blank_at != 0) {
+            set_err(err, errlen, "%s:%d: blank line in a UAV123 file (a "
+                    "frame without the target is NaN,NaN,NaN,NaN)", name,
+                    blank_at);
+            goto out;
+        }
+        memset(&b, 0, sizeof(b));
+        if (fmt == EVAL_UAV123) {
+            if (!parse_uav_line(t, &b, &present, why, sizeof(why))) {
+                set_err(err, errlen, "%s:%d: %s", name, lineno, why);
+                goto out;
+            }
+            if (lineno > INT32_MAX - frame_offset) {
+                set_err(err, errlen, "%s:%d: too many lines", name, lineno);
+                goto out;
+            }
+            b.frame = frame_offset + lineno;
+        } else if (!parse_mot_line(t, fmt, &b, why, sizeof(why))) {
+            set_err(err, errlen, "%s:%d: %s", name, lineno, why);
+            goto out;
+        }
+        b.line = lineno;
+        if (present && eval_seq_add(out, &b) < 0) {
+            set_err(err, errlen, "%s: out of memory", name);
+            goto out;
+        }
+    }
+    if (ferror(f)) {
+        set_err(err, errlen, "%s: read error: %s", name, strerror(errno));
+        goto out;
+    }
+    rc = 0;
+out:
+    free(line);
+    return rc;
+}
+
+void
+eval_counts_free(eval_counts *c)
+{
+    if (c == NULL)
+        return;
+    free(c->in_view);
+    c->in_view = NULL;
+    c->last_frame = 0;
+}
+
+/* Sets in_view[frame] = value, growing the array. */
+static bool
+counts_set(eval_counts *c, int frame, int value)
+{
+    if (frame > c->last_frame) {
+        int *n = realloc(c->in_view, ((size_t)frame + 1) * sizeof(*n));
+
+        if (n == NULL)
+            return false;
+        for (int f = c->last_frame + 1; f <= frame; f++)
+            n[f] = -1;
+        n[0] = -1;
+        c->in_view = n;
+        c->last_frame = frame;
+    }
+    c->in_view[frame] = value;
+    return true;
+}
+
+int
+eval_read_stats(FILE *f, const char *name, eval_counts *out, char *err,
+                size_t errlen)
+{
+    char *line = NULL;
+    size_t cap = 0;
+    ssize_t len;
+    int lineno = 0, rc = -1, col_frame = -1, col_view = -1, ncols = 0;
+
+    if (f == NULL || out == NULL) {
+        set_err(err, errlen, "eval_read_stats: bad argument");
+        return -1;
+    }
+    if (name == NULL)
+        name = "(input)";
+    memset(out, 0, sizeof(*out));
+    while ((len = getline(&line, &cap, f)) >= 0) {
+        char *field[MAX_FIELDS + 1];
+        char *t;
+        int n, frame, view;
+
+        lineno++;
+        if ((size_t)len != strlen(line)) {
+            set_err(err, errlen, "%s:%d: NUL byte in the line", name, lineno);
+            goto out;
+        }
+        t = trim(line);
+        if (*t == '\0')
+            continue;
+        /* Only the first MAX_FIELDS columns matter (frame and in_view come
+         * first); the origin-destination table may run past them. */
+        n = split(t, ",", false, field);
+        if (n > MAX_FIELDS)
+            n = MAX_FIELDS;
+        if (ncols == 0) {
+            for (int i = 0; i < n; i++) {
+                char *h = trim(field[i]);
+
+                if (strcmp(h, "frame") == 0 && col_frame < 0)
+                    col_frame = i;
+                else if (strcmp(h, "in_view") == 0 && col_view < 0)
+                    col_view = i;
+            }
+            if (col_frame < 0 || col_view < 0) {
+                set_err(err, errlen, "%s:%d: not a templatetrack stats "
+                        "header (needs frame and in_view columns, e.g. "
+                        "frame,pts,in_view,total,...)", name, lineno);
+                goto out;
+            }
+            ncols = n;
+            continue;
+        }
+        if (n <= col_frame || n <= col_view) {
+            set_err(err, errlen, "%s:%d: expected at least %d fields, found "
+                    "%d", name, lineno, (col_frame > col_view ? col_frame :
+                                         col_view) + 1, n);
+            goto out;
+        }
+        if (!parse_int(field[col_frame], 1, INT32_MAX - 1, &frame)) {
+            set_err(err, errlen, "%s:%d: frame must be an integer >= 1, not "
+                    "'%s'", name, lineno, trim(field[col_frame]));
+            goto out;
+        }
+        if (!parse_int(field[col_view], 0, INT32_MAX, &view)) {
+            set_err(err, errlen, "%s:%d: in_view must be an integer >= 0, "
+                    "not '%s'", name, lineno, trim(field[col_view]));
+            goto out;
+        }
+        if (frame <= out->last_frame && out->in_view[frame] >= 0) {
+            set_err(err, errlen, "%s:%d: frame %d appears twice", name,
+                    lineno, frame);
+            goto out;
+        }
+        if (!counts_set(out, frame, view)) {
+            set_err(err, errlen, "%s: out of memory", name);
+            goto out;
+        }
+    }
+    if (ferror(f)) {
+        set_err(err, errlen, "%s: read error: %s", name, strerror(errno));
+        goto out;
+    }
+    if (ncols == 0) {
+        set_err(err, errlen, "%s: empty (no header)", name);
+        goto out;
+    }
+    rc = 0;
+out:
+    free(line);
+    if (rc < 0)
+        eval_counts_free(out);
+    return rc;
+}
+
+int
+eval_counts_from_seq(const eval_seq *s, int frames, eval_counts *out)
+{
+    if (s == NULL || out == NULL || frames < 0)
+        return -1;
+    memset(out, 0, sizeof(*out));
+    out->in_view = malloc(((size_t)frames + 1) * sizeof(*out->in_view));
+    if (out->in_view == NULL)
+        return -1;
+    out->in_view[0] = -1;
+    for (int f = 1; f <= frames; f++) {
+        const eval_box *b;
+
+        out->in_view[f] = (int)eval_seq_frame(s, f, &b);
+    }
+    out->last_frame = frames;
+    return 0;
+}
+
+static int
+count_visible(const eval_seq *s, int f, double min_visible)
+{
+    const eval_box *b;
+    size_t n = eval_seq_frame(s, f, &b);
+    int c = 0;
+
+    for (size_t i = 0; i < n; i++)
+        c += b[i].visible >= min_visible;
+    return c;
+}
+
+int
+eval_count_accuracy(const eval_seq *truth, const eval_counts *est,
+                    int frames, double min_visible, eval_count_result *out)
+{
+    double sum = 0, sum_a = 0, sum_e = 0;
+
+    if (truth == NULL || est == NULL || out == NULL || frames < 0)
+        return -1;
+    memset(out, 0, sizeof(*out));
+    for (int f = 1; f <= frames; f++) {
+        int a = count_visible(truth, f, min_visible);
+        int e = f <= est->last_frame ? est->in_view[f] : -1;
+
+        if (e < 0) {
+            out->missing++;
+            e = 0;
+        }
+        sum_a += a;
+        sum_e += e;
+        if (a == 0) {
+            out->zero_frames++;
+            out->zero_frames_nonzero_estimate += e > 0;
+            continue;
+        }
+        sum += 1.0 - fabs((double)e - a) / a;
+        out->frames++;
+    }
+    out->accuracy = out->frames > 0 ? sum / out->frames : DNAN;
+    out->mean_actual = frames > 0 ? sum_a / frames : DNAN;
+    out->mean_estimated = frames > 0 ? sum_e / frames : DNAN;
+    return 0;
+}
+
+void
+eval_params_init(eval_params *p)
+{
+    p->threshold = 20;
+    p->min_visible = 0;
+    p->precision_px = 20;
+}
+
+int
+eval_hungarian(const double *cost, int rows, int cols, int *row_to_col,
+               double *total)
+{
+    /* Potentials u (rows), v (columns), p[j] the row on column j, way[j]
+     * the previous column on the alternating path; 1-based, column 0 is
+     * the virtual start.  Works on n <= m: the transpose otherwise. */
+    bool transposed = rows > cols;
+    int n = transposed ? cols : rows, m = transposed ? rows : cols;
+    double *u = NULL, *v = NULL, *minv = NULL;
+    int *p = NULL, *way = NULL;
+    bool *used = NULL;
+    int rc = -1;
+
+    if (cost == NULL || row_to_col == NULL || rows < 0 || cols < 0)
+        return -1;
+    for (long k = 0; k < (long)rows * cols; k++)
+        if (!isfinite(cost[k]))
+            return -1;
+    for (int r = 0; r < rows; r++)
+        row_to_col[r] = -1;
+    if (total != NULL)
+        *total = 0;
+    if (n == 0)
+        return 0;
+    u = calloc((size_t)n + 1, sizeof(*u));
+    v = calloc((size_t)m + 1, sizeof(*v));
+    minv = malloc(((size_t)m + 1) * sizeof(*minv));
+    p = calloc((size_t)m + 1, sizeof(*p));
+    way = calloc((size_t)m + 1, sizeof(*way));
+    used = malloc(((size_t)m + 1) * sizeof(*used));
+    if (!u || !v || !minv || !p || !way || !used)
+        goto out;
+
+#define COST(i, j) (transposed ? cost[(size_t)((j) - 1) * cols + (i) - 1] \
+                               : cost[(size_t)((i) - 1) * cols + (j) - 1])
+    for (int i = 1; i <= n; i++) {
+        int j0 = 0;
+
+        p[0] = i;
+        for (int j = 0; j <= m; j++) {
+            minv[j] = DBL_MAX;
+            used[j] = false;
+        }
+        /* Grow the alternating tree from row i until it reaches a free
+         * column, keeping the reduced costs non-negative. */
+        do {
+            int i0 = p[j0], j1 = 0;
+            double delta = DBL_MAX;
+
+            used[j0] = true;
+            for (int j = 1; j <= m; j++) {
+                double cur;
+
+                if (used[j])
+                    continue;
+                cur = COST(i0, j) - u[i0] - v[j];
+                if (cur < minv[j]) {
+                    minv[j] = cur;
+                    way[j] = j0;
+                }
+                if (minv[j] < delta) {
+                    delta = minv[j];
+                    j1 = j;
+                }
+            }
+            for (int j = 0; j <= m; j++) {
+                if (used[j]) {
+                    u[p[j]] += delta;
+                    v[j] -= delta;
+                } else {
+                    minv[j] -= delta;
+                }
+            }
+            j0 = j1;
+        } while (p[j0] != 0);
+        /* Flip the path. */
+        do {
+            int j1 = way[j0];
+
+            p[j0] = p[j1];
+            j0 = j1;
+        } while (j0 != 0);
+    }
+    for (int j = 1; j <= m; j++) {
+        if (p[j] == 0)
+            continue;
+        if (transposed)
+            row_to_col[j - 1] = p[j] - 1;
+        else
+            row_to_col[p[j] - 1] = j - 1;
+        if (total != NULL)
+            *total += COST(p[j], j);
+    }
+#undef COST
+    rc = 0;
+out:
+    free(u);
+    free(v);
+    free(minv);
+    free(p);
+    free(way);
+    free(used);
+    return rc;
+}
+
+static int
+int_cmp(const void *pa, const void *pb)
+{
+    int a = *(const int *)pa, b = *(const int *)pb;
+
+    return (a > b) - (a < b);
+}
+
+/* The sorted distinct ids of s, or NULL if out of memory. */
+static int *
+distinct_ids(const eval_seq *s, int *count)
+{
+    int *ids = malloc((s->n ? s->n : 1) * sizeof(*ids));
+    int n = 0;
+
+    if (ids == NULL)
+        return NULL;
+    for (size_t i = 0; i < s->n; i++)
+        ids[i] = s->box[i].id;
+    if (s->n > 0)
+        qsort(ids, s->n, sizeof(*ids), int_cmp);
+    for (size_t i = 0; i < s->n; i++)
+        if (n == 0 || ids[n - 1] != ids[i])
+            ids[n++] = ids[i];
+    *count = n;
+    return ids;
+}
+
+static int
+id_index(const int *ids, int n, int id)
+{
+    const int *e = bsearch(&id, ids, (size_t)n, sizeof(*ids), int_cmp);
+
+    return e ? (int)(e - ids) : -1;
+}
+
+/* The box with this id among n boxes sorted by id, or -1. */
+static int
+box_with_id(const eval_box *b, size_t n, int id)
+{
+    size_t lo = 0, hi = n;
+
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+
+        if (b[mid].id < id)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < n && b[lo].id == id ? (int)lo : -1;
+}
+
+static double
+centre_dist(const eval_box *a, const eval_box *b)
+{
+    return hypot(a->cx - b->cx, a->cy - b->cy);
+}
+
+/* Matches truth boxes trow[0..nr) to track boxes hcol[0..nc) of one frame
+ * by maximum cardinality within the threshold, then least total distance:
+ * a pair out of reach costs more than any nr valid pairs together, so the
+ * minimum-cost assignment uses as few of them as it can.  pair[r] gets the
+ * index into hcol, or -1.  cost and rc are scratch (nr * nc, nr). */
+static int
+match_within(const eval_box *tb, const int *trow, int nr, const eval_box *hb,
+             const int *hcol, int nc, double thr, double *cost, int *rc,
+             int *pair)
+{
+    int small = nr < nc ? nr : nc;
+    double big = thr * (small + 1) + 1;
+
+    for (int r = 0; r < nr; r++) {
+        pair[r] = -1;
+        for (int c = 0; c < nc; c++) {
+            double d = centre_dist(&tb[trow[r]], &hb[hcol[c]]);
+
+            cost[(size_t)r * nc + c] = d <= thr ? d : big;
+        }
+    }
+    if (small == 0)
+        return 0;
+    if (eval_hungarian(cost, nr, nc, rc, NULL) < 0)
+        return -1;
+    for (int r = 0; r < nr; r++)
+        if (rc[r] >= 0 && cost[(size_t)r * nc + rc[r]] <= thr)
+            pair[r] = rc[r];
+    return 0;
+}
+
+/* CLEAR-MOT and IDF1; with target_hits (one per distinct track id, in
+ * *hyp_ids_out order), also how often each track matched target_id. */
+static int
+clear_run(const eval_seq *truth, const eval_seq *tracks, int frames,
+          const eval_params *p, eval_mot_result *out, int target_id,
+          long **target_hits, int **hyp_ids_out, int *n_hyp_ids_out)
+{
+    int *tids = NULL, *hids = NULL, *last = NULL, *crow = NULL, *irow = NULL;
+    int *hfree = NULL, *hstate = NULL, *rc = NULL, *pair = NULL;
+    int *idpair = NULL;
+    long *overlap = NULL, *hits = NULL;
+    double *cost = NULL, *idcost = NULL;
+    int ntid = 0, nhid = 0, ret = -1;
+    size_t maxt = 0, maxh = 0;
+    double dist_sum = 0;
+    const double thr = p->threshold;
+
+    memset(out, 0, sizeof(*out));
+    tids = distinct_ids(truth, &ntid);
+    hids = distinct_ids(tracks, &nhid);
+    if (tids == NULL || hids == NULL)
+        goto out;
+    for (int f = 1; f <= frames; f++) {
+        const eval_box *b;
+        size_t n = eval_seq_frame(truth, f, &b);
+
+        maxt = n > maxt ? n : maxt;
+        n = eval_seq_frame(tracks, f, &b);
+        maxh = n > maxh ? n : maxh;
+    }
+    last = malloc(((size_t)ntid + 1) * sizeof(*last));
+    crow = malloc((maxt + 1) * sizeof(*crow));
+    irow = malloc((maxt + 1) * sizeof(*irow));
+    rc = malloc((maxt + maxh + 1) * sizeof(*rc));
+    pair = malloc((maxt + 1) * sizeof(*pair));
+    hfree = malloc((maxh + 1) * sizeof(*hfree));
+    hstate = malloc((maxh + 1) * sizeof(*hstate));
+    cost = malloc((maxt * maxh + 1) * sizeof(*cost));
+    overlap = calloc((size_t)ntid * nhid + 1, sizeof(*overlap));
+    hits = calloc((size_t)nhid + 1, sizeof(*hits));
+    if (!last || !crow || !irow || !rc || !pair || !hfree || !hstate ||
+        !cost || !overlap || !hits)
+        goto out;
+    for (int i = 0; i < ntid; i++)
+        last[i] = -1;
+
+    for (int f = 1; f <= frames; f++) {
+        const eval_box *tb, *hb;
+        int nt = (int)eval_seq_frame(truth, f, &tb);
+        int nh = (int)eval_seq_frame(tracks, f, &hb);
+        int nc = 0, ni = 0, nfree = 0, nrest = 0;
+
+        /* hstate: -2 free, -3 matched to ignored truth, else the truth
+         * box it matched. */
+        for (int k = 0; k < nh; k++)
+            hstate[k] = -2;
+        for (int r = 0; r < nt; r++) {
+            if (tb[r].visible >= p->min_visible)
+                crow[nc++] = r;
+            else
+                irow[ni++] = r;
+        }
+        out->gt += nc;
+        /* Keep last matches still within reach (CLEAR-MOT's M(t-1)). */
+        for (int c = 0; c < nc; c++) {
+            int r = crow[c], ti = id_index(tids, ntid, tb[r].id);
+            int k = last[ti] >= 0 ? box_with_id(hb, (size_t)nh,
+                                                hids[last[ti]]) : -1;
+
+            if (k >= 0 && hstate[k] == -2 &&
+                centre_dist(&tb[r], &hb[k]) <= thr) {
+                hstate[k] = r;
+                dist_sum += centre_dist(&tb[r], &hb[k]);
+                out->matches++;
+                if (tb[r].id == target_id)
+                    hits[last[ti]]++;
+            } else {
+                crow[nrest++] = r;
+            }
+        }
+        for (int k = 0; k < nh; k++)
+            if (hstate[k] == -2)
+                hfree[nfree++] = k;
+        if (match_within(tb, crow, nrest, hb, hfree, nfree, thr, cost, rc,
+                         pair) < 0)
+            goto out;
+        for (int c = 0; c < nrest; c++) {
+            int r = crow[c], ti, hi, k;
+
+            if (pair[c] < 0) {
+                out->misses++;
+                continue;
+            }
+            k = hfree[pair[c]];
+            ti = id_index(tids, ntid, tb[r].id);
+            hi = id_index(hids, nhid, hb[k].id);
+            hstate[k] = r;
+            dist_sum += centre_dist(&tb[r], &hb[k]);
+            out->matches++;
+            if (last[ti] >= 0 && last[ti] != hi)
+                out->switches++;
+            last[ti] = hi;
+            if (tb[r].id == target_id)
+                hits[hi]++;
+        }
+        /* Tracks left over on ignored truth are neither right nor wrong. */
+        nfree = 0;
+        for (int k = 0; k < nh; k++)
+            if (hstate[k] == -2)
+                hfree[nfree++] = k;
+        if (match_within(tb, irow, ni, hb, hfree, nfree, thr, cost, rc,
+                         pair) < 0)
+            goto out;
+        for (int c = 0; c < ni; c++)
+            if (pair[c] >= 0) {
+                hstate[hfree[pair[c]]] = -3;
+                out->ignored++;
+            }
+        for (int k = 0; k < nh; k++) {
+            out->fp += hstate[k] == -2;
+            out->hyp += hstate[k] != -3;
+        }
+        /* Identity overlap: every pair within reach, whatever matched. */
+        for (int r = 0; r < nt; r++) {
+            int ti;
+
+            if (tb[r].visible < p->min_visible)
+                continue;
+            ti = id_index(tids, ntid, tb[r].id);
+            for (int k = 0; k < nh; k++)
+                if (hstate[k] != -3 && centre_dist(&tb[r], &hb[k]) <= thr)
+                    overlap[(size_t)ti * nhid +
+                            id_index(hids, nhid, hb[k].id)]++;
+        }
+    }
+    out->mota = out->gt > 0 ? 1.0 - (double)(out->misses + out->fp +
+                                             out->switches) / out->gt : DNAN;
+    out->motp = out->matches > 0 ? dist_sum / out->matches : DNAN;
+
+    /* IDF1: one-to-one ids maximising IDTP (cost max - overlap). */
+    out->gt_ids = ntid;
+    out->hyp_ids = nhid;
+    if (ntid > 0 && nhid > 0) {
+        long maxov = 0;
+
+        idcost = malloc((size_t)ntid * nhid * sizeof(*idcost));
+        idpair = malloc((size_t)ntid * sizeof(*idpair));
+        if (idcost == NULL || idpair == NULL)
+            goto out;
+        for (size_t k = 0; k < (size_t)ntid * nhid; k++)
+            maxov = overlap[k] > maxov ? overlap[k] : maxov;
+        for (size_t k = 0; k < (size_t)ntid * nhid; k++)
+            idcost[k] = (double)(maxov - overlap[k]);
+        if (eval_hungarian(idcost, ntid, nhid, idpair, NULL) < 0)
+            goto out;
+        for (int t = 0; t < ntid; t++)
+            if (idpair[t] >= 0)
+                out->idtp += overlap[(size_t)t * nhid + idpair[t]];
+    }
+    out->idfp = out->hyp - out->idtp;
+    out->idfn = out->gt - out->idtp;
+    out->idp = out->hyp > 0 ? (double)out->idtp / out->hyp : DNAN;
+    out->idr = out->gt > 0 ? (double)out->idtp / out->gt : DNAN;
+    out->idf1 = out->gt + out->hyp > 0 ?
+        2.0 * out->idtp / (double)(out->gt + out->hyp) : DNAN;
+    if (target_hits != NULL) {
+        *target_hits = hits;
+        hits = NULL;
+        *hyp_ids_out = hids;
+        hids = NULL;
+        *n_hyp_ids_out = nhid;
+    }
+    ret = 0;
+out:
+    free(tids);
+    free(hids);
+    free(last);
+    free(crow);
+    free(irow);
+    free(rc);
+    free(pair);
+    free(hfree);
+    free(hstate);
+    free(cost);
+    free(overlap);
+    free(hits);
+    free(idcost);
+    free(idpair);
+    return ret;
+}
+
+static bool
+params_ok(const eval_params *p)
+{
+    return p != NULL && p->threshold > 0 && isfinite(p->threshold) &&
+        p->min_visible >= 0 && p->min_visible <= 1 && p->precision_px >= 0 &&
+        isfinite(p->precision_px);
+}
+
+int
+eval_clear_mot(const eval_seq *truth, const eval_seq *tracks, int frames,
+               const eval_params *p, eval_mot_result *out)
+{
+    if (truth == NULL || tracks == NULL || frames < 0 || !params_ok(p) ||
+        out == NULL)
+        return -1;
+    return clear_run(truth, tracks, frames, p, out, -1, NULL, NULL, NULL);
+}
+
+double
+eval_iou(const eval_box *a, const eval_box *b)
+{
+    double w = fmin(a->left + a->width, b->left + b->width) -
+        fmax(a->left, b->left);
+    double h = fmin(a->top + a->height, b->top + b->height) -
+        fmax(a->top, b->top);
+    double inter, uni;
+
+    if (a->width <= 0 || a->height <= 0 || b->width <= 0 || b->height <= 0 ||
+        w <= 0 || h <= 0)
+        return 0;
+    inter = w * h;
+    uni = a->width * a->height + b->width * b->height - inter;
+    return inter / uni;
+}
+
+double
+eval_precision(const double *err, int n, double px)
+{
+    int k = 0;
+
+    if (err == NULL || n <= 0)
+        return DNAN;
+    for (int i = 0; i < n; i++)
+        k += err[i] <= px;
+    return (double)k / n;
+}
+
+double
+eval_success_auc(const double *iou, int n)
+{
+    double sum = 0;
+
+    if (iou == NULL || n <= 0)
+        return DNAN;
+    /* Thresholds k / 20 exactly, not accumulated steps of 0.05. */
+    for (int t = 0; t <= 20; t++) {
+        double thr = t / 20.0;
+        int k = 0;
+
+        for (int i = 0; i < n; i++)
+            k += iou[i] > thr;
+        sum += (double)k / n;
+    }
+    return sum / 21;
+}
+
+int
+eval_target(const eval_seq *truth, const eval_seq *tracks, int frames,
+            const eval_params *p, int target_id, int track_id,
+            eval_target_result *out)
+{
+    double *err = NULL, *iou = NULL, sq = 0, iou_sum = 0;
+    int n = 0, ret = -1;
+
+    if (truth == NULL || tracks == NULL || frames < 0 || !params_ok(p) ||
+        out == NULL || target_id < 0)
+        return -1;
+    memset(out, 0, sizeof(*out));
+    out->target_id = target_id;
+    if (track_id < 0) {
+        eval_mot_result mot;
+        long *hits = NULL, best = 0;
+        int *hids = NULL, nhid = 0;
+
+        if (clear_run(truth, tracks, frames, p, &mot, target_id, &hits,
+                      &hids, &nhid) < 0)
+            return -1;
+        for (int k = 0; k < nhid; k++)
+            if (hits[k] > best) {
+                best = hits[k];
+                track_id = hids[k];
+            }
+        free(hits);
+        free(hids);
+    }
+    out->track_id = track_id;
+    err = malloc(((size_t)frames + 1) * sizeof(*err));
+    iou = malloc(((size_t)frames + 1) * sizeof(*iou));
+    if (err == NULL || iou == NULL)
+        goto out;
+    for (int f = 1; f <= frames; f++) {
+        const eval_box *tb, *hb;
+        size_t nt = eval_seq_frame(truth, f, &tb);
+        size_t nh = eval_seq_frame(tracks, f, &hb);
+        int r = box_with_id(tb, nt, target_id);
+        int k = track_id >= 0 ? box_with_id(hb, nh, track_id) : -1;
+
+        if (r < 0 || tb[r].visible < p->min_visible)
+            continue;
+        if (k >= 0) {
+            err[n] = centre_dist(&tb[r], &hb[k]);
+            iou[n] = eval_iou(&tb[r], &hb[k]);
+            sq += err[n] * err[n];
+            iou_sum += iou[n];
+            out->tracked++;
+        } else {
+            err[n] = DINF;
+            iou[n] = 0;
+        }
+        n++;
+    }
+    out->frames = n;
+    out->rms = out->tracked > 0 ? sqrt(sq / out->tracked) : DNAN;
+    out->precision = eval_precision(err, n, p->precision_px);
+    out->auc = eval_success_auc(iou, n);
+    out->mean_iou = n > 0 ? iou_sum / n : DNAN;
+    ret = 0;
+out:
+    free(err);
+    free(iou);
+    return ret;
+}
