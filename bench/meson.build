@@ -23,6 +23,15 @@ evaluate_exe = executable('evaluate', 'evaluate.c',
   link_with : eval_lib,
   dependencies : m_dep)
 
+# The paper's experiments (figure 7's alpha sweep, the camera-motion and
+# occlusion limits) on scene.c's clips, with libtrack: built always, no
+# OpenCV; bench/plot.py draws the PNGs.
+experiments_exe = executable('experiments', 'experiments.c',
+  c_args : ['-DEXP_PLOT_SCRIPT="@0@"'.format(
+    meson.current_source_dir() / 'plot.py')],
+  link_with : [scene_lib, eval_lib],
+  dependencies : [libtrack_dep, m_dep])
+
 if opencv_dep.found() and get_option('bench').allowed()
   bench_common = static_library('bench-common', 'bench-common.c',
     include_directories : lt_inc)
