@@ -108,4 +108,5 @@ endif
 if gst_found and gstcheck_dep.found()
   subdir('gst')
   subdir('pipelines')
+  subdir('reliability')
 endif
