@@ -65,6 +65,9 @@ cmocka_dep = dependency('cmocka', required : get_option('tests'))
 
 subdir('bench')
 subdir('examples')
+if get_option('fuzz').enabled()
+  subdir('fuzz')
+endif
 if cmocka_dep.found()
   subdir('tests')
 endif

@@ -4,8 +4,9 @@
 #   build  compiler, Meson, ninja, pkg-config, libusb (the Maestro's USB)
 #   test   cmocka, OpenCV (the tests' oracle), a C++ compiler, umockdev
 #          (an emulated Maestro for the USB servo test), Xvfb and xdotool
-#          (the click test, in a real X display)
-#   bench  OpenCV (the benchmarks' peer)
+#          (the click test, in a real X display), valgrind (the
+#          reliability tests' memcheck run)
+#   bench  OpenCV (the benchmarks' peer), matplotlib for bench/plot.py
 #   gst    GStreamer 1.22 development files, base and good plugins, the
 #          gst-launch-1.0 / gst-inspect-1.0 tools (the plugin and its tests);
 #          for pipelines/: x264enc (ugly) and avdec_h264 (libav) for H.264,
@@ -13,16 +14,19 @@
 #          video's length, for the main job's progress), and GStreamer from
 #          /usr/bin/python3 (python3-gi, python3-gst-1.0) for
 #          examples/track-app.py
+#   fuzz   clang, its libFuzzer and sanitizer runtimes, llvm-symbolizer
+#          (.ci/fuzz)
 set -eu
 
 pkgs=""
 for group in "$@"; do
   case "$group" in
     build) pkgs="$pkgs gcc meson ninja-build pkg-config libusb-1.0-0-dev" ;;
-    test) pkgs="$pkgs g++ libcmocka-dev libopencv-dev libusb-1.0-0-dev libumockdev-dev umockdev xvfb xdotool" ;;
-    bench) pkgs="$pkgs g++ libopencv-dev" ;;
+    test) pkgs="$pkgs g++ libcmocka-dev libopencv-dev libusb-1.0-0-dev libumockdev-dev umockdev xvfb xdotool valgrind" ;;
+    bench) pkgs="$pkgs g++ libopencv-dev python3-matplotlib" ;;
     gst) pkgs="$pkgs libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-tools"
       pkgs="$pkgs gstreamer1.0-plugins-ugly gstreamer1.0-libav gstreamer1.0-x gstreamer1.0-plugins-base-apps python3-gi python3-gst-1.0" ;;
+    fuzz) pkgs="$pkgs clang libclang-rt-14-dev llvm-14" ;;
     *) echo "deps.sh: unknown group '$group'" >&2; exit 2 ;;
   esac
 done

@@ -3,9 +3,10 @@
 # builds with -Werror, and runs every test
 #   1. with the fastest SIMD kernels this CPU has,
 #   2. again with the C reference kernels forced (LIBTRACK_SIMD=c),
-#   3. in an AddressSanitizer + UndefinedBehaviorSanitizer build,
-#   4. after a check that it installs and works as a Meson subproject,
-#   5. cross-built for aarch64 (NEON) and run under qemu-user.
+#   3. a check that it installs and works as a Meson subproject,
+#   4. in an AddressSanitizer + UndefinedBehaviorSanitizer build,
+#   5. cross-built for aarch64 (NEON) and run under qemu-user,
+#   6. libFuzzer targets (fuzz/, clang), FUZZ_SECONDS each (default 60).
 # Usage: scripts/test.sh      (build directories go under ./build-ci/)
 set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
@@ -41,3 +42,6 @@ UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 
 echo "== aarch64 cross build under qemu-user"
 .ci/cross-aarch64 "$out/aarch64"
+
+echo "== libFuzzer targets, ${FUZZ_SECONDS:-60} s each"
+.ci/fuzz "$out/fuzz"
