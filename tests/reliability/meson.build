@@ -28,13 +28,13 @@ reliability_tests = {
     [files('valgrind-pipeline.sh'), meson.current_build_dir() / 'valgrind'],
     false],
   'stress-states' : ['stress', 600,
-    executable('test-stress', 'stress.c', dependencies : [gst_dep]),
+    executable('test-stress', 'stress.c', 'procstat.c', dependencies : [gst_dep]),
     [meson.current_build_dir()], true],
 }
 if gstapp_dep.found()
   reliability_tests += {
     'soak' : ['soak', 900,
-      executable('test-soak', 'soak.c', dependencies : [gst_dep, gstapp_dep]),
+      executable('test-soak', 'soak.c', 'procstat.c', dependencies : [gst_dep, gstapp_dep]),
       [meson.current_build_dir() / 'soak-tracks.txt'], false],
   }
 endif

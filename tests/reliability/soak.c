@@ -28,7 +28,6 @@
  *   (a minute here with the SIMD kernels; about 5.5 with LIBTRACK_SIMD=c,
  *   within the test's 900 s timeout).
  * Prints one "soak: ... PASS" or "soak: ... FAIL" line at the end. */
-#include <dirent.h>
 #include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -37,6 +36,8 @@
 
 #include <gst/app/gstappsrc.h>
 #include <gst/gst.h>
+
+#include "procstat.h"
 
 #define WIDTH 640
 #define HEIGHT 480
@@ -71,38 +72,6 @@ static const struct lane lanes[N_LANES] = {
     {290, 5, 113, 29, {240, 200, 20}},
     {400, -2, 131, 41, {30, 210, 60}},
 };
-
-static long
-rss_kb(void)
-{
-    FILE *f = fopen("/proc/self/status", "r");
-    char line[256];
-    long kb = -1;
-
-    if (!f)
-        return -1;
-    while (fgets(line, sizeof line, f))
-        if (sscanf(line, "VmRSS: %ld kB", &kb) == 1)
-            break;
-    fclose(f);
-    return kb;
-}
-
-static int
-fd_count(void)
-{
-    DIR *d = opendir("/proc/self/fd");
-    struct dirent *e;
-    int n = 0;
-
-    if (!d)
-        return -1;
-    while ((e = readdir(d)))
-        if (e->d_name[0] != '.')
-            n++;
-    closedir(d);
-    return n - 1; /* the directory's own descriptor */
-}
 
 static void
 fill_rect(uint8_t *p, int x0, int y0, int w, int h, const uint8_t rgb[3])
