@@ -41,3 +41,16 @@ if opencv_dep.found() and get_option('bench').allowed()
       dependencies : [libtrack_internal_dep, opencv_dep])
   endforeach
 endif
+
+# The whole pipeline's frames per second and peak memory on one core
+# (bench/bench-pipeline.c): C with GStreamer, built when it is found.
+bench_gstapp_dep = dependency('gstreamer-app-1.0', version : '>= 1.22',
+  required : false)
+if gst_found and bench_gstapp_dep.found() and get_option('bench').allowed()
+  executable('bench-pipeline', 'bench-pipeline.c', 'bench-common.c',
+    c_args : ['-DBENCH_PLUGIN_DIR="@0@"'.format(gst_plugin_build_dir),
+      '-DBENCH_REGISTRY="@0@"'.format(
+        meson.current_build_dir() / 'registry-bench-pipeline.bin')],
+    link_with : scene_lib,
+    dependencies : [gst_dep, bench_gstapp_dep, gstvideo_dep, m_dep])
+endif
