@@ -19,7 +19,8 @@
  * The targets are the "track" #GstVideoRegionOfInterestMeta of each buffer,
  * as an upstream templatetrack attaches them: the id and the tracked centre
  * (x, y) from its "libtrack/track" parameter structure, or, for a "track"
- * meta without one, the meta's id and the centre of its box.  Only the
+ * meta without one, the meta's id and the centre of its box; a track with
+ * a negative id is ignored.  Only the
  * metadata and the frame size of the caps are read, never the pixels, so
  * any raw video format will do.  The track followed is:
  *
@@ -549,6 +550,10 @@ choose_track (GstBuffer * buffer, gint want, gint * id, gdouble * x,
       cx = roi->x + ((gdouble) roi->w - 1) / 2.0;
       cy = roi->y + ((gdouble) roi->h - 1) / 2.0;
     }
+    /* Ids are >= 0 (templatetrack counts them from 1); a negative one is
+     * no track of a tracker, and -1 means "none" in the log. */
+    if (tid < 0)
+      continue;
     if (!found || tid < *id || (want >= 0 && tid == want)) {
       *id = tid;
       *x = cx;

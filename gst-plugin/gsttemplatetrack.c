@@ -479,12 +479,15 @@ gst_template_track_src_event (GstBaseTransform * trans, GstEvent * event)
   gint button;
   gdouble fx, fy;
 
+  /* Sink coordinates are continuous: pixel i spans [i, i + 1).  A point
+   * that is NaN or beyond gint is in no frame, and converting it would be
+   * undefined: ignored. */
   if (GST_EVENT_TYPE (event) == GST_EVENT_NAVIGATION &&
       gst_navigation_event_get_type (event) ==
       GST_NAVIGATION_EVENT_MOUSE_BUTTON_PRESS &&
       gst_navigation_event_parse_mouse_button_event (event, &button, &fx,
-          &fy)) {
-    /* Sink coordinates are continuous: pixel i spans [i, i + 1). */
+          &fy) && floor (fx) >= G_MININT && floor (fx) <= G_MAXINT &&
+      floor (fy) >= G_MININT && floor (fy) <= G_MAXINT) {
     gint x = (gint) floor (fx), y = (gint) floor (fy);
 
     GST_OBJECT_LOCK (self);

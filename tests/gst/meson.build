@@ -14,7 +14,7 @@ if usb_dep.found() and umockdev_dep.found() and umockdev_wrapper.found()
   gst_test_usb = { 'pantiltsink' : files('../maestro-emu.c') }
 endif
 
-foreach name : ['vehicleextract', 'templatetrack', 'pantiltsink']
+foreach name : ['vehicleextract', 'templatetrack', 'pantiltsink', 'badinput']
   usb = name in gst_test_usb
   env = environment()
   env.set('GST_PLUGIN_PATH', gst_plugin_build_dir)
