@@ -208,13 +208,14 @@ lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y)
     if (ret < 0)
         return ret;
     n = tr->cfg.template_size;
-    tx = x - n / 2;
-    ty = y - n / 2;
-    if (x < 0 || y < 0 || tx < 0 || ty < 0 || tx > frame->width - n ||
-        ty > frame->height - n)
+    /* Checked before the subtraction, which x = INT_MIN would overflow. */
+    if (x < n / 2 || y < n / 2 || x - n / 2 > frame->width - n ||
+        y - n / 2 > frame->height - n)
         return lt_fail(LT_ERROR_RANGE, "lt_tracker_add: a %dx%d template "
                        "centred on (%d,%d) does not fit in the %dx%d frame",
                        n, n, x, y, frame->width, frame->height);
+    tx = x - n / 2;
+    ty = y - n / 2;
     if (tr->count >= tr->cfg.capacity)
         return lt_fail(LT_ERROR_FULL, "lt_tracker_add: all %d target slots "
                        "are in use", tr->cfg.capacity);

@@ -1,6 +1,7 @@
 /* Tests of the multi-target tracker: configuration, adding and removing
  * targets, following textured patches along known paths, abandoning those
  * that leave the view, and ids that are never reused. */
+#include <limits.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -130,6 +131,11 @@ test_add_remove(void **state)
     /* Template 16: its centre must be 8..W-8 (top-left 0..W-16). */
     assert_int_equal(lt_tracker_add(tr, &s->img, 7, 100), LT_ERROR_RANGE);
     assert_int_equal(lt_tracker_add(tr, &s->img, 100, H - 7), LT_ERROR_RANGE);
+    /* Extremes that would overflow x - n / 2 (found by fuzz-sad). */
+    assert_int_equal(lt_tracker_add(tr, &s->img, INT_MIN, 100), LT_ERROR_RANGE);
+    assert_int_equal(lt_tracker_add(tr, &s->img, 100, INT_MIN), LT_ERROR_RANGE);
+    assert_int_equal(lt_tracker_add(tr, &s->img, INT_MAX, INT_MAX),
+                     LT_ERROR_RANGE);
     assert_int_equal(lt_tracker_add(tr, &s->img, 8, 8), 1);
     assert_int_equal(lt_tracker_add(tr, &s->img, W - 8, H - 8), 2);
     assert_int_equal(lt_tracker_add(tr, &s->img, 100, 100), 3);
