@@ -1,4 +1,5 @@
 /* Helpers shared by the element tests (gst-test.h). */
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -341,4 +342,42 @@ gt_negotiate (GstElement * element, const gchar * caps_str, gchar ** error)
   gst_object_unref (src);
   gst_object_unref (bus);
   return ret;
+}
+
+GstHarness *
+gt_harness_new (const gchar * factory, GstVideoFormat format, gint width,
+    gint height, const gchar * first_prop, ...)
+{
+  GstElement *e = gst_element_factory_make (factory, NULL);
+  GstHarness *harness;
+  gchar *caps;
+  va_list ap;
+
+  if (!e) {
+    fprintf (stderr, "no element \"%s\": is the plugin on the path?\n",
+        factory);
+    abort ();
+  }
+  va_start (ap, first_prop);
+  if (first_prop)
+    g_object_set_valist (G_OBJECT (e), first_prop, ap);
+  va_end (ap);
+  harness = gst_harness_new_with_element (e, "sink", "src");
+  gst_object_unref (e);
+  caps = gt_caps (format, width, height);
+  gst_harness_set_src_caps_str (harness, caps);
+  g_free (caps);
+  return harness;
+}
+
+GstBuffer *
+gt_run (GstHarness * h, GstBuffer * buf)
+{
+  GstFlowReturn ret = gst_harness_push (h, buf);
+
+  if (ret != GST_FLOW_OK) {
+    fprintf (stderr, "gt_run: push returned %s\n", gst_flow_get_name (ret));
+    abort ();
+  }
+  return gst_harness_pull (h);
 }

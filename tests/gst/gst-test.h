@@ -43,6 +43,14 @@ guint8 gt_get (const GstVideoFrame * frame, guint comp, gint x, gint y);
 /* "video/x-raw,format=F,width=W,height=H,framerate=25/1" */
 gchar *gt_caps (GstVideoFormat format, gint width, gint height);
 
+/* A harness around a new element of factory (aborting if there is none),
+ * with the NULL-terminated properties set and src caps of gt_caps(). */
+GstHarness *gt_harness_new (const gchar * factory, GstVideoFormat format,
+    gint width, gint height, const gchar * first_prop, ...);
+
+/* Pushes buf (which must flow) and returns the output buffer. */
+GstBuffer *gt_run (GstHarness * h, GstBuffer * buf);
+
 /* A bus set on element (which keeps a reference); unref when done. */
 GstBus *gt_bus (GstElement * element);
 /* The next element message called name already on the bus, or NULL. */

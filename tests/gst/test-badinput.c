@@ -79,35 +79,6 @@ textured_frame (GstVideoFormat fmt, gint w, gint h, gint pad)
   return buf;
 }
 
-static GstHarness *
-harness_new (const gchar * factory, GstVideoFormat fmt, gint w, gint h,
-    const gchar * first_prop, ...)
-{
-  GstElement *e = gst_element_factory_make (factory, NULL);
-  GstHarness *harness;
-  gchar *caps;
-  va_list ap;
-
-  assert_non_null (e);
-  va_start (ap, first_prop);
-  if (first_prop)
-    g_object_set_valist (G_OBJECT (e), first_prop, ap);
-  va_end (ap);
-  harness = gst_harness_new_with_element (e, "sink", "src");
-  gst_object_unref (e);
-  caps = gt_caps (fmt, w, h);
-  gst_harness_set_src_caps_str (harness, caps);
-  g_free (caps);
-  return harness;
-}
-
-static GstBuffer *
-run (GstHarness * h, GstBuffer * buf)
-{
-  assert_int_equal (gst_harness_push (h, buf), GST_FLOW_OK);
-  return gst_harness_pull (h);
-}
-
 static void
 assert_contains (const gchar * text, const gchar * want)
 {
@@ -166,7 +137,7 @@ test_extract_sizes (void **state)
     gint w = cases[c].w, h = cases[c].h;
     /* The paper's bounds, W/10 .. W/3, leave nothing below 3 x 3: bounds
      * in pixels, the whole frame as the largest. */
-    GstHarness *hs = harness_new ("vehicleextract", cases[c].fmt, w, h,
+    GstHarness *hs = gt_harness_new ("vehicleextract", cases[c].fmt, w, h,
         "min-width", 1, "min-height", 1, "max-width", w, "max-height", h,
         "morph-count", cases[c].morph, NULL);
     GstBuffer *out;
@@ -177,7 +148,7 @@ test_extract_sizes (void **state)
       /* Detection, then a frame without one: nothing is left over. */
       gboolean with = k != 1;
 
-      out = run (hs, grey_frame (cases[c].fmt, w, h, cases[c].pad,
+      out = gt_run (hs, grey_frame (cases[c].fmt, w, h, cases[c].pad,
               cases[c].bx, cases[c].by, with ? cases[c].bw : 0,
               cases[c].bh));
       assert_int_equal (gt_roi_count (out, "vehicle"), with ? 1 : 0);
@@ -245,14 +216,14 @@ static void
 test_extract_8k (void **state)
 {
   const gint w = 7680, h = 4320;
-  GstHarness *hs = harness_new ("vehicleextract", GST_VIDEO_FORMAT_RGB, w, h,
+  GstHarness *hs = gt_harness_new ("vehicleextract", GST_VIDEO_FORMAT_RGB, w, h,
       "min-width", 8, "min-height", 8, "max-width", 200, "max-height", 200,
       NULL);
   GstBuffer *out;
   GstVideoRegionOfInterestMeta *roi;
 
   (void) state;
-  out = run (hs, grey_frame (GST_VIDEO_FORMAT_RGB, w, h, 0, 7600, 4250, 80,
+  out = gt_run (hs, grey_frame (GST_VIDEO_FORMAT_RGB, w, h, 0, 7600, 4250, 80,
           70));
   assert_int_equal (gt_roi_count (out, "vehicle"), 1);
   roi = gt_roi (out, "vehicle", 0);
@@ -298,13 +269,13 @@ test_track_sizes (void **state)
     for (c = 0; c < G_N_ELEMENTS (cases); c++) {
       gint w = cases[c].w, h = cases[c].h, id, x, y, k;
       gchar *targets = g_strdup_printf ("%d,%d", cases[c].x, cases[c].y);
-      GstHarness *hs = harness_new ("templatetrack", fmts[f], w, h,
+      GstHarness *hs = gt_harness_new ("templatetrack", fmts[f], w, h,
           "targets", targets, "template-size", cases[c].n, "search-size",
           cases[c].search, NULL);
       GstBus *bus = gt_bus (hs->element);
       GstBuffer *out;
 
-      out = run (hs, textured_frame (fmts[f], w, h, cases[c].pad));
+      out = gt_run (hs, textured_frame (fmts[f], w, h, cases[c].pad));
       assert_int_equal (gt_roi_count (out, "track"), 1);
       track_at (out, 0, &id, &x, &y);
       assert_int_equal (id, 1);
@@ -312,7 +283,7 @@ test_track_sizes (void **state)
       assert_int_equal (y, cases[c].y);
       gst_buffer_unref (out);
       for (k = 0; k < 2; k++) {
-        out = run (hs, textured_frame (fmts[f], w, h, cases[c].pad));
+        out = gt_run (hs, textured_frame (fmts[f], w, h, cases[c].pad));
         assert_int_equal (gt_roi_count (out, "track"), cases[c].kept);
         if (cases[c].kept) {
           track_at (out, 0, &id, &x, &y);
@@ -352,10 +323,10 @@ test_track_no_fit (void **state)
   gst_object_unref (e);
 
   text = NULL;
-  hs = harness_new ("templatetrack", GST_VIDEO_FORMAT_NV12, 37, 23,
+  hs = gt_harness_new ("templatetrack", GST_VIDEO_FORMAT_NV12, 37, 23,
       "targets", "1,1;18,11;36,22", NULL);
   bus = gt_bus (hs->element);
-  out = run (hs, textured_frame (GST_VIDEO_FORMAT_NV12, 37, 23, 0));
+  out = gt_run (hs, textured_frame (GST_VIDEO_FORMAT_NV12, 37, 23, 0));
   assert_int_equal (gt_roi_count (out, "track"), 1);
   gst_buffer_unref (out);
   assert_int_equal (gt_count_messages (bus, GST_MESSAGE_WARNING, &text), 2);
@@ -377,16 +348,16 @@ test_track_8k (void **state)
   (void) state;
   for (f = 0; f < G_N_ELEMENTS (fmts); f++) {
     /* The default search, w / 10, is slow here: a small window. */
-    GstHarness *hs = harness_new ("templatetrack", fmts[f], w, h,
+    GstHarness *hs = gt_harness_new ("templatetrack", fmts[f], w, h,
         "targets", "7000,4000;100,100", "template-size", 16, "search-size",
         8, NULL);
     GstBuffer *in = textured_frame (fmts[f], w, h, 0), *out;
     gint id, x, y;
 
-    out = run (hs, gst_buffer_ref (in));
+    out = gt_run (hs, gst_buffer_ref (in));
     assert_int_equal (gt_roi_count (out, "track"), 2);
     gst_buffer_unref (out);
-    out = run (hs, in);
+    out = gt_run (hs, in);
     assert_int_equal (gt_roi_count (out, "track"), 2);
     track_at (out, 0, &id, &x, &y);
     assert_int_equal (id, 1);
@@ -447,7 +418,7 @@ add_bad_vehicles (GstBuffer * buf)
 static void
 test_auto_bad_boxes (void **state)
 {
-  GstHarness *hs = harness_new ("templatetrack", GST_VIDEO_FORMAT_GRAY8, 96,
+  GstHarness *hs = gt_harness_new ("templatetrack", GST_VIDEO_FORMAT_GRAY8, 96,
       64, "mode", 1, NULL);
   GstBus *bus = gt_bus (hs->element);
   GstBuffer *in, *out;
@@ -457,7 +428,7 @@ test_auto_bad_boxes (void **state)
   for (k = 0; k < 3; k++) {
     in = textured_frame (GST_VIDEO_FORMAT_GRAY8, 96, 64, 0);
     add_bad_vehicles (in);
-    out = run (hs, in);
+    out = gt_run (hs, in);
     assert_int_equal (gt_roi_count (out, "track"), 0);
     /* Upstream metas are kept. */
     assert_int_equal (gt_roi_count (out, "vehicle"), 10);
@@ -486,7 +457,7 @@ test_auto_bad_params (void **state)
 
   (void) state;
   for (c = 0; c < G_N_ELEMENTS (params) + 1; c++) {
-    GstHarness *hs = harness_new ("templatetrack", GST_VIDEO_FORMAT_GRAY8, 96,
+    GstHarness *hs = gt_harness_new ("templatetrack", GST_VIDEO_FORMAT_GRAY8, 96,
         64, "mode", 1, NULL);
     GstBuffer *in = textured_frame (GST_VIDEO_FORMAT_GRAY8, 96, 64, 0), *out;
     GstVideoRegionOfInterestMeta *m;
@@ -501,7 +472,7 @@ test_auto_bad_params (void **state)
       gst_video_region_of_interest_meta_add_param (m,
           gst_structure_new ("libtrack/vehicle", "cx", G_TYPE_DOUBLE, (gdouble) NAN,
               "cy", G_TYPE_DOUBLE, (gdouble) NAN, NULL));
-    out = run (hs, in);
+    out = gt_run (hs, in);
     assert_int_equal (gt_roi_count (out, "track"), 1);
     track_at (out, 0, &id, &x, &y);
     assert_int_equal (id, 1);
@@ -518,7 +489,7 @@ static void
 test_auto_thousands (void **state)
 {
   const gint max_targets = 7;
-  GstHarness *hs = harness_new ("templatetrack", GST_VIDEO_FORMAT_GRAY8, 320,
+  GstHarness *hs = gt_harness_new ("templatetrack", GST_VIDEO_FORMAT_GRAY8, 320,
       240, "mode", 1, "max-targets", max_targets, NULL);
   guint32 seed = 12345;
   gint k, i, j;
@@ -543,7 +514,7 @@ test_auto_thousands (void **state)
       else
         add_vehicle (in, x, y, w, hh, x + (w - 1) / 2.0, y + (hh - 1) / 2.0);
     }
-    out = run (hs, in);
+    out = gt_run (hs, in);
     n = (gint) gt_roi_count (out, "track");
     /* Plenty fit: the slots fill on the first frame and stay full. */
     assert_int_equal (n, max_targets);
@@ -691,7 +662,7 @@ test_clicks_outside (void **state)
     {-(gdouble) INFINITY, -(gdouble) INFINITY}, {2147483648.0, 10.0},
     {-2147483649.0, 10.0},
   };
-  GstHarness *hs = harness_new ("templatetrack", GST_VIDEO_FORMAT_GRAY8, 96,
+  GstHarness *hs = gt_harness_new ("templatetrack", GST_VIDEO_FORMAT_GRAY8, 96,
       64, NULL);
   GstBus *bus = gt_bus (hs->element);
   GstBuffer *out;
@@ -699,23 +670,23 @@ test_clicks_outside (void **state)
   guint i;
 
   (void) state;
-  out = run (hs, textured_frame (GST_VIDEO_FORMAT_GRAY8, 96, 64, 0));
+  out = gt_run (hs, textured_frame (GST_VIDEO_FORMAT_GRAY8, 96, 64, 0));
   gst_buffer_unref (out);
   for (i = 0; i < G_N_ELEMENTS (outside); i++)
     click (hs, 1, outside[i][0], outside[i][1]);
-  out = run (hs, textured_frame (GST_VIDEO_FORMAT_GRAY8, 96, 64, 0));
+  out = gt_run (hs, textured_frame (GST_VIDEO_FORMAT_GRAY8, 96, 64, 0));
   assert_int_equal (gt_roi_count (out, "track"), 0);
   gst_buffer_unref (out);
   /* A click inside still works, and its id is the first. */
   click (hs, 1, 48.5, 32.5);
-  out = run (hs, textured_frame (GST_VIDEO_FORMAT_GRAY8, 96, 64, 0));
+  out = gt_run (hs, textured_frame (GST_VIDEO_FORMAT_GRAY8, 96, 64, 0));
   assert_int_equal (gt_roi_count (out, "track"), 1);
   gst_buffer_unref (out);
   for (i = 0; i < G_N_ELEMENTS (nowhere); i++)
     click (hs, 3, nowhere[i][0], nowhere[i][1]);
   for (i = 0; i < G_N_ELEMENTS (outside); i++)
     click (hs, 1, outside[i][0], outside[i][1]);
-  out = run (hs, textured_frame (GST_VIDEO_FORMAT_GRAY8, 96, 64, 0));
+  out = gt_run (hs, textured_frame (GST_VIDEO_FORMAT_GRAY8, 96, 64, 0));
   assert_int_equal (gt_roi_count (out, "track"), 1);
   track_at (out, 0, &id, &x, &y);
   assert_int_equal (id, 1);
@@ -724,7 +695,7 @@ test_clicks_outside (void **state)
   gst_buffer_unref (out);
   /* A right click just outside is a point: the nearest track goes. */
   click (hs, 3, -3.0, 70.0);
-  out = run (hs, textured_frame (GST_VIDEO_FORMAT_GRAY8, 96, 64, 0));
+  out = gt_run (hs, textured_frame (GST_VIDEO_FORMAT_GRAY8, 96, 64, 0));
   assert_int_equal (gt_roi_count (out, "track"), 0);
   gst_buffer_unref (out);
   assert_int_equal (gt_count_messages (bus, GST_MESSAGE_WARNING |
@@ -758,14 +729,14 @@ test_targets_strings (void **state)
 
   (void) state;
   for (c = 0; c < G_N_ELEMENTS (cases); c++) {
-    GstHarness *hs = harness_new ("templatetrack", GST_VIDEO_FORMAT_GRAY8, 96,
+    GstHarness *hs = gt_harness_new ("templatetrack", GST_VIDEO_FORMAT_GRAY8, 96,
         64, "targets", cases[c].targets, NULL);
     GstBus *bus = gt_bus (hs->element);
     GstBuffer *out;
     gint k, w0 = gt_warnings ();
 
     for (k = 0; k < 2; k++) {
-      out = run (hs, textured_frame (GST_VIDEO_FORMAT_GRAY8, 96, 64, 0));
+      out = gt_run (hs, textured_frame (GST_VIDEO_FORMAT_GRAY8, 96, 64, 0));
       assert_int_equal (gt_roi_count (out, "track"), cases[c].tracks);
       if (cases[c].tracks == 2) {
         gint id, x, y;
@@ -869,7 +840,7 @@ test_renegotiate_size (void **state)
 {
   gchar *path = gt_path ("badinput-tracks.txt");
   gchar *stats = gt_path ("badinput-stats.csv");
-  GstHarness *hs = harness_new ("templatetrack", GST_VIDEO_FORMAT_RGB, 160,
+  GstHarness *hs = gt_harness_new ("templatetrack", GST_VIDEO_FORMAT_RGB, 160,
       120, "targets", "80,60;40,30", "tracks-location", path,
       "stats-location", stats, NULL);
   GstBus *bus = gt_bus (hs->element);
@@ -878,18 +849,18 @@ test_renegotiate_size (void **state)
   gint id, x, y;
 
   (void) state;
-  out = run (hs, textured_frame (GST_VIDEO_FORMAT_RGB, 160, 120, 0));
+  out = gt_run (hs, textured_frame (GST_VIDEO_FORMAT_RGB, 160, 120, 0));
   assert_int_equal (gt_roi_count (out, "track"), 2);
   gst_buffer_unref (out);
   /* Smaller: no track refers to the old size. */
   gst_harness_set_src_caps_str (hs, "video/x-raw,format=NV12,width=37,"
       "height=23,framerate=25/1");
-  out = run (hs, textured_frame (GST_VIDEO_FORMAT_NV12, 37, 23, BIG_PAD));
+  out = gt_run (hs, textured_frame (GST_VIDEO_FORMAT_NV12, 37, 23, BIG_PAD));
   assert_int_equal (gt_roi_count (out, "track"), 0);
   gst_buffer_unref (out);
   g_signal_emit_by_name (hs->element, "add-target", 18, 11, &id);
   assert_int_equal (id, 3);
-  out = run (hs, textured_frame (GST_VIDEO_FORMAT_NV12, 37, 23, BIG_PAD));
+  out = gt_run (hs, textured_frame (GST_VIDEO_FORMAT_NV12, 37, 23, BIG_PAD));
   assert_int_equal (gt_roi_count (out, "track"), 1);
   track_at (out, 0, &id, &x, &y);
   assert_int_equal (id, 3);
@@ -900,24 +871,24 @@ test_renegotiate_size (void **state)
    * size is not refused now. */
   gst_harness_set_src_caps_str (hs, "video/x-raw,format=GRAY8,width=320,"
       "height=240,framerate=25/1");
-  out = run (hs, textured_frame (GST_VIDEO_FORMAT_GRAY8, 320, 240, 0));
+  out = gt_run (hs, textured_frame (GST_VIDEO_FORMAT_GRAY8, 320, 240, 0));
   assert_int_equal (gt_roi_count (out, "track"), 0);
   gst_buffer_unref (out);
   g_signal_emit_by_name (hs->element, "add-target", 300, 200, &id);
   assert_int_equal (id, 4);
-  out = run (hs, textured_frame (GST_VIDEO_FORMAT_GRAY8, 320, 240, 0));
+  out = gt_run (hs, textured_frame (GST_VIDEO_FORMAT_GRAY8, 320, 240, 0));
   assert_int_equal (gt_roi_count (out, "track"), 1);
   gst_buffer_unref (out);
   /* Packed RGB again, larger than the first: its grey copy is of the new
    * size, and the track at (300, 200) is reset with the rest. */
   gst_harness_set_src_caps_str (hs, "video/x-raw,format=BGRA,width=641,"
       "height=479,framerate=25/1");
-  out = run (hs, textured_frame (GST_VIDEO_FORMAT_BGRA, 641, 479, BIG_PAD));
+  out = gt_run (hs, textured_frame (GST_VIDEO_FORMAT_BGRA, 641, 479, BIG_PAD));
   assert_int_equal (gt_roi_count (out, "track"), 0);
   gst_buffer_unref (out);
   g_signal_emit_by_name (hs->element, "add-target", 600, 450, &id);
   assert_int_equal (id, 5);
-  out = run (hs, textured_frame (GST_VIDEO_FORMAT_BGRA, 641, 479, BIG_PAD));
+  out = gt_run (hs, textured_frame (GST_VIDEO_FORMAT_BGRA, 641, 479, BIG_PAD));
   assert_int_equal (gt_roi_count (out, "track"), 1);
   track_at (out, 0, &id, &x, &y);
   assert_int_equal (id, 5);

@@ -63,37 +63,6 @@ scene (GstVideoFormat fmt, gint w, gint h, gint pad, gint px, gint py,
   return buf;
 }
 
-/* An element with properties set before it starts (tracks-location and
- * stats-location are read then), in a harness with these caps. */
-static GstHarness *
-harness_new (GstVideoFormat fmt, gint w, gint h, const gchar * first_prop,
-    ...)
-{
-  GstElement *e = gst_element_factory_make ("templatetrack", NULL);
-  GstHarness *harness;
-  gchar *caps;
-  va_list ap;
-
-  va_start (ap, first_prop);
-  if (first_prop)
-    g_object_set_valist (G_OBJECT (e), first_prop, ap);
-  va_end (ap);
-  harness = gst_harness_new_with_element (e, "sink", "src");
-  gst_object_unref (e);
-  caps = gt_caps (fmt, w, h);
-  gst_harness_set_src_caps_str (harness, caps);
-  g_free (caps);
-  return harness;
-}
-
-/* Pushes buf and returns the output buffer. */
-static GstBuffer *
-run (GstHarness * h, GstBuffer * buf)
-{
-  assert_int_equal (gst_harness_push (h, buf), GST_FLOW_OK);
-  return gst_harness_pull (h);
-}
-
 static void
 assert_track (GstBuffer * buf, guint index, gint id, gint x, gint y, gint n,
     gdouble score)
@@ -124,7 +93,7 @@ assert_track (GstBuffer * buf, guint index, gint id, gint x, gint y, gint n,
 static void
 run_expect_tracks (GstHarness * h, GstBuffer * in, guint count)
 {
-  GstBuffer *out = run (h, in);
+  GstBuffer *out = gt_run (h, in);
 
   assert_int_equal (gt_roi_count (out, "track"), count);
   gst_buffer_unref (out);
@@ -267,7 +236,7 @@ test_track_every_format (void **state)
       GstVideoFormat fmt = all_formats[f];
       gint x0 = k->px + k->ps / 2, y0 = k->py + k->ps / 2;
       gchar *targets = g_strdup_printf ("%d,%d", x0, y0);
-      GstHarness *h = harness_new (fmt, k->w, k->h, "targets", targets,
+      GstHarness *h = gt_harness_new ("templatetrack", fmt, k->w, k->h, "targets", targets,
           "template-size", k->n == 16 ? 0 : k->n, NULL);
       gint i;
 
@@ -277,7 +246,7 @@ test_track_every_format (void **state)
         GstBuffer *ref = gst_buffer_copy_deep (in), *out;
         GstMapInfo m1, m2;
 
-        out = run (h, in);
+        out = gt_run (h, in);
         assert_int_equal (gt_roi_count (out, "track"), 1);
         assert_track (out, 0, 1, x0 + i * k->dx, y0 + i * k->dy, k->n, 0.0);
         /* draw=false: the picture is untouched, padding included. */
@@ -302,7 +271,7 @@ static void
 test_click (void **state)
 {
   GstVideoFormat fmt = GST_VIDEO_FORMAT_I420;
-  GstHarness *h = harness_new (fmt, 96, 64, NULL);
+  GstHarness *h = gt_harness_new ("templatetrack", fmt, 96, 64, NULL);
   GstEvent *ev;
   GstBuffer *out;
   gint button;
@@ -327,12 +296,12 @@ test_click (void **state)
   assert_int_equal (button, 1);
   gst_event_unref (ev);
 
-  out = run (h, scene (fmt, 96, 64, 0, 33, 22, 24));
+  out = gt_run (h, scene (fmt, 96, 64, 0, 33, 22, 24));
   assert_int_equal (gt_roi_count (out, "track"), 1);
   assert_track (out, 0, 1, 45, 34, 16, 0.0);
   gst_buffer_unref (out);
   /* It follows the patch that was under it. */
-  out = run (h, scene (fmt, 96, 64, 0, 36, 24, 24));
+  out = gt_run (h, scene (fmt, 96, 64, 0, 36, 24, 24));
   assert_int_equal (gt_roi_count (out, "track"), 1);
   assert_track (out, 0, 1, 48, 36, 16, 0.0);
   gst_buffer_unref (out);
@@ -341,14 +310,14 @@ test_click (void **state)
    * the nearest one goes, the other stays. */
   gst_harness_push_upstream_event (h,
       gst_navigation_event_new_mouse_button_press (1, 80, 50, 0));
-  out = run (h, scene (fmt, 96, 64, 0, 39, 26, 24));
+  out = gt_run (h, scene (fmt, 96, 64, 0, 39, 26, 24));
   assert_int_equal (gt_roi_count (out, "track"), 2);
   assert_track (out, 0, 1, 51, 38, 16, 0.0);
   assert_track (out, 1, 2, 80, 50, 16, 0.0);
   gst_buffer_unref (out);
   gst_harness_push_upstream_event (h,
       gst_navigation_event_new_mouse_button_press (3, 60, 40, 0));
-  out = run (h, scene (fmt, 96, 64, 0, 39, 26, 24));
+  out = gt_run (h, scene (fmt, 96, 64, 0, 39, 26, 24));
   assert_int_equal (gt_roi_count (out, "track"), 1);
   assert_track (out, 0, 2, 80, 50, 16, 0.0);
   gst_buffer_unref (out);
@@ -387,7 +356,7 @@ static void
 test_signals (void **state)
 {
   GstVideoFormat fmt = GST_VIDEO_FORMAT_GRAY8;
-  GstHarness *h = harness_new (fmt, 96, 64, NULL);
+  GstHarness *h = gt_harness_new ("templatetrack", fmt, 96, 64, NULL);
   GstBus *bus = gt_bus (h->element);
   GstElement *e = h->element;
   GstBuffer *out;
@@ -401,7 +370,7 @@ test_signals (void **state)
   assert_int_equal (add_target (e, 10, 10), 2);
   /* Not yet added: dropped from the queue. */
   assert_true (remove_target (e, 2));
-  out = run (h, scene (fmt, 96, 64, 0, 30, 20, 24));
+  out = gt_run (h, scene (fmt, 96, 64, 0, 30, 20, 24));
   assert_int_equal (gt_roi_count (out, "track"), 1);
   assert_track (out, 0, 1, 42, 32, 16, 0.0);
   gst_buffer_unref (out);
@@ -415,14 +384,14 @@ test_signals (void **state)
   /* From another thread. */
   thread = g_thread_new ("add", add_from_thread, e);
   assert_int_equal (GPOINTER_TO_INT (g_thread_join (thread)), 3);
-  out = run (h, scene (fmt, 96, 64, 0, 30, 20, 24));
+  out = gt_run (h, scene (fmt, 96, 64, 0, 30, 20, 24));
   assert_int_equal (gt_roi_count (out, "track"), 2);
   assert_track (out, 0, 1, 42, 32, 16, 0.0);
   assert_track (out, 1, 3, 20, 40, 16, 0.0);
   gst_buffer_unref (out);
 
   assert_true (remove_target (e, 1));
-  out = run (h, scene (fmt, 96, 64, 0, 30, 20, 24));
+  out = gt_run (h, scene (fmt, 96, 64, 0, 30, 20, 24));
   assert_int_equal (gt_roi_count (out, "track"), 1);
   assert_track (out, 0, 3, 20, 40, 16, 0.0);
   gst_buffer_unref (out);
@@ -503,7 +472,7 @@ test_auto_targets (void **state)
    * never a second one for a vehicle already tracked. */
   for (k = 0; k < 6; k++) {
     const gint pos[2][2] = { {40 + 4 * k, 30 + 2 * k}, {110 - 2 * k, 80 + k} };
-    GstBuffer *out = run (h, road (2, pos));
+    GstBuffer *out = gt_run (h, road (2, pos));
     GstMessage *msg;
     gint64 total;
     gint in_view;
@@ -545,7 +514,7 @@ test_auto_targets_entering (void **state)
    * search / 2 + 1 = 9 from the edge: not yet. */
   run_expect_tracks (h, road (1, near), 0);
   /* Centre (19.5 -> 20): template from x = 12, taken. */
-  out = run (h, road (1, inside));
+  out = gt_run (h, road (1, inside));
   assert_int_equal (gt_roi_count (out, "track"), 1);
   assert_track (out, 0, 1, 20, 60, 16, 0.0);
   gst_buffer_unref (out);
@@ -565,7 +534,7 @@ test_auto_targets_entering (void **state)
   {
     const gint two[2][2] = { {40, 30}, {110, 80} };
 
-    out = run (h, road (2, two));
+    out = gt_run (h, road (2, two));
     assert_int_equal (gt_roi_count (out, "track"), 1);
     assert_track (out, 0, 1, 52, 40, 16, 0.0);
     gst_buffer_unref (out);
@@ -578,7 +547,7 @@ static void
 test_auto_targets_foreign_metas (void **state)
 {
   GstVideoFormat fmt = GST_VIDEO_FORMAT_GRAY8;
-  GstHarness *h = harness_new (fmt, 160, 120, NULL);
+  GstHarness *h = gt_harness_new ("templatetrack", fmt, 160, 120, NULL);
   GstBuffer *in = scene (fmt, 160, 120, 0, 0, 0, 0), *out;
   GstVideoRegionOfInterestMeta *roi;
 
@@ -604,7 +573,7 @@ test_auto_targets_foreign_metas (void **state)
   /* Not a vehicle. */
   gst_buffer_add_video_region_of_interest_meta (in, "person", 60, 80, 20, 20);
 
-  out = run (h, in);
+  out = gt_run (h, in);
   assert_int_equal (gt_roi_count (out, "track"), 2);
   assert_track (out, 0, 1, 52, 40, 16, 0.0);
   assert_track (out, 1, 2, 110, 70, 16, 0.0);
@@ -620,7 +589,7 @@ static void
 test_messages (void **state)
 {
   GstVideoFormat fmt = GST_VIDEO_FORMAT_NV12;
-  GstHarness *h = harness_new (fmt, 96, 64, "targets", "42,32;70,16",
+  GstHarness *h = gt_harness_new ("templatetrack", fmt, 96, 64, "targets", "42,32;70,16",
       "post-messages", TRUE, NULL);
   GstBus *bus = gt_bus (h->element);
   gint i;
@@ -637,7 +606,7 @@ test_messages (void **state)
     gdouble score, flow;
 
     GST_BUFFER_PTS (buf) = i * GST_SECOND / 25;
-    gst_buffer_unref (run (h, buf));
+    gst_buffer_unref (gt_run (h, buf));
     msg = gt_pop_element (bus, "templatetrack");
     assert_non_null (msg);
     assert_ptr_equal (GST_MESSAGE_SRC (msg), GST_OBJECT (h->element));
@@ -671,7 +640,7 @@ test_messages (void **state)
     assert_null (gt_pop_element (bus, "templatetrack"));
   }
   g_object_set (h->element, "post-messages", FALSE, NULL);
-  gst_buffer_unref (run (h, scene (fmt, 96, 64, 0, 36, 24, 24)));
+  gst_buffer_unref (gt_run (h, scene (fmt, 96, 64, 0, 36, 24, 24)));
   assert_null (gt_pop_element (bus, "templatetrack"));
   gst_object_unref (bus);
   gst_harness_teardown (h);
@@ -718,7 +687,7 @@ test_files (void **state)
   (void) state;
   g_unlink (tracks);
   g_unlink (stats);
-  h = harness_new (fmt, 96, 64, "targets", "42,32;70,16", "tracks-location",
+  h = gt_harness_new ("templatetrack", fmt, 96, 64, "targets", "42,32;70,16", "tracks-location",
       tracks, "stats-location", stats, NULL);
   for (i = 0; i < 5; i++) {
     GstBuffer *buf = scene (fmt, 96, 64, 0, 30 + 3 * MIN (i, 2),
@@ -729,7 +698,7 @@ test_files (void **state)
       GST_BUFFER_PTS (buf) = i * 40 * GST_MSECOND;
     if (i == 3)
       assert_true (remove_target (h->element, 1));
-    gst_buffer_unref (run (h, buf));
+    gst_buffer_unref (gt_run (h, buf));
   }
   /* Complete at end of stream, before the element stops. */
   assert_true (gst_harness_push_event (h, gst_event_new_eos ()));
@@ -746,9 +715,9 @@ test_files (void **state)
   gst_harness_teardown (h);
 
   /* Another element truncates the file and counts from 1 again. */
-  h = harness_new (fmt, 96, 64, "targets", "42,32", "tracks-location",
+  h = gt_harness_new ("templatetrack", fmt, 96, 64, "targets", "42,32", "tracks-location",
       tracks, NULL);
-  gst_buffer_unref (run (h, scene (fmt, 96, 64, 0, 30, 20, 24)));
+  gst_buffer_unref (gt_run (h, scene (fmt, 96, 64, 0, 30, 20, 24)));
   gst_harness_teardown (h);
   lines = gt_read_lines (tracks);
   assert_int_equal (g_strv_length (lines), 1);
@@ -772,7 +741,7 @@ test_leaving_view (void **state)
   gint k;
 
   (void) state;
-  h = harness_new (fmt, 96, 64, "targets", "62,32", "tracks-location",
+  h = gt_harness_new ("templatetrack", fmt, 96, 64, "targets", "62,32", "tracks-location",
       tracks, "stats-location", stats, NULL);
   /* 4 pixels a frame to the right: at x = 86 (template from 78) one more
    * step would take the 16-pixel template past the edge (80 is the last
@@ -851,7 +820,7 @@ test_malformed_targets (void **state)
 
   (void) state;
   for (c = 0; c < G_N_ELEMENTS (cases); c++) {
-    GstHarness *h = harness_new (fmt, 96, 64, "targets", cases[c].targets,
+    GstHarness *h = gt_harness_new ("templatetrack", fmt, 96, 64, "targets", cases[c].targets,
         NULL);
     GstBus *bus = gt_bus (h->element);
     gint w0 = gt_warnings ();
@@ -880,7 +849,7 @@ test_draw (void **state)
   for (f = 0; f < G_N_ELEMENTS (all_formats); f++) {
     GstVideoFormat fmt = all_formats[f];
     const GstVideoFormatInfo *finfo = gst_video_format_get_info (fmt);
-    GstHarness *h = harness_new (fmt, 96, 64, "targets", "42,32", "draw",
+    GstHarness *h = gt_harness_new ("templatetrack", fmt, 96, 64, "targets", "42,32", "draw",
         TRUE, NULL);
     GstBuffer *in = gt_frame_new (fmt, 96, 64, 7, NULL), *out;
     GstVideoFrame fr;
@@ -888,7 +857,7 @@ test_draw (void **state)
     gt_map (in, fmt, 96, 64, &fr, GST_MAP_WRITE);
     gt_fill (&fr, 0, 0, 96, 64, 128, 128, 128);
     gst_video_frame_unmap (&fr);
-    out = run (h, in);
+    out = gt_run (h, in);
     assert_track (out, 0, 1, 42, 32, 16, 0.0);
     gt_map (out, fmt, 96, 64, &fr, GST_MAP_READ);
     /* Track 1 is drawn in (48, 255, 48): its box's corner at (34, 24), a
@@ -931,7 +900,7 @@ test_draw (void **state)
     /* Clipped at the edges of an odd frame: the id goes below a box at the
      * top, and nothing is written outside the frame (the padding keeps its
      * pattern). */
-    h = harness_new (fmt, 33, 17, "targets", "5,4;29,12", "template-size", 8,
+    h = gt_harness_new ("templatetrack", fmt, 33, 17, "targets", "5,4;29,12", "template-size", 8,
         "draw", TRUE, NULL);
     in = gt_frame_new (fmt, 33, 17, 3, NULL);
     {
@@ -945,7 +914,7 @@ test_draw (void **state)
       info = fr.info;
       gst_video_frame_unmap (&fr);
       ref = gst_buffer_copy_deep (in);
-      out = run (h, in);
+      out = gt_run (h, in);
       assert_track (out, 0, 1, 5, 4, 8, 0.0);
       /* Its box's right column is the frame's last one. */
       assert_track (out, 1, 2, 29, 12, 8, 0.0);
@@ -980,7 +949,7 @@ test_draw (void **state)
 static void
 test_renegotiate (void **state)
 {
-  GstHarness *h = harness_new (GST_VIDEO_FORMAT_GRAY8, 96, 64, "targets",
+  GstHarness *h = gt_harness_new ("templatetrack", GST_VIDEO_FORMAT_GRAY8, 96, 64, "targets",
       "42,32", NULL);
   GstBuffer *out;
 
@@ -990,7 +959,7 @@ test_renegotiate (void **state)
   /* Same size, another format: the tracks go on. */
   gst_harness_set_src_caps_str (h, "video/x-raw,format=I420,width=96,"
       "height=64,framerate=25/1");
-  out = run (h, scene (GST_VIDEO_FORMAT_I420, 96, 64, 0, 33, 22, 24));
+  out = gt_run (h, scene (GST_VIDEO_FORMAT_I420, 96, 64, 0, 33, 22, 24));
   assert_int_equal (gt_roi_count (out, "track"), 1);
   assert_track (out, 0, 1, 45, 34, 16, 0.0);
   gst_buffer_unref (out);
@@ -1002,7 +971,7 @@ test_renegotiate (void **state)
   assert_int_equal (add_target (h->element, 64, 5), 2);  /* 64 < 65: in */
   assert_int_equal (add_target (h->element, 65, 5), -1);
   assert_int_equal (add_target (h->element, 40, 30), 3);
-  out = run (h, scene (GST_VIDEO_FORMAT_BGRA, 65, 47, 0, 30, 20, 24));
+  out = gt_run (h, scene (GST_VIDEO_FORMAT_BGRA, 65, 47, 0, 30, 20, 24));
   /* (64, 5): no room for the template: refused with a warning. */
   assert_int_equal (gt_roi_count (out, "track"), 1);
   assert_track (out, 0, 3, 40, 30, 16, 0.0);
@@ -1031,7 +1000,7 @@ static void
 test_alpha_while_playing (void **state)
 {
   GstVideoFormat fmt = GST_VIDEO_FORMAT_GRAY8;
-  GstHarness *h = harness_new (fmt, 96, 64, "targets", "48,32", "alpha",
+  GstHarness *h = gt_harness_new ("templatetrack", fmt, 96, 64, "targets", "48,32", "alpha",
       0.0, NULL);
   GstBuffer *in, *out;
   GstVideoFrame f;
@@ -1048,22 +1017,22 @@ test_alpha_while_playing (void **state)
   gt_fill (&f, 0, 0, 96, 64, 50, 50, 50);
   gt_fill (&f, 30, 14, 36, 36, 100, 100, 100);
   gst_video_frame_unmap (&f);
-  gst_buffer_unref (run (h, in));
+  gst_buffer_unref (gt_run (h, in));
   in = gt_frame_new (fmt, 96, 64, 0, NULL);
   gt_map (in, fmt, 96, 64, &f, GST_MAP_WRITE);
   gt_fill (&f, 0, 0, 96, 64, 50, 50, 50);
   gt_fill (&f, 30, 14, 36, 36, 110, 110, 110);
   gst_video_frame_unmap (&f);
-  out = run (h, gst_buffer_copy_deep (in));
+  out = gt_run (h, gst_buffer_copy_deep (in));
   roi = gt_roi (out, "track", 0);
   s = gst_video_region_of_interest_meta_get_param (roi, "libtrack/track");
   gst_structure_get_double (s, "score", &score0);
   assert_true (score0 == 10.0);
   gst_buffer_unref (out);
   g_object_set (h->element, "alpha", 1.0, NULL);
-  out = run (h, gst_buffer_copy_deep (in));
+  out = gt_run (h, gst_buffer_copy_deep (in));
   gst_buffer_unref (out);
-  out = run (h, in);
+  out = gt_run (h, in);
   roi = gt_roi (out, "track", 0);
   s = gst_video_region_of_interest_meta_get_param (roi, "libtrack/track");
   gst_structure_get_double (s, "score", &score1);

@@ -29,17 +29,6 @@ frame_with_rect (GstVideoFormat fmt, gint width, gint height, gint pad,
   return buf;
 }
 
-static GstHarness *
-harness_new (GstVideoFormat fmt, gint width, gint height)
-{
-  GstHarness *h = gst_harness_new ("vehicleextract");
-  gchar *caps = gt_caps (fmt, width, height);
-
-  gst_harness_set_src_caps_str (h, caps);
-  g_free (caps);
-  return h;
-}
-
 static void
 assert_vehicle (GstBuffer *buf, guint index, guint x, guint y, guint w,
     guint h, gdouble cx, gdouble cy, gint area)
@@ -200,7 +189,8 @@ test_one_vehicle_every_format (void **state)
   for (f = 0; f < G_N_ELEMENTS (gt_rgb_formats); f++) {
     for (c = 0; c < G_N_ELEMENTS (cases); c++) {
       const Case *k = &cases[c];
-      GstHarness *h = harness_new (gt_rgb_formats[f], k->width, k->height);
+      GstHarness *h = gt_harness_new ("vehicleextract", gt_rgb_formats[f],
+          k->width, k->height, NULL);
       GstBuffer *in = frame_with_rect (gt_rgb_formats[f], k->width,
           k->height, k->pad, k->x, k->y, k->w, k->h, red);
       GstBuffer *ref = gst_buffer_copy_deep (in);
@@ -231,7 +221,7 @@ static void
 test_size_filter_and_max_detections (void **state)
 {
   GstVideoFormat fmt = GST_VIDEO_FORMAT_BGRx;
-  GstHarness *h = harness_new (fmt, 96, 72);
+  GstHarness *h = gt_harness_new ("vehicleextract", fmt, 96, 72, NULL);
   GstBuffer *buf, *out;
   GstVideoFrame f;
 
@@ -319,7 +309,7 @@ test_show_stages (void **state)
     const GstVideoFormatInfo *finfo = gst_video_format_get_info (fmt);
 
     for (s = 0; s < G_N_ELEMENTS (stages); s++) {
-      GstHarness *h = harness_new (fmt, 64, 48);
+      GstHarness *h = gt_harness_new ("vehicleextract", fmt, 64, 48, NULL);
       GstBuffer *in = gt_frame_new (fmt, 64, 48, 5, NULL), *out;
       GstVideoFrame fr;
       gint x, y;
@@ -383,7 +373,7 @@ test_messages (void **state)
 {
   static const guint8 blue[3] = { 10, 20, 250 };
   GstVideoFormat fmt = GST_VIDEO_FORMAT_RGB;
-  GstHarness *h = harness_new (fmt, 33, 17);
+  GstHarness *h = gt_harness_new ("vehicleextract", fmt, 33, 17, NULL);
   GstBus *bus = gt_bus (h->element);
   const GValue *list, *v;
   const GstStructure *s, *d;
@@ -455,7 +445,7 @@ test_renegotiate (void **state)
 {
   static const guint8 green[3] = { 0, 200, 0 };
   GstVideoFormat fmt = GST_VIDEO_FORMAT_xRGB;
-  GstHarness *h = harness_new (fmt, 64, 48);
+  GstHarness *h = gt_harness_new ("vehicleextract", fmt, 64, 48, NULL);
   GstBuffer *out;
 
   (void) state;
@@ -507,7 +497,7 @@ test_bad_settings (void **state)
   text = NULL;
   gst_object_unref (e);
 
-  h = harness_new (fmt, 64, 48);
+  h = gt_harness_new ("vehicleextract", fmt, 64, 48, NULL);
   bus = gt_bus (h->element);
   g_object_set (h->element, "min-width", 30, "max-width", 10, NULL);
   gst_harness_push (h, frame_with_rect (fmt, 64, 48, 0, 30, 20, 8, 6, green));
