@@ -1675,22 +1675,34 @@ box_in_view(const scene *s, double l, double t, double r, double b)
 /* ---------------------------------------------------------------------- */
 /* The layout                                                               */
 
+/* Makes room for one more element in a growable array of n elements of
+ * size bytes (capacity *cap, doubling from 256); false, with s->oom set,
+ * when memory runs out. */
+static bool
+room_for_one(scene *s, void **arr, int *cap, int n, size_t size)
+{
+    if (n == *cap) {
+        int c = *cap ? *cap * 2 : 256;
+        void *p = realloc(*arr, (size_t)c * size);
+
+        if (p == NULL) {
+            s->oom = true;
+            return false;
+        }
+        *arr = p;
+        *cap = c;
+    }
+    return true;
+}
+
 static item *
 new_item(scene *s, int type)
 {
     item *it;
 
-    if (s->nitems == s->capitems) {
-        int cap = s->capitems ? s->capitems * 2 : 256;
-        item *n = realloc(s->items, (size_t)cap * sizeof *n);
-
-        if (n == NULL) {
-            s->oom = true;
-            return NULL;
-        }
-        s->items = n;
-        s->capitems = cap;
-    }
+    if (!room_for_one(s, (void **)&s->items, &s->capitems, s->nitems,
+                      sizeof *s->items))
+        return NULL;
     it = &s->items[s->nitems++];
     memset(it, 0, sizeof *it);
     it->type = type;
@@ -1702,17 +1714,9 @@ new_tree(scene *s, double x, double y, double r, rng *rg)
 {
     tree *t;
 
-    if (s->ntrees == s->captrees) {
-        int cap = s->captrees ? s->captrees * 2 : 256;
-        tree *n = realloc(s->trees, (size_t)cap * sizeof *n);
-
-        if (n == NULL) {
-            s->oom = true;
-            return NULL;
-        }
-        s->trees = n;
-        s->captrees = cap;
-    }
+    if (!room_for_one(s, (void **)&s->trees, &s->captrees, s->ntrees,
+                      sizeof *s->trees))
+        return NULL;
     t = &s->trees[s->ntrees++];
     t->x = x;
     t->y = y;
