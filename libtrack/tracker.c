@@ -11,6 +11,7 @@
 
 typedef struct {
     bool active;
+    int expiry;         /* lt_tracker_set_expiry(); 0 = never */
     lt_track track;
     lt_template tmpl;   /* acc and pixels point into the tracker's pools */
 } slot;
@@ -236,6 +237,8 @@ lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y)
     sl->track.score = 0;
     sl->track.first_frame = tr->frame;
     sl->track.frames = 0;
+    sl->track.unconfirmed = 0;
+    sl->expiry = 0;
     lt_template_set_patch(&sl->tmpl,
                           frame->data + (ptrdiff_t)ty * frame->stride + tx,
                           frame->stride);
@@ -264,6 +267,56 @@ find(const lt_tracker *tr, int id)
         if (tr->slots[tr->order[k]].track.id == id)
             return k;
     return -1;
+}
+
+int
+lt_tracker_set_expiry(lt_tracker *tr, int id, int frames)
+{
+    int k;
+
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_set_expiry: tracker is "
+                       "NULL");
+    if (frames < 0)
+        return lt_fail(LT_ERROR_RANGE, "lt_tracker_set_expiry: frames %d is "
+                       "negative", frames);
+    k = find(tr, id);
+    if (k < 0)
+        return lt_fail(LT_ERROR_NOT_FOUND, "lt_tracker_set_expiry: no target "
+                       "has id %d", id);
+    tr->slots[tr->order[k]].expiry = frames;
+    tr->slots[tr->order[k]].track.unconfirmed = 0;
+    return LT_OK;
+}
+
+int
+lt_tracker_confirm(lt_tracker *tr, int id)
+{
+    int k;
+
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_confirm: tracker is NULL");
+    k = find(tr, id);
+    if (k < 0)
+        return lt_fail(LT_ERROR_NOT_FOUND, "lt_tracker_confirm: no target has "
+                       "id %d", id);
+    tr->slots[tr->order[k]].track.unconfirmed = 0;
+    return LT_OK;
+}
+
+const char *
+lt_end_reason_name(lt_end_reason reason)
+{
+    static const char *const names[] = {
+        [LT_END_REMOVED] = "removed",
+        [LT_END_LEFT_VIEW] = "left the view",
+        [LT_END_LOST] = "lost",
+        [LT_END_UNCONFIRMED] = "unconfirmed",
+    };
+
+    if ((unsigned)reason >= sizeof names / sizeof names[0])
+        return NULL;
+    return names[reason];
 }
 
 int
@@ -336,6 +389,11 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         lt_match m;
         int tx, ty;
 
+        /* Expired before it is searched: its last state is what ends. */
+        if (sl->expiry > 0 && sl->track.unconfirmed >= sl->expiry) {
+            end_at(tr, k, LT_END_UNCONFIRMED);
+            continue;
+        }
         ret = lt_sad_search(frame, sl->tmpl.pixels, n, n, sl->track.x,
                             sl->track.y, tr->cfg.search_size, &m);
         if (ret < 0)
@@ -347,6 +405,7 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         sl->track.sad = m.sad;
         sl->track.score = (double)m.sad / ((double)n * n);
         sl->track.frames++;
+        sl->track.unconfirmed++;
         tx = m.x - n / 2;
         ty = m.y - n / 2;
         /* A match against the edge is where a target that left the view

@@ -300,6 +300,63 @@ test_lost(void **state)
     lt_tracker_free(tr);
 }
 
+/* A target with an expiry of 3 survives any number of updates while it is
+ * confirmed, and ends with LT_END_UNCONFIRMED on the fourth update after
+ * its last confirmation, reporting where it was before that update.  One
+ * without an expiry, beside it, is untouched. */
+static void
+test_expiry(void **state)
+{
+    scene *s = *state;
+    lt_tracker_config cfg;
+    lt_tracker *tr;
+    lt_track t;
+    ended e = { 0, 0, LT_END_REMOVED, 0 };
+    int xs[2] = { 200, 400 }, ys[2] = { 240, 240 }, k, a, b;
+
+    lt_tracker_config_init(&cfg, W, H);
+    assert_int_equal(lt_tracker_new(&cfg, &tr), LT_OK);
+    lt_tracker_set_end_callback(tr, on_end, &e);
+    draw(s, xs, ys, 2, 0, 0);
+    a = lt_tracker_add(tr, &s->img, xs[0], ys[0]);
+    b = lt_tracker_add(tr, &s->img, xs[1], ys[1]);
+    assert_int_equal(lt_tracker_set_expiry(tr, a, 3), LT_OK);
+    assert_int_equal(lt_tracker_set_expiry(tr, a, -1), LT_ERROR_RANGE);
+    assert_int_equal(lt_tracker_set_expiry(tr, 99, 3), LT_ERROR_NOT_FOUND);
+    assert_int_equal(lt_tracker_confirm(tr, 99), LT_ERROR_NOT_FOUND);
+    assert_int_equal(lt_tracker_confirm(NULL, a), LT_ERROR_NULL);
+    for (k = 1; k <= 10; k++) {
+        xs[0] += 2;
+        draw(s, xs, ys, 2, 0, (uint64_t)k);
+        assert_int_equal(lt_tracker_update(tr, &s->img), 2);
+        assert_int_equal(lt_tracker_confirm(tr, a), LT_OK);
+    }
+    for (k = 1; k <= 3; k++) {
+        xs[0] += 2;
+        draw(s, xs, ys, 2, 0, (uint64_t)(10 + k));
+        assert_int_equal(lt_tracker_update(tr, &s->img), 2);
+        assert_int_equal(lt_tracker_lookup(tr, a, &t), LT_OK);
+        assert_int_equal(t.unconfirmed, k);
+        assert_int_equal(t.x, xs[0]);
+    }
+    assert_int_equal(e.calls, 0);
+    xs[0] += 2;
+    draw(s, xs, ys, 2, 0, 14);
+    assert_int_equal(lt_tracker_update(tr, &s->img), 1);
+    assert_int_equal(e.calls, 1);
+    assert_int_equal(e.id, a);
+    assert_int_equal(e.reason, LT_END_UNCONFIRMED);
+    assert_int_equal(e.x, xs[0] - 2);
+    assert_int_equal(lt_tracker_lookup(tr, b, &t), LT_OK);
+    assert_int_equal(t.unconfirmed, 14);
+    assert_int_equal(t.frames, 14);
+    assert_string_equal(lt_end_reason_name(LT_END_UNCONFIRMED), "unconfirmed");
+    assert_string_equal(lt_end_reason_name(LT_END_LEFT_VIEW), "left the view");
+    assert_null(lt_end_reason_name((lt_end_reason)4));
+    assert_null(lt_end_reason_name((lt_end_reason)-1));
+    lt_tracker_free(tr);
+}
+
 int
 main(void)
 {
@@ -309,6 +366,7 @@ main(void)
         cmocka_unit_test(test_follows_random_walks),
         cmocka_unit_test(test_leaves_view),
         cmocka_unit_test(test_lost),
+        cmocka_unit_test(test_expiry),
     };
 
     return cmocka_run_group_tests(tests, setup, teardown);

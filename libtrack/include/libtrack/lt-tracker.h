@@ -74,14 +74,22 @@ typedef struct {
     double score;        /* sad / (n * n): mean absolute difference, 0..255 */
     int64_t first_frame; /* frame index at which it was added */
     int64_t frames;      /* updates survived */
+    int64_t unconfirmed; /* updates since the last lt_tracker_confirm() (or
+                          * since it was added) */
 } lt_track;
 
 /* Why a target ended. */
 typedef enum {
     LT_END_REMOVED = 0,  /* lt_tracker_remove() or lt_tracker_clear() */
     LT_END_LEFT_VIEW,    /* it touched the frame's edge or was heading out */
-    LT_END_LOST          /* its score exceeded max_score */
+    LT_END_LOST,         /* its score exceeded max_score */
+    LT_END_UNCONFIRMED   /* no lt_tracker_confirm() for longer than its
+                          * expiry (lt_tracker_set_expiry()) */
 } lt_end_reason;
+
+/* "removed", "left the view", "lost", "unconfirmed"; NULL for a value that is
+ * not an lt_end_reason. */
+LT_API const char *lt_end_reason_name(lt_end_reason reason);
 
 typedef struct lt_tracker lt_tracker;
 
@@ -100,6 +108,18 @@ LT_API int lt_tracker_set_max_score(lt_tracker *tr, double max_score);
  * LT_ERROR_RANGE (the template would not fit in the frame there),
  * LT_ERROR_MISMATCH (frame size), ... */
 LT_API int lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y);
+
+/* Targets found by a detector (vehicle extraction) rather than designated by
+ * a person can be made to expire: once target id has an expiry of frames > 0,
+ * it ends with LT_END_UNCONFIRMED on the first update that would make it go
+ * more than frames updates without lt_tracker_confirm().  That ends a
+ * template that has slid off its vehicle onto the road, where the detector
+ * no longer sees anything.  Setting an expiry counts as a confirmation;
+ * frames = 0 (every new target's setting) means never.  Both return 0,
+ * LT_ERROR_NOT_FOUND or LT_ERROR_RANGE (frames < 0). */
+LT_API int lt_tracker_set_expiry(lt_tracker *tr, int id, int frames);
+/* Marks target id as seen by the detector in the frame of the last update. */
+LT_API int lt_tracker_confirm(lt_tracker *tr, int id);
 
 /* Removes a target by id: 0 or LT_ERROR_NOT_FOUND. */
 LT_API int lt_tracker_remove(lt_tracker *tr, int id);
