@@ -47,6 +47,7 @@ enum {
     STREAM_LIGHT,
     STREAM_NOISE,
     STREAM_TEXTURE,
+    STREAM_PALETTE,
 };
 
 typedef struct {
@@ -680,6 +681,7 @@ static const char *const scenario_names[] = { "traffic", "uturn", "single" };
 static const char *const colour_names[] = { "saturated", "grey", "white",
                                             "black" };
 static const char *const kind_names[] = { "car", "van", "bus", "truck" };
+static const char *const palette_names[] = { "mixed", "saturated" };
 
 const char *
 scene_scenario_name(scene_scenario sc)
@@ -687,19 +689,42 @@ scene_scenario_name(scene_scenario sc)
     return (unsigned)sc < SCENE_SCENARIO_COUNT ? scenario_names[sc] : NULL;
 }
 
+/* The index of name in names[0..n - 1], n if it is not there. */
+static int
+name_index(const char *const *names, int n, const char *name)
+{
+    int i;
+
+    for (i = 0; name != NULL && i < n; i++)
+        if (strcmp(name, names[i]) == 0)
+            break;
+    return name != NULL ? i : n;
+}
+
 scene_scenario
 scene_scenario_from_name(const char *name)
 {
-    for (int i = 0; name != NULL && i < SCENE_SCENARIO_COUNT; i++)
-        if (strcmp(name, scenario_names[i]) == 0)
-            return (scene_scenario)i;
-    return SCENE_SCENARIO_COUNT;
+    return (scene_scenario)name_index(scenario_names, SCENE_SCENARIO_COUNT,
+                                      name);
 }
 
 const char *
 scene_colour_name(scene_colour c)
 {
     return (unsigned)c < SCENE_COLOUR_COUNT ? colour_names[c] : NULL;
+}
+
+const char *
+scene_palette_name(scene_palette p)
+{
+    return (unsigned)p < SCENE_PALETTE_COUNT ? palette_names[p] : NULL;
+}
+
+scene_palette
+scene_palette_from_name(const char *name)
+{
+    return (scene_palette)name_index(palette_names, SCENE_PALETTE_COUNT,
+                                     name);
 }
 
 const char *
@@ -758,6 +783,8 @@ check_config(const scene_config *c, char *err, size_t errlen)
         return fail(err, errlen, "fps %g is outside 1..1000", c->fps);
     if ((unsigned)c->scenario >= SCENE_SCENARIO_COUNT)
         return fail(err, errlen, "unknown scenario %d", (int)c->scenario);
+    if ((unsigned)c->palette >= SCENE_PALETTE_COUNT)
+        return fail(err, errlen, "unknown palette %d", (int)c->palette);
     if (!(c->jitter < 0.0 || in_range(c->jitter, 0.0, c->width)))
         return fail(err, errlen, "jitter %g is outside 0..%d pixels",
                     c->jitter, c->width);
@@ -1203,6 +1230,16 @@ make_vehicle(const scene *s, vehicle *v, int serial, int entry)
     v->a = v->kind == SCENE_CAR ? rng_range(&r, 1.4, 2.3) :
         rng_range(&r, 0.9, 1.3);
     v->b = rng_range(&r, 2.0, 3.0);
+    /* The saturated palette repaints, from a stream of its own, so that
+     * every draw above (and the traffic) stays as in the mixed one. */
+    if (s->cfg.palette == SCENE_PALETTE_SATURATED) {
+        rng_init(&r, hash2(s->cfg.seed, (uint64_t)serial), STREAM_PALETTE);
+        if (v->colour != SCENE_SATURATED) {
+            v->colour = SCENE_SATURATED;
+            pick_paint(&r, SCENE_SATURATED, v->paint);
+        }
+        pick_paint(&r, SCENE_SATURATED, v->paint2);
+    }
 }
 
 /* The target: a red sedan with a calm driver. */

@@ -23,7 +23,7 @@
  * again, and yield: left-turners and u-turners to oncoming traffic, anyone
  * to a vehicle already in the intersection on a crossing path.  Paint:
  * 40% saturated (red, blue, yellow, green, orange, teal), 22% grey, 22%
- * white, 16% black.
+ * white, 16% black (or all saturated: scene_palette).
  *
  * Every frame the vehicles (body with a darker outline, windscreen, rear
  * and side windows, roof, lights, sunroofs, roof rails; van, bus and truck
@@ -137,6 +137,20 @@ typedef enum {
     SCENE_COLOUR_COUNT
 } scene_colour;
 
+/* Which paints the vehicles get (scene_config.palette). */
+typedef enum {
+    SCENE_PALETTE_MIXED = 0, /* the default: 40% saturated, 22% grey, 22%
+                                white, 16% black (buses and trucks have
+                                their own mixes) */
+    SCENE_PALETTE_SATURATED, /* every vehicle (and truck cab) saturated: the
+                                colour method's own terms.  The same
+                                vehicles drive the same paths; only the
+                                paint of those that would not have been
+                                saturated changes, drawn from the saturated
+                                paints by a stream of its own. */
+    SCENE_PALETTE_COUNT
+} scene_palette;
+
 typedef enum {
     SCENE_CAR = 0,  /* 3.9..4.9 m x 1.75..1.95 m */
     SCENE_VAN,      /* 5.0..5.6 m x 2.0 m */
@@ -203,6 +217,7 @@ typedef struct {
     /* Traffic density relative to the default (1): arrival rates of the
      * vehicles other than the target.  0 = the target alone.  0..3. */
     double traffic;
+    scene_palette palette; /* default SCENE_PALETTE_MIXED */
 } scene_config;
 
 /* The defaults above, for a width x height image, 300 frames at 30 fps,
@@ -295,6 +310,10 @@ const char *scene_scenario_name(scene_scenario sc);
 scene_scenario scene_scenario_from_name(const char *name);
 /* "saturated", "grey", "white", "black"; NULL for an unknown value. */
 const char *scene_colour_name(scene_colour c);
+/* "mixed", "saturated"; NULL for an unknown value. */
+const char *scene_palette_name(scene_palette p);
+/* SCENE_PALETTE_COUNT for an unknown name. */
+scene_palette scene_palette_from_name(const char *name);
 /* "car", "van", "bus", "truck"; NULL for an unknown value. */
 const char *scene_kind_name(scene_kind k);
 

@@ -7,7 +7,8 @@
  *            [--zoom FRACTION] [--occlusion FRACTION]
  *            [--vehicle-scale S] [--template-size N] [--noise SIGMA]
  *            [--lighting L] [--clutter C] [--traffic T]
- *            [--info] --video PATH|- [--truth PATH]
+ *            [--palette mixed|saturated] [--info] --video PATH|-
+ *            [--truth PATH]
  *
  * The video is raw packed RGB, width * height * 3 bytes a frame, rows top
  * to bottom, no header, to PATH or to stdout for "-":
@@ -60,9 +61,10 @@ usage(FILE *f)
           "                [--zoom FRACTION] [--occlusion FRACTION]\n"
           "                [--vehicle-scale S] [--template-size N] "
           "[--noise SIGMA]\n"
-          "                [--lighting L] [--clutter C] [--traffic T] "
-          "[--info]\n"
-          "                --video PATH|- [--truth PATH]\n"
+          "                [--lighting L] [--clutter C] [--traffic T]\n"
+          "                [--palette mixed|saturated] [--info] "
+          "--video PATH|-\n"
+          "                [--truth PATH]\n"
           "Writes raw RGB frames (width*height*3 bytes each) and the ground "
           "truth\n"
           "(frame,id,left,top,width,height,visible,cx,cy,colour_class).\n"
@@ -70,7 +72,8 @@ usage(FILE *f)
           "0.03,\n"
           "occlusion 0, vehicle scale 1 (a car width/12 long), template size "
           "0\n"
-          "(libtrack's default), noise 2, lighting 1, clutter 1, traffic 1.\n",
+          "(libtrack's default), noise 2, lighting 1, clutter 1, traffic 1,\n"
+          "palette mixed (saturated: every vehicle's paint saturated).\n",
           f);
 }
 
@@ -175,6 +178,13 @@ main(int argc, char **argv)
             if (cfg.scenario == SCENE_SCENARIO_COUNT) {
                 fprintf(stderr, "scenegen: unknown scenario '%s' (traffic, "
                         "uturn, single)\n", a);
+                return 2;
+            }
+        } else if (strcmp(o, "--palette") == 0) {
+            cfg.palette = scene_palette_from_name(a);
+            if (cfg.palette == SCENE_PALETTE_COUNT) {
+                fprintf(stderr, "scenegen: unknown palette '%s' (mixed, "
+                        "saturated)\n", a);
                 return 2;
             }
         } else if (strcmp(o, "--video") == 0) {

@@ -2,7 +2,8 @@
  * (bench/scenegen, whose path is the first argument): byte-identical output
  * for the same arguments (library and CLI), the frame count, ids stable and
  * handed out in order of appearance, truth consistent with the pixels
- * (colours at the centres, the body inside its box), the world-to-image
+ * (colours at the centres, the body inside its box), the saturated
+ * palette (a repaint of the same traffic), the world-to-image
  * mapping of a still camera, the gusts' exact size (and that they move
  * only the camera), the occlusion tree,
  * the truth file's format, and the configuration checks. */
@@ -148,8 +149,9 @@ run(const char *args, const char *video, const char *truth)
 }
 
 /* The CLI: two runs give identical files of frames * W * H * 3 bytes, the
- * truth's frames run 1..frames, the pipe form gives the same bytes, and
- * bad arguments exit with 2. */
+ * truth's frames run 1..frames, the pipe form gives the same bytes,
+ * --palette saturated names only saturated vehicles, and bad arguments
+ * exit with 2. */
 static void
 test_cli(void **state)
 {
@@ -203,6 +205,13 @@ test_cli(void **state)
     assert_int_equal(WEXITSTATUS(system(cmd)), 2);
     snprintf(cmd, sizeof cmd, "'%s' --frames 3 2>/dev/null", scenegen_path);
     assert_int_equal(WEXITSTATUS(system(cmd)), 2);
+    snprintf(cmd, sizeof cmd, "'%s' --palette grey --video /dev/null "
+             "2>/dev/null", scenegen_path);
+    assert_int_equal(WEXITSTATUS(system(cmd)), 2);
+    /* --palette saturated: the truth names no other colour class. */
+    snprintf(cmd, sizeof cmd, "'%s' %s --palette saturated --truth - | "
+             "grep -qv ',saturated$'", scenegen_path, args);
+    assert_int_equal(WEXITSTATUS(system(cmd)), 1);
     unlink(v1);
     unlink(v2);
     unlink(v3);
@@ -318,6 +327,48 @@ test_truth_colours(void **state)
     assert_true(sat >= 20);
     assert_true(plain >= 20);
     free_clip(&c);
+}
+
+/* The saturated palette repaints only: the same vehicles in the same
+ * boxes, every one of them saturated, in the truth and in the pixels. */
+static void
+test_palette(void **state)
+{
+    scene_config cfg;
+    clip mixed, sat;
+    int repainted = 0, checked = 0;
+
+    (void)state;
+    small_config(&cfg, 320, 240, 90);
+    render_clip(&cfg, &mixed);
+    cfg.palette = SCENE_PALETTE_SATURATED;
+    render_clip(&cfg, &sat);
+    for (int f = 0; f < sat.frames; f++) {
+        const scene_box *a = mixed.box + (size_t)MAXB * f;
+        const scene_box *b = sat.box + (size_t)MAXB * f;
+        const uint8_t *img = sat.rgb + (size_t)sat.w * sat.h * 3 * f;
+
+        assert_int_equal(sat.n[f], mixed.n[f]);
+        for (int i = 0; i < sat.n[f]; i++) {
+            int x = (int)floor(b[i].cx + 0.5), y = (int)floor(b[i].cy + 0.5);
+
+            assert_int_equal(b[i].id, a[i].id);
+            assert_true(b[i].left == a[i].left && b[i].top == a[i].top &&
+                        b[i].width == a[i].width &&
+                        b[i].height == a[i].height &&
+                        b[i].visible == a[i].visible);
+            assert_int_equal(b[i].colour, SCENE_SATURATED);
+            repainted += a[i].colour != SCENE_SATURATED;
+            if (b[i].visible < 1.0)
+                continue;
+            assert_true(saturation(img + ((size_t)y * sat.w + x) * 3) >= 0.3);
+            checked++;
+        }
+    }
+    assert_true(repainted >= 20);
+    assert_true(checked >= 40);
+    free_clip(&mixed);
+    free_clip(&sat);
 }
 
 /* A still camera (no jitter, drift, rotation or zoom) over the
@@ -612,6 +663,10 @@ test_config_checks(void **state)
     cfg.scenario = SCENE_SCENARIO_COUNT;
     assert_int_equal(scene_new(&cfg, &s, err, sizeof err), -1);
     assert_non_null(strstr(err, "scenario"));
+    small_config(&cfg, 160, 120, 10);
+    cfg.palette = SCENE_PALETTE_COUNT;
+    assert_int_equal(scene_new(&cfg, &s, err, sizeof err), -1);
+    assert_non_null(strstr(err, "palette"));
     assert_int_equal(scene_new(NULL, &s, err, sizeof err), -1);
     assert_int_equal(scene_new(&cfg, NULL, NULL, 0), -1);
 
@@ -623,6 +678,11 @@ test_config_checks(void **state)
     assert_string_equal(scene_colour_name(SCENE_WHITE), "white");
     assert_null(scene_colour_name(SCENE_COLOUR_COUNT));
     assert_string_equal(scene_kind_name(SCENE_BUS), "bus");
+    assert_string_equal(scene_palette_name(SCENE_PALETTE_SATURATED),
+                        "saturated");
+    assert_int_equal(scene_palette_from_name("mixed"), SCENE_PALETTE_MIXED);
+    assert_int_equal(scene_palette_from_name("grey"), SCENE_PALETTE_COUNT);
+    assert_null(scene_palette_name(SCENE_PALETTE_COUNT));
 }
 
 int
@@ -633,6 +693,7 @@ main(int argc, char **argv)
         cmocka_unit_test(test_cli),
         cmocka_unit_test(test_ids),
         cmocka_unit_test(test_truth_colours),
+        cmocka_unit_test(test_palette),
         cmocka_unit_test(test_world_to_image),
         cmocka_unit_test(test_render_position),
         cmocka_unit_test(test_jitter),
