@@ -48,9 +48,36 @@ bench_gstapp_dep = dependency('gstreamer-app-1.0', version : '>= 1.22',
   required : false)
 if gst_found and bench_gstapp_dep.found() and get_option('bench').allowed()
   executable('bench-pipeline', 'bench-pipeline.c', 'bench-common.c',
-    c_args : ['-DBENCH_PLUGIN_DIR="@0@"'.format(gst_plugin_build_dir),
+    c_args : ['-DBENCH_GST', '-DBENCH_PLUGIN_DIR="@0@"'.format(gst_plugin_build_dir),
       '-DBENCH_REGISTRY="@0@"'.format(
         meson.current_build_dir() / 'registry-bench-pipeline.bin')],
     link_with : scene_lib,
     dependencies : [gst_dep, bench_gstapp_dep, gstvideo_dep, m_dep])
+endif
+
+# --- bench-peers (bench/peers.sh) -----------------------------------------
+# templatetrack against GStreamer's own OpenCV trackers (cvtracker,
+# templatematch) on the same input, each pipeline timed against a
+# decode-only baseline and its boxes written as MOTChallenge tracks for
+# bench/evaluate: C with GStreamer; the OpenCV elements are Debian's
+# gstreamer1.0-opencv plugin, found at run time, not linked.
+if gst_found and get_option('bench').allowed()
+  executable('bench-peers', 'bench-peers.c',
+    dependencies : [gst_dep, gstvideo_dep])
+endif
+# --- end of bench-peers ----------------------------------------------------
+
+# The paper's figure 13 (bench/fig13.c): vehicles in view, estimated by
+# vehicleextract ! templatetrack mode=auto against the truth, and the two
+# elements' time per frame; bench/plot.py draws the PNGs.
+if gst_found and bench_gstapp_dep.found() and get_option('bench').allowed()
+  executable('fig13', 'fig13.c', 'bench-common.c',
+    c_args : ['-DBENCH_GST',
+      '-DBENCH_PLUGIN_DIR="@0@"'.format(gst_plugin_build_dir),
+      '-DBENCH_REGISTRY="@0@"'.format(
+        meson.current_build_dir() / 'registry-fig13.bin'),
+      '-DFIG13_PLOT_SCRIPT="@0@"'.format(
+        meson.current_source_dir() / 'plot.py')],
+    link_with : [scene_lib, eval_lib],
+    dependencies : [gst_dep, bench_gstapp_dep, m_dep])
 endif

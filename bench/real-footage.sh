@@ -34,6 +34,7 @@ set -eu
 
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(dirname "$here")
+. "$here/single-target.sh"
 build=${1:-$repo/build-real}
 if [ $# -ge 2 ]; then
     data=$2
@@ -72,30 +73,9 @@ truck() {
         echo "uav123-truck4: absent from $data: skipped"
         return 0
     fi
-    # UAV123 splits truck4 into truck4_1 and truck4_2 sharing one frame:
-    # the last line of _1 (which has no newline) is the first of _2.  Check
-    # that, and that dropping the duplicate leaves one line per frame.
-    n1=$(awk 'END { print NR }' "$d/truck4_1.txt")
-    n2=$(awk 'END { print NR }' "$d/truck4_2.txt")
-    nf=$(ls "$d/frames" | grep -c '^[0-9]\{6\}\.jpg$')
-    last1=$(awk 'END { print $0 }' "$d/truck4_1.txt")
-    first2=$(awk 'NR == 1 { print $0 }' "$d/truck4_2.txt")
-    echo "uav123-truck4: $nf frames; truth lines $n1 + $n2 = $((n1 + n2))"
-    if [ "$last1" != "$first2" ] || [ $((n1 + n2 - 1)) -ne "$nf" ]; then
-        echo "uav123-truck4: truth does not overlap by one frame as" \
-             "expected (last of _1 '$last1', first of _2 '$first2')" >&2
-        return 1
-    fi
-    echo "  truck4_1's last line ($last1) is truck4_2's first: frame $n1" \
-         "is in both; the duplicate is dropped"
     truth=$out/truck4-truth.txt
-    { cat "$d/truck4_1.txt"; echo; tail -n +2 "$d/truck4_2.txt"; } |
-        grep -v '^$' > "$truth"
-    [ "$(wc -l < "$truth")" -eq "$nf" ] || return 1
-    # Centre of the first box, left + w / 2, top + h / 2, rounded down
-    # (targets takes whole pixels).
-    target=$(awk -F, 'NR == 1 { printf "%d,%d", $1 + $3 / 2, $2 + $4 / 2 }' \
-             "$truth")
+    lt_truck4_truth "$d" "$truth" || return 1
+    target=$(lt_first_centre "$truth")
     echo "  target on frame 1: $target (first truth box" \
          "$(head -n 1 "$truth"))"
     echo
@@ -118,15 +98,7 @@ truck() {
         }
         [ -s "$tracks" ] || { echo "uav123-truck4: no tracks written" >&2
                               return 1; }
-        lost=$(awk -F, 'FNR == 1 { file++ }
-            file == 1 { tx[FNR] = $1 + $3 / 2; ty[FNR] = $2 + $4 / 2; next }
-            { px[$1] = $3 + $5 / 2; py[$1] = $4 + $6 / 2 }
-            END { for (f = 1; f in tx; f++) {
-                      if (!(f in px)) break
-                      dx = px[f] - tx[f]; dy = py[f] - ty[f]
-                      if (dx * dx + dy * dy > 400) break
-                  }
-                  print f - 1 }' "$truth" "$tracks")
+        lost=$(lt_first_miss "$truth" "$tracks")
         # evaluate --csv, its columns found by name in its header.
         { "$evaluate" --csv-header
           "$evaluate" --truth "$truth" --truth-format uav123 \

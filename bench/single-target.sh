@@ -1,0 +1,54 @@
+# Shell functions for the single-target evaluations (sourced, POSIX sh):
+# bench/real-footage.sh and bench/peers.sh.
+#
+# lt_truck4_truth DIR OUT
+#   UAV123's truck4 in DIR (frames/NNNNNN.jpg, truck4_1.txt, truck4_2.txt)
+#   merged into OUT, one x,y,w,h line per frame.  The two truth files share
+#   one frame: the last line of _1 (which has no newline) is the first of
+#   _2.  Checks that, and that dropping the duplicate leaves one line per
+#   frame, saying so on stdout; sets nf to the number of frames.  Returns 1
+#   (with a message on stderr) if the truth is not as expected.
+#
+# lt_first_centre TRUTH
+#   The centre of TRUTH's first x,y,w,h box as "x,y", x + w / 2 and
+#   y + h / 2 rounded down (templatetrack's targets takes whole pixels).
+#
+# lt_first_miss TRUTH TRACKS
+#   The frames from frame 1 on during which TRACKS (MOTChallenge text, one
+#   track) stays within 20 px of the centre of TRUTH (one x,y,w,h line per
+#   frame), before its first frame further off or without a box.
+
+lt_truck4_truth() {
+    n1=$(awk 'END { print NR }' "$1/truck4_1.txt")
+    n2=$(awk 'END { print NR }' "$1/truck4_2.txt")
+    nf=$(ls "$1/frames" | grep -c '^[0-9]\{6\}\.jpg$')
+    last1=$(awk 'END { print $0 }' "$1/truck4_1.txt")
+    first2=$(awk 'NR == 1 { print $0 }' "$1/truck4_2.txt")
+    echo "uav123-truck4: $nf frames; truth lines $n1 + $n2 = $((n1 + n2))"
+    if [ "$last1" != "$first2" ] || [ $((n1 + n2 - 1)) -ne "$nf" ]; then
+        echo "uav123-truck4: truth does not overlap by one frame as" \
+             "expected (last of _1 '$last1', first of _2 '$first2')" >&2
+        return 1
+    fi
+    echo "  truck4_1's last line ($last1) is truck4_2's first: frame $n1" \
+         "is in both; the duplicate is dropped"
+    { cat "$1/truck4_1.txt"; echo; tail -n +2 "$1/truck4_2.txt"; } |
+        grep -v '^$' > "$2"
+    [ "$(wc -l < "$2")" -eq "$nf" ]
+}
+
+lt_first_centre() {
+    awk -F, 'NR == 1 { printf "%d,%d", $1 + $3 / 2, $2 + $4 / 2 }' "$1"
+}
+
+lt_first_miss() {
+    awk -F, 'FNR == 1 { file++ }
+        file == 1 { tx[FNR] = $1 + $3 / 2; ty[FNR] = $2 + $4 / 2; next }
+        { px[$1] = $3 + $5 / 2; py[$1] = $4 + $6 / 2 }
+        END { for (f = 1; f in tx; f++) {
+                  if (!(f in px)) break
+                  dx = px[f] - tx[f]; dy = py[f] - ty[f]
+                  if (dx * dx + dy * dy > 400) break
+              }
+              print f - 1 }' "$1" "$2"
+}
