@@ -164,10 +164,27 @@ lt_image_check(const lt_image *img)
                           img->format == LT_FORMAT_GRAY8 ? LT_FORMAT_GRAY8 : -1);
 }
 
+void
+lt_rgb_to_gray_rect(const lt_image *src, int x0, int y0, int w, int h,
+                    uint8_t *dst, int dst_stride)
+{
+    int bpp = lt_format_bpp(src->format), ro = 0, go = 0, bo = 0;
+
+    lt_format_rgb_offsets(src->format, &ro, &go, &bo);
+    for (int y = y0; y < y0 + h; y++) {
+        const uint8_t *s = src->data + (size_t)y * src->stride +
+                           (size_t)x0 * bpp;
+        uint8_t *d = dst + (size_t)y * dst_stride + x0;
+
+        for (int x = 0; x < w; x++, s += bpp)
+            d[x] = (uint8_t)((77 * s[ro] + 150 * s[go] + 29 * s[bo] + 128) >> 8);
+    }
+}
+
 int
 lt_image_to_gray(const lt_image *src, uint8_t *dst, int dst_stride)
 {
-    int ret, bpp, ro = 0, go = 0, bo = 0;
+    int ret;
 
     if (!src)
         return lt_fail(LT_ERROR_NULL, "lt_image_to_gray: src is NULL");
@@ -186,14 +203,6 @@ lt_image_to_gray(const lt_image *src, uint8_t *dst, int dst_stride)
         return LT_OK;
     }
 
-    bpp = lt_format_bpp(src->format);
-    lt_format_rgb_offsets(src->format, &ro, &go, &bo);
-    for (int y = 0; y < src->height; y++) {
-        const uint8_t *s = src->data + (size_t)y * src->stride;
-        uint8_t *d = dst + (size_t)y * dst_stride;
-
-        for (int x = 0; x < src->width; x++, s += bpp)
-            d[x] = (uint8_t)((77 * s[ro] + 150 * s[go] + 29 * s[bo] + 128) >> 8);
-    }
+    lt_rgb_to_gray_rect(src, 0, 0, src->width, src->height, dst, dst_stride);
     return LT_OK;
 }

@@ -32,6 +32,12 @@ int lt_check_image(const char *fn, const char *what, const lt_image *img,
 int lt_check_plane(const char *fn, const char *what, const uint8_t *data,
                    int stride, int width, int height);
 
+/* lt_image_to_gray() for the w x h rectangle at (x0, y0) of an RGB-family
+ * src (checked by the caller), written at the same place of dst: pixel
+ * (x, y) goes to dst[y * dst_stride + x]. */
+void lt_rgb_to_gray_rect(const lt_image *src, int x0, int y0, int w, int h,
+                         uint8_t *dst, int dst_stride);
+
 /* The kernel set in use, resolved (never LT_SIMD_AUTO). */
 lt_simd lt_simd_current(void);
 

@@ -26,6 +26,8 @@ struct lt_tracker {
     int64_t frame;
     uint16_t *acc_pool;
     uint8_t *pix_pool;
+    uint8_t *grey;           /* width x height: luma of RGB frames, converted
+                              * only where the searches and templates read */
     lt_end_callback end_cb;
     void *end_data;
 };
@@ -108,7 +110,9 @@ lt_tracker_new(const lt_tracker_config *cfg, lt_tracker **out)
     tr->order = calloc((size_t)res.capacity, sizeof *tr->order);
     tr->acc_pool = calloc((size_t)res.capacity * nn, sizeof *tr->acc_pool);
     tr->pix_pool = calloc((size_t)res.capacity * nn, 1);
-    if (!tr->slots || !tr->order || !tr->acc_pool || !tr->pix_pool) {
+    tr->grey = malloc((size_t)res.width * (size_t)res.height);
+    if (!tr->slots || !tr->order || !tr->acc_pool || !tr->pix_pool ||
+        !tr->grey) {
         lt_tracker_free(tr);
         return lt_fail(LT_ERROR_NO_MEMORY, "lt_tracker_new: out of memory for "
                        "%d targets", res.capacity);
@@ -131,6 +135,7 @@ lt_tracker_free(lt_tracker *tr)
     free(tr->order);
     free(tr->acc_pool);
     free(tr->pix_pool);
+    free(tr->grey);
     free(tr);
 }
 
@@ -189,7 +194,11 @@ check_frame(const char *fn, const lt_tracker *tr, const lt_image *frame)
 
     if (!tr)
         return lt_fail(LT_ERROR_NULL, "%s: tracker is NULL", fn);
-    ret = lt_check_image(fn, "frame", frame, LT_FORMAT_GRAY8);
+    if (!frame)
+        return lt_fail(LT_ERROR_NULL, "%s: frame is NULL", fn);
+    ret = lt_check_image(fn, "frame", frame,
+                         frame->format == LT_FORMAT_GRAY8 ? LT_FORMAT_GRAY8
+                                                          : -1);
     if (ret < 0)
         return ret;
     if (frame->width != tr->cfg.width || frame->height != tr->cfg.height)
@@ -199,10 +208,36 @@ check_frame(const char *fn, const lt_tracker *tr, const lt_image *frame)
     return LT_OK;
 }
 
+/* The luma of frame inside the rectangle from (x0, y0) to (x1, y1)
+ * inclusive, clipped to the frame: frame itself if it is GRAY8, else the
+ * tracker's grey copy with that rectangle converted.  Every search and
+ * template reads its frame inside such a rectangle only, and a pixel's
+ * luma does not depend on which rectangle converted it, so tracking an
+ * RGB frame gives exactly what tracking its lt_image_to_gray() would. */
+static const lt_image *
+luma(lt_tracker *tr, const lt_image *frame, lt_image *view, int64_t x0,
+     int64_t y0, int64_t x1, int64_t y1)
+{
+    if (frame->format == LT_FORMAT_GRAY8)
+        return frame;
+    x0 = x0 < 0 ? 0 : x0;
+    y0 = y0 < 0 ? 0 : y0;
+    x1 = x1 >= frame->width ? frame->width - 1 : x1;
+    y1 = y1 >= frame->height ? frame->height - 1 : y1;
+    if (x0 <= x1 && y0 <= y1)
+        lt_rgb_to_gray_rect(frame, (int)x0, (int)y0, (int)(x1 - x0 + 1),
+                            (int)(y1 - y0 + 1), tr->grey, frame->width);
+    lt_image_init(view, tr->grey, frame->width, frame->width, frame->height,
+                  LT_FORMAT_GRAY8);
+    return view;
+}
+
 int
 lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y)
 {
     int ret, n, tx, ty, s;
+    lt_image view;
+    const lt_image *grey;
     slot *sl;
 
     ret = check_frame(__func__, tr, frame);
@@ -239,9 +274,10 @@ lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y)
     sl->track.frames = 0;
     sl->track.unconfirmed = 0;
     sl->expiry = 0;
+    grey = luma(tr, frame, &view, tx, ty, tx + n - 1, ty + n - 1);
     lt_template_set_patch(&sl->tmpl,
-                          frame->data + (ptrdiff_t)ty * frame->stride + tx,
-                          frame->stride);
+                          grey->data + (ptrdiff_t)ty * grey->stride + tx,
+                          grey->stride);
     tr->order[tr->count++] = s;
     return sl->track.id;
 }
@@ -377,15 +413,30 @@ lt_tracker_find_nearest(const lt_tracker *tr, int x, int y, int max_dist)
 int
 lt_tracker_update(lt_tracker *tr, const lt_image *frame)
 {
-    int ret, n, k;
+    int ret, n, k, r, half;
+    bool whole = false;
+    lt_image view;
 
     ret = check_frame(__func__, tr, frame);
     if (ret < 0)
         return ret;
     n = tr->cfg.template_size;
+    r = tr->cfg.search_size / 2;
+    half = n / 2;
+    /* An RGB frame is converted window by window, unless the windows
+     * together cover at least the frame: then once, whole. */
+    if (frame->format != LT_FORMAT_GRAY8 &&
+        (int64_t)tr->count * (2 * r + n) * (2 * r + n) >=
+            (int64_t)frame->width * frame->height) {
+        luma(tr, frame, &view, 0, 0, frame->width - 1, frame->height - 1);
+        whole = true;
+    }
 
     for (k = 0; k < tr->count;) {
         slot *sl = &tr->slots[tr->order[k]];
+        int64_t wx = (int64_t)sl->track.x - half - r;
+        int64_t wy = (int64_t)sl->track.y - half - r;
+        const lt_image *grey;
         lt_match m;
         int tx, ty;
 
@@ -394,7 +445,11 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
             end_at(tr, k, LT_END_UNCONFIRMED);
             continue;
         }
-        ret = lt_sad_search(frame, sl->tmpl.pixels, n, n, sl->track.x,
+        /* The window, and so the matched patch, lies in this rectangle. */
+        grey = whole ? &view
+                     : luma(tr, frame, &view, wx, wy, wx + 2 * r + n - 1,
+                            wy + 2 * r + n - 1);
+        ret = lt_sad_search(grey, sl->tmpl.pixels, n, n, sl->track.x,
                             sl->track.y, tr->cfg.search_size, &m);
         if (ret < 0)
             return ret; /* cannot happen for a target that was inside */
@@ -423,8 +478,8 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
             continue;
         }
         lt_template_blend_patch(&sl->tmpl,
-                                frame->data + (ptrdiff_t)ty * frame->stride + tx,
-                                frame->stride, tr->a_q16);
+                                grey->data + (ptrdiff_t)ty * grey->stride + tx,
+                                grey->stride, tr->a_q16);
         k++;
     }
     tr->frame++;

@@ -357,6 +357,95 @@ test_expiry(void **state)
     lt_tracker_free(tr);
 }
 
+/* Tracking a BGRx frame (with a padded stride) gives exactly what tracking
+ * its lt_image_to_gray() gives, on every frame and for every target, both
+ * when the tracker converts window by window (3 targets) and when the
+ * windows cover the frame and it converts it whole (60 targets). */
+static void
+rgb_matches_grey(scene *s, int targets)
+{
+    enum { STRIDE = W * 4 + 36 };
+    uint8_t *rgb = calloc(STRIDE, H), *grey = calloc(W, H);
+    lt_tracker_config cfg;
+    lt_tracker *tr_rgb, *tr_grey;
+    lt_image rgb_img, grey_img;
+    int xs[4] = { 150, 320, 500, 320 }, ys[4] = { 240, 120, 300, 400 };
+
+    lt_image_init(&rgb_img, rgb, STRIDE, W, H, LT_FORMAT_BGRX);
+    lt_image_init(&grey_img, grey, W, W, H, LT_FORMAT_GRAY8);
+    lt_tracker_config_init(&cfg, W, H);
+    cfg.capacity = targets;
+    assert_int_equal(lt_tracker_new(&cfg, &tr_rgb), LT_OK);
+    assert_int_equal(lt_tracker_new(&cfg, &tr_grey), LT_OK);
+    for (int k = 0; k < 40; k++) {
+        draw(s, xs, ys, 4, 3, (uint64_t)k + 1);
+        /* Colours whose luma is not the drawn grey: the conversion is
+         * what is compared. */
+        for (int y = 0; y < H; y++)
+            for (int x = 0; x < W; x++) {
+                uint8_t v = s->frame[y * W + x], *p = rgb + y * STRIDE + 4 * x;
+
+                p[0] = (uint8_t)(v * 7);
+                p[1] = v;
+                p[2] = (uint8_t)(255 - v);
+                p[3] = (uint8_t)x;
+            }
+        assert_int_equal(lt_image_to_gray(&rgb_img, grey, W), LT_OK);
+        if (k == 0) {
+            for (int i = 0; i < targets; i++) {
+                int x = i < 4 ? xs[i] : 100 + (i * 37) % 440;
+                int y = i < 4 ? ys[i] : 100 + (i * 53) % 280;
+
+                assert_int_equal(lt_tracker_add(tr_rgb, &rgb_img, x, y),
+                                 lt_tracker_add(tr_grey, &grey_img, x, y));
+            }
+            continue;
+        }
+        assert_int_equal(lt_tracker_update(tr_rgb, &rgb_img),
+                         lt_tracker_update(tr_grey, &grey_img));
+        /* 48 windows of 80 x 80 cover the 640 x 480 frame. */
+        assert_true(targets < 48 || lt_tracker_count(tr_rgb) >= 48);
+        for (int i = 0; i < lt_tracker_count(tr_grey); i++) {
+            lt_track a, b;
+
+            lt_tracker_get(tr_rgb, i, &a);
+            lt_tracker_get(tr_grey, i, &b);
+            assert_int_equal(a.id, b.id);
+            assert_int_equal(a.x, b.x);
+            assert_int_equal(a.y, b.y);
+            assert_int_equal(a.sad, b.sad);
+        }
+        for (int i = 0; i < 4; i++) {
+            xs[i] += (i & 1) ? 3 : -2;
+            ys[i] += (i & 2) ? 2 : -1;
+        }
+    }
+    {
+        lt_track a;
+
+        /* The first target followed its patch on the RGB frames. */
+        lt_tracker_get(tr_rgb, 0, &a);
+        assert_int_equal(a.x, xs[0] + 2);
+        assert_int_equal(a.y, ys[0] + 1);
+    }
+    lt_tracker_free(tr_rgb);
+    lt_tracker_free(tr_grey);
+    free(rgb);
+    free(grey);
+}
+
+static void
+test_rgb_windows(void **state)
+{
+    rgb_matches_grey(*state, 3);
+}
+
+static void
+test_rgb_whole(void **state)
+{
+    rgb_matches_grey(*state, 60);
+}
+
 int
 main(void)
 {
@@ -367,6 +456,8 @@ main(void)
         cmocka_unit_test(test_leaves_view),
         cmocka_unit_test(test_lost),
         cmocka_unit_test(test_expiry),
+        cmocka_unit_test(test_rgb_windows),
+        cmocka_unit_test(test_rgb_whole),
     };
 
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -11,8 +11,10 @@
  * A target is leaving the view, and is abandoned with its slot reused, when
  * its best match touches the frame's edge (the search, clipped to the frame,
  * cannot follow it further) or when its template, moved once more by the
- * displacement of the last frame, would no longer lie wholly in the frame.  Ids count up from 1 and are never
- * reused by one tracker.  All memory is allocated by lt_tracker_new().
+ * displacement of the last frame, would no longer lie wholly in the frame.
+ * Ids count up from 1 and are never reused by one tracker.  All memory is
+ * allocated by lt_tracker_new(): the templates and one frame-sized grey
+ * buffer.
  */
 #ifndef LIBTRACK_LT_TRACKER_H
 #define LIBTRACK_LT_TRACKER_H
@@ -103,8 +105,15 @@ LT_API int lt_tracker_get_config(const lt_tracker *tr, lt_tracker_config *cfg);
 LT_API int lt_tracker_set_alpha(lt_tracker *tr, double alpha);
 LT_API int lt_tracker_set_max_score(lt_tracker *tr, double max_score);
 
-/* Adds a target centred on (x, y) of frame (GRAY8, the tracker's size),
- * cutting its template there.  Returns its id (>= 1), or LT_ERROR_FULL,
+/* Frames given to lt_tracker_add() and lt_tracker_update() are the
+ * tracker's size, GRAY8 (a grey image or a luma plane) or any RGB-family
+ * format.  Templates and searches work on luma: an RGB frame is converted
+ * as lt_image_to_gray() does, but only inside the windows searched (or
+ * whole, if they cover it), into a buffer the tracker owns, so that the
+ * result is exactly that of tracking the converted frame at a fraction of
+ * the conversion's cost.
+ *
+ * Adds a target centred on (x, y) of frame, cutting its template there.  Returns its id (>= 1), or LT_ERROR_FULL,
  * LT_ERROR_RANGE (the template would not fit in the frame there),
  * LT_ERROR_MISMATCH (frame size), ... */
 LT_API int lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y);
@@ -132,7 +141,7 @@ LT_API int lt_tracker_clear(lt_tracker *tr);
 LT_API int lt_tracker_find_nearest(const lt_tracker *tr, int x, int y,
                                    int max_dist);
 
-/* Tracks every target into frame (GRAY8, the tracker's size).  Targets that
+/* Tracks every target into frame (see lt_tracker_add() for its format).  Targets that
  * end are reported through the callback, if set, before it returns.
  * Returns the number of active targets. */
 typedef void (*lt_end_callback)(const lt_track *track, lt_end_reason reason,
