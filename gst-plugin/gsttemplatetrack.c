@@ -583,55 +583,26 @@ add_manual_target (GstTemplateTrack * self, const lt_image * grey, gint x,
         (NULL));
 }
 
-/* Parses "x,y" with optional spaces around the numbers. */
-static gboolean
-parse_point (const gchar * s, gint * x, gint * y)
-{
-  gchar *end;
-  gint64 vx, vy;
-
-  vx = g_ascii_strtoll (s, &end, 10);
-  if (end == s)
-    return FALSE;
-  while (g_ascii_isspace (*end))
-    end++;
-  if (*end != ',')
-    return FALSE;
-  s = end + 1;
-  vy = g_ascii_strtoll (s, &end, 10);
-  if (end == s)
-    return FALSE;
-  while (g_ascii_isspace (*end))
-    end++;
-  if (*end != '\0' || vx < 0 || vy < 0 || vx > G_MAXINT || vy > G_MAXINT)
-    return FALSE;
-  *x = (gint) vx;
-  *y = (gint) vy;
-  return TRUE;
-}
-
+/* The targets property, item by item (lt_targets_next): a malformed item
+ * is a warning that quotes it, and the others are still added. */
 static void
 add_targets_from_string (GstTemplateTrack * self, const lt_image * grey,
     const gchar * str)
 {
-  gchar **items = g_strsplit (str, ";", -1);
-  gchar **item;
+  lt_target_item item;
+  gsize pos = 0;
+  gint ret;
 
-  for (item = items; *item; item++) {
-    gint x, y;
-
-    g_strstrip (*item);
-    if (**item == '\0')
-      continue;
-    if (!parse_point (*item, &x, &y)) {
+  while ((ret = lt_targets_next (str, &pos, &item)) != 0) {
+    if (ret < 0) {
       GST_ELEMENT_WARNING (self, LIBRARY, SETTINGS,
-          ("Ignoring \"%s\" in the targets property: each target is x,y in "
-              "pixels, targets are separated by ';'.", *item), (NULL));
+          ("Ignoring \"%.*s\" in the targets property: each target is x,y "
+              "in pixels, targets are separated by ';'.",
+              (gint) MIN (item.length, G_MAXINT), str + item.start), (NULL));
       continue;
     }
-    add_manual_target (self, grey, x, y, 0);
+    add_manual_target (self, grey, item.x, item.y, 0);
   }
-  g_strfreev (items);
 }
 
 static void
@@ -667,61 +638,37 @@ apply_ops (GstTemplateTrack * self, const lt_image * grey)
   g_array_set_size (self->ops, 0);
 }
 
-/* Whether a vehicle is already followed: a track's centre inside its box
- * or within a template size of its centre. */
-static gboolean
-vehicle_tracked (GstTemplateTrack * self,
-    const GstVideoRegionOfInterestMeta * roi, gint x, gint y)
-{
-  gint i, count = lt_tracker_count (self->tracker);
-
-  if (lt_tracker_find_nearest (self->tracker, x, y, self->n) > 0)
-    return TRUE;
-  for (i = 0; i < count; i++) {
-    lt_track t;
-
-    lt_tracker_get (self->tracker, i, &t);
-    if (t.x >= (gint) roi->x && t.x < (gint) (roi->x + roi->w) &&
-        t.y >= (gint) roi->y && t.y < (gint) (roi->y + roi->h))
-      return TRUE;
-  }
-  return FALSE;
-}
-
+/* Upstream "vehicle" metas become targets by libtrack's rule
+ * (lt_targets_check_vehicle: wholly in view, far enough from the edges,
+ * not tracked already). */
 static void
 add_targets_from_vehicles (GstTemplateTrack * self, const lt_image * grey,
     GstBuffer * buffer)
 {
-  gint w = grey->width, h = grey->height, n = self->n;
-  gint margin = self->search / 2 + 1;
   gpointer state = NULL;
   GstMeta *meta;
 
   while ((meta = gst_buffer_iterate_meta_filtered (buffer, &state,
               GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE))) {
     GstVideoRegionOfInterestMeta *roi = (GstVideoRegionOfInterestMeta *) meta;
-    gdouble cx, cy;
-    gint area, x, y, tx, ty, id;
+    lt_vehicle v;
+    gint area, x, y, verdict;
 
     if (!gst_lt_meta_is (roi, GST_LT_ROI_VEHICLE))
       continue;
-    /* Wholly in view, and far enough from the edges that the tracker can
-     * follow it for a frame (see the element's documentation). */
-    if (roi->w == 0 || roi->h == 0 || roi->x == 0 || roi->y == 0 ||
-        (gint64) roi->x + roi->w >= w || (gint64) roi->y + roi->h >= h)
+    v.x = roi->x;
+    v.y = roi->y;
+    v.w = roi->w;
+    v.h = roi->h;
+    gst_lt_vehicle_meta_get (roi, &v.cx, &v.cy, &area);
+    verdict = lt_targets_check_vehicle (self->tracker, &v, &x, &y);
+    if (verdict != LT_VEHICLE_NEW) {
+      GST_LOG_OBJECT (self, "vehicle %ux%u at (%u, %u) skipped: %s", roi->w,
+          roi->h, roi->x, roi->y, verdict < 0 ? lt_last_error () :
+          lt_vehicle_verdict_name (verdict));
       continue;
-    gst_lt_vehicle_meta_get (roi, &cx, &cy, &area);
-    x = (gint) floor (cx + 0.5);
-    y = (gint) floor (cy + 0.5);
-    tx = x - n / 2;
-    ty = y - n / 2;
-    if (tx < margin || ty < margin || tx + n + margin > w ||
-        ty + n + margin > h)
-      continue;
-    if (vehicle_tracked (self, roi, x, y))
-      continue;
-    id = add_target (self, grey, x, y, 0);
-    if (id == LT_ERROR_FULL) {
+    }
+    if (add_target (self, grey, x, y, 0) == LT_ERROR_FULL) {
       GST_DEBUG_OBJECT (self, "all %d targets in use", self->capacity);
       break;
     }

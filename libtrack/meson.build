@@ -47,6 +47,7 @@ lt_sources = files(
   'tracker.c',
   'pantilt.c',
   'traffic.c',
+  'targets.c',
 )
 # Each concern's folder appends its sources to lt_sources and its SIMD
 # kernel libraries to lt_simd_libs.
@@ -64,6 +65,7 @@ lt_public_headers = files(
   'include/libtrack/lt-pantilt.h',
   'include/libtrack/lt-traffic.h',
   'include/libtrack/lt-servo.h',
+  'include/libtrack/lt-targets.h',
 )
 install_headers(lt_public_headers, subdir : 'libtrack')
 

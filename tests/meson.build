@@ -22,6 +22,8 @@ c_tests = {
   # pan-tilt law and traffic measures
   'pantilt' : [files('test-pantilt.c'), 'unit'],
   'traffic' : [files('test-traffic.c'), 'unit'],
+  # the targets list and the rule that makes vehicles new targets
+  'targets' : [files('test-targets.c'), 'unit'],
   # servo protocols: encoders, device strings, serial backends through a
   # pty byte for byte, reconnection, dry run and log
   'servo' : [files('test-servo.c'), 'unit'],

@@ -1,5 +1,7 @@
 /* The public headers compile alone as C99 with -pedantic -Werror (the build
  * gives this file those flags), and the library links against them. */
+/* lt-targets.h first: it includes what it needs. */
+#include <libtrack/lt-targets.h>
 #include <libtrack/libtrack.h>
 
 #include <setjmp.h>
@@ -20,6 +22,14 @@ test_c99(void **state)
     assert_int_equal(lt_image_check(&img), LT_OK);
     assert_string_equal(lt_version(), "0.1.0");
     assert_string_equal(lt_simd_name(LT_SIMD_C), "c");
+    {
+        lt_target_item item;
+        size_t pos = 0;
+
+        assert_int_equal(lt_targets_next("3,4", &pos, &item), 1);
+        assert_int_equal(item.x, 3);
+        assert_int_equal(item.y, 4);
+    }
 }
 
 int

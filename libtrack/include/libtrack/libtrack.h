@@ -10,6 +10,7 @@
 #include <libtrack/lt-pantilt.h>
 #include <libtrack/lt-traffic.h>
 #include <libtrack/lt-servo.h>
+#include <libtrack/lt-targets.h>
 
 #ifdef __cplusplus
 extern "C" {
