@@ -55,7 +55,6 @@
 #include <time.h>
 #include <unistd.h>
 
-#include <gst/app/gstappsrc.h>
 #include <gst/gst.h>
 #include <gst/video/video.h>
 
@@ -108,17 +107,6 @@ vm_hwm_kb(void)
     return kb;
 }
 
-/* CPU seconds of this process, all threads: immune to time spent waiting
- * for the core while other processes run on it. */
-static double
-process_cpu(void)
-{
-    struct timespec ts;
-
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
 static GstPadProbeReturn
 sink_probe(GstPad *pad, GstPadProbeInfo *info, gpointer data)
 {
@@ -143,10 +131,10 @@ sink_probe(GstPad *pad, GstPadProbeInfo *info, gpointer data)
             st->min_tracks = tracks;
         if (n == WARMUP) {
             st->t0 = now;
-            st->cpu0 = process_cpu();
+            st->cpu0 = bench_cpu_seconds(0);
         }
         st->t_last = now;
-        st->cpu_last = process_cpu();
+        st->cpu_last = bench_cpu_seconds(0);
     }
     /* Written after t0, read by the pusher before t0: a full barrier. */
     g_atomic_int_set(&st->count, n);
@@ -161,14 +149,13 @@ run_pipeline(int w, int h, uint8_t *const *frames, const char *targets,
     size_t frame_size = (size_t)w * h * 3;
     probe_state st = {0};
     GstElement *pipeline, *src, *sink;
-    GstCaps *caps;
     GstPad *pad;
     GstBus *bus;
-    GstMessage *msg;
-    GError *gerr = NULL;
     gchar *desc;
     int min_size = 16 * w / 640;
     long pushed = 0;
+    bool ok = true, ended;
+    char end_err[160];
 
     st.track_quark = g_quark_from_static_string("track");
     if (targets)
@@ -180,73 +167,38 @@ run_pipeline(int w, int h, uint8_t *const *frames, const char *targets,
     else
         desc = g_strdup("appsrc name=src format=time block=true "
                         "max-buffers=2 ! fakesink name=sink sync=false");
-    pipeline = gst_parse_launch(desc, &gerr);
+    pipeline = bench_rgb_pipeline(desc, w, h, 30, &src, res->err,
+                                  sizeof res->err);
     g_free(desc);
-    if (!pipeline || gerr) {
-        snprintf(res->err, sizeof res->err, "cannot build the pipeline: %s",
-                 gerr ? gerr->message : "?");
+    if (!pipeline)
         return;
-    }
-    src = gst_bin_get_by_name(GST_BIN(pipeline), "src");
     sink = gst_bin_get_by_name(GST_BIN(pipeline), "sink");
-    caps = gst_caps_new_simple("video/x-raw", "format", G_TYPE_STRING, "RGB",
-                               "width", G_TYPE_INT, w, "height", G_TYPE_INT,
-                               h, "framerate", GST_TYPE_FRACTION, 30, 1,
-                               NULL);
-    gst_app_src_set_caps(GST_APP_SRC(src), caps);
-    gst_caps_unref(caps);
     pad = gst_element_get_static_pad(sink, "sink");
     gst_pad_add_probe(pad, GST_PAD_PROBE_TYPE_BUFFER, sink_probe, &st, NULL);
     gst_object_unref(pad);
 
     gst_element_set_state(pipeline, GST_STATE_PLAYING);
     bus = gst_element_get_bus(pipeline);
-    for (;;) {
-        /* Wrapped, not copied; writable, as the elements work in place
-         * (neither draws here, so the frames stay as rendered). */
-        GstBuffer *buf = gst_buffer_new_wrapped_full(
-            0, frames[pushed % N_FRAMES], frame_size, 0, frame_size, NULL,
-            NULL);
-        gint seen;
+    /* Neither element draws here, so the frames stay as rendered. */
+    while ((ok = bench_push_frame(src, bus, frames[pushed % N_FRAMES],
+                                  frame_size, pushed, 30, res->err,
+                                  sizeof res->err))) {
+        gint seen = g_atomic_int_get(&st.count);
 
-        GST_BUFFER_PTS(buf) = gst_util_uint64_scale(pushed, GST_SECOND, 30);
-        GST_BUFFER_DURATION(buf) = GST_SECOND / 30;
-        if (gst_app_src_push_buffer(GST_APP_SRC(src), buf) != GST_FLOW_OK) {
-            snprintf(res->err, sizeof res->err, "push refused at frame %ld",
-                     pushed + 1);
-            break;
-        }
         pushed++;
-        if ((msg = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR))) {
-            gst_message_parse_error(msg, &gerr, NULL);
-            snprintf(res->err, sizeof res->err, "%s", gerr->message);
-            g_error_free(gerr);
-            gst_message_unref(msg);
-            break;
-        }
-        seen = g_atomic_int_get(&st.count);
         if (seen >= WARMUP + MIN_TIMED && bench_now() - st.t0 >= seconds)
             break;
     }
-    gst_app_src_end_of_stream(GST_APP_SRC(src));
-    msg = gst_bus_timed_pop_filtered(bus, 120 * GST_SECOND,
-                                     GST_MESSAGE_EOS | GST_MESSAGE_ERROR);
-    if (!msg || GST_MESSAGE_TYPE(msg) != GST_MESSAGE_EOS) {
-        if (msg) {
-            gst_message_parse_error(msg, &gerr, NULL);
-            snprintf(res->err, sizeof res->err, "%s", gerr->message);
-            g_error_free(gerr);
-        } else if (!res->err[0])
-            snprintf(res->err, sizeof res->err, "no EOS");
-    } else if (!res->err[0]) {
+    ended = bench_end_stream(src, bus, end_err, sizeof end_err);
+    if (ok && !ended)
+        snprintf(res->err, sizeof res->err, "%s", end_err);
+    if (ok && ended) {
         res->ok = 1;
         res->frames = g_atomic_int_get(&st.count) - WARMUP;
         res->seconds = st.t_last - st.t0;
         res->cpu = st.cpu_last - st.cpu0;
         res->min_tracks = st.min_tracks;
     }
-    if (msg)
-        gst_message_unref(msg);
     res->hwm_kb = vm_hwm_kb();
     gst_element_set_state(pipeline, GST_STATE_NULL);
     gst_object_unref(bus);
@@ -353,12 +305,7 @@ main(int argc, char **argv)
         fprintf(stderr, "usage: bench-pipeline [SECONDS per run, 0..600]\n");
         return 2;
     }
-#ifdef BENCH_PLUGIN_DIR
-    setenv("GST_PLUGIN_PATH", BENCH_PLUGIN_DIR, 0);
-#endif
-#ifdef BENCH_REGISTRY
-    setenv("GST_REGISTRY", BENCH_REGISTRY, 0);
-#endif
+    bench_gst_env();
     CPU_ZERO(&cpus);
     CPU_SET(0, &cpus);
     if (sched_setaffinity(0, sizeof cpus, &cpus) != 0) {

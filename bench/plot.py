@@ -1,13 +1,17 @@
 #!/usr/bin/python3
-"""Draws the PNGs of bench/experiments from the CSVs it wrote.
+"""Draws the PNGs of bench/experiments and bench/fig13 from their CSVs.
 
     /usr/bin/python3 bench/plot.py DIR
+    /usr/bin/python3 bench/plot.py fig13 CSV PNG [TITLE]
 
 DIR/fig7-error.csv -> DIR/fig7-error.png (centre error over time for the
 characteristic alphas, the paper's figure 7); DIR/fig7-alpha.csv ->
 DIR/fig7-rms.png (RMS error and frames survived against alpha);
 DIR/jitter.csv and DIR/occlusion.csv, when present -> DIR/limits.png
-(largest error against the swept value, one line per seed).  Needs
+(largest error against the swept value, one line per seed).  fig13: the
+CSV of bench/fig13 (frame,actual,estimated,us,cpu_us) -> PNG, the paper's
+figure 13: vehicles in view, actual and estimated, over the frames, and
+below it the time per frame (wall and CPU), TITLE on top.  Needs
 Debian's python3-matplotlib (scripts/deps.sh bench).  Exit status 0, 1 if
 a CSV is missing or matplotlib is not installed.
 """
@@ -99,9 +103,48 @@ def limits(d):
     plt.close(fig)
 
 
+def fig13(csv_path, png, title):
+    rows = read(csv_path)
+    frames = [int(r["frame"]) for r in rows]
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(9, 6), sharex=True,
+                                  gridspec_kw={"height_ratios": [3, 2]})
+    ax.step(frames, [int(r["actual"]) for r in rows], where="mid",
+            label="actual (truth)", linewidth=1.4)
+    ax.step(frames, [int(r["estimated"]) for r in rows], where="mid",
+            label="estimated (templatetrack in_view)", linewidth=1.4)
+    ax.set_ylabel("vehicles in view")
+    # Head room for the legend above the curves.
+    top = max(max(int(r["actual"]), int(r["estimated"])) for r in rows)
+    ax.set_ylim(0, top * 1.3 + 1)
+    ax.legend(loc="upper left", ncol=2)
+    ax.grid(alpha=0.3)
+    ax.set_title(title)
+    ax2.plot(frames, [float(r["us"]) / 1000 for r in rows], linewidth=0.9,
+             label="wall")
+    ax2.plot(frames, [float(r["cpu_us"]) / 1000 for r in rows],
+             linewidth=0.9, label="thread CPU")
+    ax2.set_xlabel("frame")
+    ax2.set_ylabel("ms per frame\n(vehicleextract + templatetrack)")
+    ax2.set_ylim(bottom=0)
+    ax2.legend(loc="upper left")
+    ax2.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(png, dpi=100)
+    plt.close(fig)
+
+
 def main():
+    if len(sys.argv) in (4, 5) and sys.argv[1] == "fig13":
+        try:
+            fig13(sys.argv[2], sys.argv[3],
+                  sys.argv[4] if len(sys.argv) == 5 else "figure 13")
+        except OSError as e:
+            sys.stderr.write("plot.py: %s\n" % e)
+            return 1
+        return 0
     if len(sys.argv) != 2:
-        sys.stderr.write("usage: plot.py DIR\n")
+        sys.stderr.write("usage: plot.py DIR | plot.py fig13 CSV PNG "
+                         "[TITLE]\n")
         return 2
     d = sys.argv[1]
     try:
