@@ -14,8 +14,8 @@
  * slow changes of appearance, T(k+1) = alpha Match(k) + (1 - alpha) T(k).
  * A target whose template reaches the frame's edge has left the view and is
  * dropped.  Matching runs on the luma plane of GRAY8, I420 and NV12 frames
- * (a camera's native format needs no conversion) and on a grey copy of
- * packed RGB frames.
+ * (a camera's native format needs no conversion) and on the luma of packed
+ * RGB frames, which libtrack converts only inside the windows it searches.
  *
  * Targets come from a person or an application (#GstTemplateTrack:mode
  * manual or both):
@@ -46,7 +46,12 @@
  * vehicle is taken only once it is wholly in view (its box touches no edge)
  * and its template lies at least search-size / 2 + 1 pixels inside every
  * edge, so that a vehicle on its way out, which the tracker has just
- * dropped, is not taken again under a new id.
+ * dropped, is not taken again under a new id.  Each vehicle also confirms
+ * the tracks that follow it by the same test, and a target that came from
+ * a vehicle ends once #GstTemplateTrack:expiry frames pass with no vehicle
+ * confirming it: a template that slid off its vehicle onto the road, where
+ * vehicleextract sees nothing, does not stay counted as a vehicle.  Targets
+ * from clicks, signals and the targets property never expire.
  *
  * Ids count up from 1 and are never reused by one element, across runs
  * and renegotiations.  A change of frame size (caps renegotiation) resets
@@ -124,6 +129,9 @@ GST_DEBUG_CATEGORY_STATIC (gst_template_track_debug);
 #define DEFAULT_TRACKS_LOCATION NULL
 #define DEFAULT_STATS_LOCATION NULL
 #define DEFAULT_POST_MESSAGES FALSE
+/* One second at 30 fps: longer than a car takes to pass under a tree's
+ * crown at traffic speed, far shorter than a stale track would stay. */
+#define DEFAULT_EXPIRY 30
 
 #define MAX_TEMPLATE_SIZE 255
 #define MAX_SEARCH_SIZE 65536
@@ -145,7 +153,8 @@ enum
   PROP_DRAW,
   PROP_TRACKS_LOCATION,
   PROP_STATS_LOCATION,
-  PROP_POST_MESSAGES
+  PROP_POST_MESSAGES,
+  PROP_EXPIRY
 };
 
 enum
@@ -201,6 +210,7 @@ struct _GstTemplateTrack
   gchar *tracks_location;
   gchar *stats_location;
   gboolean post_messages;
+  guint expiry;
 
   /* Shared with application and sink threads, under the object lock. */
   GArray *pending;              /* TargetOp, applied on the next frame */
@@ -219,10 +229,7 @@ struct _GstTemplateTrack
   TrackEntry *entries;
   gint n_entries;
   lt_track *tracks;             /* this frame's, with the element's ids */
-  gboolean need_grey;           /* RGB: match on a grey copy */
-  lt_format format;
-  guint8 *grey;
-  gint grey_stride;
+  lt_format format;             /* of the frames: GRAY8 for YUV's luma */
   gint n, search;               /* template and search size in force */
   gint fps_n, fps_d;
   guint64 frame_count;
@@ -273,6 +280,7 @@ gst_template_track_init (GstTemplateTrack * self)
 {
   self->alpha = DEFAULT_ALPHA;
   self->max_score = DEFAULT_MAX_SCORE;
+  self->expiry = DEFAULT_EXPIRY;
   self->template_size = DEFAULT_TEMPLATE_SIZE;
   self->search_size = DEFAULT_SEARCH_SIZE;
   self->max_targets = DEFAULT_MAX_TARGETS;
@@ -302,6 +310,9 @@ gst_template_track_set_property (GObject * object, guint prop_id,
   switch (prop_id) {
     case PROP_ALPHA:
       self->alpha = g_value_get_double (value);
+      break;
+    case PROP_EXPIRY:
+      self->expiry = g_value_get_uint (value);
       break;
     case PROP_MAX_SCORE:
       self->max_score = g_value_get_double (value);
@@ -354,6 +365,9 @@ gst_template_track_get_property (GObject * object, guint prop_id,
   switch (prop_id) {
     case PROP_ALPHA:
       g_value_set_double (value, self->alpha);
+      break;
+    case PROP_EXPIRY:
+      g_value_set_uint (value, self->expiry);
       break;
     case PROP_MAX_SCORE:
       g_value_set_double (value, self->max_score);
@@ -533,30 +547,29 @@ entry_index (GstTemplateTrack * self, gint tracker_id)
 static void
 on_track_end (const lt_track * track, lt_end_reason reason, void *user_data)
 {
-  static const gchar *const why[] = { "removed", "left the view", "lost" };
   GstTemplateTrack *self = user_data;
   gint k = entry_index (self, track->id);
 
   if (k < 0)
     return;
   GST_DEBUG_OBJECT (self, "track %d ended at (%d, %d): %s",
-      self->entries[k].id, track->x, track->y, why[reason]);
+      self->entries[k].id, track->x, track->y, lt_end_reason_name (reason));
   /* The tracker closes the gap in its list the same way. */
   memmove (&self->entries[k], &self->entries[k + 1],
       sizeof *self->entries * (self->n_entries - k - 1));
   self->n_entries--;
 }
 
-/* Adds a target at (x, y) of grey with the given id (0: the next one).
+/* Adds a target at (x, y) of img with the given id (0: the next one).
  * Returns the id, or a negative lt_error. */
 static gint
-add_target (GstTemplateTrack * self, const lt_image * grey, gint x, gint y,
+add_target (GstTemplateTrack * self, const lt_image * img, gint x, gint y,
     gint id)
 {
   TrackEntry *e;
   gint tid;
 
-  tid = lt_tracker_add (self->tracker, grey, x, y);
+  tid = lt_tracker_add (self->tracker, img, x, y);
   if (tid < 0)
     return tid;
   /* The new target is the tracker's newest, with its largest id: it goes
@@ -574,10 +587,10 @@ add_target (GstTemplateTrack * self, const lt_image * grey, gint x, gint y,
 }
 
 static void
-add_manual_target (GstTemplateTrack * self, const lt_image * grey, gint x,
+add_manual_target (GstTemplateTrack * self, const lt_image * img, gint x,
     gint y, gint id)
 {
-  if (add_target (self, grey, x, y, id) < 0)
+  if (add_target (self, img, x, y, id) < 0)
     GST_ELEMENT_WARNING (self, LIBRARY, SETTINGS,
         ("Could not add a target at (%d, %d): %s.", x, y, lt_last_error ()),
         (NULL));
@@ -586,7 +599,7 @@ add_manual_target (GstTemplateTrack * self, const lt_image * grey, gint x,
 /* The targets property, item by item (lt_targets_next): a malformed item
  * is a warning that quotes it, and the others are still added. */
 static void
-add_targets_from_string (GstTemplateTrack * self, const lt_image * grey,
+add_targets_from_string (GstTemplateTrack * self, const lt_image * img,
     const gchar * str)
 {
   lt_target_item item;
@@ -601,12 +614,12 @@ add_targets_from_string (GstTemplateTrack * self, const lt_image * grey,
               (gint) MIN (item.length, G_MAXINT), str + item.start), (NULL));
       continue;
     }
-    add_manual_target (self, grey, item.x, item.y, 0);
+    add_manual_target (self, img, item.x, item.y, 0);
   }
 }
 
 static void
-apply_ops (GstTemplateTrack * self, const lt_image * grey)
+apply_ops (GstTemplateTrack * self, const lt_image * img)
 {
   guint i;
 
@@ -616,7 +629,7 @@ apply_ops (GstTemplateTrack * self, const lt_image * grey)
 
     switch (op->kind) {
       case OP_ADD:
-        add_manual_target (self, grey, op->x, op->y, op->id);
+        add_manual_target (self, img, op->x, op->y, op->id);
         break;
       case OP_REMOVE:
         for (k = 0; k < self->n_entries; k++)
@@ -638,12 +651,13 @@ apply_ops (GstTemplateTrack * self, const lt_image * grey)
   g_array_set_size (self->ops, 0);
 }
 
-/* Upstream "vehicle" metas become targets by libtrack's rule
- * (lt_targets_check_vehicle: wholly in view, far enough from the edges,
- * not tracked already). */
+/* Upstream "vehicle" metas confirm the tracks that follow them
+ * (lt_targets_confirm_vehicle) and become targets, with an expiry, by
+ * libtrack's rule (lt_targets_check_vehicle: wholly in view, far enough
+ * from the edges, not tracked already). */
 static void
-add_targets_from_vehicles (GstTemplateTrack * self, const lt_image * grey,
-    GstBuffer * buffer)
+add_targets_from_vehicles (GstTemplateTrack * self, const lt_image * img,
+    GstBuffer * buffer, guint expiry)
 {
   gpointer state = NULL;
   GstMeta *meta;
@@ -652,7 +666,7 @@ add_targets_from_vehicles (GstTemplateTrack * self, const lt_image * grey,
               GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE))) {
     GstVideoRegionOfInterestMeta *roi = (GstVideoRegionOfInterestMeta *) meta;
     lt_vehicle v;
-    gint area, x, y, verdict;
+    gint area, x, y, verdict, id;
 
     if (!gst_lt_meta_is (roi, GST_LT_ROI_VEHICLE))
       continue;
@@ -661,6 +675,7 @@ add_targets_from_vehicles (GstTemplateTrack * self, const lt_image * grey,
     v.w = roi->w;
     v.h = roi->h;
     gst_lt_vehicle_meta_get (roi, &v.cx, &v.cy, &area);
+    lt_targets_confirm_vehicle (self->tracker, &v);
     verdict = lt_targets_check_vehicle (self->tracker, &v, &x, &y);
     if (verdict != LT_VEHICLE_NEW) {
       GST_LOG_OBJECT (self, "vehicle %ux%u at (%u, %u) skipped: %s", roi->w,
@@ -668,10 +683,16 @@ add_targets_from_vehicles (GstTemplateTrack * self, const lt_image * grey,
           lt_vehicle_verdict_name (verdict));
       continue;
     }
-    if (add_target (self, grey, x, y, 0) == LT_ERROR_FULL) {
+    id = add_target (self, img, x, y, 0);
+    if (id == LT_ERROR_FULL) {
       GST_DEBUG_OBJECT (self, "all %d targets in use", self->capacity);
       break;
     }
+    /* The new target is the newest entry. */
+    if (id > 0)
+      lt_tracker_set_expiry (self->tracker,
+          self->entries[self->n_entries - 1].tracker_id,
+          (gint) MIN (expiry, G_MAXINT));
   }
 }
 
@@ -855,13 +876,15 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   gboolean draw, post;
   gchar *targets = NULL;
   lt_traffic_stats st;
-  lt_image grey;
+  lt_image img;
+  guint expiry;
   GArray *swap;
   gint count, i, ret;
 
   GST_OBJECT_LOCK (self);
   alpha = self->alpha;
   max_score = self->max_score;
+  expiry = self->expiry;
   mode = self->mode;
   draw = self->draw;
   post = self->post_messages;
@@ -875,17 +898,9 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   self->pending = swap;
   GST_OBJECT_UNLOCK (self);
 
-  if (self->need_grey) {
-    lt_image rgb;
-
-    gst_lt_image_from_frame (&rgb, frame, self->format);
-    lt_image_to_gray (&rgb, self->grey, self->grey_stride);
-    lt_image_init (&grey, self->grey, self->grey_stride, rgb.width,
-        rgb.height, LT_FORMAT_GRAY8);
-  } else {
-    /* GRAY8, or the luma plane of I420 / NV12, in place. */
-    gst_lt_image_from_frame (&grey, frame, LT_FORMAT_GRAY8);
-  }
+  /* GRAY8, the luma plane of I420 / NV12, or packed RGB, in place: the
+   * tracker takes the luma of RGB where it searches. */
+  gst_lt_image_from_frame (&img, frame, self->format);
 
   if (alpha != self->tracker_alpha) {
     lt_tracker_set_alpha (self->tracker, alpha);
@@ -898,7 +913,7 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
 
   /* Existing tracks move into this frame first, so that new targets are
    * checked against where the tracks are now. */
-  ret = lt_tracker_update (self->tracker, &grey);
+  ret = lt_tracker_update (self->tracker, &img);
   if (ret < 0) {
     g_free (targets);
     GST_ELEMENT_ERROR (self, STREAM, FAILED, (NULL),
@@ -916,14 +931,14 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
 
   if (targets) {
     if (mode != GST_TEMPLATE_TRACK_MODE_AUTO)
-      add_targets_from_string (self, &grey, targets);
+      add_targets_from_string (self, &img, targets);
     else
       GST_INFO_OBJECT (self, "mode is auto: targets \"%s\" ignored", targets);
     g_free (targets);
   }
-  apply_ops (self, &grey);
+  apply_ops (self, &img);
   if (mode != GST_TEMPLATE_TRACK_MODE_MANUAL)
-    add_targets_from_vehicles (self, &grey, buffer);
+    add_targets_from_vehicles (self, &img, buffer, expiry);
 
   count = lt_tracker_count (self->tracker);
   g_assert (count == self->n_entries);
@@ -936,7 +951,7 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   }
 
   if (lt_traffic_update (self->traffic, (int64_t) self->frame_count,
-          frame_time (self, pts), grey.width, grey.height, self->tracks,
+          frame_time (self, pts), img.width, img.height, self->tracks,
           count) < 0)
     GST_WARNING_OBJECT (self, "lt_traffic_update: %s", lt_last_error ());
   lt_traffic_get_stats (self->traffic, &st);
@@ -1016,8 +1031,10 @@ gst_template_track_set_info (GstVideoFilter * filter, GstCaps * incaps,
   (void) outcaps;
   (void) out_info;
 
-  self->need_grey = gst_lt_format_from_video (GST_VIDEO_INFO_FORMAT (in_info),
-      &self->format) && self->format != LT_FORMAT_GRAY8;
+  /* The YUV formats map to their luma plane. */
+  if (!gst_lt_format_from_video (GST_VIDEO_INFO_FORMAT (in_info),
+          &self->format))
+    self->format = LT_FORMAT_GRAY8;
 
   /* Positions mean nothing in a frame of another size: the tracks end
    * (and are counted as ended by the traffic measures), and a tracker for
@@ -1034,11 +1051,6 @@ gst_template_track_set_info (GstVideoFilter * filter, GstCaps * incaps,
   if (!self->tracker && !make_tracker (self, width, height))
     return FALSE;
 
-  g_clear_pointer (&self->grey, g_free);
-  if (self->need_grey) {
-    self->grey_stride = width;
-    self->grey = g_malloc ((gsize) width * height);
-  }
   self->fps_n = GST_VIDEO_INFO_FPS_N (in_info);
   self->fps_d = GST_VIDEO_INFO_FPS_D (in_info);
 
@@ -1092,7 +1104,6 @@ gst_template_track_stop (GstBaseTransform * trans)
   self->traffic = NULL;
   g_clear_pointer (&self->entries, g_free);
   g_clear_pointer (&self->tracks, g_free);
-  g_clear_pointer (&self->grey, g_free);
   self->capacity = 0;
 
   GST_OBJECT_LOCK (self);
@@ -1172,7 +1183,6 @@ gst_template_track_finalize (GObject * object)
   g_free (self->stats_path);
   g_free (self->entries);
   g_free (self->tracks);
-  g_free (self->grey);
   g_free (self->targets);
   g_free (self->tracks_location);
   g_free (self->stats_location);
@@ -1200,6 +1210,12 @@ gst_template_track_class_init (GstTemplateTrackClass * klass)
           "Template update rate a: T(k+1) = a Match(k) + (1 - a) T(k) "
           "(0 = never update)", 0.0, 1.0, DEFAULT_ALPHA,
           rw | GST_PARAM_MUTABLE_PLAYING | GST_PARAM_CONTROLLABLE));
+  g_object_class_install_property (gobject_class, PROP_EXPIRY,
+      g_param_spec_uint ("expiry", "Expiry",
+          "Frames a target taken from a vehicle may go without a vehicle "
+          "detection confirming it before it ends (0 = never); read when "
+          "the target is added", 0, G_MAXINT, DEFAULT_EXPIRY,
+          rw | GST_PARAM_MUTABLE_PLAYING));
   g_object_class_install_property (gobject_class, PROP_MAX_SCORE,
       g_param_spec_double ("max-score", "Maximum score",
           "Drop a track whose mean absolute difference per pixel exceeds "

@@ -197,6 +197,47 @@ lt_targets_check_vehicle(const lt_tracker *tr, const lt_vehicle *v, int *x,
     return LT_VEHICLE_NEW;
 }
 
+int
+lt_targets_confirm_vehicle(lt_tracker *tr, const lt_vehicle *v)
+{
+    lt_tracker_config cfg;
+    int ret, count, confirmed = 0;
+    double px, py;
+
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_targets_confirm_vehicle: tracker "
+                       "is NULL");
+    if (!v)
+        return lt_fail(LT_ERROR_NULL, "lt_targets_confirm_vehicle: vehicle "
+                       "is NULL");
+    if (!isfinite(v->cx) || !isfinite(v->cy))
+        return lt_fail(LT_ERROR_RANGE, "lt_targets_confirm_vehicle: centre "
+                       "(%g,%g) is not finite", v->cx, v->cy);
+    ret = lt_tracker_get_config(tr, &cfg);
+    if (ret < 0)
+        return ret;
+    /* Rule 3's test, in 64 bits and doubles: here the box may be anything
+     * a detector sent, in view or not. */
+    px = floor(v->cx + 0.5);
+    py = floor(v->cy + 0.5);
+    count = lt_tracker_count(tr);
+    for (int i = 0; i < count; i++) {
+        lt_track t;
+        double dx, dy;
+
+        lt_tracker_get(tr, i, &t);
+        dx = t.x - px;
+        dy = t.y - py;
+        if (dx * dx + dy * dy <= (double)cfg.template_size * cfg.template_size ||
+            (t.x >= (int64_t)v->x && t.x < (int64_t)v->x + v->w &&
+             t.y >= (int64_t)v->y && t.y < (int64_t)v->y + v->h)) {
+            lt_tracker_confirm(tr, t.id);
+            confirmed++;
+        }
+    }
+    return confirmed;
+}
+
 const char *
 lt_vehicle_verdict_name(int verdict)
 {

@@ -399,6 +399,53 @@ test_vehicle_tracked(void **state)
     assert_int_equal(y, 90);
 }
 
+/* A detection confirms the tracks that follow it by rule 3's test, in
+ * view or not; tracks given an expiry end once detections stop. */
+static void
+test_vehicle_confirm(void **state)
+{
+    vstate *s = *state;
+    lt_vehicle near1 = { 70, 50, 20, 20, 76.0, 60.0 };      /* 16 from 1 */
+    lt_vehicle far = { 70, 50, 20, 20, 77.0, 60.0 };        /* 17 from 1 */
+    lt_vehicle both = { 50, 50, 70, 50, 85.0, 75.0 };       /* box: 1, 2 */
+    lt_vehicle huge = { 0, 0, UINT32_MAX, UINT32_MAX, 1e12, 1e12 };
+    lt_vehicle outside = { 4000000000u, 5, 10, 10, 4e9, 7.0 };
+    lt_vehicle bad = { 70, 50, 20, 20, NAN, 60.0 };
+    lt_track t;
+    int ended = 0;
+
+    assert_int_equal(lt_tracker_add(s->tr, &s->img, 60, 60), 1);
+    assert_int_equal(lt_tracker_add(s->tr, &s->img, 110, 90), 2);
+    assert_int_equal(lt_tracker_set_expiry(s->tr, 1, 2), LT_OK);
+    assert_int_equal(lt_tracker_set_expiry(s->tr, 2, 2), LT_OK);
+    for (int k = 1; k <= 5; k++) {
+        assert_int_equal(lt_tracker_update(s->tr, &s->img), 2);
+        assert_int_equal(lt_targets_confirm_vehicle(s->tr, &near1), 1);
+        assert_int_equal(lt_targets_confirm_vehicle(s->tr, &far), 0);
+        assert_int_equal(lt_targets_confirm_vehicle(s->tr, &outside), 0);
+        if (k % 2)
+            assert_int_equal(lt_targets_confirm_vehicle(s->tr, &both), 2);
+    }
+    assert_int_equal(lt_tracker_lookup(s->tr, 1, &t), LT_OK);
+    assert_int_equal(t.unconfirmed, 0);
+    assert_int_equal(lt_tracker_lookup(s->tr, 2, &t), LT_OK);
+    assert_int_equal(t.unconfirmed, 0);
+    /* Only track 1 is seen from now on: track 2 goes two updates without,
+     * and ends on the third. */
+    for (int k = 1; k <= 3; k++) {
+        if (lt_tracker_update(s->tr, &s->img) == 1)
+            ended = k;
+        assert_int_equal(lt_targets_confirm_vehicle(s->tr, &near1), 1);
+    }
+    assert_int_equal(ended, 3);
+    assert_int_equal(lt_tracker_lookup(s->tr, 2, &t), LT_ERROR_NOT_FOUND);
+    /* A box covering everything confirms what is left. */
+    assert_int_equal(lt_targets_confirm_vehicle(s->tr, &huge), 1);
+    assert_int_equal(lt_targets_confirm_vehicle(s->tr, &bad), LT_ERROR_RANGE);
+    assert_int_equal(lt_targets_confirm_vehicle(NULL, &near1), LT_ERROR_NULL);
+    assert_int_equal(lt_targets_confirm_vehicle(s->tr, NULL), LT_ERROR_NULL);
+}
+
 /* The sizes come from the tracker: N_t 8 and N_search 30 in 100x80 put
  * the margin at 16, so x lies in 20..80 and y in 20..60. */
 static void
@@ -476,6 +523,8 @@ main(void)
         cmocka_unit_test_setup_teardown(test_vehicle_in_view, vsetup,
                                         vteardown),
         cmocka_unit_test_setup_teardown(test_vehicle_tracked, vsetup,
+                                        vteardown),
+        cmocka_unit_test_setup_teardown(test_vehicle_confirm, vsetup,
                                         vteardown),
         cmocka_unit_test(test_vehicle_sizes),
         cmocka_unit_test_setup_teardown(test_vehicle_errors, vsetup,

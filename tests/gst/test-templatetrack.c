@@ -129,6 +129,7 @@ test_property_docs_and_defaults (void **state)
   gint tsize, ssize, maxt, mode;
   gboolean draw, post, qos;
   gchar *targets, *tl, *sl;
+  guint expiry;
 
   (void) state;
   specs = g_object_class_list_properties (G_OBJECT_GET_CLASS (e), &n);
@@ -140,7 +141,7 @@ test_property_docs_and_defaults (void **state)
     assert_true (strlen (g_param_spec_get_nick (specs[i])) > 2);
   }
   g_free (specs);
-  assert_int_equal (own, 11);
+  assert_int_equal (own, 12);
   /* Every frame is analysed, late or not. */
   g_object_get (e, "qos", &qos, NULL);
   assert_false (qos);
@@ -149,7 +150,8 @@ test_property_docs_and_defaults (void **state)
       "template-size", &tsize, "search-size", &ssize, "max-targets", &maxt,
       "mode", &mode, "targets", &targets, "draw", &draw,
       "tracks-location", &tl, "stats-location", &sl, "post-messages", &post,
-      NULL);
+      "expiry", &expiry, NULL);
+  assert_int_equal (expiry, 30);
   assert_true (alpha == LT_DEFAULT_ALPHA);
   assert_true (alpha == 0.025);
   assert_true (max_score == 0.0);
@@ -581,6 +583,43 @@ test_auto_targets_foreign_metas (void **state)
   assert_int_equal (gt_roi_count (out, "person"), 1);
   gst_buffer_unref (out);
   gst_harness_teardown (h);
+}
+
+/* A target taken from a vehicle ends once `expiry` frames pass with no
+ * vehicle over it; one designated by a signal stays; expiry=0 keeps both. */
+static void
+test_auto_targets_expiry (void **state)
+{
+  GstVideoFormat fmt = GST_VIDEO_FORMAT_GRAY8;
+  guint expiry[2] = { 3, 0 }, r;
+
+  (void) state;
+  for (r = 0; r < 2; r++) {
+    GstHarness *h = gt_harness_new ("templatetrack", fmt, 160, 120, NULL);
+    gint k;
+
+    g_object_set (h->element, "expiry", expiry[r], NULL);
+    assert_int_equal (add_target (h->element, 110, 70), 1);
+    for (k = 0; k < 12; k++) {
+      GstBuffer *in = scene (fmt, 160, 120, 0, 0, 0, 0), *out;
+      guint want = 2;
+
+      /* A vehicle (box centre (51.5, 39.5) -> (52, 40)) on frames 0-2. */
+      if (k < 3)
+        gst_buffer_add_video_region_of_interest_meta (in, "vehicle", 40, 30,
+            24, 20);
+      out = gt_run (h, in);
+      /* Unconfirmed on frames 3, 4 and 5, it ends on frame 6. */
+      if (expiry[r] == 3 && k >= 6)
+        want = 1;
+      assert_int_equal (gt_roi_count (out, "track"), want);
+      assert_track (out, 0, 1, 110, 70, 16, 0.0);
+      if (want == 2)
+        assert_track (out, 1, 2, 52, 40, 16, 0.0);
+      gst_buffer_unref (out);
+    }
+    gst_harness_teardown (h);
+  }
 }
 
 /* ---- messages ---- */
@@ -1060,6 +1099,7 @@ main (void)
     cmocka_unit_test (test_auto_targets),
     cmocka_unit_test (test_auto_targets_entering),
     cmocka_unit_test (test_auto_targets_foreign_metas),
+    cmocka_unit_test (test_auto_targets_expiry),
     cmocka_unit_test (test_messages),
     cmocka_unit_test (test_files),
     cmocka_unit_test (test_leaving_view),

@@ -86,6 +86,16 @@ typedef enum {
 LT_API int lt_targets_check_vehicle(const lt_tracker *tr, const lt_vehicle *v,
                                     int *x, int *y);
 
+/* Confirms (lt_tracker_confirm()) every active track of tr that follows
+ * vehicle v by rule 3's test: its centre within N_t of v's rounded centre
+ * of gravity, or inside v's box.  Any box counts, in view or not: a vehicle
+ * on its way out still confirms its track.  Returns how many tracks it
+ * confirmed, or LT_ERROR_NULL, or LT_ERROR_RANGE for a centre that is not
+ * finite.  Call it for each detection of the frame of the tracker's last
+ * update; tracks given an expiry (lt_tracker_set_expiry()) end when the
+ * detector stops seeing them. */
+LT_API int lt_targets_confirm_vehicle(lt_tracker *tr, const lt_vehicle *v);
+
 /* "new", "partly in view", "near an edge", "tracked"; NULL for a bad
  * value. */
 LT_API const char *lt_vehicle_verdict_name(int verdict);
