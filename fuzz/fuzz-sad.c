@@ -117,19 +117,50 @@ static void end_cb(const lt_track *t, lt_end_reason reason, void *user)
     int *ended = user;
 
     FZ_CHECK(t->id >= 1, "ended id %d", t->id);
-    FZ_CHECK(reason >= LT_END_REMOVED && reason <= LT_END_LOST, "reason %d",
+    FZ_CHECK(reason >= LT_END_REMOVED && reason <= LT_END_UNCONFIRMED,
+             "reason %d", (int)reason);
+    FZ_CHECK(lt_end_reason_name(reason) != NULL, "reason %d has no name",
              (int)reason);
     (*ended)++;
+}
+
+/* Every track of a and b the same (b tracks the luma of a's RGB frames). */
+static void same_tracks(lt_tracker *a, lt_tracker *b)
+{
+    int count = lt_tracker_count(a);
+
+    FZ_CHECK(count == lt_tracker_count(b), "RGB %d tracks, grey %d", count,
+             lt_tracker_count(b));
+    for (int i = 0; i < count; i++) {
+        lt_track t, u;
+
+        lt_tracker_get(a, i, &t);
+        lt_tracker_get(b, i, &u);
+        FZ_CHECK(t.id == u.id && t.x == u.x && t.y == u.y && t.sad == u.sad &&
+                     t.unconfirmed == u.unconfirmed,
+                 "RGB track %d at %d,%d sad %u, grey %d at %d,%d sad %u",
+                 t.id, t.x, t.y, t.sad, u.id, u.x, u.y, u.sad);
+    }
 }
 
 static void check_tracker(fz_reader *r, uint8_t *frame, int stride, int w,
                           int h)
 {
     lt_tracker_config cfg;
-    lt_tracker *tr = NULL;
-    lt_image img;
-    int frames, f, ended = 0, last_id = 0, rc;
+    lt_tracker *tr = NULL, *shadow = NULL;
+    lt_image img, grey_img;
+    uint8_t *grey = NULL;
+    int frames, f, ended = 0, shadow_ended = 0, last_id = 0, rc;
+    /* One time in four the bytes are a BGRx frame a quarter as wide, and a
+     * second tracker follows its lt_image_to_gray(): both must agree. */
+    int rgb = (fz_u8(r) & 3) == 0 && w >= 4;
 
+    if (rgb) {
+        w /= 4;
+        grey = malloc((size_t)w * (size_t)h);
+        if (!grey)
+            return;
+    }
     lt_tracker_config_init(&cfg, w, h);
     if (fz_u8(r) & 1) {
         cfg.template_size = fz_int(r, 0, 24);
@@ -143,40 +174,74 @@ static void check_tracker(fz_reader *r, uint8_t *frame, int stride, int w,
     rc = lt_tracker_new(&cfg, &tr);
     if (rc < 0) {
         FZ_CHECK(*lt_last_error() != '\0', "new: rc %d, no message", rc);
+        free(grey);
         return;
     }
     FZ_CHECK(tr, "new succeeded without a tracker");
+    if (rgb) {
+        FZ_CHECK(lt_tracker_new(&cfg, &shadow) == 0, "shadow: %s",
+                 lt_last_error());
+        lt_tracker_set_end_callback(shadow, end_cb, &shadow_ended);
+    }
     lt_tracker_get_config(tr, &cfg);
     lt_tracker_set_end_callback(tr, end_cb, &ended);
-    lt_image_init(&img, frame, stride, w, h, LT_FORMAT_GRAY8);
+    lt_image_init(&img, frame, stride, w, h,
+                  rgb ? LT_FORMAT_BGRX : LT_FORMAT_GRAY8);
+    lt_image_init(&grey_img, grey, w, w, h, LT_FORMAT_GRAY8);
 
     frames = fz_range(r, 1, 12);
     for (f = 0; f < frames; f++) {
-        int op = fz_u8(r) % 8, count, i, j;
-        size_t bytes = (size_t)stride * (size_t)(h - 1) + (size_t)w;
+        int op = fz_u8(r) % 8, count, i, j, x, y, id;
+        size_t bytes = (size_t)stride * (size_t)(h - 1) +
+                       (size_t)w * (rgb ? 4 : 1);
 
+        if (rgb)
+            lt_image_to_gray(&img, grey, w);
         switch (op) {
         case 0:
         case 1:
         case 2:
-            rc = lt_tracker_add(tr, &img, fz_int(r, -4, w + 4),
-                                fz_int(r, -4, h + 4));
+            x = fz_int(r, -4, w + 4);
+            y = fz_int(r, -4, h + 4);
+            rc = lt_tracker_add(tr, &img, x, y);
+            if (rgb)
+                FZ_CHECK(lt_tracker_add(shadow, &grey_img, x, y) == rc,
+                         "add %d,%d: RGB %d, grey differs", x, y, rc);
             if (rc > 0) {
                 FZ_CHECK(rc > last_id, "id %d after %d", rc, last_id);
                 last_id = rc;
             }
             break;
         case 3:
-            lt_tracker_remove(tr, fz_int(r, 0, last_id + 1));
+            id = fz_int(r, 0, last_id + 1);
+            lt_tracker_remove(tr, id);
+            if (rgb)
+                lt_tracker_remove(shadow, id);
             break;
         case 4:
             lt_tracker_find_nearest(tr, fz_int(r, -4, w + 4),
                                     fz_int(r, -4, h + 4), fz_int(r, -1, 50));
             break;
-        case 5:
-            lt_tracker_set_alpha(tr, fz_double(r, 0, 1));
-            lt_tracker_set_max_score(tr, fz_double(r, 0, 255));
+        case 5: {
+            double a = fz_double(r, 0, 1), ms = fz_double(r, 0, 255);
+            int e = fz_int(r, -1, 4);
+
+            id = fz_int(r, 0, last_id + 1);
+            lt_tracker_set_alpha(tr, a);
+            lt_tracker_set_max_score(tr, ms);
+            rc = lt_tracker_set_expiry(tr, id, e);
+            FZ_CHECK(rc == 0 || rc == LT_ERROR_RANGE || rc == LT_ERROR_NOT_FOUND,
+                     "set_expiry: %d", rc);
+            x = fz_int(r, 0, last_id + 1);
+            lt_tracker_confirm(tr, x);
+            if (rgb) {
+                lt_tracker_set_alpha(shadow, a);
+                lt_tracker_set_max_score(shadow, ms);
+                lt_tracker_set_expiry(shadow, id, e);
+                lt_tracker_confirm(shadow, x);
+            }
             break;
+        }
         default:
             /* The scene moves: rotate the frame's bytes. */
             if (bytes > 1) {
@@ -187,10 +252,20 @@ static void check_tracker(fz_reader *r, uint8_t *frame, int stride, int w,
                 memmove(frame, frame + k, bytes - k);
                 memcpy(frame + bytes - k, first, k);
             }
+            if (rgb)
+                lt_image_to_gray(&img, grey, w);
             rc = lt_tracker_update(tr, &img);
             FZ_CHECK(rc >= 0 || cfg.width != w, "update: %d (%s)", rc,
                      lt_last_error());
+            if (rgb)
+                FZ_CHECK(lt_tracker_update(shadow, &grey_img) == rc,
+                         "update: RGB %d, grey differs", rc);
             break;
+        }
+        if (rgb) {
+            same_tracks(tr, shadow);
+            FZ_CHECK(ended == shadow_ended, "ended: RGB %d, grey %d", ended,
+                     shadow_ended);
         }
         count = lt_tracker_count(tr);
         FZ_CHECK(count >= 0 && count <= cfg.capacity, "count %d of %d", count,
@@ -216,6 +291,8 @@ static void check_tracker(fz_reader *r, uint8_t *frame, int stride, int w,
     rc = lt_tracker_clear(tr);
     FZ_CHECK(rc >= 0 && lt_tracker_count(tr) == 0, "clear %d", rc);
     lt_tracker_free(tr);
+    lt_tracker_free(shadow);
+    free(grey);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

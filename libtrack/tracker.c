@@ -110,7 +110,7 @@ lt_tracker_new(const lt_tracker_config *cfg, lt_tracker **out)
     tr->order = calloc((size_t)res.capacity, sizeof *tr->order);
     tr->acc_pool = calloc((size_t)res.capacity * nn, sizeof *tr->acc_pool);
     tr->pix_pool = calloc((size_t)res.capacity * nn, 1);
-    tr->grey = malloc((size_t)res.width * (size_t)res.height);
+    tr->grey = calloc((size_t)res.width, (size_t)res.height);
     if (!tr->slots || !tr->order || !tr->acc_pool || !tr->pix_pool ||
         !tr->grey) {
         lt_tracker_free(tr);
