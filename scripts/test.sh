@@ -5,8 +5,10 @@
 #   2. again with the C reference kernels forced (LIBTRACK_SIMD=c),
 #   3. a check that it installs and works as a Meson subproject,
 #   4. in an AddressSanitizer + UndefinedBehaviorSanitizer build,
-#   5. cross-built for aarch64 (NEON) and run under qemu-user,
-#   6. libFuzzer targets (fuzz/, clang), FUZZ_SECONDS each (default 60).
+#   5. the ThreadSanitizer test (suite tsan) in a -Db_sanitize=thread
+#      build of only the plugin and that test,
+#   6. cross-built for aarch64 (NEON) and run under qemu-user,
+#   7. libFuzzer targets (fuzz/, clang), FUZZ_SECONDS each (default 60).
 # Usage: scripts/test.sh      (build directories go under ./build-ci/)
 set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
@@ -39,6 +41,14 @@ setup "$out/asan" -Db_sanitize=address,undefined -Db_lundef=false
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   meson test -C "$out/asan" --print-errorlogs
+
+echo "== ThreadSanitizer: the pipeline while other threads change it"
+if [ ! -f "$out/tsan/build.ninja" ]; then
+  meson setup "$out/tsan" -Dwerror=true -Db_sanitize=thread -Db_lundef=false \
+    -Dopencv=disabled -Dbench=disabled
+fi
+meson compile -C "$out/tsan" gstlibtrack test-tsan
+meson test -C "$out/tsan" --no-rebuild --suite tsan --print-errorlogs
 
 echo "== aarch64 cross build under qemu-user"
 .ci/cross-aarch64 "$out/aarch64"

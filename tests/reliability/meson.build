@@ -61,3 +61,38 @@ if not meson.is_cross_build()
       depends : gst_plugin, timeout : t[1])
   endforeach
 endif
+
+# Races (suite tsan): the pipeline streams while other threads set
+# properties, emit the action signals and click (tsan.c).  In a
+# -Db_sanitize=thread build (scripts/test.sh makes one) tsan-glib.c makes
+# the GMutex and GCond calls of our plugin visible to ThreadSanitizer, and
+# any report ends the run with exit code 66.  No suppressions:
+# ignore_noninstrumented_modules stops TSan's interceptors (malloc, free,
+# memcpy, ...) from reporting for the uninstrumented GLib and GStreamer,
+# whose own loads and stores it does not see anyway; every report left
+# has a frame in code built here.  In other builds it is a plain
+# concurrency test.  Only this plugin is scanned; the test loads the two
+# system plugins it needs.
+if not meson.is_cross_build()
+  tsan_sources = ['tsan.c']
+  tsan_env = environment({
+    'GST_PLUGIN_PATH' : gst_plugin_build_dir,
+    'GST_PLUGIN_SYSTEM_PATH' : '',
+    'GST_REGISTRY' : meson.current_build_dir() / 'registry-tsan.bin',
+    'GST_REGISTRY_FORK' : 'no',
+    'LSAN_OPTIONS' : 'suppressions=' +
+      meson.current_source_dir() / '..' / 'gst' / 'lsan.supp',
+  })
+  if get_option('b_sanitize').contains('thread')
+    tsan_sources += ['tsan-glib.c']
+    tsan_env.set('TSAN_OPTIONS', ':'.join([
+      'halt_on_error=1', 'exitcode=66', 'second_deadlock_stack=1',
+      'ignore_noninstrumented_modules=1']))
+  endif
+  tsan_env.append('ASAN_OPTIONS', 'fast_unwind_on_malloc=0', separator : ':')
+  test('tsan-pipeline', executable('test-tsan', tsan_sources,
+      dependencies : [gst_dep, gstvideo_dep, cc.find_library('dl')],
+      export_dynamic : true),
+    args : [gst_dep.get_variable('pluginsdir')],
+    env : tsan_env, suite : 'tsan', depends : gst_plugin, timeout : 120)
+endif
