@@ -116,6 +116,7 @@ def fig13(csv_path, png, title):
     # Head room for the legend above the curves.
     top = max(max(int(r["actual"]), int(r["estimated"])) for r in rows)
     ax.set_ylim(0, top * 1.3 + 1)
+    ax.yaxis.get_major_locator().set_params(integer=True)
     ax.legend(loc="upper left", ncol=2)
     ax.grid(alpha=0.3)
     ax.set_title(title)
@@ -126,7 +127,7 @@ def fig13(csv_path, png, title):
     ax2.set_xlabel("frame")
     ax2.set_ylabel("ms per frame\n(vehicleextract + templatetrack)")
     ax2.set_ylim(bottom=0)
-    ax2.legend(loc="upper left")
+    ax2.legend(loc="upper right")
     ax2.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(png, dpi=100)
