@@ -11,7 +11,8 @@
  *   DESC ! videoconvert ! video/x-raw,format=FORMAT ! ELEMENT !
  *   fakesink sync=false
  *
- * and a run with an empty ELEMENT is the baseline of its FORMAT (the same
+ * (ELEMENT one element with its properties, named peertracker here), and
+ * a run with an empty ELEMENT is the baseline of its FORMAT (the same
  * source, decoding and conversion, nothing else).  A run's cost is the
  * time from the request to go to PLAYING until EOS, per frame: the
  * process's CPU time (all threads, CLOCK_PROCESS_CPUTIME_ID), which other
@@ -22,6 +23,14 @@
  * same format, and the median over the rounds is reported (with the
  * smallest and largest).  Pin the process to one core (taskset): every
  * pipeline thread inherits it.
+ *
+ * On a shared machine the difference of two whole runs is noisy where the
+ * tracker costs little next to the decoding, so each run also times the
+ * tracker alone: buffer probes on its sink and src pads, in the one
+ * streaming thread that runs its in-place transform, sum that thread's CPU
+ * time (CLOCK_THREAD_CPUTIME_ID) and the wall-clock time from a buffer's
+ * arrival to its departure; the median over the rounds of that per frame
+ * is the "element" figure.
  *
  * What the trackers report, read on fakesink's sink pad (a buffer probe,
  * so each box is tied to its frame, counted from 1):
@@ -46,9 +55,9 @@
  * tracker here is deterministic); and on stdout one CSV line per run:
  *
  *   name,format,frames,cpu_ms,wall_ms,cpu_above,wall_above,
- *   cpu_above_min,cpu_above_max
+ *   cpu_above_min,cpu_above_max,element_cpu_ms,element_wall_ms
  *
- * (milliseconds per frame; medians over the rounds; the "above" columns
+ * (milliseconds per frame; medians over the rounds; the last six columns
  * are empty for a baseline).  --frames N checks that every run saw N
  * frames.  A warning or error on any pipeline's bus fails the whole run.
  * Exit status: 0, 1 on a failure, 2 on bad arguments.
@@ -65,11 +74,14 @@
 
 #define MAX_RUNS 32
 #define MAX_REPS 64
+#define CSV_HEADER "name,format,frames,cpu_ms,wall_ms,cpu_above,wall_above," \
+    "cpu_above_min,cpu_above_max,element_cpu_ms,element_wall_ms"
 
 typedef struct {
     const char *name, *format, *element; /* element "" = baseline */
     int baseline;       /* index of the baseline of this format, -1: none */
     double *cpu, *wall; /* ms per frame, per round */
+    double *ecpu, *ewall; /* in the tracker, ms per frame, per round */
     GString *tracks;    /* of the first round */
 } run_spec;
 
@@ -77,6 +89,8 @@ typedef struct {
 typedef struct {
     GMutex lock;
     long frames;
+    double in_cpu, in_wall;     /* when the buffer entered the tracker */
+    double elem_cpu, elem_wall; /* the tracker's time, summed, ms */
     bool have_match;    /* a template_match message not yet written */
     gint mx, my, mw, mh;
     GString *out;
@@ -96,6 +110,32 @@ add_line(GString *out, long frame, gint id, gint x, gint y, gint w, gint h)
 {
     g_string_append_printf(out, "%ld,%d,%d,%d,%d,%d,1,-1,-1,-1\n", frame, id,
                            x, y, w, h);
+}
+
+/* The tracker's own time: from its sink pad to its src pad, in the one
+ * streaming thread that runs its (in-place) transform. */
+static GstPadProbeReturn
+on_tracker_in(GstPad *pad, GstPadProbeInfo *info, gpointer data)
+{
+    collect *c = data;
+
+    (void)pad;
+    (void)info;
+    c->in_cpu = clock_ms(CLOCK_THREAD_CPUTIME_ID);
+    c->in_wall = clock_ms(CLOCK_MONOTONIC);
+    return GST_PAD_PROBE_OK;
+}
+
+static GstPadProbeReturn
+on_tracker_out(GstPad *pad, GstPadProbeInfo *info, gpointer data)
+{
+    collect *c = data;
+
+    (void)pad;
+    (void)info;
+    c->elem_cpu += clock_ms(CLOCK_THREAD_CPUTIME_ID) - c->in_cpu;
+    c->elem_wall += clock_ms(CLOCK_MONOTONIC) - c->in_wall;
+    return GST_PAD_PROBE_OK;
 }
 
 static GstBusSyncReply
@@ -164,7 +204,7 @@ on_buffer(GstPad *pad, GstPadProbeInfo *info, gpointer data)
  * and wall time and the tracks, or -1 after saying what went wrong. */
 static int
 run_once(const char *source, const run_spec *r, long *frames, double *cpu,
-         double *wall, GString *tracks)
+         double *wall, double *ecpu, double *ewall, GString *tracks)
 {
     gchar *desc;
     GstElement *pipe;
@@ -179,7 +219,8 @@ run_once(const char *source, const run_spec *r, long *frames, double *cpu,
 
     if (r->element[0] != '\0')
         desc = g_strdup_printf("%s ! videoconvert ! video/x-raw,format=%s ! "
-                               "%s ! fakesink name=peersink sync=false",
+                               "%s name=peertracker ! "
+                               "fakesink name=peersink sync=false",
                                source, r->format, r->element);
     else
         desc = g_strdup_printf("%s ! videoconvert ! video/x-raw,format=%s ! "
@@ -198,6 +239,19 @@ run_once(const char *source, const run_spec *r, long *frames, double *cpu,
     sink = gst_bin_get_by_name(GST_BIN(pipe), "peersink");
     pad = gst_element_get_static_pad(sink, "sink");
     gst_pad_add_probe(pad, GST_PAD_PROBE_TYPE_BUFFER, on_buffer, &c, NULL);
+    if (r->element[0] != '\0') {
+        GstElement *t = gst_bin_get_by_name(GST_BIN(pipe), "peertracker");
+        GstPad *in = gst_element_get_static_pad(t, "sink");
+        GstPad *o = gst_element_get_static_pad(t, "src");
+
+        gst_pad_add_probe(in, GST_PAD_PROBE_TYPE_BUFFER, on_tracker_in, &c,
+                          NULL);
+        gst_pad_add_probe(o, GST_PAD_PROBE_TYPE_BUFFER, on_tracker_out, &c,
+                          NULL);
+        gst_object_unref(in);
+        gst_object_unref(o);
+        gst_object_unref(t);
+    }
     bus = gst_element_get_bus(pipe);
     gst_bus_set_sync_handler(bus, on_sync_message, &c, NULL);
 
@@ -244,6 +298,8 @@ run_once(const char *source, const run_spec *r, long *frames, double *cpu,
     gst_element_set_state(pipe, GST_STATE_NULL);
     gst_bus_set_sync_handler(bus, NULL, NULL, NULL);
     *frames = c.frames;
+    *ecpu = c.elem_cpu;
+    *ewall = c.elem_wall;
     g_mutex_clear(&c.lock);
 done:
     if (bus != NULL)
@@ -307,8 +363,7 @@ usage(FILE *f)
           "[--reps R]\n"
           "                   --run 'NAME|FORMAT|ELEMENT' [--run ...]\n"
           "An empty ELEMENT is the baseline of FORMAT.  Prints CSV:\n"
-          "name,format,frames,cpu_ms,wall_ms,cpu_above,wall_above,"
-          "cpu_above_min,cpu_above_max\n", f);
+          CSV_HEADER "\n", f);
 }
 
 int
@@ -378,6 +433,8 @@ main(int argc, char **argv)
         }
         runs[k].cpu = g_new0(double, reps);
         runs[k].wall = g_new0(double, reps);
+        runs[k].ecpu = g_new0(double, reps);
+        runs[k].ewall = g_new0(double, reps);
         runs[k].tracks = g_string_new(NULL);
     }
 
@@ -388,7 +445,8 @@ main(int argc, char **argv)
             long n = 0;
             int k = (int)(r - runs);
 
-            if (run_once(source, r, &n, &r->cpu[rep], &r->wall[rep], t) < 0)
+            if (run_once(source, r, &n, &r->cpu[rep], &r->wall[rep],
+                         &r->ecpu[rep], &r->ewall[rep], t) < 0)
                 goto done;
             if (n < 1 || (want_frames > 0 && n != want_frames)) {
                 fprintf(stderr, "bench-peers: %s: %ld frames, expected "
@@ -405,11 +463,12 @@ main(int argc, char **argv)
                 g_string_free(t, TRUE);
             r->cpu[rep] /= (double)n;
             r->wall[rep] /= (double)n;
+            r->ecpu[rep] /= (double)n;
+            r->ewall[rep] /= (double)n;
         }
     }
 
-    puts("name,format,frames,cpu_ms,wall_ms,cpu_above,wall_above,"
-         "cpu_above_min,cpu_above_max");
+    puts(CSV_HEADER);
     for (int k = 0; k < nruns; k++) {
         run_spec *r = &runs[k], *b = &runs[r->baseline];
         bool base = r->element[0] == '\0';
@@ -424,12 +483,14 @@ main(int argc, char **argv)
                median(r->cpu, reps, NULL, NULL),
                median(r->wall, reps, NULL, NULL));
         if (base) {
-            puts(",,,,");
+            puts(",,,,,,");
         } else {
             double lo, hi, ca = median(above[0], reps, &lo, &hi);
 
-            printf(",%.4f,%.4f,%.4f,%.4f\n", ca,
-                   median(above[1], reps, NULL, NULL), lo, hi);
+            printf(",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", ca,
+                   median(above[1], reps, NULL, NULL), lo, hi,
+                   median(r->ecpu, reps, NULL, NULL),
+                   median(r->ewall, reps, NULL, NULL));
         }
     }
     rc = 0;
@@ -437,6 +498,8 @@ done:
     for (int k = 0; k < nruns; k++) {
         g_free(runs[k].cpu);
         g_free(runs[k].wall);
+        g_free(runs[k].ecpu);
+        g_free(runs[k].ewall);
         if (runs[k].tracks != NULL)
             g_string_free(runs[k].tracks, TRUE);
     }

@@ -38,12 +38,8 @@ repo=$(dirname "$here")
 build=${1:-$repo/build-real}
 if [ $# -ge 2 ]; then
     data=$2
-elif [ -n "${LT_DATA:-}" ]; then
-    data=$LT_DATA
-elif [ -d "$repo/../shared/data" ]; then
-    data=$repo/../shared/data
 else
-    data=/work/shared/data
+    data=$(lt_data_dir "$repo")
 fi
 out=${3:-$build/real-footage}
 

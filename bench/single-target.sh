@@ -1,6 +1,10 @@
 # Shell functions for the single-target evaluations (sourced, POSIX sh):
 # bench/real-footage.sh and bench/peers.sh.
 #
+# lt_data_dir REPO
+#   Where the shared data is: $LT_DATA if set, else ../shared/data next to
+#   REPO if it is there, else /work/shared/data.
+#
 # lt_truck4_truth DIR OUT
 #   UAV123's truck4 in DIR (frames/NNNNNN.jpg, truck4_1.txt, truck4_2.txt)
 #   merged into OUT, one x,y,w,h line per frame.  The two truth files share
@@ -13,10 +17,22 @@
 #   The centre of TRUTH's first x,y,w,h box as "x,y", x + w / 2 and
 #   y + h / 2 rounded down (templatetrack's targets takes whole pixels).
 #
-# lt_first_miss TRUTH TRACKS
-#   The frames from frame 1 on during which TRACKS (MOTChallenge text, one
-#   track) stays within 20 px of the centre of TRUTH (one x,y,w,h line per
-#   frame), before its first frame further off or without a box.
+# lt_first_miss TRUTH TRACKS [FROM]
+#   The last frame before the first one, from frame FROM on (default 1), in
+#   which TRACKS (MOTChallenge text, one track) has no box or one whose
+#   centre is more than 20 px from the centre of TRUTH's (one x,y,w,h line
+#   per frame); from frame 1, the number of frames on target before the
+#   first miss.  FROM - 1 if it misses at once.
+
+lt_data_dir() {
+    if [ -n "${LT_DATA:-}" ]; then
+        echo "$LT_DATA"
+    elif [ -d "$1/../shared/data" ]; then
+        echo "$1/../shared/data"
+    else
+        echo /work/shared/data
+    fi
+}
 
 lt_truck4_truth() {
     n1=$(awk 'END { print NR }' "$1/truck4_1.txt")
@@ -42,10 +58,10 @@ lt_first_centre() {
 }
 
 lt_first_miss() {
-    awk -F, 'FNR == 1 { file++ }
+    awk -F, -v from="${3:-1}" 'FNR == 1 { file++ }
         file == 1 { tx[FNR] = $1 + $3 / 2; ty[FNR] = $2 + $4 / 2; next }
         { px[$1] = $3 + $5 / 2; py[$1] = $4 + $6 / 2 }
-        END { for (f = 1; f in tx; f++) {
+        END { for (f = from; f in tx; f++) {
                   if (!(f in px)) break
                   dx = px[f] - tx[f]; dy = py[f] - ty[f]
                   if (dx * dx + dy * dy > 400) break
