@@ -181,18 +181,24 @@ measure() {
                        p[t], auc[t], box[t], nf, miss[t]
                 if (t == "KCF") kcf = i
             }
-            if (kcf && eref > 0) {
-                good = p["templatetrack"] >= p["KCF"]
-                m = (el[kcf] / eref >= 100) + (ref > 0 && cpu[kcf] / ref >= 100)
-                printf "\nKCF / templatetrack cost: %.1fx in the element," \
-                       " %s above the baseline (aim: >= 100x); precision" \
-                       " @20 px: KCF %.3f, templatetrack %.3f: the aim is" \
-                       " %s\n", el[kcf] / eref,
-                       (ref > 0 ? sprintf("%.1fx", cpu[kcf] / ref) : \
-                        "- (templatetrack not above it)"), p["KCF"],
-                       p["templatetrack"], !good ? "NOT met (precision)" : \
-                       m == 2 ? "met" : m == 1 ? \
-                       "met by one cost measure only" : "NOT met (cost)"
+            # The aim against each templatetrack: the cost ratio in the
+            # element and above the baseline, and the precision.
+            for (j = 1; j <= n; j++) {
+                t = name[j]
+                if (!kcf || t !~ /^templatetrack/ || el[j] <= 0)
+                    continue
+                good = p[t] >= p["KCF"]
+                m = (el[kcf] / el[j] >= 100) + \
+                    (cpu[j] > 0 && cpu[kcf] / cpu[j] >= 100)
+                printf "\nKCF / %s cost: %.1fx in the element, %s above" \
+                       " the baseline (aim: >= 100x); precision @20 px:" \
+                       " KCF %.3f, templatetrack %.3f: the aim is %s\n",
+                       desc[t], el[kcf] / el[j],
+                       (cpu[j] > 0 ? sprintf("%.1fx", cpu[kcf] / cpu[j]) : \
+                        "- (templatetrack not above it)"), p["KCF"], p[t],
+                       !good ? "NOT met (precision)" : m == 2 ? "met" : \
+                       m == 1 ? "met by one cost measure only" : \
+                       "NOT met (cost)"
             }
         }' "$dir/accuracy.txt" "$dir/timing.csv"
     awk -F, 'NR > 1 && $6 == "" {
