@@ -235,7 +235,7 @@ kernel_peak(lt_simd s)
 int
 main(void)
 {
-    const int sizes[2][2] = { { 640, 480 }, { 1920, 1080 } };
+    const int sizes[3][2] = { { 640, 480 }, { 1280, 720 }, { 1920, 1080 } };
     const double tsc = bench_cycle_hz(), core = core_hz();
     const double min_s = 0.3;
     int default_threads = cv::getNumThreads();
@@ -289,12 +289,25 @@ main(void)
         cv_job cj;
         double t_cv, t_cv_default, bytes;
 
-        /* The target moved by (+5, -3) since the template was cut. */
-        texture(frame.data(), w, h, (uint64_t)w);
+        /* The target moved by (+5, -3) since the template was cut from the
+         * previous frame, and the sensor's noise is new: -4..+4 grey
+         * levels a pixel, so that the match is not exact. */
+        texture(prev.data(), w, h, (uint64_t)w);
+        {
+            uint32_t z = 12345;
+
+            for (size_t i = 0; i < frame.size(); i++) {
+                int v;
+
+                z = z * 1103515245u + 12345u;
+                v = prev[i] + (int)((z >> 16) % 9) - 4;
+                frame[i] = (uint8_t)(v < 0 ? 0 : v > 255 ? 255 : v);
+            }
+        }
         for (int y = 0; y < n; y++)
             for (int x = 0; x < n; x++)
                 tmpl[(size_t)y * n + x] =
-                    frame[(size_t)(cy - half - 3 + y) * w + cx - half + 5 + x];
+                    prev[(size_t)(cy - half - 3 + y) * w + cx - half + 5 + x];
         lt_image_init(&sj.frame, frame.data(), w, w, h, LT_FORMAT_GRAY8);
         sj.tmpl = tmpl.data();
         sj.n = n;
@@ -318,6 +331,8 @@ main(void)
         mj.side = side;
         mj.map = map.data();
         bytes = (double)n * n * side * side;
+        uint32_t c_sad = 0;
+
         for (lt_simd s : all_sets) {
             double t_search, t_map;
 
@@ -327,11 +342,14 @@ main(void)
             mj.k = lt_sad_map_kernel(s);
             t_search = bench_time(run_search, &sj, min_s);
             t_map = bench_time(run_map, &mj, min_s);
-            if (sj.m.dx != 5 || sj.m.dy != -3 || sj.m.sad != 0 ||
+            /* Every set finds the C kernels' match, at (5, -3). */
+            if (s == LT_SIMD_C)
+                c_sad = sj.m.sad;
+            if (sj.m.dx != 5 || sj.m.dy != -3 || sj.m.sad != c_sad ||
                 sj.m.candidates != side * side) {
                 std::fprintf(stderr, "bench-sad: %s found (%d,%d) sad %u, "
-                             "not (5,-3) sad 0\n", lt_simd_name(s), sj.m.dx,
-                             sj.m.dy, sj.m.sad);
+                             "not (5,-3) sad %u\n", lt_simd_name(s), sj.m.dx,
+                             sj.m.dy, sj.m.sad, c_sad);
                 return 1;
             }
             std::printf("| %dx%d | %d | %d | %d | %s | %.1f | %.1f | %.1f | ",
@@ -363,6 +381,8 @@ main(void)
     lt_simd_select(LT_SIMD_AUTO);
     std::printf("\nsearch: lt_sad_search (kernel, clipping, arg-min with the "
                 "tie rule); map only: the set's kernel over the same window. "
+                "The template is cut from the previous frame; the searched "
+                "one has new noise of -4..+4 grey levels a pixel. "
                 "Bytes compared = N_t^2 x candidates. Peaks in bytes per "
                 "cycle at one instruction per cycle: psadbw of the set's "
                 "width, and the instruction the kernel is built on "
