@@ -15,7 +15,7 @@ if not cc.links(fuzz_probe, args : fuzz_args, name : 'libFuzzer')
   error('clang cannot link -fsanitize=fuzzer: install libclang-rt-14-dev')
 endif
 
-foreach name : ['sad', 'extract', 'servo', 'pantilt', 'traffic']
+foreach name : ['sad', 'extract', 'servo', 'pantilt', 'traffic', 'targets']
   exe = executable('fuzz-' + name, 'fuzz-' + name + '.c',
     c_args : fuzz_args,
     link_args : fuzz_args,
@@ -26,3 +26,21 @@ foreach name : ['sad', 'extract', 'servo', 'pantilt', 'traffic']
     args : ['-runs=0', meson.current_source_dir() / 'corpus' / name],
     suite : 'fuzz')
 endforeach
+
+# templatetrack's handling of upstream ROI metadata, through GstHarness and
+# the plugin built here (so the fuzz build needs -Dgst=enabled; .ci/fuzz
+# sets it).  The target finds the plugin and keeps its registry in the
+# build directory by itself, so that a crash file replays with
+# build-fuzz/fuzz/fuzz-roi FILE alone.
+if gst_found and gstcheck_dep.found()
+  exe = executable('fuzz-roi', 'fuzz-roi.c',
+    c_args : fuzz_args + [
+      '-DLT_FUZZ_PLUGIN_DIR="@0@"'.format(gst_plugin_build_dir),
+      '-DLT_FUZZ_REGISTRY="@0@"'.format(meson.current_build_dir() / 'registry-roi.bin'),
+    ],
+    link_args : fuzz_args,
+    dependencies : [gst_dep, gstvideo_dep, gstcheck_dep, m_dep])
+  test('fuzz-roi', exe,
+    args : ['-runs=0', meson.current_source_dir() / 'corpus' / 'roi'],
+    suite : 'fuzz', depends : gst_plugin)
+endif
