@@ -57,11 +57,10 @@ static void
 on_end(const lt_track *t, lt_end_reason reason, void *data)
 {
     vehicle *vs = data;
-    static const char *const why[] = { "removed", "left the view", "lost" };
 
     for (int v = 0; v < NV; v++)
         if (vs[v].id == t->id)
-            vs[v].end = why[reason];
+            vs[v].end = lt_end_reason_name(reason);
 }
 
 int
