@@ -9,7 +9,7 @@
  * runs at full speed (sync=false) for SECONDS (default 3) while, each in a
  * thread of its own and each with its own seeded random sequence:
  *   - templatetrack's alpha, max-score, draw, targets (well formed and
- *     not), mode and post-messages are set and read back;
+ *     not), mode, expiry and post-messages are set and read back;
  *   - vehicleextract's saturation-threshold, min-width, max-detections,
  *     show and post-messages, and pantiltsink's deadband, step and
  *     target-id, are set and read back;
@@ -100,6 +100,7 @@ track_props(GRand *rng)
                  "max-score", g_rand_double_range(rng, 0.0, 255.0),
                  "draw", g_rand_boolean(rng),
                  "mode", g_rand_int_range(rng, 0, 3),
+                 "expiry", (guint)g_rand_int_range(rng, 0, 40),
                  "post-messages", TRUE, NULL);
     if (g_rand_int_range(rng, 0, 4) == 0)
         g_object_set(sh.track, "targets",
