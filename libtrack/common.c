@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "lt-private.h"
+#include "luma/luma-private.h"
 
 static _Thread_local char last_error[256];
 
@@ -168,17 +169,12 @@ void
 lt_rgb_to_gray_rect(const lt_image *src, int x0, int y0, int w, int h,
                     uint8_t *dst, int dst_stride)
 {
-    int bpp = lt_format_bpp(src->format), ro = 0, go = 0, bo = 0;
+    lt_luma_fn row = lt_luma_best(lt_simd_current());
+    int bpp = lt_format_bpp(src->format);
 
-    lt_format_rgb_offsets(src->format, &ro, &go, &bo);
-    for (int y = y0; y < y0 + h; y++) {
-        const uint8_t *s = src->data + (size_t)y * src->stride +
-                           (size_t)x0 * bpp;
-        uint8_t *d = dst + (size_t)y * dst_stride + x0;
-
-        for (int x = 0; x < w; x++, s += bpp)
-            d[x] = (uint8_t)((77 * s[ro] + 150 * s[go] + 29 * s[bo] + 128) >> 8);
-    }
+    for (int y = y0; y < y0 + h; y++)
+        row(src->data + (size_t)y * src->stride + (size_t)x0 * bpp, w,
+            src->format, dst + (size_t)y * dst_stride + x0);
 }
 
 int

@@ -54,6 +54,7 @@ lt_sources = files(
 lt_simd_libs = []
 subdir('sad')
 subdir('extract')
+subdir('luma')
 subdir('servo')
 
 lt_public_headers = files(

@@ -27,6 +27,17 @@ void lt_rng_fill(lt_rng *r, uint8_t *p, size_t n);
 uint8_t *lt_page_end_alloc(size_t size);
 void lt_page_end_free(uint8_t *p, size_t size);
 
+/* Initialisers for the tests' lists: every RGB-family lt_format, and every
+ * SIMD kernel set (whether or not this build and CPU have it). */
+#define LT_TEST_RGB_FORMATS                                               \
+    {                                                                     \
+        LT_FORMAT_RGB, LT_FORMAT_BGR, LT_FORMAT_RGBX, LT_FORMAT_BGRX,     \
+        LT_FORMAT_XRGB, LT_FORMAT_XBGR, LT_FORMAT_RGBA, LT_FORMAT_BGRA,   \
+        LT_FORMAT_ARGB, LT_FORMAT_ABGR                                    \
+    }
+#define LT_TEST_SIMD_SETS                                                 \
+    { LT_SIMD_SSE2, LT_SIMD_AVX2, LT_SIMD_AVX512, LT_SIMD_NEON }
+
 #ifdef __cplusplus
 }
 #endif

@@ -19,6 +19,8 @@ c_tests = {
   # extraction: saturation, mask, morphology, labelling, size filter
   'extract' : [files('test-extract.c'), 'unit'],
   'extract-simd' : [files('test-extract-simd.c'), 'simd'],
+  # luma of RGB rows, every kernel set against C
+  'luma-simd' : [files('test-luma-simd.c'), 'simd'],
   # pan-tilt law and traffic measures
   'pantilt' : [files('test-pantilt.c'), 'unit'],
   'traffic' : [files('test-traffic.c'), 'unit'],

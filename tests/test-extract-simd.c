@@ -17,15 +17,10 @@
 #include "extract/extract-private.h"
 #include "lt-test.h"
 
-static const lt_format all_formats[] = {
-    LT_FORMAT_RGB,  LT_FORMAT_BGR,  LT_FORMAT_RGBX, LT_FORMAT_BGRX,
-    LT_FORMAT_XRGB, LT_FORMAT_XBGR, LT_FORMAT_RGBA, LT_FORMAT_BGRA,
-    LT_FORMAT_ARGB, LT_FORMAT_ABGR,
-};
+static const lt_format all_formats[] = LT_TEST_RGB_FORMATS;
 #define N_FORMATS (sizeof all_formats / sizeof all_formats[0])
 
-static const lt_simd simd_sets[] = { LT_SIMD_SSE2, LT_SIMD_AVX2,
-                                     LT_SIMD_AVX512, LT_SIMD_NEON };
+static const lt_simd simd_sets[] = LT_TEST_SIMD_SETS;
 #define N_SETS (sizeof simd_sets / sizeof simd_sets[0])
 
 /* Random pixels that exercise the test: mostly near-grey (S around the

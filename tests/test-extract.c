@@ -16,6 +16,8 @@
 
 #include <libtrack/libtrack.h>
 
+#include "lt-test.h"
+
 typedef struct {
     uint8_t r, g, b;
 } rgb;
@@ -23,11 +25,7 @@ typedef struct {
 static const rgb GREY = { 120, 120, 120 };
 static const rgb RED = { 200, 0, 0 };
 
-static const lt_format all_formats[] = {
-    LT_FORMAT_RGB,  LT_FORMAT_BGR,  LT_FORMAT_RGBX, LT_FORMAT_BGRX,
-    LT_FORMAT_XRGB, LT_FORMAT_XBGR, LT_FORMAT_RGBA, LT_FORMAT_BGRA,
-    LT_FORMAT_ARGB, LT_FORMAT_ABGR,
-};
+static const lt_format all_formats[] = LT_TEST_RGB_FORMATS;
 #define N_FORMATS (sizeof all_formats / sizeof all_formats[0])
 
 static void

@@ -18,8 +18,7 @@
 #include "sad/sad-private.h"
 #include "lt-test.h"
 
-static const lt_simd simd_sets[] = { LT_SIMD_SSE2, LT_SIMD_AVX2,
-                                     LT_SIMD_AVX512, LT_SIMD_NEON };
+static const lt_simd simd_sets[] = LT_TEST_SIMD_SETS;
 #define NSETS (sizeof simd_sets / sizeof simd_sets[0])
 
 /* Ways to fill a case's pixels. */

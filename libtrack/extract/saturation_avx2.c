@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "extract-private.h"
+#include "rgb-x86.h"
 
 static inline __m256i
 test8(__m256i vs, __m256i vm, __m256i coef)
@@ -20,21 +21,6 @@ test8(__m256i vs, __m256i vm, __m256i coef)
     return _mm256_cmpgt_epi32(_mm256_madd_epi16(_mm256_or_si256(sum, m),
                                                 coef),
                               _mm256_setzero_si256());
-}
-
-/* Eight packed 3-byte pixels (24 bytes, but 28 are read) to 32-bit lanes
- * with byte 3 zero. */
-static inline __m256i
-expand3(const uint8_t *p)
-{
-    const __m256i shuf = _mm256_setr_epi8(
-        0, 1, 2, -1, 3, 4, 5, -1, 6, 7, 8, -1, 9, 10, 11, -1,
-        0, 1, 2, -1, 3, 4, 5, -1, 6, 7, 8, -1, 9, 10, 11, -1);
-    __m128i lo = _mm_loadu_si128((const __m128i *)(const void *)p);
-    __m128i hi = _mm_loadu_si128((const __m128i *)(const void *)(p + 12));
-
-    return _mm256_shuffle_epi8(
-        _mm256_inserti128_si256(_mm256_castsi128_si256(lo), hi, 1), shuf);
 }
 
 static inline unsigned
@@ -98,7 +84,7 @@ lt_satmask_row_avx2(const uint8_t *src, int width, lt_format fmt, int q,
             __m256i c[4];
 
             for (int k = 0; k < 4; k++) {
-                __m256i v = expand3(src + 3 * (x + 8 * k));
+                __m256i v = lt_expand3_avx2(src + 3 * (x + 8 * k));
 
                 c[k] = test8(v, _mm256_or_si256(v, xm), coef);
             }
@@ -106,7 +92,7 @@ lt_satmask_row_avx2(const uint8_t *src, int width, lt_format fmt, int q,
                             << (x & 63);
         }
         for (; 3 * x + 28 <= 3 * width; x += 8) {
-            __m256i v = expand3(src + 3 * x);
+            __m256i v = lt_expand3_avx2(src + 3 * x);
 
             bits[x >> 6] |= (uint64_t)mask8(test8(v, _mm256_or_si256(v, xm),
                                                   coef)) << (x & 63);

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "extract-private.h"
+#include "rgb-x86.h"
 
 /* vs: the pixels with the ignored byte 0, vm: with it 255 (so that it
  * changes neither the sum nor the minimum). */
@@ -24,23 +25,6 @@ test4(__m128i vs, __m128i vm, __m128i coef)
     m = _mm_srli_epi32(_mm_slli_epi32(m, 24), 8);
     return _mm_cmpgt_epi32(_mm_madd_epi16(_mm_or_si128(sum, m), coef),
                            _mm_setzero_si128());
-}
-
-/* Four packed 3-byte pixels to 32-bit lanes, byte 3 of each lane 0. */
-static inline __m128i
-expand3(const uint8_t *p)
-{
-    const __m128i m = _mm_set_epi32(0, 0, 0, 0x00ffffff);
-    __m128i v = _mm_loadu_si128((const __m128i *)(const void *)p);
-    __m128i r = _mm_and_si128(v, m);
-
-    r = _mm_or_si128(r, _mm_and_si128(_mm_slli_si128(v, 1),
-                                      _mm_slli_si128(m, 4)));
-    r = _mm_or_si128(r, _mm_and_si128(_mm_slli_si128(v, 2),
-                                      _mm_slli_si128(m, 8)));
-    r = _mm_or_si128(r, _mm_and_si128(_mm_slli_si128(v, 3),
-                                      _mm_slli_si128(m, 12)));
-    return r;
 }
 
 static inline unsigned
@@ -86,7 +70,7 @@ lt_satmask_row_sse2(const uint8_t *src, int width, lt_format fmt, int q,
             __m128i c[4];
 
             for (int k = 0; k < 4; k++) {
-                __m128i v = expand3(src + 3 * (x + 4 * k));
+                __m128i v = lt_expand3_sse2(src + 3 * (x + 4 * k));
 
                 c[k] = test4(v, _mm_or_si128(v, xm), coef);
             }
