@@ -2,6 +2,7 @@
  * pixels a vector (vphaddd pairs the partial sums within each 128-bit
  * lane); 3-byte pixels are spread to 32-bit lanes with vpshufb. */
 #include <immintrin.h>
+#include <string.h>
 
 #include "luma-private.h"
 #include "rgb-x86.h"
@@ -33,6 +34,19 @@ store32(uint8_t *dst, const __m256i y[4])
     _mm256_storeu_si256((__m256i *)(void *)dst, b);
 }
 
+/* Eight lumas of luma8() to dst[0 .. 7]. */
+static inline void
+store8(uint8_t *dst, __m256i y)
+{
+    __m256i b = _mm256_packus_epi16(_mm256_packs_epi32(y, y),
+                                    _mm256_packs_epi32(y, y));
+    uint32_t lo = (uint32_t)_mm_cvtsi128_si32(_mm256_castsi256_si128(b));
+    uint32_t hi = (uint32_t)_mm_cvtsi128_si32(_mm256_extracti128_si256(b, 1));
+
+    memcpy(dst, &lo, 4);
+    memcpy(dst + 4, &hi, 4);
+}
+
 void
 lt_luma_row_avx2(const uint8_t *src, int width, lt_format fmt, uint8_t *dst)
 {
@@ -55,6 +69,10 @@ lt_luma_row_avx2(const uint8_t *src, int width, lt_format fmt, uint8_t *dst)
                              weights);
             store32(dst + x, y);
         }
+        for (; x + 8 <= width; x += 8)
+            store8(dst + x, luma8(_mm256_loadu_si256(
+                                      (const __m256i *)(const void *)(src + 4 * x)),
+                                  weights));
     } else {
         /* A group of 8 at x reads bytes 3 x .. 3 x + 27. */
         for (; 3 * x + 3 * 24 + 28 <= 3 * width; x += 32) {
@@ -64,6 +82,8 @@ lt_luma_row_avx2(const uint8_t *src, int width, lt_format fmt, uint8_t *dst)
                 y[k] = luma8(lt_expand3_avx2(src + 3 * (x + 8 * k)), weights);
             store32(dst + x, y);
         }
+        for (; 3 * x + 28 <= 3 * width; x += 8)
+            store8(dst + x, luma8(lt_expand3_avx2(src + 3 * x), weights));
     }
     lt_luma_tail(src, x, width, fmt, dst);
 }

@@ -4,6 +4,7 @@
  * give sixteen bytes.  Every step is exact integer arithmetic (the largest
  * sum, 256 * 255 + 128, fits 16 bits unsigned and 32 signed). */
 #include <emmintrin.h>
+#include <string.h>
 
 #include "luma-private.h"
 #include "rgb-x86.h"
@@ -31,6 +32,16 @@ store16(uint8_t *dst, __m128i a, __m128i b, __m128i c, __m128i d)
                                       _mm_packs_epi32(c, d)));
 }
 
+/* Four lumas of luma4() to dst[0 .. 3]. */
+static inline void
+store4(uint8_t *dst, __m128i y)
+{
+    __m128i b = _mm_packs_epi32(y, y);
+    uint32_t v = (uint32_t)_mm_cvtsi128_si32(_mm_packus_epi16(b, b));
+
+    memcpy(dst, &v, 4);
+}
+
 void
 lt_luma_row_sse2(const uint8_t *src, int width, lt_format fmt, uint8_t *dst)
 {
@@ -50,6 +61,10 @@ lt_luma_row_sse2(const uint8_t *src, int width, lt_format fmt, uint8_t *dst)
                 y[k] = luma4(_mm_loadu_si128(p + k), weights);
             store16(dst + x, y[0], y[1], y[2], y[3]);
         }
+        for (; x + 4 <= width; x += 4)
+            store4(dst + x, luma4(_mm_loadu_si128(
+                                      (const __m128i *)(const void *)(src + 4 * x)),
+                                  weights));
     } else {
         /* Each load reads 16 bytes for 12: the group's last one, at
          * 3 (x + 12), must end inside the row. */
@@ -60,6 +75,8 @@ lt_luma_row_sse2(const uint8_t *src, int width, lt_format fmt, uint8_t *dst)
                 y[k] = luma4(lt_expand3_sse2(src + 3 * (x + 4 * k)), weights);
             store16(dst + x, y[0], y[1], y[2], y[3]);
         }
+        for (; 3 * x + 16 <= 3 * width; x += 4)
+            store4(dst + x, luma4(lt_expand3_sse2(src + 3 * x), weights));
     }
     lt_luma_tail(src, x, width, fmt, dst);
 }
