@@ -1,7 +1,10 @@
 /* experiments: the paper's experiments reproduced on bench/scene.h's
  * synthetic clips, with libtrack's tracker, printed as markdown tables.
  *
- *   experiments [--out DIR] [--no-plot]
+ *   experiments [--out DIR] [--no-plot] [--fig7-only]
+ *               [--search full|predictive]
+ *
+ * --search: the tracker's search mode (lt-tracker.h), full by default.
  *
  * 1. Figure 7, the alpha sweep: the u-turn car (scenario uturn, 640 x 480,
  *    300 frames, seed 1, the default camera) designated on frame 1 at its
@@ -87,6 +90,9 @@ typedef struct {
     int end_frame;
     int frame;
 } end_note;
+
+/* --search. */
+static lt_search_mode search_mode = LT_SEARCH_FULL;
 
 static void
 on_end(const lt_track *track, lt_end_reason reason, void *user_data)
@@ -181,6 +187,7 @@ run_clip(const scene_config *sc, const double *alpha, int n_alpha,
         lt_tracker_config_init(&tc, WIDTH, HEIGHT);
         tc.alpha = alpha[a];
         tc.capacity = 1;
+        tc.search_mode = search_mode;
         if (lt_tracker_new(&tc, &tr[a]) < 0 ||
             lt_tracker_set_end_callback(tr[a], on_end, &note[a]) < 0)
             die(lt_last_error());
@@ -599,9 +606,14 @@ main(int argc, char **argv)
             do_plot = false;
         } else if (!strcmp(argv[i], "--fig7-only")) {
             do_limits = false;
+        } else if (!strcmp(argv[i], "--search") && i + 1 < argc &&
+                   (!strcmp(argv[i + 1], "full") ||
+                    !strcmp(argv[i + 1], "predictive"))) {
+            search_mode = !strcmp(argv[++i], "full") ? LT_SEARCH_FULL
+                                                     : LT_SEARCH_PREDICTIVE;
         } else {
             fprintf(stderr, "usage: experiments [--out DIR] [--no-plot] "
-                    "[--fig7-only]\n");
+                    "[--fig7-only] [--search full|predictive]\n");
             return 2;
         }
     }

@@ -168,6 +168,8 @@ static void check_tracker(fz_reader *r, uint8_t *frame, int stride, int w,
         cfg.alpha = fz_double(r, 0, 1);
         cfg.capacity = fz_int(r, 1, 8);
         cfg.max_score = fz_double(r, 0, 255);
+        /* 2 is no mode: refused. */
+        cfg.search_mode = (lt_search_mode)(fz_u8(r) % 3);
     }
     if (fz_u8(r) == 0)
         cfg.width = fz_int(r, 1, w);

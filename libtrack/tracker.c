@@ -12,6 +12,8 @@
 typedef struct {
     bool active;
     int expiry;         /* lt_tracker_set_expiry(); 0 = never */
+    uint64_t recent;    /* E of LT_SEARCH_PREDICTIVE; 0 before the first
+                         * update */
     lt_track track;
     lt_template tmpl;   /* acc and pixels point into the tracker's pools */
 } slot;
@@ -44,6 +46,7 @@ lt_tracker_config_init(lt_tracker_config *cfg, int width, int height)
     cfg->alpha = LT_DEFAULT_ALPHA;
     cfg->capacity = 64;
     cfg->max_score = 0;
+    cfg->search_mode = LT_SEARCH_FULL;
 }
 
 static int
@@ -81,6 +84,10 @@ check_config(const lt_tracker_config *cfg, lt_tracker_config *res)
     if (!(cfg->max_score >= 0.0 && cfg->max_score <= 255.0))
         return lt_fail(LT_ERROR_RANGE, "%s: max_score %g is outside [0, 255]",
                        fn, cfg->max_score);
+    if (cfg->search_mode != LT_SEARCH_FULL &&
+        cfg->search_mode != LT_SEARCH_PREDICTIVE)
+        return lt_fail(LT_ERROR_RANGE, "%s: search mode %d is unknown", fn,
+                       (int)cfg->search_mode);
     return LT_OK;
 }
 
@@ -172,6 +179,19 @@ lt_tracker_set_max_score(lt_tracker *tr, double max_score)
         return lt_fail(LT_ERROR_RANGE, "lt_tracker_set_max_score: %g is "
                        "outside [0, 255]", max_score);
     tr->cfg.max_score = max_score;
+    return LT_OK;
+}
+
+int
+lt_tracker_set_search_mode(lt_tracker *tr, lt_search_mode mode)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_set_search_mode: tracker is "
+                       "NULL");
+    if (mode != LT_SEARCH_FULL && mode != LT_SEARCH_PREDICTIVE)
+        return lt_fail(LT_ERROR_RANGE, "lt_tracker_set_search_mode: mode %d "
+                       "is unknown", (int)mode);
+    tr->cfg.search_mode = mode;
     return LT_OK;
 }
 
@@ -273,7 +293,9 @@ lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y)
     sl->track.first_frame = tr->frame;
     sl->track.frames = 0;
     sl->track.unconfirmed = 0;
+    sl->track.candidates = 0;
     sl->expiry = 0;
+    sl->recent = 0;
     grey = luma(tr, frame, &view, tx, ty, tx + n - 1, ty + n - 1);
     lt_template_set_patch(&sl->tmpl,
                           grey->data + (ptrdiff_t)ty * grey->stride + tx,
@@ -410,6 +432,37 @@ lt_tracker_find_nearest(const lt_tracker *tr, int x, int y, int max_dist)
     return best;
 }
 
+/* LT_SEARCH_PREDICTIVE's small search (see lt-tracker.h), its patches
+ * added to *candidates.  true, with *grey and *m set, if its match is
+ * kept. */
+static bool
+predicted(lt_tracker *tr, const lt_image *frame, const slot *sl, bool whole,
+          lt_image *view, const lt_image **grey, lt_match *m, int *candidates)
+{
+    int n = tr->cfg.template_size, half = n / 2;
+    int rs = tr->cfg.search_size / 8 < 4 ? 4 : tr->cfg.search_size / 8;
+    int64_t cx = (int64_t)sl->track.x + sl->track.vx;
+    int64_t cy = (int64_t)sl->track.y + sl->track.vy;
+    const lt_image *g;
+
+    /* No patch of the small window inside the frame: a full search. */
+    if (cx - half + rs < 0 || cy - half + rs < 0 ||
+        cx - half - rs > frame->width - n || cy - half - rs > frame->height - n)
+        return false;
+    g = whole ? view
+              : luma(tr, frame, view, cx - half - rs, cy - half - rs,
+                     cx - half + rs + n - 1, cy - half + rs + n - 1);
+    if (lt_sad_search(g, sl->tmpl.pixels, n, n, (int)cx, (int)cy, 2 * rs,
+                      m) < 0)
+        return false;
+    *candidates += m->candidates;
+    if (m->dx <= -rs || m->dx >= rs || m->dy <= -rs || m->dy >= rs ||
+        (uint64_t)m->sad * 8 > 2 * sl->recent + 16 * (uint64_t)n * n)
+        return false;
+    *grey = g;
+    return true;
+}
+
 int
 lt_tracker_update(lt_tracker *tr, const lt_image *frame)
 {
@@ -436,28 +489,39 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         slot *sl = &tr->slots[tr->order[k]];
         int64_t wx = (int64_t)sl->track.x - half - r;
         int64_t wy = (int64_t)sl->track.y - half - r;
-        const lt_image *grey;
+        const lt_image *grey = NULL;
         lt_match m;
-        int tx, ty;
+        int tx, ty, dx, dy, candidates = 0;
 
         /* Expired before it is searched: its last state is what ends. */
         if (sl->expiry > 0 && sl->track.unconfirmed >= sl->expiry) {
             end_at(tr, k, LT_END_UNCONFIRMED);
             continue;
         }
-        /* The window, and so the matched patch, lies in this rectangle. */
-        grey = whole ? &view
-                     : luma(tr, frame, &view, wx, wy, wx + 2 * r + n - 1,
-                            wy + 2 * r + n - 1);
-        ret = lt_sad_search(grey, sl->tmpl.pixels, n, n, sl->track.x,
-                            sl->track.y, tr->cfg.search_size, &m);
-        if (ret < 0)
-            return ret; /* cannot happen for a target that was inside */
+        if (tr->cfg.search_mode == LT_SEARCH_PREDICTIVE && sl->recent > 0)
+            predicted(tr, frame, sl, whole, &view, &grey, &m, &candidates);
+        if (!grey) {
+            /* The window, and so the matched patch, lies in this
+             * rectangle. */
+            grey = whole ? &view
+                         : luma(tr, frame, &view, wx, wy, wx + 2 * r + n - 1,
+                                wy + 2 * r + n - 1);
+            ret = lt_sad_search(grey, sl->tmpl.pixels, n, n, sl->track.x,
+                                sl->track.y, tr->cfg.search_size, &m);
+            if (ret < 0)
+                return ret; /* cannot happen for a target that was inside */
+            candidates += m.candidates;
+        }
+        dx = m.x - sl->track.x;
+        dy = m.y - sl->track.y;
         sl->track.x = m.x;
         sl->track.y = m.y;
-        sl->track.vx = m.dx;
-        sl->track.vy = m.dy;
+        sl->track.vx = dx;
+        sl->track.vy = dy;
         sl->track.sad = m.sad;
+        sl->track.candidates = candidates;
+        sl->recent = sl->recent == 0 ? 8 * (uint64_t)m.sad
+                                     : sl->recent - sl->recent / 8 + m.sad;
         sl->track.score = (double)m.sad / ((double)n * n);
         sl->track.frames++;
         sl->track.unconfirmed++;
@@ -468,8 +532,8 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
          * at its speed tells a target on its way out before its template
          * is cut and the search latches onto the ground instead. */
         if (tx <= 0 || ty <= 0 || tx >= frame->width - n ||
-            ty >= frame->height - n || tx + m.dx < 0 || ty + m.dy < 0 ||
-            tx + m.dx > frame->width - n || ty + m.dy > frame->height - n) {
+            ty >= frame->height - n || tx + dx < 0 || ty + dy < 0 ||
+            tx + dx > frame->width - n || ty + dy > frame->height - n) {
             end_at(tr, k, LT_END_LEFT_VIEW);
             continue;
         }

@@ -173,11 +173,11 @@ test_add_remove(void **state)
 
 /* Three patches on random walks with steps of up to W / 20 = 32 pixels a
  * frame on each axis, with sensor noise, are followed within one pixel on
- * every frame. */
+ * every frame, in both search modes (the predictive one falls back to the
+ * full window when its small one misses). */
 static void
-test_follows_random_walks(void **state)
+follows_random_walks(scene *s, lt_search_mode mode)
 {
-    scene *s = *state;
     lt_tracker_config cfg;
     lt_tracker *tr;
     lt_rng rng;
@@ -185,6 +185,7 @@ test_follows_random_walks(void **state)
 
     lt_rng_seed(&rng, 42);
     lt_tracker_config_init(&cfg, W, H);
+    cfg.search_mode = mode;
     assert_int_equal(lt_tracker_new(&cfg, &tr), LT_OK);
     draw(s, xs, ys, 3, 3, 0);
     for (int i = 0; i < 3; i++)
@@ -215,6 +216,79 @@ test_follows_random_walks(void **state)
     }
     assert_int_equal(lt_tracker_frame(tr), 200);
     lt_tracker_free(tr);
+}
+
+static void
+test_follows_random_walks(void **state)
+{
+    follows_random_walks(*state, LT_SEARCH_FULL);
+}
+
+static void
+test_follows_random_walks_predictive(void **state)
+{
+    follows_random_walks(*state, LT_SEARCH_PREDICTIVE);
+}
+
+/* LT_SEARCH_PREDICTIVE on a patch in steady motion: the first update
+ * searches the full 65 x 65 window, the next ones only the 17 x 17 one
+ * around the predicted place (N_search 64: +-8), landing where the full
+ * search lands; a jump of (+25, -20) misses the small window and costs one
+ * full search more, found exactly. */
+static void
+test_predictive(void **state)
+{
+    scene *s = *state;
+    lt_tracker_config cfg;
+    lt_tracker *full, *pred;
+    lt_track a, b;
+    int xs[1] = { 200 }, ys[1] = { 150 };
+
+    lt_tracker_config_init(&cfg, W, H);
+    assert_int_equal(cfg.search_mode, LT_SEARCH_FULL);
+    assert_int_equal(lt_tracker_new(&cfg, &full), LT_OK);
+    cfg.search_mode = LT_SEARCH_PREDICTIVE;
+    assert_int_equal(lt_tracker_new(&cfg, &pred), LT_OK);
+    draw(s, xs, ys, 1, 2, 0);
+    lt_tracker_add(full, &s->img, xs[0], ys[0]);
+    lt_tracker_add(pred, &s->img, xs[0], ys[0]);
+    for (int k = 1; k <= 60; k++) {
+        int jump = k == 41;
+
+        xs[0] += jump ? 25 : 3;
+        ys[0] += jump ? -20 : 2;
+        draw(s, xs, ys, 1, 2, (uint64_t)k);
+        assert_int_equal(lt_tracker_update(full, &s->img), 1);
+        assert_int_equal(lt_tracker_update(pred, &s->img), 1);
+        lt_tracker_get(full, 0, &a);
+        lt_tracker_get(pred, 0, &b);
+        assert_int_equal(a.x, xs[0]);
+        assert_int_equal(a.y, ys[0]);
+        assert_int_equal(b.x, xs[0]);
+        assert_int_equal(b.y, ys[0]);
+        assert_int_equal(b.vx, jump ? 25 : 3);
+        assert_int_equal(b.vy, jump ? -20 : 2);
+        assert_int_equal(a.candidates, 65 * 65);
+        /* After the jump the prediction is (+25, -20) again, off by
+         * (-22, +22): a full search once more. */
+        assert_int_equal(b.candidates, k == 1 ? 65 * 65
+                                   : jump || k == 42 ? 17 * 17 + 65 * 65
+                                                     : 17 * 17);
+    }
+    assert_int_equal(lt_tracker_set_search_mode(pred, LT_SEARCH_FULL), LT_OK);
+    assert_int_equal(lt_tracker_set_search_mode(pred, (lt_search_mode)2),
+                     LT_ERROR_RANGE);
+    assert_int_equal(lt_tracker_set_search_mode(NULL, LT_SEARCH_FULL),
+                     LT_ERROR_NULL);
+    cfg.search_mode = (lt_search_mode)7;
+    {
+        lt_tracker *bad = NULL;
+
+        assert_int_equal(lt_tracker_new(&cfg, &bad), LT_ERROR_RANGE);
+        assert_null(bad);
+    }
+    lt_tracker_free(full);
+    lt_tracker_free(pred);
 }
 
 typedef struct {
@@ -453,6 +527,8 @@ main(void)
         cmocka_unit_test(test_config),
         cmocka_unit_test(test_add_remove),
         cmocka_unit_test(test_follows_random_walks),
+        cmocka_unit_test(test_follows_random_walks_predictive),
+        cmocka_unit_test(test_predictive),
         cmocka_unit_test(test_leaves_view),
         cmocka_unit_test(test_lost),
         cmocka_unit_test(test_expiry),

@@ -56,21 +56,12 @@ lt_luma_best(lt_simd active)
 {
     lt_luma_fn fn = NULL;
 
-    switch (active) {
-    case LT_SIMD_AVX512:
-    case LT_SIMD_AVX2:
+    if (active == LT_SIMD_AVX512 || active == LT_SIMD_AVX2)
         fn = lt_luma_kernel(LT_SIMD_AVX2);
-        if (fn)
-            break;
-        /* fall through */
-    case LT_SIMD_SSE2:
+    if (!fn && (active == LT_SIMD_AVX512 || active == LT_SIMD_AVX2 ||
+                active == LT_SIMD_SSE2))
         fn = lt_luma_kernel(LT_SIMD_SSE2);
-        break;
-    case LT_SIMD_NEON:
+    if (active == LT_SIMD_NEON)
         fn = lt_luma_kernel(LT_SIMD_NEON);
-        break;
-    default:
-        break;
-    }
     return fn ? fn : lt_luma_row_c;
 }

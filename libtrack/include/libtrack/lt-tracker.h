@@ -51,6 +51,28 @@ LT_API int lt_template_set(lt_template *t, const lt_image *frame, int x, int y);
 LT_API int lt_template_update(lt_template *t, const lt_image *frame, int x,
                               int y, double a);
 
+/* How a target's new position is searched for.
+ *
+ * LT_SEARCH_FULL is the paper's: every patch of the N_search x N_search
+ * window around the last position.
+ *
+ * LT_SEARCH_PREDICTIVE first searches, just as exhaustively, a small
+ * window around the predicted position (the last one moved by the last
+ * displacement), N_search / 4 wide (at least 9), and keeps its best match
+ * only when that lies strictly inside the small window and is as good as
+ * the target's recent matches: SAD * 8 <= 2 * E + 16 * N_t^2, E being 8
+ * times an average of its last SADs (E = E - E / 8 + SAD after each
+ * update, 8 SAD on its first), that is within twice the usual and two
+ * grey levels a pixel.  Otherwise, and on a target's first update, the
+ * full window is searched as in LT_SEARCH_FULL.  A camera jolt or a lost
+ * match so costs one full search; steady motion costs a sixteenth of it,
+ * and a look-alike elsewhere in the full window does not steal a target
+ * that is still where it was predicted. */
+typedef enum {
+    LT_SEARCH_FULL = 0,
+    LT_SEARCH_PREDICTIVE
+} lt_search_mode;
+
 /* Tracker settings.  Fill with lt_tracker_config_init(), then change. */
 typedef struct {
     int width, height;   /* frame size the tracker works on */
@@ -60,10 +82,11 @@ typedef struct {
     int capacity;        /* most targets tracked at once, >= 1 */
     double max_score;    /* abandon a target whose mean absolute difference
                           * per pixel exceeds this (0 = never, 0..255) */
+    lt_search_mode search_mode;
 } lt_tracker_config;
 
 /* Defaults for a width x height frame: the sizes above, a = 0.025, capacity
- * 64, max_score 0. */
+ * 64, max_score 0, LT_SEARCH_FULL. */
 LT_API void lt_tracker_config_init(lt_tracker_config *cfg, int width,
                                    int height);
 
@@ -78,6 +101,7 @@ typedef struct {
     int64_t frames;      /* updates survived */
     int64_t unconfirmed; /* updates since the last lt_tracker_confirm() (or
                           * since it was added) */
+    int candidates;      /* patches compared by the last update */
 } lt_track;
 
 /* Why a target ended. */
@@ -101,9 +125,11 @@ LT_API void lt_tracker_free(lt_tracker *tr);
 /* The settings in force (sizes resolved from 0 to their defaults). */
 LT_API int lt_tracker_get_config(const lt_tracker *tr, lt_tracker_config *cfg);
 
-/* Changes alpha or max_score while running (other fields are ignored). */
+/* Changes alpha, max_score or the search mode while running (other fields
+ * are ignored). */
 LT_API int lt_tracker_set_alpha(lt_tracker *tr, double alpha);
 LT_API int lt_tracker_set_max_score(lt_tracker *tr, double max_score);
+LT_API int lt_tracker_set_search_mode(lt_tracker *tr, lt_search_mode mode);
 
 /* Frames given to lt_tracker_add() and lt_tracker_update() are the
  * tracker's size, GRAY8 (a grey image or a luma plane) or any RGB-family
