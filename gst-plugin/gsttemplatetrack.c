@@ -124,6 +124,7 @@ GST_DEBUG_CATEGORY_STATIC (gst_template_track_debug);
 #define DEFAULT_SEARCH_SIZE 0
 #define DEFAULT_MAX_TARGETS 64
 #define DEFAULT_MODE GST_TEMPLATE_TRACK_MODE_BOTH
+#define DEFAULT_SEARCH GST_TEMPLATE_TRACK_SEARCH_FULL
 #define DEFAULT_TARGETS NULL
 #define DEFAULT_DRAW FALSE
 #define DEFAULT_TRACKS_LOCATION NULL
@@ -154,7 +155,8 @@ enum
   PROP_TRACKS_LOCATION,
   PROP_STATS_LOCATION,
   PROP_POST_MESSAGES,
-  PROP_EXPIRY
+  PROP_EXPIRY,
+  PROP_SEARCH_MODE
 };
 
 enum
@@ -211,6 +213,7 @@ struct _GstTemplateTrack
   gchar *stats_location;
   gboolean post_messages;
   guint expiry;
+  GstTemplateTrackSearch search_mode;
 
   /* Shared with application and sink threads, under the object lock. */
   GArray *pending;              /* TargetOp, applied on the next frame */
@@ -235,6 +238,7 @@ struct _GstTemplateTrack
   guint64 frame_count;
   gdouble last_time;
   gdouble tracker_alpha, tracker_max_score;
+  GstTemplateTrackSearch tracker_search;
   FILE *tracks_file, *stats_file;
   gchar *tracks_path, *stats_path;
 };
@@ -275,12 +279,34 @@ gst_template_track_mode_get_type (void)
   return type;
 }
 
+GType
+gst_template_track_search_get_type (void)
+{
+  static GType type = 0;
+  static const GEnumValue values[] = {
+    {GST_TEMPLATE_TRACK_SEARCH_FULL,
+        "Every patch of the search-size window (the paper)", "full"},
+    {GST_TEMPLATE_TRACK_SEARCH_PREDICTIVE,
+          "A window a quarter as wide at the predicted place first, the "
+          "full one when its match is not good enough", "predictive"},
+    {0, NULL, NULL}
+  };
+
+  if (g_once_init_enter (&type)) {
+    GType t = g_enum_register_static ("GstTemplateTrackSearch", values);
+
+    g_once_init_leave (&type, t);
+  }
+  return type;
+}
+
 static void
 gst_template_track_init (GstTemplateTrack * self)
 {
   self->alpha = DEFAULT_ALPHA;
   self->max_score = DEFAULT_MAX_SCORE;
   self->expiry = DEFAULT_EXPIRY;
+  self->search_mode = DEFAULT_SEARCH;
   self->template_size = DEFAULT_TEMPLATE_SIZE;
   self->search_size = DEFAULT_SEARCH_SIZE;
   self->max_targets = DEFAULT_MAX_TARGETS;
@@ -313,6 +339,9 @@ gst_template_track_set_property (GObject * object, guint prop_id,
       break;
     case PROP_EXPIRY:
       self->expiry = g_value_get_uint (value);
+      break;
+    case PROP_SEARCH_MODE:
+      self->search_mode = g_value_get_enum (value);
       break;
     case PROP_MAX_SCORE:
       self->max_score = g_value_get_double (value);
@@ -368,6 +397,9 @@ gst_template_track_get_property (GObject * object, guint prop_id,
       break;
     case PROP_EXPIRY:
       g_value_set_uint (value, self->expiry);
+      break;
+    case PROP_SEARCH_MODE:
+      g_value_set_enum (value, self->search_mode);
       break;
     case PROP_MAX_SCORE:
       g_value_set_double (value, self->max_score);
@@ -873,6 +905,7 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   GstClockTime pts = GST_BUFFER_PTS (buffer);
   gdouble alpha, max_score;
   GstTemplateTrackMode mode;
+  GstTemplateTrackSearch search;
   gboolean draw, post;
   gchar *targets = NULL;
   lt_traffic_stats st;
@@ -885,6 +918,7 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   alpha = self->alpha;
   max_score = self->max_score;
   expiry = self->expiry;
+  search = self->search_mode;
   mode = self->mode;
   draw = self->draw;
   post = self->post_messages;
@@ -905,6 +939,12 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   if (alpha != self->tracker_alpha) {
     lt_tracker_set_alpha (self->tracker, alpha);
     self->tracker_alpha = alpha;
+  }
+  if (search != self->tracker_search) {
+    lt_tracker_set_search_mode (self->tracker, search ==
+        GST_TEMPLATE_TRACK_SEARCH_PREDICTIVE ? LT_SEARCH_PREDICTIVE :
+        LT_SEARCH_FULL);
+    self->tracker_search = search;
   }
   if (max_score != self->tracker_max_score) {
     lt_tracker_set_max_score (self->tracker, max_score);
@@ -989,6 +1029,8 @@ make_tracker (GstTemplateTrack * self, gint width, gint height)
   cfg.search_size = self->search_size;
   cfg.alpha = self->alpha;
   cfg.max_score = self->max_score;
+  cfg.search_mode = self->search_mode == GST_TEMPLATE_TRACK_SEARCH_PREDICTIVE ?
+      LT_SEARCH_PREDICTIVE : LT_SEARCH_FULL;
   GST_OBJECT_UNLOCK (self);
   cfg.capacity = self->capacity;
 
@@ -1005,6 +1047,8 @@ make_tracker (GstTemplateTrack * self, gint width, gint height)
   self->search = cfg.search_size;
   self->tracker_alpha = cfg.alpha;
   self->tracker_max_score = cfg.max_score;
+  self->tracker_search = cfg.search_mode == LT_SEARCH_PREDICTIVE ?
+      GST_TEMPLATE_TRACK_SEARCH_PREDICTIVE : GST_TEMPLATE_TRACK_SEARCH_FULL;
   GST_DEBUG_OBJECT (self, "tracker for %dx%d: template %d, search %d, "
       "%d targets", width, height, self->n, self->search, cfg.capacity);
   return TRUE;
@@ -1243,6 +1287,15 @@ gst_template_track_class_init (GstTemplateTrackClass * klass)
           "signals, targets), upstream \"vehicle\" metadata, or both",
           GST_TYPE_TEMPLATE_TRACK_MODE, DEFAULT_MODE,
           rw | GST_PARAM_MUTABLE_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_SEARCH_MODE,
+      g_param_spec_enum ("search-mode", "Search mode",
+          "full: every patch of the search-size window, as in the paper; "
+          "predictive: first a window a quarter as wide at the place the "
+          "last displacement predicts, kept when its best match lies inside "
+          "it and is as good as the target's recent ones (steady motion "
+          "costs a sixteenth), else the full window",
+          GST_TYPE_TEMPLATE_TRACK_SEARCH, DEFAULT_SEARCH,
+          rw | GST_PARAM_MUTABLE_PLAYING));
   g_object_class_install_property (gobject_class, PROP_TARGETS,
       g_param_spec_string ("targets", "Targets",
           "Targets to add on the first frame (or the next one, if set while "
@@ -1327,4 +1380,5 @@ gst_template_track_class_init (GstTemplateTrackClass * klass)
       GST_DEBUG_FUNCPTR (gst_template_track_transform_frame_ip);
 
   gst_type_mark_as_plugin_api (GST_TYPE_TEMPLATE_TRACK_MODE, 0);
+  gst_type_mark_as_plugin_api (GST_TYPE_TEMPLATE_TRACK_SEARCH, 0);
 }

@@ -20,6 +20,15 @@ typedef enum {
 #define GST_TYPE_TEMPLATE_TRACK_MODE (gst_template_track_mode_get_type ())
 GType gst_template_track_mode_get_type (void);
 
+/* How a target is searched for: libtrack's lt_search_mode. */
+typedef enum {
+  GST_TEMPLATE_TRACK_SEARCH_FULL = 0,   /* the whole window (the paper) */
+  GST_TEMPLATE_TRACK_SEARCH_PREDICTIVE  /* a small window first */
+} GstTemplateTrackSearch;
+
+#define GST_TYPE_TEMPLATE_TRACK_SEARCH (gst_template_track_search_get_type ())
+GType gst_template_track_search_get_type (void);
+
 #define GST_TYPE_TEMPLATE_TRACK (gst_template_track_get_type ())
 G_DECLARE_FINAL_TYPE (GstTemplateTrack, gst_template_track, GST,
     TEMPLATE_TRACK, GstVideoFilter)

@@ -126,7 +126,7 @@ test_property_docs_and_defaults (void **state)
   GParamSpec **specs;
   guint n, i, own = 0;
   gdouble alpha, max_score;
-  gint tsize, ssize, maxt, mode;
+  gint tsize, ssize, maxt, mode, search;
   gboolean draw, post, qos;
   gchar *targets, *tl, *sl;
   guint expiry;
@@ -141,7 +141,7 @@ test_property_docs_and_defaults (void **state)
     assert_true (strlen (g_param_spec_get_nick (specs[i])) > 2);
   }
   g_free (specs);
-  assert_int_equal (own, 12);
+  assert_int_equal (own, 13);
   /* Every frame is analysed, late or not. */
   g_object_get (e, "qos", &qos, NULL);
   assert_false (qos);
@@ -150,8 +150,9 @@ test_property_docs_and_defaults (void **state)
       "template-size", &tsize, "search-size", &ssize, "max-targets", &maxt,
       "mode", &mode, "targets", &targets, "draw", &draw,
       "tracks-location", &tl, "stats-location", &sl, "post-messages", &post,
-      "expiry", &expiry, NULL);
+      "expiry", &expiry, "search-mode", &search, NULL);
   assert_int_equal (expiry, 30);
+  assert_int_equal (search, 0);  /* full */
   assert_true (alpha == LT_DEFAULT_ALPHA);
   assert_true (alpha == 0.025);
   assert_true (max_score == 0.0);
@@ -616,6 +617,39 @@ test_auto_targets_expiry (void **state)
       assert_track (out, 0, 1, 110, 70, 16, 0.0);
       if (want == 2)
         assert_track (out, 1, 2, 52, 40, 16, 0.0);
+      gst_buffer_unref (out);
+    }
+    gst_harness_teardown (h);
+  }
+}
+
+/* Both search modes follow a textured square driving (+3, +1) a frame
+ * to the pixel, the predictive one switched on while playing. */
+static void
+test_search_modes (void **state)
+{
+  GstVideoFormat fmt = GST_VIDEO_FORMAT_GRAY8;
+  gint r;
+
+  (void) state;
+  for (r = 0; r < 3; r++) {
+    GstHarness *h = gt_harness_new ("templatetrack", fmt, 160, 120, NULL);
+    gint k;
+
+    if (r == 1)
+      gst_util_set_object_arg (G_OBJECT (h->element), "search-mode",
+          "predictive");
+    for (k = 0; k < 20; k++) {
+      GstBuffer *out;
+
+      if (r == 2 && k == 5)
+        gst_util_set_object_arg (G_OBJECT (h->element), "search-mode",
+            "predictive");
+      if (k == 0)
+        assert_int_equal (add_target (h->element, 50, 40), 1);
+      out = gt_run (h, scene (fmt, 160, 120, 0, 40 + 3 * k, 30 + k, 20));
+      assert_int_equal (gt_roi_count (out, "track"), 1);
+      assert_track (out, 0, 1, 50 + 3 * k, 40 + k, 16, 0.0);
       gst_buffer_unref (out);
     }
     gst_harness_teardown (h);
@@ -1100,6 +1134,7 @@ main (void)
     cmocka_unit_test (test_auto_targets_entering),
     cmocka_unit_test (test_auto_targets_foreign_metas),
     cmocka_unit_test (test_auto_targets_expiry),
+    cmocka_unit_test (test_search_modes),
     cmocka_unit_test (test_messages),
     cmocka_unit_test (test_files),
     cmocka_unit_test (test_leaving_view),
