@@ -432,6 +432,13 @@ lt_tracker_find_nearest(const lt_tracker *tr, int x, int y, int max_dist)
     return best;
 }
 
+/* A match as good as the target's recent ones (lt-tracker.h). */
+static bool
+usual(const slot *sl, uint32_t sad, int n)
+{
+    return (uint64_t)sad * 8 <= 2 * sl->recent + 16 * (uint64_t)n * n;
+}
+
 /* LT_SEARCH_PREDICTIVE's small search (see lt-tracker.h), its patches
  * added to *candidates.  true, with *grey and *m set, if its match is
  * kept. */
@@ -457,7 +464,7 @@ predicted(lt_tracker *tr, const lt_image *frame, const slot *sl, bool whole,
         return false;
     *candidates += m->candidates;
     if (m->dx <= -rs || m->dx >= rs || m->dy <= -rs || m->dy >= rs ||
-        (uint64_t)m->sad * 8 > 2 * sl->recent + 16 * (uint64_t)n * n)
+        !usual(sl, m->sad, n))
         return false;
     *grey = g;
     return true;
@@ -520,8 +527,12 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         sl->track.vy = dy;
         sl->track.sad = m.sad;
         sl->track.candidates = candidates;
-        sl->recent = sl->recent == 0 ? 8 * (uint64_t)m.sad
-                                     : sl->recent - sl->recent / 8 + m.sad;
+        /* E follows the usual matches only: an occluded or lost target's
+         * worse ones must not widen what counts as good. */
+        if (sl->recent == 0)
+            sl->recent = 8 * (uint64_t)m.sad;
+        else if (usual(sl, m.sad, n))
+            sl->recent = sl->recent - sl->recent / 8 + m.sad;
         sl->track.score = (double)m.sad / ((double)n * n);
         sl->track.frames++;
         sl->track.unconfirmed++;

@@ -61,9 +61,9 @@ LT_API int lt_template_update(lt_template *t, const lt_image *frame, int x,
  * displacement), N_search / 4 wide (at least 9), and keeps its best match
  * only when that lies strictly inside the small window and is as good as
  * the target's recent matches: SAD * 8 <= 2 * E + 16 * N_t^2, E being 8
- * times an average of its last SADs (E = E - E / 8 + SAD after each
- * update, 8 SAD on its first), that is within twice the usual and two
- * grey levels a pixel.  Otherwise, and on a target's first update, the
+ * times an average of its usual SADs (8 SAD on its first update, then
+ * E = E - E / 8 + SAD after each update whose match passes that test),
+ * that is within twice the usual and two grey levels a pixel.  Otherwise, and on a target's first update, the
  * full window is searched as in LT_SEARCH_FULL.  A camera jolt or a lost
  * match so costs one full search; steady motion costs a sixteenth of it,
  * and a look-alike elsewhere in the full window does not steal a target
