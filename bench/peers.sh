@@ -34,7 +34,8 @@
 #                      down), default template-size (16 at 640 wide, 32 at
 #                      1280); again with template-size = round(sqrt(w h)),
 #                      the square of the truth box's area (the box the peers
-#                      are given)
+#                      are given); and the default template with
+#                      search-mode=predictive
 #   cvtracker          algorithm=... object-initial-x/y/width/height = the
 #                      box rounded to whole pixels, draw-rect=false
 #   templatematch      template= that box cut from frame 1 (videocrop !
@@ -121,6 +122,7 @@ measure() {
         --run "identity|RGB|identity" \
         --run "templatetrack|RGB|$tt" \
         --run "templatetrack-t$ts|RGB|$tt template-size=$ts" \
+        --run "templatetrack-predictive|RGB|$tt search-mode=predictive" \
         --run "KCF|RGB|cvtracker algorithm=KCF $box draw-rect=false" \
         --run "MOSSE|RGB|cvtracker algorithm=MOSSE $box draw-rect=false" \
         --run "CSRT|RGB|cvtracker algorithm=CSRT $box draw-rect=false" \
@@ -158,6 +160,8 @@ measure() {
         END {
             desc["templatetrack"] = "templatetrack (default template)"
             desc["templatetrack-t" ts] = "templatetrack (template " ts ")"
+            desc["templatetrack-predictive"] = \
+                "templatetrack (default template, search-mode=predictive)"
             printf "\n| tracker | input | ms/frame above baseline (CPU," \
                    " median; min..max) | ms/frame in the element (CPU) |" \
                    " ratio to templatetrack (in the element) |" \
