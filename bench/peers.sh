@@ -64,17 +64,8 @@ frames=${PEERS_FRAMES:-300}
 cpu=${PEERS_CPU:-$(($(nproc) - 1))}
 data=$(lt_data_dir "$repo")
 
-for t in bench/bench-peers bench/scenegen bench/evaluate; do
-    if [ ! -x "$build/$t" ]; then
-        echo "peers: $build has no $t; build it first (meson setup $build" \
-             "-Dbench=enabled -Dgst=enabled && ninja -C $build)" >&2
-        exit 1
-    fi
-done
-GST_PLUGIN_PATH=$build/gst-plugin${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}
-mkdir -p "$out"
-GST_REGISTRY=$out/registry.bin
-export GST_PLUGIN_PATH GST_REGISTRY
+lt_bench_setup peers "$build" "$out" bench/bench-peers bench/scenegen \
+    bench/evaluate || exit 1
 for e in templatetrack cvtracker templatematch; do
     if ! gst-inspect-1.0 "$e" >/dev/null 2>&1; then
         echo "peers: GStreamer element $e not found (templatetrack: build" \

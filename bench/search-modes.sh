@@ -36,17 +36,8 @@ repo=$(dirname "$here")
 build=${1:-$repo/build-bench}
 out=${2:-$build/search-modes}
 
-for t in bench/scenegen bench/evaluate bench/experiments; do
-    if [ ! -x "$build/$t" ]; then
-        echo "search-modes: $build has no $t; build it first (meson setup" \
-             "$build -Dbench=enabled -Dgst=enabled && ninja -C $build)" >&2
-        exit 1
-    fi
-done
-GST_PLUGIN_PATH=$build/gst-plugin${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}
-mkdir -p "$out"
-GST_REGISTRY=$out/registry.bin
-export GST_PLUGIN_PATH GST_REGISTRY
+lt_bench_setup search-modes "$build" "$out" bench/scenegen bench/evaluate \
+    bench/experiments || exit 1
 if ! gst-inspect-1.0 templatetrack >/dev/null 2>&1; then
     echo "search-modes: templatetrack not found in $build/gst-plugin" >&2
     exit 1

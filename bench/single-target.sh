@@ -1,5 +1,6 @@
-# Shell functions for the single-target evaluations (sourced, POSIX sh):
-# bench/real-footage.sh and bench/peers.sh.
+# Shell functions for the single-target evaluations and the bench scripts
+# (sourced, POSIX sh):
+# bench/real-footage.sh, bench/peers.sh and bench/search-modes.sh.
 #
 # lt_data_dir REPO
 #   Where the shared data is: $LT_DATA if set, else ../shared/data next to
@@ -16,6 +17,12 @@
 # lt_first_centre TRUTH
 #   The centre of TRUTH's first x,y,w,h box as "x,y", x + w / 2 and
 #   y + h / 2 rounded down (templatetrack's targets takes whole pixels).
+#
+# lt_bench_setup WHO BUILD OUT TOOL...
+#   Checks that BUILD has every bench TOOL (e.g. bench/evaluate), saying
+#   how to build it and returning 1 if one is missing; then points
+#   GStreamer at BUILD's plugin with a registry in OUT (made if needed),
+#   exported.  WHO names the script in messages.
 #
 # lt_first_miss TRUTH TRACKS [FROM]
 #   The last frame before the first one, from frame FROM on (default 1), in
@@ -51,6 +58,22 @@ lt_truck4_truth() {
     { cat "$1/truck4_1.txt"; echo; tail -n +2 "$1/truck4_2.txt"; } |
         grep -v '^$' > "$2"
     [ "$(wc -l < "$2")" -eq "$nf" ]
+}
+
+lt_bench_setup() {
+    who=$1 build=$2 out=$3
+    shift 3
+    for t in "$@"; do
+        if [ ! -x "$build/$t" ]; then
+            echo "$who: $build has no $t; build it first (meson setup" \
+                 "$build -Dbench=enabled -Dgst=enabled && ninja -C $build)" >&2
+            return 1
+        fi
+    done
+    GST_PLUGIN_PATH=$build/gst-plugin${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}
+    mkdir -p "$out"
+    GST_REGISTRY=$out/registry.bin
+    export GST_PLUGIN_PATH GST_REGISTRY
 }
 
 lt_first_centre() {
