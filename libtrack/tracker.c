@@ -12,7 +12,7 @@
 typedef struct {
     bool active;
     int expiry;         /* lt_tracker_set_expiry(); 0 = never */
-    uint64_t recent;    /* E of LT_SEARCH_PREDICTIVE; 0 before the first
+    uint64_t recent;    /* E of LT_SEARCH_PREDICTIVE, set by the first
                          * update */
     lt_track track;
     lt_template tmpl;   /* acc and pixels point into the tracker's pools */
@@ -505,7 +505,8 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
             end_at(tr, k, LT_END_UNCONFIRMED);
             continue;
         }
-        if (tr->cfg.search_mode == LT_SEARCH_PREDICTIVE && sl->recent > 0)
+        /* From its second update on (E is set by the first). */
+        if (tr->cfg.search_mode == LT_SEARCH_PREDICTIVE && sl->track.frames > 0)
             predicted(tr, frame, sl, whole, &view, &grey, &m, &candidates);
         if (!grey) {
             /* The window, and so the matched patch, lies in this
@@ -529,7 +530,7 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         sl->track.candidates = candidates;
         /* E follows the usual matches only: an occluded or lost target's
          * worse ones must not widen what counts as good. */
-        if (sl->recent == 0)
+        if (sl->track.frames == 0)
             sl->recent = 8 * (uint64_t)m.sad;
         else if (usual(sl, m.sad, n))
             sl->recent = sl->recent - sl->recent / 8 + m.sad;

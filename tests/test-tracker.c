@@ -275,6 +275,22 @@ test_predictive(void **state)
                                    : jump || k == 42 ? 17 * 17 + 65 * 65
                                                      : 17 * 17);
     }
+    /* An exact match (SAD 0, no noise) counts as usual too: the second
+     * update already searches the small window only. */
+    {
+        lt_tracker *still;
+
+        assert_int_equal(lt_tracker_new(&cfg, &still), LT_OK);
+        draw(s, xs, ys, 1, 0, 0);
+        lt_tracker_add(still, &s->img, xs[0], ys[0]);
+        for (int k = 1; k <= 3; k++) {
+            assert_int_equal(lt_tracker_update(still, &s->img), 1);
+            lt_tracker_get(still, 0, &b);
+            assert_int_equal(b.sad, 0);
+            assert_int_equal(b.candidates, k == 1 ? 65 * 65 : 17 * 17);
+        }
+        lt_tracker_free(still);
+    }
     assert_int_equal(lt_tracker_set_search_mode(pred, LT_SEARCH_FULL), LT_OK);
     assert_int_equal(lt_tracker_set_search_mode(pred, (lt_search_mode)2),
                      LT_ERROR_RANGE);
