@@ -381,3 +381,17 @@ gt_run (GstHarness * h, GstBuffer * buf)
   }
   return gst_harness_pull (h);
 }
+
+guint8
+gt_texture (guint32 seed, gint x, gint y)
+{
+  guint32 h = seed * 0x9E3779B1u ^ (guint32) x * 0x85EBCA77u ^
+      (guint32) y * 0xC2B2AE3Du;
+
+  h ^= h >> 15;
+  h *= 0x2C1B3C6Du;
+  h ^= h >> 12;
+  h *= 0x297A2D39u;
+  h ^= h >> 15;
+  return (guint8) h;
+}

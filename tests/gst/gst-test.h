@@ -40,6 +40,10 @@ void gt_fill (GstVideoFrame * frame, gint x, gint y, gint w, gint h,
 /* Component comp (GST_VIDEO_COMP_*) of the pixel at (x, y). */
 guint8 gt_get (const GstVideoFrame * frame, guint comp, gint x, gint y);
 
+/* A fixed pseudo-random grey texture: value of (x, y) for a seed, so that
+ * template matching on it has exactly one best match. */
+guint8 gt_texture (guint32 seed, gint x, gint y);
+
 /* "video/x-raw,format=F,width=W,height=H,framerate=25/1" */
 gchar *gt_caps (GstVideoFormat format, gint width, gint height);
 

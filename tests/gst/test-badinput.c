@@ -24,21 +24,6 @@
  * that follows the width instead of the stride shows. */
 #define BIG_PAD 4096
 
-/* A fixed pseudo-random texture (one best match for template matching). */
-static guint8
-texture (gint x, gint y)
-{
-  guint32 h = 0x9E3779B1u ^ (guint32) x * 0x85EBCA77u ^
-      (guint32) y * 0xC2B2AE3Du;
-
-  h ^= h >> 15;
-  h *= 0x2C1B3C6Du;
-  h ^= h >> 12;
-  h *= 0x297A2D39u;
-  h ^= h >> 15;
-  return (guint8) h;
-}
-
 /* A frame of fmt whose every plane row (padding included) is 128: grey,
  * no saturation; then a red w x h block at (bx, by) (bw 0: none). */
 static GstBuffer *
@@ -71,7 +56,7 @@ textured_frame (GstVideoFormat fmt, gint w, gint h, gint pad)
   gt_map (buf, fmt, w, h, &f, GST_MAP_WRITE);
   for (y = 0; y < h; y++)
     for (x = 0; x < w; x++) {
-      guint8 v = texture (x, y);
+      guint8 v = gt_texture (1, x, y);
 
       gt_put (&f, x, y, v, v, v);
     }

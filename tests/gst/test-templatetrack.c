@@ -26,22 +26,6 @@ static const GstVideoFormat all_formats[] = {
   GST_VIDEO_FORMAT_NV12,
 };
 
-/* A fixed pseudo-random texture, so that template matching has exactly one
- * best match. */
-static guint8
-texture (guint32 seed, gint x, gint y)
-{
-  guint32 h = seed * 0x9E3779B1u ^ (guint32) x * 0x85EBCA77u ^
-      (guint32) y * 0xC2B2AE3Du;
-
-  h ^= h >> 15;
-  h *= 0x2C1B3C6Du;
-  h ^= h >> 12;
-  h *= 0x297A2D39u;
-  h ^= h >> 15;
-  return (guint8) h;
-}
-
 /* Grey texture with a textured ps x ps square at (px, py) (ps 0: none). */
 static GstBuffer *
 scene (GstVideoFormat fmt, gint w, gint h, gint pad, gint px, gint py,
@@ -55,7 +39,7 @@ scene (GstVideoFormat fmt, gint w, gint h, gint pad, gint px, gint py,
   for (y = 0; y < h; y++)
     for (x = 0; x < w; x++) {
       guint8 v = x >= px && x < px + ps && y >= py && y < py + ps ?
-          texture (2, x - px, y - py) : texture (1, x, y);
+          gt_texture (2, x - px, y - py) : gt_texture (1, x, y);
 
       gt_put (&f, x, y, v, v, v);
     }
@@ -443,14 +427,14 @@ road (gint n, const gint (*pos)[2])
   gt_map (buf, fmt, 160, 120, &f, GST_MAP_WRITE);
   for (y = 0; y < 120; y++)
     for (x = 0; x < 160; x++) {
-      guint8 v = 60 + texture (1, x, y) / 2;
+      guint8 v = 60 + gt_texture (1, x, y) / 2;
 
       gt_put (&f, x, y, v, v, v);
     }
   for (i = 0; i < n; i++)
     for (y = 0; y < 20; y++)
       for (x = 0; x < 24; x++) {
-        guint8 t = texture (3 + i, x, y) / 4;
+        guint8 t = gt_texture (3 + i, x, y) / 4;
 
         gt_put (&f, pos[i][0] + x, pos[i][1] + y, 150 + t, t / 4, t / 4);
       }
