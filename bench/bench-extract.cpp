@@ -189,6 +189,27 @@ run_cv_morph(void *arg)
         cv::dilate(j->src, j->dst, j->kernel);
 }
 
+struct luma_job {
+    lt_image img;
+    cv::Mat src, dst;
+};
+
+void
+run_lt_luma(void *arg)
+{
+    luma_job *j = (luma_job *)arg;
+
+    lt_image_to_gray(&j->img, j->dst.data, (int)j->dst.step[0]);
+}
+
+void
+run_cv_luma(void *arg)
+{
+    luma_job *j = (luma_job *)arg;
+
+    cv::cvtColor(j->src, j->dst, cv::COLOR_BGR2GRAY);
+}
+
 } // namespace
 
 int
@@ -307,6 +328,30 @@ main()
                             e ? "erode" : "dilate", size, size, l * 1e3,
                             c * 1e3, c / l);
             }
+        }
+    }
+    // Luma of a BGR frame: what the tracker converts of RGB frames.
+    std::printf("\n### lt_image_to_gray on BGR 1280x720, ms (the tracker's "
+                "luma of RGB frames)\n\n");
+    std::printf("| kernels | libtrack ms | ns a pixel | cv::cvtColor BGR2GRAY "
+                "ms | OpenCV / libtrack |\n|---|---:|---:|---:|---:|\n");
+    {
+        luma_job lj;
+        double c;
+
+        lj.src = aerial_frame(1280, 720, 0x5eedu);
+        lj.dst.create(720, 1280, CV_8U);
+        lt_image_init(&lj.img, lj.src.data, (int)lj.src.step[0], 1280, 720,
+                      LT_FORMAT_BGR);
+        c = bench_time(run_cv_luma, &lj, MIN_SECONDS / 2);
+        for (lt_simd set : sets) {
+            if (!lt_simd_available(set) || lt_simd_select(set) < 0)
+                continue;
+            double l = bench_time(run_lt_luma, &lj, MIN_SECONDS / 2);
+
+            std::printf("| %s | %.3f | %.2f | %.3f | %.1f |\n",
+                        lt_simd_name(set), l * 1e3, l * 1e9 / (1280 * 720),
+                        c * 1e3, c / l);
         }
     }
     lt_simd_select(saved);
