@@ -89,7 +89,8 @@
  *
  * Each row is flushed as it is written.  The file is opened when the
  * element starts (an unwritable path is an error then) and closed when it
- * stops.
+ * stops.  A row that cannot be written (a full disk) is one error naming
+ * the file and the cause, which fails the start or stops the stream.
  *
  * #GstBaseSink:sync is off by default: a command goes out as soon as the
  * frame's tracks are known, not when the frame would be shown.
@@ -105,6 +106,7 @@
 
 #include <gst/video/video.h>
 
+#include "gstltfile.h"
 #include "gstltmeta.h"
 #include "gstpantiltsink.h"
 
@@ -225,8 +227,7 @@ struct _GstPanTiltSink
   gboolean attempt_on_wall_clock;       /* ... in wall-clock time */
   gboolean io_failing;          /* the last command failed with an I/O
                                    error (warned once per run of them) */
-  FILE *log;
-  gchar *log_path;
+  GstLtFile log;
 };
 
 static GstStaticPadTemplate sink_template = GST_STATIC_PAD_TEMPLATE ("sink",
@@ -476,7 +477,7 @@ log_command (GstPanTiltSink * self, const gchar * event, gint id,
   gchar pan[G_ASCII_DTOSTR_BUF_SIZE], tilt[G_ASCII_DTOSTR_BUF_SIZE];
   gchar pan_us[16], tilt_us[16], sid[16] = "";
 
-  if (!self->log)
+  if (!self->log.f)
     return;
   if (id >= 0) {
     g_snprintf (sid, sizeof sid, "%d", id);
@@ -487,10 +488,11 @@ log_command (GstPanTiltSink * self, const gchar * event, gint id,
   g_ascii_formatd (tilt, sizeof tilt, "%.3f", cmd->tilt);
   format_pulse (pan_us, sizeof pan_us, cmd->pan_qus);
   format_pulse (tilt_us, sizeof tilt_us, cmd->tilt_qus);
-  fprintf (self->log, "%" G_GUINT64_FORMAT ",%s,%s,%s,%s,%s,%s,%s,%s,%d\n",
-      self->frame, event, sid, ex, ey, pan, tilt, pan_us, tilt_us, result);
+  gst_lt_file_printf (&self->log,
+      "%" G_GUINT64_FORMAT ",%s,%s,%s,%s,%s,%s,%s,%s,%d\n", self->frame,
+      event, sid, ex, ey, pan, tilt, pan_us, tilt_us, result);
   /* A few rows a second at most; whoever watches the file sees them. */
-  fflush (self->log);
+  gst_lt_file_flush (&self->log);
 }
 
 /* The text of libtrack's last error without the function name in front,
@@ -702,6 +704,9 @@ gst_pan_tilt_sink_render (GstBaseSink * bsink, GstBuffer * buffer)
     command_failed (self, buffer, ret);
   else
     self->io_failing = FALSE;
+  /* A log that cannot be written is an error, as in templatetrack. */
+  if (!gst_lt_file_check (&self->log, GST_ELEMENT (self)))
+    return GST_FLOW_ERROR;
   return GST_FLOW_OK;
 }
 
@@ -730,16 +735,6 @@ gst_pan_tilt_sink_set_caps (GstBaseSink * bsink, GstCaps * caps)
   GST_DEBUG_OBJECT (self, "%dx%d, default dead band %g", self->width,
       self->height, cfg.deadband);
   return TRUE;
-}
-
-static gboolean
-gst_pan_tilt_sink_event (GstBaseSink * bsink, GstEvent * event)
-{
-  GstPanTiltSink *self = GST_PAN_TILT_SINK (bsink);
-
-  if (GST_EVENT_TYPE (event) == GST_EVENT_EOS && self->log)
-    fflush (self->log);
-  return GST_BASE_SINK_CLASS (parent_class)->event (bsink, event);
 }
 
 /* ---- life cycle ---- */
@@ -817,28 +812,11 @@ open_device (GstPanTiltSink * self, const gchar * device,
 }
 
 static gboolean
-close_log (GstPanTiltSink * self)
-{
-  gboolean ok;
-
-  if (!self->log)
-    return TRUE;
-  ok = fflush (self->log) == 0 && !ferror (self->log);
-  ok = fclose (self->log) == 0 && ok;
-  self->log = NULL;
-  if (!ok)
-    GST_ELEMENT_ERROR (self, RESOURCE, WRITE,
-        ("Could not write to file \"%s\".", self->log_path),
-        GST_ERROR_SYSTEM);
-  return ok;
-}
-
-static gboolean
 gst_pan_tilt_sink_stop (GstBaseSink * bsink)
 {
   GstPanTiltSink *self = GST_PAN_TILT_SINK (bsink);
   lt_pantilt_command cmd;
-  gboolean home, ok;
+  gboolean home;
 
   GST_OBJECT_LOCK (self);
   home = self->home_on_stop;
@@ -853,10 +831,12 @@ gst_pan_tilt_sink_stop (GstBaseSink * bsink)
   self->servo = NULL;
   lt_pantilt_free (self->pantilt);
   self->pantilt = NULL;
-  ok = close_log (self);
-  g_clear_pointer (&self->log_path, g_free);
+  /* The stop succeeds even if the log could not be written: the error is
+   * on the bus, and the state change goes on (as in templatetrack). */
+  gst_lt_file_close (&self->log, GST_ELEMENT (self));
+  gst_lt_file_clear (&self->log);
   self->width = self->height = 0;
-  return ok;
+  return TRUE;
 }
 
 static gboolean
@@ -866,6 +846,7 @@ gst_pan_tilt_sink_start (GstBaseSink * bsink)
   lt_pantilt_config cfg;
   lt_pantilt_command cmd;
   gchar *device;
+  gchar *log_path;
   gint speed, accel, ret;
 
   /* The dead band needs the frame size: set_caps gives it. */
@@ -883,7 +864,7 @@ gst_pan_tilt_sink_start (GstBaseSink * bsink)
   servo_map_from_props (&cfg.tilt_servo, &self->servo_props[AXIS_TILT]);
   speed = self->speed;
   accel = self->acceleration;
-  self->log_path = g_strdup (self->log_location);
+  log_path = g_strdup (self->log_location);
   GST_OBJECT_UNLOCK (self);
 
   self->frame = 0;
@@ -911,15 +892,10 @@ gst_pan_tilt_sink_start (GstBaseSink * bsink)
             "max-pulse).", lt_reason ()), ("%s", lt_last_error ()));
     goto fail;
   }
-  if (self->log_path && *self->log_path) {
-    self->log = fopen (self->log_path, "w");
-    if (!self->log) {
-      GST_ELEMENT_ERROR (self, RESOURCE, OPEN_WRITE,
-          ("Could not open file \"%s\" for writing.", self->log_path),
-          GST_ERROR_SYSTEM);
+  if (log_path && *log_path) {
+    if (!gst_lt_file_open (&self->log, GST_ELEMENT (self), log_path))
       goto fail;
-    }
-    fputs (LOG_HEADER, self->log);
+    gst_lt_file_printf (&self->log, LOG_HEADER);
   }
   if (!open_device (self, device, &cfg, speed, accel))
     goto fail;
@@ -935,11 +911,15 @@ gst_pan_tilt_sink_start (GstBaseSink * bsink)
         ("%s", lt_last_error ()));
     goto fail;
   }
+  if (!gst_lt_file_check (&self->log, GST_ELEMENT (self)))
+    goto fail;
   g_free (device);
+  g_free (log_path);
   return TRUE;
 
 fail:
   g_free (device);
+  g_free (log_path);
   /* Nothing was sent to return from. */
   lt_servo_close (self->servo);
   self->servo = NULL;
@@ -954,9 +934,7 @@ gst_pan_tilt_sink_finalize (GObject * object)
 
   lt_servo_close (self->servo);
   lt_pantilt_free (self->pantilt);
-  if (self->log)
-    fclose (self->log);
-  g_free (self->log_path);
+  gst_lt_file_clear (&self->log);
   g_free (self->device);
   g_free (self->log_location);
   G_OBJECT_CLASS (parent_class)->finalize (object);
@@ -1092,6 +1070,5 @@ gst_pan_tilt_sink_class_init (GstPanTiltSinkClass * klass)
   bsink_class->start = GST_DEBUG_FUNCPTR (gst_pan_tilt_sink_start);
   bsink_class->stop = GST_DEBUG_FUNCPTR (gst_pan_tilt_sink_stop);
   bsink_class->set_caps = GST_DEBUG_FUNCPTR (gst_pan_tilt_sink_set_caps);
-  bsink_class->event = GST_DEBUG_FUNCPTR (gst_pan_tilt_sink_event);
   bsink_class->render = GST_DEBUG_FUNCPTR (gst_pan_tilt_sink_render);
 }

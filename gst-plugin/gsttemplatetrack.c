@@ -92,7 +92,10 @@
  * at the end of the stream are not in the table.
  *
  * Both files are opened when the element starts (an unwritable path is an
- * error then), flushed at end of stream, and closed when it stops.
+ * error then), flushed at end of stream, and closed when it stops.  A
+ * write that fails (a full disk) is one error naming the file and the
+ * cause: during the stream it stops the stream, at the flush it takes the
+ * place of the end of stream.
  *
  * Every frame is processed, late or not (#GstBaseTransform:qos is off by
  * default): a dropped frame would be a jump the search might not cover and
@@ -112,6 +115,7 @@
 #include <gst/video/navigation.h>
 
 #include "gstltdraw.h"
+#include "gstltfile.h"
 #include "gstltmeta.h"
 #include "gsttemplatetrack.h"
 
@@ -239,8 +243,7 @@ struct _GstTemplateTrack
   gdouble last_time;
   gdouble tracker_alpha, tracker_max_score;
   GstTemplateTrackSearch tracker_search;
-  FILE *tracks_file, *stats_file;
-  gchar *tracks_path, *stats_path;
+  GstLtFile tracks_file, stats_file;
 };
 
 #define VIDEO_CAPS \
@@ -787,23 +790,23 @@ write_tracks_file (GstTemplateTrack * self, gint count)
 
     /* g_ascii_formatd: a '.' whatever the locale. */
     g_ascii_formatd (score, sizeof score, "%.3f", t->score);
-    fprintf (self->tracks_file, "%" G_GUINT64_FORMAT ",%d,%d,%d,%d,%d,%s,"
+    gst_lt_file_printf (&self->tracks_file, "%" G_GUINT64_FORMAT ",%d,%d,%d,%d,%d,%s,"
         "-1,-1,-1\n", self->frame_count, t->id, t->x - self->n / 2,
         t->y - self->n / 2, self->n, self->n, score);
   }
 }
 
 static void
-write_stats_header (FILE * f)
+write_stats_header (GstLtFile * f)
 {
   static const char sides[] = "NESW";
   gint o, d;
 
-  fputs ("frame,pts,in_view,total,flow_per_minute", f);
+  gst_lt_file_printf (f, "frame,pts,in_view,total,flow_per_minute");
   for (o = 0; o < LT_SIDE_COUNT; o++)
     for (d = 0; d < LT_SIDE_COUNT; d++)
-      fprintf (f, ",od_%c_%c", sides[o], sides[d]);
-  fputc ('\n', f);
+      gst_lt_file_printf (f, ",od_%c_%c", sides[o], sides[d]);
+  gst_lt_file_printf (f, "\n");
 }
 
 static void
@@ -818,12 +821,14 @@ write_stats_row (GstTemplateTrack * self, GstClockTime pts,
     g_ascii_formatd (pts_text, sizeof pts_text, "%.9f",
         (gdouble) pts / GST_SECOND);
   g_ascii_formatd (flow, sizeof flow, "%.3f", st->flow_per_minute);
-  fprintf (self->stats_file, "%" G_GUINT64_FORMAT ",%s,%d,%" G_GINT64_FORMAT
+  gst_lt_file_printf (&self->stats_file, "%" G_GUINT64_FORMAT ",%s,%d,%"
+      G_GINT64_FORMAT
       ",%s", self->frame_count, pts_text, st->in_view, st->total, flow);
   for (o = 0; o < LT_SIDE_COUNT; o++)
     for (d = 0; d < LT_SIDE_COUNT; d++)
-      fprintf (self->stats_file, ",%" G_GINT64_FORMAT, st->od[o][d]);
-  fputc ('\n', self->stats_file);
+      gst_lt_file_printf (&self->stats_file, ",%" G_GINT64_FORMAT,
+          st->od[o][d]);
+  gst_lt_file_printf (&self->stats_file, "\n");
 }
 
 static void
@@ -878,21 +883,13 @@ frame_time (GstTemplateTrack * self, GstClockTime pts)
   return t;
 }
 
+/* A failed write is an error (posted once), and the stream stops. */
 static GstFlowReturn
 check_files (GstTemplateTrack * self)
 {
-  if (self->tracks_file && ferror (self->tracks_file)) {
-    GST_ELEMENT_ERROR (self, RESOURCE, WRITE,
-        ("Could not write to file \"%s\".", self->tracks_path),
-        GST_ERROR_SYSTEM);
+  if (!gst_lt_file_check (&self->tracks_file, GST_ELEMENT (self)) ||
+      !gst_lt_file_check (&self->stats_file, GST_ELEMENT (self)))
     return GST_FLOW_ERROR;
-  }
-  if (self->stats_file && ferror (self->stats_file)) {
-    GST_ELEMENT_ERROR (self, RESOURCE, WRITE,
-        ("Could not write to file \"%s\".", self->stats_path),
-        GST_ERROR_SYSTEM);
-    return GST_FLOW_ERROR;
-  }
   return GST_FLOW_OK;
 }
 
@@ -996,9 +993,9 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
     GST_WARNING_OBJECT (self, "lt_traffic_update: %s", lt_last_error ());
   lt_traffic_get_stats (self->traffic, &st);
 
-  if (self->tracks_file)
+  if (self->tracks_file.f)
     write_tracks_file (self, count);
-  if (self->stats_file)
+  if (self->stats_file.f)
     write_stats_row (self, pts, &st);
   if (draw)
     draw_tracks (self, frame, count);
@@ -1106,43 +1103,18 @@ gst_template_track_set_info (GstVideoFilter * filter, GstCaps * incaps,
 }
 
 static gboolean
-open_file (GstTemplateTrack * self, const gchar * path, FILE ** f)
-{
-  *f = fopen (path, "w");
-  if (!*f) {
-    GST_ELEMENT_ERROR (self, RESOURCE, OPEN_WRITE,
-        ("Could not open file \"%s\" for writing.", path), GST_ERROR_SYSTEM);
-    return FALSE;
-  }
-  return TRUE;
-}
-
-static gboolean
-close_file (GstTemplateTrack * self, const gchar * path, FILE ** f)
-{
-  gboolean ok;
-
-  if (!*f)
-    return TRUE;
-  ok = fflush (*f) == 0 && !ferror (*f);
-  ok = fclose (*f) == 0 && ok;
-  *f = NULL;
-  if (!ok)
-    GST_ELEMENT_ERROR (self, RESOURCE, WRITE,
-        ("Could not write to file \"%s\".", path), GST_ERROR_SYSTEM);
-  return ok;
-}
-
-static gboolean
 gst_template_track_stop (GstBaseTransform * trans)
 {
   GstTemplateTrack *self = GST_TEMPLATE_TRACK (trans);
-  gboolean ok;
 
-  ok = close_file (self, self->tracks_path, &self->tracks_file);
-  ok = close_file (self, self->stats_path, &self->stats_file) && ok;
-  g_clear_pointer (&self->tracks_path, g_free);
-  g_clear_pointer (&self->stats_path, g_free);
+  /* A file that cannot be written to the end is an error on the bus, but
+   * the stop itself succeeds: a FALSE here fails the pads' deactivation,
+   * the bin then leaves the elements upstream running, and a pipeline
+   * being shut down never reaches NULL. */
+  gst_lt_file_close (&self->tracks_file, GST_ELEMENT (self));
+  gst_lt_file_close (&self->stats_file, GST_ELEMENT (self));
+  gst_lt_file_clear (&self->tracks_file);
+  gst_lt_file_clear (&self->stats_file);
   free_tracker (self);
   lt_traffic_free (self->traffic);
   self->traffic = NULL;
@@ -1155,7 +1127,7 @@ gst_template_track_stop (GstBaseTransform * trans)
   g_array_set_size (self->active, 0);
   self->width = self->height = 0;
   GST_OBJECT_UNLOCK (self);
-  return ok;
+  return TRUE;
 }
 
 static gboolean
@@ -1163,21 +1135,26 @@ gst_template_track_start (GstBaseTransform * trans)
 {
   GstTemplateTrack *self = GST_TEMPLATE_TRACK (trans);
   lt_traffic_config tcfg;
+  gchar *tracks_path, *stats_path;
+  gboolean opened;
 
   GST_OBJECT_LOCK (self);
   self->capacity = self->max_targets;
-  self->tracks_path = g_strdup (self->tracks_location);
-  self->stats_path = g_strdup (self->stats_location);
+  tracks_path = g_strdup (self->tracks_location);
+  stats_path = g_strdup (self->stats_location);
   self->targets_pending = self->targets != NULL;
   GST_OBJECT_UNLOCK (self);
 
-  if ((self->tracks_path && *self->tracks_path &&
-          !open_file (self, self->tracks_path, &self->tracks_file)) ||
-      (self->stats_path && *self->stats_path &&
-          !open_file (self, self->stats_path, &self->stats_file)))
+  opened = (!tracks_path || !*tracks_path ||
+      gst_lt_file_open (&self->tracks_file, GST_ELEMENT (self), tracks_path))
+      && (!stats_path || !*stats_path ||
+      gst_lt_file_open (&self->stats_file, GST_ELEMENT (self), stats_path));
+  g_free (tracks_path);
+  g_free (stats_path);
+  if (!opened)
     goto fail;
-  if (self->stats_file)
-    write_stats_header (self->stats_file);
+  if (self->stats_file.f)
+    write_stats_header (&self->stats_file);
 
   lt_traffic_config_init (&tcfg);
   tcfg.capacity = self->capacity;
@@ -1202,12 +1179,16 @@ gst_template_track_sink_event (GstBaseTransform * trans, GstEvent * event)
 {
   GstTemplateTrack *self = GST_TEMPLATE_TRACK (trans);
 
-  /* Whoever reads the files after end of stream finds them complete. */
+  /* Whoever reads the files after end of stream finds them complete; if
+   * they cannot be, the error takes the place of the end of stream (as in
+   * filesink). */
   if (GST_EVENT_TYPE (event) == GST_EVENT_EOS) {
-    if (self->tracks_file)
-      fflush (self->tracks_file);
-    if (self->stats_file)
-      fflush (self->stats_file);
+    gst_lt_file_flush (&self->tracks_file);
+    gst_lt_file_flush (&self->stats_file);
+    if (check_files (self) != GST_FLOW_OK) {
+      gst_event_unref (event);
+      return FALSE;
+    }
   }
   return GST_BASE_TRANSFORM_CLASS (parent_class)->sink_event (trans, event);
 }
@@ -1219,12 +1200,8 @@ gst_template_track_finalize (GObject * object)
 
   lt_tracker_free (self->tracker);
   lt_traffic_free (self->traffic);
-  if (self->tracks_file)
-    fclose (self->tracks_file);
-  if (self->stats_file)
-    fclose (self->stats_file);
-  g_free (self->tracks_path);
-  g_free (self->stats_path);
+  gst_lt_file_clear (&self->tracks_file);
+  gst_lt_file_clear (&self->stats_file);
   g_free (self->entries);
   g_free (self->tracks);
   g_free (self->targets);

@@ -6,6 +6,7 @@ gst_plugin_sources = files(
   'plugin.c',
   'gstltmeta.c',
   'gstltdraw.c',
+  'gstltfile.c',
   'gstvehicleextract.c',
   'gsttemplatetrack.c',
   'gstpantiltsink.c',

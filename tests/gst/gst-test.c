@@ -395,3 +395,196 @@ gt_texture (guint32 seed, gint x, gint y)
   h ^= h >> 15;
   return (guint8) h;
 }
+
+/* ---- whole pipelines (gt_launch) ---- */
+
+/* What the bus's sync handler and the stopping thread share. */
+typedef struct {
+  GMutex lock;
+  GCond cond;
+  GPtrArray *errors;            /* GtError * */
+  gboolean eos, stop_done;
+  GstStateChangeReturn stop_ret;
+  GstElement *pipeline;
+  gint refs;                    /* the test's and the stopping thread's */
+} Launch;
+
+static void
+free_error (gpointer data)
+{
+  GtError *e = data;
+
+  g_free (e->src);
+  g_free (e->text);
+  g_free (e->debug);
+  g_free (e);
+}
+
+static void
+launch_unref (Launch * l)
+{
+  gboolean last;
+
+  g_mutex_lock (&l->lock);
+  last = --l->refs == 0;
+  g_mutex_unlock (&l->lock);
+  if (!last)
+    return;
+  gst_object_unref (l->pipeline);
+  g_ptr_array_unref (l->errors);
+  g_mutex_clear (&l->lock);
+  g_cond_clear (&l->cond);
+  g_free (l);
+}
+
+/* Every message passes here as it is posted, also those posted while the
+ * pipeline goes to NULL, which the bus itself would flush. */
+static GstBusSyncReply
+launch_sync (GstBus * bus, GstMessage * msg, gpointer data)
+{
+  Launch *l = data;
+
+  (void) bus;
+  if (GST_MESSAGE_TYPE (msg) == GST_MESSAGE_ERROR ||
+      GST_MESSAGE_TYPE (msg) == GST_MESSAGE_EOS) {
+    g_mutex_lock (&l->lock);
+    if (GST_MESSAGE_TYPE (msg) == GST_MESSAGE_ERROR) {
+      GtError *e = g_new0 (GtError, 1);
+      GError *err = NULL;
+      gchar *dbg = NULL;
+
+      gst_message_parse_error (msg, &err, &dbg);
+      e->src = g_strdup (GST_MESSAGE_SRC_NAME (msg));
+      e->domain = err->domain;
+      e->code = err->code;
+      e->text = g_strdup (err->message);
+      e->debug = dbg ? dbg : g_strdup ("");
+      g_error_free (err);
+      g_ptr_array_add (l->errors, e);
+    } else
+      l->eos = TRUE;
+    g_cond_broadcast (&l->cond);
+    g_mutex_unlock (&l->lock);
+  }
+  return GST_BUS_DROP;
+}
+
+static gpointer
+launch_stop (gpointer data)
+{
+  Launch *l = data;
+  GstStateChangeReturn ret = gst_element_set_state (l->pipeline,
+      GST_STATE_NULL);
+
+  g_mutex_lock (&l->lock);
+  l->stop_ret = ret;
+  l->stop_done = TRUE;
+  g_cond_broadcast (&l->cond);
+  g_mutex_unlock (&l->lock);
+  launch_unref (l);
+  return NULL;
+}
+
+static gboolean
+all_null (GstElement * pipeline)
+{
+  GstIterator *it = gst_bin_iterate_recurse (GST_BIN (pipeline));
+  GValue v = G_VALUE_INIT;
+  gboolean ok = GST_STATE (pipeline) == GST_STATE_NULL;
+
+  while (gst_iterator_next (it, &v) == GST_ITERATOR_OK) {
+    GstElement *e = g_value_get_object (&v);
+
+    if (GST_STATE (e) != GST_STATE_NULL) {
+      fprintf (stderr, "%s is still in %s\n", GST_ELEMENT_NAME (e),
+          gst_element_state_get_name (GST_STATE (e)));
+      ok = FALSE;
+    }
+    g_value_reset (&v);
+  }
+  g_value_unset (&v);
+  gst_iterator_free (it);
+  return ok;
+}
+
+void
+gt_launch (const gchar * description, guint run_ms, guint stop_ms,
+    GtLaunch * out)
+{
+  Launch *l = g_new0 (Launch, 1);
+  GError *err = NULL;
+  GstBus *bus;
+  gint64 deadline;
+
+  memset (out, 0, sizeof *out);
+  g_mutex_init (&l->lock);
+  g_cond_init (&l->cond);
+  l->errors = g_ptr_array_new_with_free_func (free_error);
+  l->refs = 1;
+  l->pipeline = gst_parse_launch (description, &err);
+  if (!l->pipeline || err) {
+    fprintf (stderr, "gst_parse_launch (%s): %s\n", description,
+        err ? err->message : "NULL");
+    abort ();
+  }
+  bus = gst_element_get_bus (l->pipeline);
+  gst_bus_set_sync_handler (bus, launch_sync, l, NULL);
+  gst_object_unref (bus);
+
+  gst_element_set_state (l->pipeline, GST_STATE_PLAYING);
+  deadline = g_get_monotonic_time () + (gint64) run_ms * 1000;
+  g_mutex_lock (&l->lock);
+  while (l->errors->len == 0 && !l->eos)
+    if (!g_cond_wait_until (&l->cond, &l->lock, deadline))
+      break;
+  out->timed_out = l->errors->len == 0 && !l->eos;
+  out->eos = l->eos;
+  l->refs++;
+  g_mutex_unlock (&l->lock);
+
+  g_thread_unref (g_thread_new ("gt-stop", launch_stop, l));
+  deadline = g_get_monotonic_time () + (gint64) stop_ms * 1000;
+  g_mutex_lock (&l->lock);
+  while (!l->stop_done)
+    if (!g_cond_wait_until (&l->cond, &l->lock, deadline))
+      break;
+  out->stopped = l->stop_done && l->stop_ret == GST_STATE_CHANGE_SUCCESS;
+  g_mutex_unlock (&l->lock);
+  if (!out->stopped) {
+    fprintf (stderr, "\"%s\" did not reach NULL in %u ms\n", description,
+        stop_ms);
+    /* Still in the stopping thread's hands: leaked. */
+    out->errors = g_ptr_array_ref (l->errors);
+    return;
+  }
+  out->stopped = all_null (l->pipeline);
+  out->errors = g_ptr_array_ref (l->errors);
+  bus = gst_element_get_bus (l->pipeline);
+  gst_bus_set_sync_handler (bus, NULL, NULL, NULL);
+  gst_object_unref (bus);
+  launch_unref (l);
+}
+
+void
+gt_launch_clear (GtLaunch * run)
+{
+  g_clear_pointer (&run->errors, g_ptr_array_unref);
+}
+
+guint
+gt_launch_errors_from (const GtLaunch * run, const gchar * name)
+{
+  guint i, n = 0;
+
+  for (i = 0; i < run->errors->len; i++)
+    if (g_strcmp0 (gt_launch_error (run, i)->src, name) == 0)
+      n++;
+  return n;
+}
+
+const GtError *
+gt_launch_error (const GtLaunch * run, guint index)
+{
+  return index < run->errors->len ? g_ptr_array_index (run->errors, index) :
+      NULL;
+}

@@ -82,6 +82,37 @@ gchar *gt_path (const gchar * name);
 /* The lines of a file (without their '\n'), NULL-terminated. */
 gchar **gt_read_lines (const gchar * path);
 
+/* An error message of a pipeline run by gt_launch. */
+typedef struct {
+  gchar *src;                   /* the posting element's name */
+  GQuark domain;
+  gint code;
+  gchar *text, *debug;          /* message and debug text ("" if none) */
+} GtError;
+
+/* What a pipeline did in gt_launch: the errors it posted from start to
+ * NULL, in order (GtError *), whether it reached the end of stream, and
+ * whether the state change to NULL succeeded in time with every element in
+ * NULL (no streaming thread left running). */
+typedef struct {
+  GPtrArray *errors;
+  gboolean eos;
+  gboolean timed_out;           /* neither an error nor EOS in run_ms */
+  gboolean stopped;
+} GtLaunch;
+
+/* Plays gst_parse_launch (description) until its first error or end of
+ * stream, at most run_ms; then sets it to NULL from another thread and
+ * waits at most stop_ms for that (a pipeline that does not stop is leaked,
+ * and stopped is FALSE). */
+void gt_launch (const gchar * description, guint run_ms, guint stop_ms,
+    GtLaunch * out);
+void gt_launch_clear (GtLaunch * run);
+/* The number of errors posted by the element called name. */
+guint gt_launch_errors_from (const GtLaunch * run, const gchar * name);
+/* The index-th error, or NULL. */
+const GtError *gt_launch_error (const GtLaunch * run, guint index);
+
 /* The RGB family and every format of templatetrack. */
 extern const GstVideoFormat gt_rgb_formats[10];
 

@@ -1069,6 +1069,41 @@ test_serial_lost_and_back (void **state)
   g_free (dir);
 }
 
+/* A log that cannot be written (/dev/full): its header and the home
+ * command are flushed at start, so the start fails with an error that
+ * names the file and the real cause, once, and the pipeline reaches NULL
+ * within a second; 20 runs, since an ordering problem would depend on
+ * timing.  (GstBaseSink adds its own "Failed to start" error after it.) */
+static void
+test_full_disk (void **state)
+{
+  guint k;
+
+  (void) state;
+  for (k = 0; k < 20; k++) {
+    GtLaunch run;
+    const GtError *e;
+    guint i, ours = 0;
+
+    gt_launch ("videotestsrc num-buffers=20 ! video/x-raw,width=64,height=48 "
+        "! pantiltsink name=pt device=dry-run log-location=/dev/full", 10000,
+        1000, &run);
+    assert_false (run.timed_out);
+    assert_false (run.eos);
+    assert_true (run.stopped);
+    e = gt_launch_error (&run, 0);
+    assert_string_equal (e->src, "pt");
+    assert_int_equal (e->domain, GST_RESOURCE_ERROR);
+    assert_int_equal (e->code, GST_RESOURCE_ERROR_NO_SPACE_LEFT);
+    assert_string_equal (e->text, "Could not write to file \"/dev/full\": "
+        "No space left on device.");
+    for (i = 0; (e = gt_launch_error (&run, i)); i++)
+      ours += strstr (e->text, "/dev/full") != NULL;
+    assert_int_equal (ours, 1);
+    gt_launch_clear (&run);
+  }
+}
+
 static void
 test_no_glib_criticals (void **state)
 {
@@ -1349,6 +1384,7 @@ main (int argc, char **argv)
     cmocka_unit_test (test_maestro_serial),
     cmocka_unit_test (test_ssc32_serial),
     cmocka_unit_test (test_serial_lost_and_back),
+    cmocka_unit_test (test_full_disk),
     cmocka_unit_test (test_no_glib_criticals),
   };
 

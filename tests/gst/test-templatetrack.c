@@ -857,6 +857,55 @@ test_unwritable_files (void **state)
   }
 }
 
+/* A file that cannot be written (/dev/full fails every write with
+ * ENOSPC): one error that names the file and the real cause, whether the
+ * failure shows during the stream (when stdio's buffer fills) or at the
+ * flush at end of stream (which it replaces), and the pipeline still
+ * reaches NULL within a second.  Each case runs 25 times: a hang or a
+ * second error could depend on timing. */
+static void
+test_full_disk (void **state)
+{
+  static const struct
+  {
+    const gchar *prop;
+    gint frames;
+  } cases[] = {
+    {"tracks-location", 20}, {"tracks-location", 600},
+    {"stats-location", 20}, {"stats-location", 600},
+  };
+  guint c, k;
+
+  (void) state;
+  for (c = 0; c < G_N_ELEMENTS (cases); c++) {
+    gchar *desc = g_strdup_printf ("videotestsrc num-buffers=%d ! "
+        "video/x-raw,format=RGB,width=64,height=48 ! templatetrack name=tt "
+        "targets=32,24 %s=/dev/full ! fakesink", cases[c].frames,
+        cases[c].prop);
+
+    for (k = 0; k < 25; k++) {
+      GtLaunch run;
+      const GtError *e;
+
+      gt_launch (desc, 10000, 1000, &run);
+      assert_false (run.timed_out);
+      assert_true (run.stopped);
+      /* The error takes the place of the end of stream. */
+      assert_false (run.eos);
+      assert_int_equal (gt_launch_errors_from (&run, "tt"), 1);
+      e = gt_launch_error (&run, 0);
+      assert_string_equal (e->src, "tt");
+      assert_int_equal (e->domain, GST_RESOURCE_ERROR);
+      assert_int_equal (e->code, GST_RESOURCE_ERROR_NO_SPACE_LEFT);
+      assert_string_equal (e->text, "Could not write to file \"/dev/full\": "
+          "No space left on device.");
+      gt_launch_clear (&run);
+    }
+    g_free (desc);
+  }
+  assert_int_equal (gt_criticals (), 0);
+}
+
 /* ---- the targets property ---- */
 
 static void
@@ -1123,6 +1172,7 @@ main (void)
     cmocka_unit_test (test_files),
     cmocka_unit_test (test_leaving_view),
     cmocka_unit_test (test_unwritable_files),
+    cmocka_unit_test (test_full_disk),
     cmocka_unit_test (test_malformed_targets),
     cmocka_unit_test (test_draw),
     cmocka_unit_test (test_renegotiate),
