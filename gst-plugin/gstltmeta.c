@@ -118,3 +118,34 @@ gst_lt_track_meta_get (GstVideoRegionOfInterestMeta * meta, gint * id,
       gst_structure_get_int (s, "y", y) &&
       gst_structure_get_double (s, "score", score);
 }
+
+static void
+set_range (GstStructure * s, const gchar * field, gint lo, gint hi)
+{
+  if (lo < hi)
+    gst_structure_set (s, field, GST_TYPE_INT_RANGE, lo, hi, NULL);
+  else
+    gst_structure_set (s, field, G_TYPE_INT, lo, NULL);
+}
+
+GstCaps *
+gst_lt_caps_limit_size (GstCaps * caps, GstCaps * filter, gint min_width,
+    gint max_width, gint min_height, gint max_height)
+{
+  GstStructure *s = gst_structure_new_empty ("video/x-raw");
+  GstCaps *size, *ret;
+
+  set_range (s, "width", min_width, max_width);
+  set_range (s, "height", min_height, max_height);
+  size = gst_caps_new_full (s, NULL);
+  ret = gst_caps_intersect_full (caps, size, GST_CAPS_INTERSECT_FIRST);
+  gst_caps_unref (size);
+  if (filter) {
+    GstCaps *t = gst_caps_intersect_full (filter, ret,
+        GST_CAPS_INTERSECT_FIRST);
+
+    gst_caps_unref (ret);
+    ret = t;
+  }
+  return ret;
+}

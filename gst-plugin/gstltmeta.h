@@ -32,6 +32,20 @@ G_BEGIN_DECLS
 #define GST_LT_RGB_FORMATS \
   "RGB, BGR, RGBx, BGRx, xRGB, xBGR, RGBA, BGRA, ARGB, ABGR"
 
+/* Raw video caps of the given formats at the sizes libtrack takes (1 to
+ * 65536 pixels a side), for pad templates. */
+#define GST_LT_VIDEO_CAPS(formats) \
+  "video/x-raw, format = (string) " formats ", " \
+  "width = (int) [ 1, 65536 ], height = (int) [ 1, 65536 ], " \
+  "framerate = " GST_VIDEO_FPS_RANGE
+
+/* caps (and filter, if not NULL) narrowed to frames of min_width ..
+ * max_width x min_height .. max_height, in caps' order of preference: the
+ * transform_caps of an in-place element whose settings allow only those
+ * sizes, so that others are refused at negotiation. */
+GstCaps *gst_lt_caps_limit_size (GstCaps * caps, GstCaps * filter,
+    gint min_width, gint max_width, gint min_height, gint max_height);
+
 /* libtrack's format for a GStreamer one: GRAY8 and the packed RGB family.
  * FALSE for anything else. */
 gboolean gst_lt_format_from_video (GstVideoFormat format, lt_format * out);

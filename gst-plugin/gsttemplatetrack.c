@@ -247,7 +247,7 @@ struct _GstTemplateTrack
 };
 
 #define VIDEO_CAPS \
-  GST_VIDEO_CAPS_MAKE ("{ " GST_LT_RGB_FORMATS ", GRAY8, I420, NV12 }")
+  GST_LT_VIDEO_CAPS ("{ " GST_LT_RGB_FORMATS ", GRAY8, I420, NV12 }")
 
 static GstStaticPadTemplate sink_template = GST_STATIC_PAD_TEMPLATE ("sink",
     GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS (VIDEO_CAPS));
@@ -1059,6 +1059,25 @@ free_tracker (GstTemplateTrack * self)
   self->n_entries = 0;
 }
 
+/* Only frames the template fits in (lt_tracker_frame_limits), so that a
+ * smaller one is refused at negotiation. */
+static GstCaps *
+gst_template_track_transform_caps (GstBaseTransform * trans,
+    GstPadDirection direction, GstCaps * caps, GstCaps * filter)
+{
+  GstTemplateTrack *self = GST_TEMPLATE_TRACK (trans);
+  gint w0 = 1, w1 = 65536, h0 = 1, h1 = 65536;
+  lt_tracker_config cfg;
+
+  (void) direction;
+  lt_tracker_config_init (&cfg, 0, 0);
+  GST_OBJECT_LOCK (self);
+  cfg.template_size = self->template_size;
+  GST_OBJECT_UNLOCK (self);
+  lt_tracker_frame_limits (&cfg, &w0, &w1, &h0, &h1);
+  return gst_lt_caps_limit_size (caps, filter, w0, w1, h0, h1);
+}
+
 static gboolean
 gst_template_track_set_info (GstVideoFilter * filter, GstCaps * incaps,
     GstVideoInfo * in_info, GstCaps * outcaps, GstVideoInfo * out_info)
@@ -1246,7 +1265,9 @@ gst_template_track_class_init (GstTemplateTrackClass * klass)
       g_param_spec_int ("template-size", "Template size",
           "Side N_t of the square template in pixels (0 = libtrack's "
           "default: 16 x round(width / 640), at least 16, at most the "
-          "frame's smaller side); read when the frame size is negotiated", 0, MAX_TEMPLATE_SIZE, DEFAULT_TEMPLATE_SIZE,
+          "frame's smaller side); read when the frame size is negotiated, "
+          "which refuses frames smaller than it", 0, MAX_TEMPLATE_SIZE,
+          DEFAULT_TEMPLATE_SIZE,
           rw | GST_PARAM_MUTABLE_READY));
   g_object_class_install_property (gobject_class, PROP_SEARCH_SIZE,
       g_param_spec_int ("search-size", "Search size",
@@ -1348,6 +1369,8 @@ gst_template_track_class_init (GstTemplateTrackClass * klass)
   gst_element_class_add_static_pad_template (element_class, &sink_template);
   gst_element_class_add_static_pad_template (element_class, &src_template);
 
+  trans_class->transform_caps =
+      GST_DEBUG_FUNCPTR (gst_template_track_transform_caps);
   trans_class->start = GST_DEBUG_FUNCPTR (gst_template_track_start);
   trans_class->stop = GST_DEBUG_FUNCPTR (gst_template_track_stop);
   trans_class->src_event = GST_DEBUG_FUNCPTR (gst_template_track_src_event);

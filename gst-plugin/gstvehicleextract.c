@@ -12,8 +12,11 @@
  * bounding box size.  The picture passes unchanged (in place, any size, any
  * stride) unless #GstVehicleExtract:show replaces it with one step of the
  * extraction.  The size filter's default bounds are the paper's, W/10 x H/10
- * to W/3 x H/3 (rounded to whole pixels inwards); a frame smaller than 3 x 3
- * leaves no room between them and needs bounds in pixels.
+ * to W/3 x H/3 (rounded to whole pixels inwards).  Frame sizes the bounds
+ * leave no room for are refused at negotiation (not-negotiated), from the
+ * bounds in force then: the paper's need at least 3 x 3; a min-width m
+ * alone, a width of at least 3 m; a max-width M alone, at most 10 M (and
+ * the same for heights); both bounds of an axis in pixels, any size.
  *
  * Each kept component is attached to the buffer as a
  * #GstVideoRegionOfInterestMeta of type "vehicle": its bounding box, its
@@ -111,7 +114,7 @@ struct _GstVehicleExtract
   guint64 frame_count;
 };
 
-#define VIDEO_CAPS GST_VIDEO_CAPS_MAKE ("{ " GST_LT_RGB_FORMATS " }")
+#define VIDEO_CAPS GST_LT_VIDEO_CAPS ("{ " GST_LT_RGB_FORMATS " }")
 
 static GstStaticPadTemplate sink_template = GST_STATIC_PAD_TEMPLATE ("sink",
     GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS (VIDEO_CAPS));
@@ -378,6 +381,33 @@ gst_vehicle_extract_set_info (GstVideoFilter * filter, GstCaps * incaps,
   return TRUE;
 }
 
+/* Only the frame sizes the size bounds leave room for (libtrack's rule,
+ * lt_extract_frame_limits), so that others are refused at negotiation.
+ * Bounds that no size suits (min > max) limit nothing here: set_info then
+ * says what is wrong with them. */
+static GstCaps *
+gst_vehicle_extract_transform_caps (GstBaseTransform * trans,
+    GstPadDirection direction, GstCaps * caps, GstCaps * filter)
+{
+  GstVehicleExtract *self = GST_VEHICLE_EXTRACT (trans);
+  gint w0 = 1, w1 = 65536, h0 = 1, h1 = 65536;
+  lt_extract_config cfg;
+
+  (void) direction;
+  GST_OBJECT_LOCK (self);
+  lt_extract_config_init (&cfg, 0, 0);
+  cfg.min_width = self->min_width;
+  cfg.min_height = self->min_height;
+  cfg.max_width = self->max_width;
+  cfg.max_height = self->max_height;
+  GST_OBJECT_UNLOCK (self);
+  if (lt_extract_frame_limits (&cfg, &w0, &w1, &h0, &h1) < 0) {
+    w0 = h0 = 1;
+    w1 = h1 = 65536;
+  }
+  return gst_lt_caps_limit_size (caps, filter, w0, w1, h0, h1);
+}
+
 static gboolean
 gst_vehicle_extract_start (GstBaseTransform * trans)
 {
@@ -579,6 +609,8 @@ gst_vehicle_extract_class_init (GstVehicleExtractClass * klass)
   gst_element_class_add_static_pad_template (element_class, &sink_template);
   gst_element_class_add_static_pad_template (element_class, &src_template);
 
+  trans_class->transform_caps =
+      GST_DEBUG_FUNCPTR (gst_vehicle_extract_transform_caps);
   trans_class->start = GST_DEBUG_FUNCPTR (gst_vehicle_extract_start);
   trans_class->stop = GST_DEBUG_FUNCPTR (gst_vehicle_extract_stop);
   filter_class->set_info = GST_DEBUG_FUNCPTR (gst_vehicle_extract_set_info);

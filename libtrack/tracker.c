@@ -49,6 +49,24 @@ lt_tracker_config_init(lt_tracker_config *cfg, int width, int height)
     cfg->search_mode = LT_SEARCH_FULL;
 }
 
+int
+lt_tracker_frame_limits(const lt_tracker_config *cfg, int *min_width,
+                        int *max_width, int *min_height, int *max_height)
+{
+    int t;
+
+    if (!cfg || !min_width || !max_width || !min_height || !max_height)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_frame_limits: %s is NULL",
+                       !cfg ? "cfg" : "an output");
+    t = cfg->template_size;
+    if (t < 0 || t > 255)
+        return lt_fail(LT_ERROR_SIZE, "lt_tracker_frame_limits: template "
+                       "size %d is outside 0..255", t);
+    *min_width = *min_height = t > 0 ? t : 1;
+    *max_width = *max_height = 65536;
+    return LT_OK;
+}
+
 static int
 check_config(const lt_tracker_config *cfg, lt_tracker_config *res)
 {

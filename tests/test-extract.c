@@ -870,6 +870,93 @@ test_config_checks(void **state)
     lt_extractor_free(NULL);
 }
 
+/* Whether lt_extractor_new takes a w x h frame with these bounds (the
+ * oracle for lt_extract_frame_limits). */
+static bool
+extractor_takes(int w, int h, int min_w, int max_w, int min_h, int max_h)
+{
+    lt_extract_config cfg;
+    lt_extractor *ex;
+    int ret;
+
+    lt_extract_config_init(&cfg, w, h);
+    cfg.min_width = min_w;
+    cfg.max_width = max_w;
+    cfg.min_height = min_h;
+    cfg.max_height = max_h;
+    ret = lt_extractor_new(&cfg, &ex);
+    lt_extractor_free(ex);
+    return ret == LT_OK;
+}
+
+/* The sizes lt_extract_frame_limits admits are exactly those
+ * lt_extractor_new takes, for bounds given or not on each axis, checked
+ * at every width 1..320 and around each edge; and its exact values. */
+static void
+test_frame_limits(void **state)
+{
+    static const int bounds[][2] = {
+        {0, 0}, {1, 0}, {2, 0}, {5, 0}, {107, 0}, {21845, 0},
+        {0, 1}, {0, 2}, {0, 7}, {0, 6553}, {0, 6554},
+        {1, 1}, {3, 9}, {9, 9}, {4, 65536},
+    };
+    lt_extract_config cfg;
+    int a, b, c, d;
+
+    (void)state;
+    for (size_t i = 0; i < sizeof bounds / sizeof bounds[0]; i++) {
+        int lo = bounds[i][0], hi = bounds[i][1], w0, w1, h0, h1;
+        int edges[] = { 3 * lo - 1, 3 * lo, 3 * lo + 1, 10 * hi - 1,
+                        10 * hi, 10 * hi + 1, 65535, 65536 };
+
+        lt_extract_config_init(&cfg, 0, 0);
+        cfg.min_width = lo;
+        cfg.max_width = hi;
+        assert_int_equal(lt_extract_frame_limits(&cfg, &w0, &w1, &h0, &h1),
+                         LT_OK);
+        assert_int_equal(h0, 3);
+        assert_int_equal(h1, 65536);
+        for (int w = 1; w <= 320 + 8; w++) {
+            int x = w <= 320 ? w : edges[w - 321];
+
+            if (x < 1 || x > 65536)
+                continue;
+            /* Width on the width axis, then the same on the height axis. */
+            assert_int_equal(extractor_takes(x, 3, lo, hi, 0, 0),
+                             x >= w0 && x <= w1);
+            assert_int_equal(extractor_takes(3, x, 0, 0, lo, hi),
+                             x >= w0 && x <= w1);
+        }
+    }
+
+    lt_extract_config_init(&cfg, 640, 480);
+    assert_int_equal(lt_extract_frame_limits(&cfg, &a, &b, &c, &d), LT_OK);
+    assert_true(a == 3 && b == 65536 && c == 3 && d == 65536);
+    cfg.min_width = 5;
+    cfg.max_height = 2;
+    assert_int_equal(lt_extract_frame_limits(&cfg, &a, &b, &c, &d), LT_OK);
+    assert_true(a == 15 && b == 65536 && c == 1 && d == 20);
+    /* No size at all: the outputs stay. */
+    cfg.min_width = 30;
+    cfg.max_width = 10;
+    assert_int_equal(lt_extract_frame_limits(&cfg, &a, &b, &c, &d),
+                     LT_ERROR_RANGE);
+    assert_non_null(strstr(lt_last_error(), "min_width 30 and max_width 10"));
+    assert_true(a == 15 && b == 65536 && c == 1 && d == 20);
+    lt_extract_config_init(&cfg, 640, 480);
+    cfg.min_height = 21846;
+    assert_int_equal(lt_extract_frame_limits(&cfg, &a, &b, &c, &d),
+                     LT_ERROR_RANGE);
+    assert_non_null(strstr(lt_last_error(), "min_height 21846"));
+    cfg.min_height = -1;
+    assert_int_equal(lt_extract_frame_limits(&cfg, &a, &b, &c, &d),
+                     LT_ERROR_RANGE);
+    assert_int_equal(lt_extract_frame_limits(NULL, &a, &b, &c, &d),
+                     LT_ERROR_NULL);
+    assert_int_equal(lt_extract_frame_limits(&cfg, &a, &b, NULL, &d),
+                     LT_ERROR_NULL);
+}
+
 static void
 test_argument_checks(void **state)
 {
@@ -1007,6 +1094,7 @@ main(void)
         cmocka_unit_test(test_closing_matches_bytes),
         cmocka_unit_test(test_stages),
         cmocka_unit_test(test_config_checks),
+        cmocka_unit_test(test_frame_limits),
         cmocka_unit_test(test_argument_checks),
     };
 

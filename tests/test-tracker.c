@@ -113,6 +113,58 @@ test_config(void **state)
     lt_tracker_free(NULL);
 }
 
+/* The sizes lt_tracker_frame_limits admits are exactly those lt_tracker_new
+ * takes, for the default template size and given ones. */
+static void
+test_frame_limits(void **state)
+{
+    static const int sizes[] = { 0, 1, 2, 16, 40, 255 };
+    lt_tracker_config cfg;
+    lt_tracker *tr;
+    int a, b, c, d;
+
+    (void)state;
+    for (size_t i = 0; i < sizeof sizes / sizeof sizes[0]; i++) {
+        int t = sizes[i];
+
+        lt_tracker_config_init(&cfg, 0, 0);
+        cfg.template_size = t;
+        assert_int_equal(lt_tracker_frame_limits(&cfg, &a, &b, &c, &d), LT_OK);
+        assert_int_equal(a, t > 0 ? t : 1);
+        assert_int_equal(c, a);
+        assert_int_equal(b, 65536);
+        assert_int_equal(d, 65536);
+        for (int w = 1; w <= 48; w++)
+            for (int h = 1; h <= 48; h += w % 2 ? 1 : 7) {
+                cfg.width = w;
+                cfg.height = h;
+                assert_int_equal(lt_tracker_new(&cfg, &tr) == LT_OK,
+                                 w >= a && h >= c);
+                lt_tracker_free(tr);
+            }
+    }
+    cfg.template_size = 255;
+    cfg.width = 255;
+    cfg.height = 254;
+    assert_int_equal(lt_tracker_new(&cfg, &tr), LT_ERROR_SIZE);
+    cfg.height = 255;
+    assert_int_equal(lt_tracker_new(&cfg, &tr), LT_OK);
+    lt_tracker_free(tr);
+    cfg.template_size = 256;
+    a = 7;
+    assert_int_equal(lt_tracker_frame_limits(&cfg, &a, &b, &c, &d),
+                     LT_ERROR_SIZE);
+    assert_non_null(strstr(lt_last_error(), "template size 256"));
+    assert_int_equal(a, 7);
+    cfg.template_size = -1;
+    assert_int_equal(lt_tracker_frame_limits(&cfg, &a, &b, &c, &d),
+                     LT_ERROR_SIZE);
+    assert_int_equal(lt_tracker_frame_limits(NULL, &a, &b, &c, &d),
+                     LT_ERROR_NULL);
+    assert_int_equal(lt_tracker_frame_limits(&cfg, &a, NULL, &c, &d),
+                     LT_ERROR_NULL);
+}
+
 static void
 test_add_remove(void **state)
 {
@@ -541,6 +593,7 @@ main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_config),
+        cmocka_unit_test(test_frame_limits),
         cmocka_unit_test(test_add_remove),
         cmocka_unit_test(test_follows_random_walks),
         cmocka_unit_test(test_follows_random_walks_predictive),

@@ -99,6 +99,62 @@ resolve_config(const char *fn, const lt_extract_config *cfg,
     return LT_OK;
 }
 
+/* The sizes of one axis that bounds lo and hi (0 = the paper's) admit,
+ * as resolve_config resolves them; false if none. */
+static bool
+axis_limits(int lo, int hi, int *min, int *max)
+{
+    int64_t a = 1, b = 1 << 16;
+
+    if (lo && hi) {
+        if (lo > hi)
+            return false;
+    } else if (lo) {
+        a = 3 * (int64_t)lo;         /* lo <= floor(W / 3) */
+    } else if (hi) {
+        b = 10 * (int64_t)hi;        /* ceil(W / 10) <= hi */
+    } else {
+        a = 3;                       /* ceil(W / 10) <= floor(W / 3) */
+    }
+    if (b > 1 << 16)
+        b = 1 << 16;
+    if (a > b)
+        return false;
+    *min = (int)a;
+    *max = (int)b;
+    return true;
+}
+
+int
+lt_extract_frame_limits(const lt_extract_config *cfg, int *min_width,
+                        int *max_width, int *min_height, int *max_height)
+{
+    static const char fn[] = "lt_extract_frame_limits";
+    int w0, w1, h0, h1;
+
+    if (!cfg || !min_width || !max_width || !min_height || !max_height)
+        return lt_fail(LT_ERROR_NULL, "%s: %s is NULL", fn,
+                       !cfg ? "cfg" : "an output");
+    if (cfg->min_width < 0 || cfg->min_height < 0 || cfg->max_width < 0 ||
+        cfg->max_height < 0)
+        return lt_fail(LT_ERROR_RANGE, "%s: size bounds %d..%d x %d..%d "
+                       "must not be negative", fn, cfg->min_width,
+                       cfg->max_width, cfg->min_height, cfg->max_height);
+    if (!axis_limits(cfg->min_width, cfg->max_width, &w0, &w1))
+        return lt_fail(LT_ERROR_RANGE, "%s: no frame width suits min_width "
+                       "%d and max_width %d", fn, cfg->min_width,
+                       cfg->max_width);
+    if (!axis_limits(cfg->min_height, cfg->max_height, &h0, &h1))
+        return lt_fail(LT_ERROR_RANGE, "%s: no frame height suits "
+                       "min_height %d and max_height %d", fn,
+                       cfg->min_height, cfg->max_height);
+    *min_width = w0;
+    *max_width = w1;
+    *min_height = h0;
+    *max_height = h1;
+    return LT_OK;
+}
+
 void
 lt_extractor_free(lt_extractor *ex)
 {

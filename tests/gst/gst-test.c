@@ -507,12 +507,33 @@ all_null (GstElement * pipeline)
   return ok;
 }
 
+GstElement *
+gt_parse (const gchar * description)
+{
+  GError *err = NULL;
+  GstElement *pipeline = gst_parse_launch (description, &err);
+
+  if (!pipeline || err) {
+    fprintf (stderr, "gst_parse_launch (%s): %s\n", description,
+        err ? err->message : "NULL");
+    abort ();
+  }
+  return pipeline;
+}
+
 void
 gt_launch (const gchar * description, guint run_ms, guint stop_ms,
     GtLaunch * out)
 {
+  gt_launch_pipeline (gt_parse (description), run_ms, stop_ms, out);
+}
+
+void
+gt_launch_pipeline (GstElement * pipeline, guint run_ms, guint stop_ms,
+    GtLaunch * out)
+{
   Launch *l = g_new0 (Launch, 1);
-  GError *err = NULL;
+  gchar *name = gst_object_get_name (GST_OBJECT (pipeline));
   GstBus *bus;
   gint64 deadline;
 
@@ -521,12 +542,7 @@ gt_launch (const gchar * description, guint run_ms, guint stop_ms,
   g_cond_init (&l->cond);
   l->errors = g_ptr_array_new_with_free_func (free_error);
   l->refs = 1;
-  l->pipeline = gst_parse_launch (description, &err);
-  if (!l->pipeline || err) {
-    fprintf (stderr, "gst_parse_launch (%s): %s\n", description,
-        err ? err->message : "NULL");
-    abort ();
-  }
+  l->pipeline = pipeline;
   bus = gst_element_get_bus (l->pipeline);
   gst_bus_set_sync_handler (bus, launch_sync, l, NULL);
   gst_object_unref (bus);
@@ -551,8 +567,8 @@ gt_launch (const gchar * description, guint run_ms, guint stop_ms,
   out->stopped = l->stop_done && l->stop_ret == GST_STATE_CHANGE_SUCCESS;
   g_mutex_unlock (&l->lock);
   if (!out->stopped) {
-    fprintf (stderr, "\"%s\" did not reach NULL in %u ms\n", description,
-        stop_ms);
+    fprintf (stderr, "%s did not reach NULL in %u ms\n", name, stop_ms);
+    g_free (name);
     /* Still in the stopping thread's hands: leaked. */
     out->errors = g_ptr_array_ref (l->errors);
     return;
@@ -563,6 +579,7 @@ gt_launch (const gchar * description, guint run_ms, guint stop_ms,
   gst_bus_set_sync_handler (bus, NULL, NULL, NULL);
   gst_object_unref (bus);
   launch_unref (l);
+  g_free (name);
 }
 
 void

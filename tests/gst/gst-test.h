@@ -107,6 +107,11 @@ typedef struct {
  * and stopped is FALSE). */
 void gt_launch (const gchar * description, guint run_ms, guint stop_ms,
     GtLaunch * out);
+/* The same with a pipeline of the caller's, whose reference it takes. */
+void gt_launch_pipeline (GstElement * pipeline, guint run_ms, guint stop_ms,
+    GtLaunch * out);
+/* gst_parse_launch (description), aborting on any error. */
+GstElement *gt_parse (const gchar * description);
 void gt_launch_clear (GtLaunch * run);
 /* The number of errors posted by the element called name. */
 guint gt_launch_errors_from (const GtLaunch * run, const gchar * name);

@@ -150,8 +150,9 @@ test_extract_sizes (void **state)
   }
 }
 
-/* The default bounds on a frame too small for them: refused at
- * negotiation with an error that says why. */
+/* The default bounds on a frame too small for them: the caps are refused
+ * at negotiation (the push is not-negotiated), and the element posts no
+ * error of its own. */
 static void
 test_extract_tiny_defaults (void **state)
 {
@@ -169,9 +170,150 @@ test_extract_tiny_defaults (void **state)
 
     assert_int_equal (gt_negotiate (e, caps[c], &text),
         GST_FLOW_NOT_NEGOTIATED);
-    assert_contains (text, "Could not set up vehicle extraction for");
-    g_free (text);
+    assert_null (text);
     gst_object_unref (e);
+  }
+}
+
+/* Frame sizes an element cannot take are in its caps (issue 9): a
+ * pipeline with one is refused at negotiation, a not-negotiated error of
+ * the source's and none of the elements' (their set_info used to post an
+ * error instead, and gst-launch-1.0 hung at times after it), and it stops
+ * within a second.  The caps are set on a capsfilter after linking, so
+ * that negotiation happens in the streaming thread; each case runs 50
+ * times, since a hang would depend on timing.  Where gst_parse_launch
+ * can see the sizes (a capsfilter written next to the element, as in a
+ * gst-launch-1.0 line) the link itself fails. */
+static void
+test_refused_sizes (void **state)
+{
+  static const struct
+  {
+    const gchar *caps, *chain;
+  } cases[] = {
+    {"format=RGB,width=1,height=1", "vehicleextract name=ve"},
+    {"format=RGB,width=2,height=40", "vehicleextract name=ve"},
+    {"format=RGB,width=40,height=2", "vehicleextract name=ve"},
+    {"format=RGB,width=11,height=40", "vehicleextract name=ve min-width=4"},
+    {"format=RGB,width=40,height=40",
+        "vehicleextract name=ve max-height=3"},
+    {"format=GRAY8,width=15,height=40",
+        "templatetrack name=tt template-size=16"},
+    {"format=I420,width=40,height=15",
+        "templatetrack name=tt template-size=16"},
+    {"format=RGB,width=1,height=1",
+        "vehicleextract name=ve ! templatetrack name=tt targets=0,0"},
+    {"format=RGB,width=20,height=20",
+        "vehicleextract name=ve ! templatetrack name=tt template-size=24"},
+  };
+  guint c, k;
+
+  (void) state;
+  for (c = 0; c < G_N_ELEMENTS (cases); c++) {
+    gchar *desc = g_strdup_printf ("videotestsrc name=src num-buffers=5 ! "
+        "capsfilter name=cf ! %s ! fakesink", cases[c].chain);
+    gchar *inline_desc = g_strdup_printf ("videotestsrc num-buffers=5 ! "
+        "video/x-raw,%s ! %s ! fakesink", cases[c].caps, cases[c].chain);
+    gchar *caps_str = g_strdup_printf ("video/x-raw,%s", cases[c].caps);
+    GstCaps *caps = gst_caps_from_string (caps_str);
+    GError *err = NULL;
+    GstElement *p;
+
+    for (k = 0; k < 50; k++) {
+      GstElement *pipeline = gt_parse (desc), *cf;
+      GtLaunch run;
+      const GtError *e;
+
+      cf = gst_bin_get_by_name (GST_BIN (pipeline), "cf");
+      g_object_set (cf, "caps", caps, NULL);
+      gst_object_unref (cf);
+      gt_launch_pipeline (pipeline, 10000, 1000, &run);
+      if (run.timed_out || run.eos || !run.stopped ||
+          gt_launch_errors_from (&run, "ve") || gt_launch_errors_from (&run,
+              "tt"))
+        fail_msg ("%s (run %u): timed out %d, eos %d, stopped %d, first "
+            "error from %s: %s", caps_str, k, run.timed_out, run.eos,
+            run.stopped, run.errors->len ? gt_launch_error (&run, 0)->src :
+            "-", run.errors->len ? gt_launch_error (&run, 0)->text : "-");
+      e = gt_launch_error (&run, 0);
+      assert_string_equal (e->src, "src");
+      assert_int_equal (e->domain, GST_STREAM_ERROR);
+      assert_contains (e->debug, "not-negotiated");
+      gt_launch_clear (&run);
+    }
+
+    p = gst_parse_launch (inline_desc, &err);
+    assert_non_null (err);
+    assert_true (g_error_matches (err, GST_PARSE_ERROR,
+            GST_PARSE_ERROR_LINK));
+    g_clear_error (&err);
+    if (p)
+      gst_object_unref (p);
+
+    gst_caps_unref (caps);
+    g_free (caps_str);
+    g_free (inline_desc);
+    g_free (desc);
+  }
+}
+
+static void
+expect_range (const GstStructure * s, const gchar * field, gint lo, gint hi)
+{
+  const GValue *v = gst_structure_get_value (s, field);
+
+  assert_non_null (v);
+  assert_true (GST_VALUE_HOLDS_INT_RANGE (v));
+  assert_int_equal (gst_value_get_int_range_min (v), lo);
+  assert_int_equal (gst_value_get_int_range_max (v), hi);
+}
+
+/* The caps the size settings leave on both pads, exactly (the rule is
+ * libtrack's: lt_extract_frame_limits, lt_tracker_frame_limits). */
+static void
+test_size_caps (void **state)
+{
+  static const struct
+  {
+    const gchar *factory, *props;
+    gint w0, w1, h0, h1;
+  } cases[] = {
+    {"vehicleextract", "", 3, 65536, 3, 65536},
+    {"vehicleextract", "min-width=5", 15, 65536, 3, 65536},
+    {"vehicleextract", "max-height=2", 3, 65536, 1, 20},
+    {"vehicleextract", "min-width=1 max-width=1 min-height=2 max-height=7",
+        1, 65536, 1, 65536},
+    /* No size suits these: they limit nothing, set_info says why. */
+    {"vehicleextract", "min-width=30 max-width=10", 1, 65536, 1, 65536},
+    {"templatetrack", "", 1, 65536, 1, 65536},
+    {"templatetrack", "template-size=16", 16, 65536, 16, 65536},
+    {"templatetrack", "template-size=255", 255, 65536, 255, 65536},
+  };
+  guint c, i, k;
+
+  (void) state;
+  for (c = 0; c < G_N_ELEMENTS (cases); c++) {
+    gchar *desc = g_strdup_printf ("%s %s", cases[c].factory,
+        cases[c].props);
+    GstElement *e = gt_parse (desc);
+    const gchar *const pads[2] = { "sink", "src" };
+
+    for (i = 0; i < 2; i++) {
+      GstPad *pad = gst_element_get_static_pad (e, pads[i]);
+      GstCaps *caps = gst_pad_query_caps (pad, NULL);
+
+      assert_true (gst_caps_get_size (caps) > 0);
+      for (k = 0; k < gst_caps_get_size (caps); k++) {
+        GstStructure *s = gst_caps_get_structure (caps, k);
+
+        expect_range (s, "width", cases[c].w0, cases[c].w1);
+        expect_range (s, "height", cases[c].h0, cases[c].h1);
+      }
+      gst_caps_unref (caps);
+      gst_object_unref (pad);
+    }
+    gst_object_unref (e);
+    g_free (desc);
   }
 }
 
@@ -302,9 +444,7 @@ test_track_no_fit (void **state)
   g_object_set (e, "template-size", 2, NULL);
   assert_int_equal (gt_negotiate (e, "video/x-raw,format=GRAY8,width=1,"
           "height=1,framerate=25/1", &text), GST_FLOW_NOT_NEGOTIATED);
-  assert_contains (text, "Could not set up tracking for 1x1 video");
-  assert_contains (text, "template size 2");
-  g_free (text);
+  assert_null (text);
   gst_object_unref (e);
 
   text = NULL;
@@ -933,6 +1073,8 @@ main (void)
   const struct CMUnitTest tests[] = {
     cmocka_unit_test (test_extract_sizes),
     cmocka_unit_test (test_extract_tiny_defaults),
+    cmocka_unit_test (test_refused_sizes),
+    cmocka_unit_test (test_size_caps),
     cmocka_unit_test (test_extract_no_yuv),
     cmocka_unit_test (test_extract_8k),
     cmocka_unit_test (test_track_sizes),

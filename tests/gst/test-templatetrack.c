@@ -1092,13 +1092,15 @@ test_bad_settings (void **state)
   gchar *text = NULL;
 
   (void) state;
+  /* A template larger than the frame: the caps are refused (no error of
+   * the element's); 100 x 100 is the smallest size it takes. */
   g_object_set (e, "template-size", 100, NULL);
   assert_int_equal (gt_negotiate (e, "video/x-raw,format=GRAY8,width=96,"
           "height=64,framerate=25/1", &text), GST_FLOW_NOT_NEGOTIATED);
-  assert_non_null (text);
-  assert_non_null (strstr (text, "Could not set up tracking for 96x64 video"));
-  assert_non_null (strstr (text, "template size 100"));
-  g_free (text);
+  assert_null (text);
+  assert_int_equal (gt_negotiate (e, "video/x-raw,format=GRAY8,width=100,"
+          "height=100,framerate=25/1", &text), GST_FLOW_OK);
+  assert_null (text);
   gst_object_unref (e);
 }
 

@@ -513,8 +513,8 @@ test_bad_settings (void **state)
   gst_harness_teardown (h);
 }
 
-/* Tiny frames: the paper's bounds (W/3 < 1) leave no room below 3 x 3, which
- * the error says; bounds in pixels make any size work. */
+/* Tiny frames: the paper's bounds (W/3 < 1) leave no room below 3 x 3, so
+ * such caps are refused; bounds in pixels make any size work. */
 static void
 test_tiny_frames (void **state)
 {
@@ -532,10 +532,10 @@ test_tiny_frames (void **state)
     gchar *text = NULL;
 
     if (w < 3 || h < 3) {
+      /* Refused at negotiation: no error of the element's. */
       assert_int_equal (gt_negotiate (e, caps, &text),
           GST_FLOW_NOT_NEGOTIATED);
-      assert_non_null (strstr (text, "Could not set up vehicle extraction"));
-      g_free (text);
+      assert_null (text);
     } else {
       assert_int_equal (gt_negotiate (e, caps, NULL), GST_FLOW_OK);
     }

@@ -60,6 +60,22 @@ typedef struct {
 LT_API void lt_extract_config_init(lt_extract_config *cfg, int width,
                                    int height);
 
+/* The frame sizes whose width and height the size bounds of cfg admit:
+ * with cfg's bounds (cfg->width and cfg->height are not read), a frame
+ * passes the bounds' checks of lt_extractor_new exactly when
+ * *min_width <= width <= *max_width and *min_height <= height <=
+ * *max_height.  Per axis: both bounds given, any size 1..65536; only the
+ * min m, sizes >= 3 m (floor(W / 3) >= m); only the max M, sizes <= 10 M
+ * (ceil(W / 10) <= M); neither (the paper's rule), sizes >= 3.  For
+ * negotiation: the other checks (threshold, morphology, a frame of more
+ * than INT_MAX pixels) are lt_extractor_new's.  Returns 0, or
+ * LT_ERROR_NULL, or LT_ERROR_RANGE (a negative bound, or bounds that no
+ * size satisfies: min > max given, or 3 m > 65536); the outputs are then
+ * untouched. */
+LT_API int lt_extract_frame_limits(const lt_extract_config *cfg,
+                                   int *min_width, int *max_width,
+                                   int *min_height, int *max_height);
+
 /* One connected component. */
 typedef struct {
     int x, y, width, height;   /* bounding box, pixels */

@@ -90,6 +90,18 @@ typedef struct {
 LT_API void lt_tracker_config_init(lt_tracker_config *cfg, int width,
                                    int height);
 
+/* The frame sizes lt_tracker_new accepts with cfg's template size
+ * (cfg->width and cfg->height are not read): *min_width <= width <=
+ * *max_width and *min_height <= height <= *max_height.  A template size
+ * T > 0 needs frames of at least T x T; 0, whose default shrinks to the
+ * frame, takes any size from 1 x 1; the largest is 65536 a side.  For
+ * negotiation: the other settings are lt_tracker_new's to check.  Returns
+ * 0, or LT_ERROR_NULL, or LT_ERROR_SIZE (a template size outside 0..255;
+ * the outputs are then untouched). */
+LT_API int lt_tracker_frame_limits(const lt_tracker_config *cfg,
+                                   int *min_width, int *max_width,
+                                   int *min_height, int *max_height);
+
 /* One target's state, as reported after an update. */
 typedef struct {
     int id;              /* >= 1, unique within the tracker's life */
