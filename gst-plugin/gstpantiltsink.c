@@ -40,7 +40,11 @@
  * microsecond (halves away from neutral) and limited to min-pulse ..
  * max-pulse; the angles are limited in the same way, so the angles reported
  * are those the servos reach.  With the defaults (1500 us neutral, 10 us
- * per degree, 1000..2000 us) a 5 degree step is 50 us.
+ * per degree, 1000..2000 us) a 5 degree step is 50 us, and the pulses
+ * reach +-50 degrees, so the default limits (pan +-50, tilt +-45) are
+ * within them.  A limit the pulse range cannot reach (pan-max 90 with the
+ * default pulses) is cut to what it reaches, and said in one warning when
+ * the element starts, which names the property and the reachable limit.
  *
  * A command, the pan and tilt targets together, is sent only when the law
  * moved the camera, so there is at most one per frame.  When the element
@@ -101,6 +105,7 @@
  * ]|
  */
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -121,10 +126,10 @@ GST_DEBUG_CATEGORY_STATIC (gst_pan_tilt_sink_debug);
 #define DEFAULT_TILT_CHANNEL 1
 #define DEFAULT_DEADBAND 0.0
 #define DEFAULT_STEP LT_DEFAULT_PANTILT_STEP
-#define DEFAULT_PAN_MIN -90.0
-#define DEFAULT_PAN_MAX 90.0
-#define DEFAULT_TILT_MIN -45.0
-#define DEFAULT_TILT_MAX 45.0
+#define DEFAULT_PAN_MIN (-LT_DEFAULT_PANTILT_PAN_LIMIT)
+#define DEFAULT_PAN_MAX LT_DEFAULT_PANTILT_PAN_LIMIT
+#define DEFAULT_TILT_MIN (-LT_DEFAULT_PANTILT_TILT_LIMIT)
+#define DEFAULT_TILT_MAX LT_DEFAULT_PANTILT_TILT_LIMIT
 #define DEFAULT_MIN_PULSE LT_DEFAULT_SERVO_MIN_US
 #define DEFAULT_MAX_PULSE LT_DEFAULT_SERVO_MAX_US
 #define DEFAULT_NEUTRAL LT_DEFAULT_SERVO_NEUTRAL_US
@@ -811,6 +816,49 @@ open_device (GstPanTiltSink * self, const gchar * device,
   return TRUE;
 }
 
+/* A limit the servo's pulse range cannot reach is cut to what it reaches
+ * (lt_pantilt_get_limits): said once, when the element starts, in one
+ * warning for all of them. */
+static void
+warn_unreachable_limits (GstPanTiltSink * self, const lt_pantilt_config * cfg)
+{
+  static const gchar *const axis_name[2] = { "pan", "tilt" };
+  const lt_servo_map *map[2] = { &cfg->pan_servo, &cfg->tilt_servo };
+  lt_pantilt_limits lim;
+  gdouble want[2][2], got[2][2];
+  GString *msg;
+  gint a, end;
+
+  if (lt_pantilt_get_limits (self->pantilt, &lim) < 0)
+    return;
+  want[AXIS_PAN][0] = cfg->pan_min;
+  want[AXIS_PAN][1] = cfg->pan_max;
+  want[AXIS_TILT][0] = cfg->tilt_min;
+  want[AXIS_TILT][1] = cfg->tilt_max;
+  got[AXIS_PAN][0] = lim.pan_min;
+  got[AXIS_PAN][1] = lim.pan_max;
+  got[AXIS_TILT][0] = lim.tilt_min;
+  got[AXIS_TILT][1] = lim.tilt_max;
+  msg = g_string_new (NULL);
+  for (a = AXIS_PAN; a <= AXIS_TILT; a++)
+    for (end = 0; end < 2; end++) {
+      /* A margin for the rounding of the division in libtrack. */
+      if (fabs (got[a][end] - want[a][end]) <= 1e-9)
+        continue;
+      g_string_append_printf (msg, "%s%s-%s %g degrees is out of reach of "
+          "the %s servo's pulse range (%d..%d us, neutral %d us, %g us per "
+          "degree): the reachable %s-%s is %g degrees.", msg->len ? " " : "",
+          axis_name[a], end ? "max" : "min", want[a][end], axis_name[a],
+          map[a]->min_us, map[a]->max_us, map[a]->neutral_us,
+          map[a]->us_per_degree, axis_name[a], end ? "max" : "min",
+          got[a][end]);
+    }
+  if (msg->len)
+    GST_ELEMENT_WARNING (self, RESOURCE, SETTINGS, ("%s", msg->str),
+        ("the camera stops at the reachable limits"));
+  g_string_free (msg, TRUE);
+}
+
 static gboolean
 gst_pan_tilt_sink_stop (GstBaseSink * bsink)
 {
@@ -892,6 +940,7 @@ gst_pan_tilt_sink_start (GstBaseSink * bsink)
             "max-pulse).", lt_reason ()), ("%s", lt_last_error ()));
     goto fail;
   }
+  warn_unreachable_limits (self, &cfg);
   if (log_path && *log_path) {
     if (!gst_lt_file_open (&self->log, GST_ELEMENT (self), log_path))
       goto fail;
@@ -1019,20 +1068,28 @@ gst_pan_tilt_sink_class_init (GstPanTiltSinkClass * klass)
           MIN_STEP, 180.0, DEFAULT_STEP, playing));
   g_object_class_install_property (gobject_class, PROP_PAN_MIN,
       g_param_spec_double ("pan-min", "Pan minimum",
-          "Leftmost pan angle, degrees (the pulse range may limit it "
-          "further)", -180.0, 0.0, DEFAULT_PAN_MIN, ready));
+          "Leftmost pan angle, degrees; the default, -50, is all the "
+          "default pulses reach (500 us below neutral at 10 us per degree): "
+          "a limit beyond the pulse range is cut to it, with a warning at "
+          "start", -180.0, 0.0, DEFAULT_PAN_MIN, ready));
   g_object_class_install_property (gobject_class, PROP_PAN_MAX,
       g_param_spec_double ("pan-max", "Pan maximum",
-          "Rightmost pan angle, degrees (the pulse range may limit it "
-          "further)", 0.0, 180.0, DEFAULT_PAN_MAX, ready));
+          "Rightmost pan angle, degrees; the default, 50, is all the "
+          "default pulses reach (500 us above neutral at 10 us per degree): "
+          "a limit beyond the pulse range is cut to it, with a warning at "
+          "start", 0.0, 180.0, DEFAULT_PAN_MAX, ready));
   g_object_class_install_property (gobject_class, PROP_TILT_MIN,
       g_param_spec_double ("tilt-min", "Tilt minimum",
-          "Highest tilt angle (negative is up), degrees (the pulse range "
-          "may limit it further)", -180.0, 0.0, DEFAULT_TILT_MIN, ready));
+          "Highest tilt angle (negative is up), degrees, within the +-50 "
+          "the default pulses reach; a limit beyond the pulse range is cut "
+          "to it, with a warning at start", -180.0, 0.0, DEFAULT_TILT_MIN,
+          ready));
   g_object_class_install_property (gobject_class, PROP_TILT_MAX,
       g_param_spec_double ("tilt-max", "Tilt maximum",
-          "Lowest tilt angle (positive is down), degrees (the pulse range "
-          "may limit it further)", 0.0, 180.0, DEFAULT_TILT_MAX, ready));
+          "Lowest tilt angle (positive is down), degrees, within the +-50 "
+          "the default pulses reach; a limit beyond the pulse range is cut "
+          "to it, with a warning at start", 0.0, 180.0, DEFAULT_TILT_MAX,
+          ready));
   INSTALL_SERVO_PROPS (gobject_class, PROP_PAN_SERVO, "pan", "Pan", ready);
   INSTALL_SERVO_PROPS (gobject_class, PROP_TILT_SERVO, "tilt", "Tilt",
       ready);

@@ -37,10 +37,10 @@ lt_pantilt_config_init(lt_pantilt_config *cfg, int width, int height)
         side = 1;
     cfg->deadband = side / 10.0;
     cfg->step = LT_DEFAULT_PANTILT_STEP;
-    cfg->pan_min = -90.0;
-    cfg->pan_max = 90.0;
-    cfg->tilt_min = -45.0;
-    cfg->tilt_max = 45.0;
+    cfg->pan_min = -LT_DEFAULT_PANTILT_PAN_LIMIT;
+    cfg->pan_max = LT_DEFAULT_PANTILT_PAN_LIMIT;
+    cfg->tilt_min = -LT_DEFAULT_PANTILT_TILT_LIMIT;
+    cfg->tilt_max = LT_DEFAULT_PANTILT_TILT_LIMIT;
     lt_servo_map_init(&cfg->pan_servo);
     lt_servo_map_init(&cfg->tilt_servo);
 }
@@ -205,6 +205,20 @@ lt_pantilt_get_config(const lt_pantilt *pt, lt_pantilt_config *cfg)
     if (!cfg)
         return lt_fail(LT_ERROR_NULL, "lt_pantilt_get_config: cfg is NULL");
     *cfg = pt->cfg;
+    return LT_OK;
+}
+
+int
+lt_pantilt_get_limits(const lt_pantilt *pt, lt_pantilt_limits *out)
+{
+    if (!pt)
+        return lt_fail(LT_ERROR_NULL, "lt_pantilt_get_limits: pt is NULL");
+    if (!out)
+        return lt_fail(LT_ERROR_NULL, "lt_pantilt_get_limits: out is NULL");
+    out->pan_min = pt->pan_lo;
+    out->pan_max = pt->pan_hi;
+    out->tilt_min = pt->tilt_lo;
+    out->tilt_max = pt->tilt_hi;
     return LT_OK;
 }
 

@@ -67,7 +67,7 @@ test_defaults(void **state)
     lt_pantilt_config_init(&cfg, 640, 480);
     assert_true(cfg.deadband == 48.0);
     assert_true(cfg.step == 5.0);
-    assert_true(cfg.pan_min == -90.0 && cfg.pan_max == 90.0);
+    assert_true(cfg.pan_min == -50.0 && cfg.pan_max == 50.0);
     assert_true(cfg.tilt_min == -45.0 && cfg.tilt_max == 45.0);
     assert_int_equal(cfg.pan_servo.neutral_us, 1500);
     assert_true(cfg.pan_servo.us_per_degree == 10.0);
@@ -229,8 +229,8 @@ test_limits(void **state)
     lt_pantilt *pt;
 
     (void)state;
-    /* Defaults: pan +-90 mechanically, but 1000..2000 us at 10 us per
-     * degree reach only +-50; tilt +-45. */
+    /* Defaults: pan +-50, all that 1000..2000 us at 10 us per degree
+     * reach; tilt +-45. */
     lt_pantilt_config_init(&cfg, 640, 480);
     pt = new_head(&cfg);
     for (int k = 1; k <= 10; k++) {
@@ -308,8 +308,11 @@ test_limits(void **state)
     lt_pantilt_free(pt);
 
     /* The pulse range limits the angle on a reversed servo too: neutral
-     * 1200 in 1000..2000 at 10 us per degree, reversed, reaches -80..+20. */
+     * 1200 in 1000..2000 at 10 us per degree, reversed, reaches -80..+20
+     * (of mechanical limits +-90). */
     lt_pantilt_config_init(&cfg, 640, 480);
+    cfg.pan_min = -90.0;
+    cfg.pan_max = 90.0;
     cfg.pan_servo.neutral_us = 1200;
     cfg.pan_servo.direction = -1;
     cfg.step = 30.0;
@@ -322,6 +325,61 @@ test_limits(void **state)
     assert_true(cmd.pan == -80.0);
     assert_int_equal(cmd.pan_us, 2000);
     lt_pantilt_free(pt);
+}
+
+/* The limits in force: the mechanical ones narrowed to what the pulse
+ * range reaches, exactly, and they are where the head stops. */
+static void
+test_reachable_limits(void **state)
+{
+    static const struct {
+        double pan_min, pan_max, tilt_min, tilt_max;
+        int direction, neutral;
+        double us_per_degree;
+        double want[4];
+    } cases[] = {
+        /* The defaults are reached. */
+        { -50, 50, -45, 45, 1, 1500, 10.0, { -50, 50, -45, 45 } },
+        /* The old default pan limit, 90: cut at 50. */
+        { -90, 90, -45, 45, 1, 1500, 10.0, { -50, 50, -45, 45 } },
+        /* Reversed, off-centre neutral: 1200 - 10 a, 1000..2000 us. */
+        { -50, 50, -45, 45, -1, 1200, 10.0, { -50, 20, -45, 45 } },
+        { -180, 180, -180, 180, -1, 1200, 10.0, { -80, 20, -50, 50 } },
+        /* Fewer us per degree reach further. */
+        { -90, 90, -60, 30, 1, 1500, 5.0, { -90, 90, -60, 30 } },
+        { -180, 180, -180, 180, 1, 1500, 4.0, { -125, 125, -125, 125 } },
+    };
+
+    (void)state;
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        lt_pantilt_config cfg;
+        lt_pantilt_limits lim;
+        lt_pantilt_command cmd;
+        lt_pantilt *pt;
+
+        lt_pantilt_config_init(&cfg, 640, 480);
+        cfg.pan_min = cases[i].pan_min;
+        cfg.pan_max = cases[i].pan_max;
+        cfg.tilt_min = cases[i].tilt_min;
+        cfg.tilt_max = cases[i].tilt_max;
+        cfg.pan_servo.direction = cases[i].direction;
+        cfg.pan_servo.neutral_us = cases[i].neutral;
+        cfg.pan_servo.us_per_degree = cases[i].us_per_degree;
+        cfg.tilt_servo.us_per_degree = cases[i].us_per_degree;
+        pt = new_head(&cfg);
+        assert_int_equal(lt_pantilt_get_limits(pt, &lim), LT_OK);
+        assert_true(lim.pan_min == cases[i].want[0]);
+        assert_true(lim.pan_max == cases[i].want[1]);
+        assert_true(lim.tilt_min == cases[i].want[2]);
+        assert_true(lim.tilt_max == cases[i].want[3]);
+        lt_pantilt_set_angles(pt, INFINITY, -INFINITY, &cmd);
+        assert_true(cmd.pan == lim.pan_max && cmd.tilt == lim.tilt_min);
+        lt_pantilt_set_angles(pt, -INFINITY, INFINITY, &cmd);
+        assert_true(cmd.pan == lim.pan_min && cmd.tilt == lim.tilt_max);
+        lt_pantilt_free(pt);
+    }
+    assert_int_equal(lt_pantilt_get_limits(NULL, NULL), LT_ERROR_NULL);
+    assert_non_null(strstr(lt_last_error(), "pt is NULL"));
 }
 
 static void
@@ -723,6 +781,7 @@ main(void)
         cmocka_unit_test(test_deadband_edges),
         cmocka_unit_test(test_directions),
         cmocka_unit_test(test_limits),
+        cmocka_unit_test(test_reachable_limits),
         cmocka_unit_test(test_servo_pulse),
         cmocka_unit_test(test_pulse_always_in_range),
         cmocka_unit_test(test_config_checks),

@@ -947,9 +947,9 @@ test_property_ranges (void **state)
   g_object_get (pt, "deadband", &d, NULL);
   assert_true (d == 0.0);
   g_object_get (pt, "pan-min", &d, NULL);
-  assert_true (d == -90.0);
+  assert_true (d == -50.0);
   g_object_get (pt, "pan-max", &d, NULL);
-  assert_true (d == 90.0);
+  assert_true (d == 50.0);
   g_object_get (pt, "tilt-min", &d, NULL);
   assert_true (d == -45.0);
 

@@ -1069,6 +1069,91 @@ test_serial_lost_and_back (void **state)
   g_free (dir);
 }
 
+/* A limit the pulse range cannot reach: one warning at start that names
+ * each such property and the limit reached instead (lt_pantilt_get_limits),
+ * none for limits that are reached (the defaults among them), and no more
+ * while the camera runs into it; the log shows it stops there. */
+static void
+test_unreachable_limits (void **state)
+{
+  static const gchar *pan_max_90 = "pan-max 90 degrees is out of reach of "
+      "the pan servo's pulse range (1000..2000 us, neutral 1500 us, 10 us "
+      "per degree): the reachable pan-max is 50 degrees.";
+  gchar *path = gt_path ("pantilt-unreachable.csv");
+  gchar *text, *want, **lines;
+  Sink s;
+  gint i;
+
+  (void) state;
+  /* The defaults agree: nothing to say. */
+  sink_start (&s, "device", "dry-run", NULL);
+  push_at (&s, 639, 479);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_WARNING, NULL), 0);
+  sink_stop (&s);
+  /* Nor with fewer us per degree, which reach +-100. */
+  sink_start (&s, "device", "dry-run", "pan-min", -90.0, "pan-max", 90.0,
+      "pan-us-per-degree", 5.0, NULL);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_WARNING, NULL), 0);
+  sink_stop (&s);
+
+  /* The old default, 90: cut at 50, said once however far the target
+   * pulls. */
+  sink_start (&s, "device", "dry-run", "pan-max", 90.0, "step", 20.0,
+      "log-location", path, NULL);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_WARNING, &text), 1);
+  assert_string_equal (text, pan_max_90);
+  g_free (text);
+  for (i = 0; i < 5; i++)
+    push_at (&s, 639, 239);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_WARNING, NULL), 0);
+  sink_stop (&s);
+  /* start, 20, 40, 50, then nothing moves; stop. */
+  lines = read_log (path, 5);
+  expect_row (lines, 3, 2, "track", 1, 319.5, -0.5, 40, 0, QUS (40),
+      QUS (0));
+  expect_row (lines, 4, 3, "track", 1, 319.5, -0.5, 50, 0, QUS (50),
+      QUS (0));
+  g_strfreev (lines);
+
+  /* Several in one warning, in the order pan-min, pan-max, tilt-min,
+   * tilt-max. */
+  sink_start (&s, "device", "dry-run", "pan-min", -90.0, "pan-max", 90.0,
+      "tilt-max", 60.0, "tilt-us-per-degree", 8.0, NULL);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_WARNING, &text), 1);
+  assert_string_equal (text, "pan-min -90 degrees is out of reach of the "
+      "pan servo's pulse range (1000..2000 us, neutral 1500 us, 10 us per "
+      "degree): the reachable pan-min is -50 degrees. pan-max 90 degrees "
+      "is out of reach of the pan servo's pulse range (1000..2000 us, "
+      "neutral 1500 us, 10 us per degree): the reachable pan-max is 50 "
+      "degrees.");
+  g_free (text);
+  sink_stop (&s);
+  sink_start (&s, "device", "dry-run", "tilt-min", -60.0, "tilt-max", 70.0,
+      "tilt-us-per-degree", 8.0, NULL);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_WARNING, &text), 1);
+  assert_string_equal (text, "tilt-max 70 degrees is out of reach of the "
+      "tilt servo's pulse range (1000..2000 us, neutral 1500 us, 8 us per "
+      "degree): the reachable tilt-max is 62.5 degrees.");
+  g_free (text);
+  sink_stop (&s);
+
+  /* A reversed servo off centre, 1200 - 10 a in 1000..2000 us, reaches
+   * -80..20: the default pan-max is out of reach, pan-min is not. */
+  sink_start (&s, "device", "dry-run", "pan-invert", TRUE, "pan-neutral",
+      1200, NULL);
+  assert_int_equal (pop_messages (s.bus, GST_MESSAGE_WARNING, &text), 1);
+  want = g_strdup ("pan-max 50 degrees is out of reach of the pan servo's "
+      "pulse range (1000..2000 us, neutral 1200 us, 10 us per degree): the "
+      "reachable pan-max is 20 degrees.");
+  assert_string_equal (text, want);
+  g_free (want);
+  g_free (text);
+  sink_stop (&s);
+
+  g_unlink (path);
+  g_free (path);
+}
+
 /* A log that cannot be written (/dev/full): its header and the home
  * command are flushed at start, so the start fails with an error that
  * names the file and the real cause, once, and the pipeline reaches NULL
@@ -1375,6 +1460,7 @@ main (int argc, char **argv)
     cmocka_unit_test (test_property_ranges),
     cmocka_unit_test (test_dry_run_moves),
     cmocka_unit_test (test_dry_run_limits),
+    cmocka_unit_test (test_unreachable_limits),
     cmocka_unit_test (test_dry_run_mapping),
     cmocka_unit_test (test_dry_run_deadband_step),
     cmocka_unit_test (test_any_format),

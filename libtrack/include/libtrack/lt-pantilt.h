@@ -51,6 +51,17 @@ extern "C" {
 #define LT_DEFAULT_SERVO_MIN_US 1000
 #define LT_DEFAULT_SERVO_MAX_US 2000
 
+/* Default mechanical limits: what the default servos reach.  Pan +-50
+ * degrees is the whole travel of the default pulse range (500 us either
+ * side of neutral at 10 us per degree), so a default limit is never cut
+ * short by the pulses without a word; tilt +-45 stays inside it, enough to
+ * look from the horizon to well below the drone.  A head that turns
+ * further needs its servos calibrated (pulse range, us per degree) along
+ * with its limits; lt_pantilt_get_limits tells what a configuration
+ * reaches. */
+#define LT_DEFAULT_PANTILT_PAN_LIMIT 50.0
+#define LT_DEFAULT_PANTILT_TILT_LIMIT 45.0
+
 /* The longest pulse accepted in a configuration: one 20 ms frame of the
  * 50 Hz RC servo signal. */
 #define LT_SERVO_MAX_PULSE_US 20000
@@ -90,9 +101,10 @@ typedef struct {
 } lt_pantilt_config;
 
 /* Defaults for a width x height frame: N = min(width, height) / 10, not
- * rounded (48 at 640 x 480, 108 at 1920 x 1080), a 5 degree step, pan limits +-90, tilt limits +-45, default
- * servos (so, with 10 us per degree, the pulse range limits both axes to
- * +-50 degrees, and pan reaches +-50, tilt +-45).
+ * rounded (48 at 640 x 480, 108 at 1920 x 1080), a 5 degree step, pan
+ * limits +-50 and tilt limits +-45 (LT_DEFAULT_PANTILT_*_LIMIT), default
+ * servos (whose pulse range, at 10 us per degree, reaches +-50 degrees:
+ * both limits are reached).
  * Why N = min / 10: a step moves the target in the image by the fraction
  * step / field-of-view of the frame's side; the window, 2N pixels wide,
  * must be wider than that, or the target jumps across the window and the
@@ -152,6 +164,21 @@ LT_API int lt_pantilt_update(lt_pantilt *pt, int width, int height,
  * Returns 1 if an angle changed, 0 if not. */
 LT_API int lt_pantilt_set_angles(lt_pantilt *pt, double pan, double tilt,
                                  lt_pantilt_command *out);
+
+/* The limits in force on each axis: the mechanical ones of the config
+ * narrowed to the angles whose exact pulse lies within the servo's
+ * [min_us, max_us] (for a servo with direction -1 the pulse range is
+ * mirrored), degrees; each min <= 0 <= each max. */
+typedef struct {
+    double pan_min, pan_max;
+    double tilt_min, tilt_max;
+} lt_pantilt_limits;
+
+/* Fills *out with pt's limits in force.  A limit of the config that the
+ * servo cannot reach is one here that is nearer 0 than the config's
+ * (compare them to warn about it).  Returns 0, or LT_ERROR_NULL. */
+LT_API int lt_pantilt_get_limits(const lt_pantilt *pt,
+                                 lt_pantilt_limits *out);
 
 /* lt_pantilt_set_angles(pt, 0, 0, out). */
 LT_API int lt_pantilt_home(lt_pantilt *pt, lt_pantilt_command *out);
