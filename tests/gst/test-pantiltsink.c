@@ -20,10 +20,12 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
+#include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <unistd.h>
 #include <cmocka.h>
 #include <glib/gstdio.h>
@@ -1189,6 +1191,73 @@ test_full_disk (void **state)
   }
 }
 
+static GstBusSyncReply
+count_errors (GstBus * bus, GstMessage * msg, gpointer data)
+{
+  (void) bus;
+  if (GST_MESSAGE_TYPE (msg) == GST_MESSAGE_ERROR)
+    (*(gint *) data)++;
+  return GST_BUS_PASS;
+}
+
+/* A log that fills up while playing, on a regular file: the process's
+ * file size limit (RLIMIT_FSIZE, with SIGXFSZ ignored) makes the write
+ * that crosses it fail with EFBIG, as a full disk would with ENOSPC.  The
+ * frame whose row cannot be written is an error (WRITE, the real cause),
+ * posted once, and the stream stops there. */
+static void
+test_log_fills_up (void **state)
+{
+  gchar *path = gt_path ("pantilt-fills-up.csv");
+  gchar *want;
+  gint stop_errors = 0;
+  struct rlimit old, lim;
+  void (*old_handler) (int);
+  GstFlowReturn ret = GST_FLOW_OK;
+  GstMessage *msg;
+  GError *err = NULL;
+  Sink s;
+  gint i;
+
+  (void) state;
+  assert_int_equal (getrlimit (RLIMIT_FSIZE, &old), 0);
+  lim = old;
+  /* The header and the start row (about 120 bytes) fit, a few more rows
+   * do, not ten. */
+  lim.rlim_cur = 300;
+  old_handler = signal (SIGXFSZ, SIG_IGN);
+  assert_int_equal (setrlimit (RLIMIT_FSIZE, &lim), 0);
+  sink_start (&s, "device", "dry-run", "log-location", path, NULL);
+  for (i = 0; i < 10 && ret == GST_FLOW_OK; i++) {
+    GstBuffer *buf = frame_new (&s);
+
+    add_track (buf, 1, 639, 239);
+    ret = gst_harness_push (s.h, buf);
+  }
+  assert_int_equal (setrlimit (RLIMIT_FSIZE, &old), 0);
+  signal (SIGXFSZ, old_handler);
+  assert_int_equal (ret, GST_FLOW_ERROR);
+  assert_true (i > 1 && i < 10);
+
+  msg = gst_bus_pop_filtered (s.bus, GST_MESSAGE_ERROR);
+  assert_non_null (msg);
+  gst_message_parse_error (msg, &err, NULL);
+  assert_true (g_error_matches (err, GST_RESOURCE_ERROR,
+          GST_RESOURCE_ERROR_WRITE));
+  want = g_strdup_printf ("Could not write to file \"%s\": File too large.",
+      path);
+  assert_string_equal (err->message, want);
+  g_free (want);
+  g_clear_error (&err);
+  gst_message_unref (msg);
+  /* Once: not again at stop (counted as posted: the bus is flushed). */
+  gst_bus_set_sync_handler (s.bus, count_errors, &stop_errors, NULL);
+  sink_stop (&s);
+  assert_int_equal (stop_errors, 0);
+  g_unlink (path);
+  g_free (path);
+}
+
 static void
 test_no_glib_criticals (void **state)
 {
@@ -1471,6 +1540,7 @@ main (int argc, char **argv)
     cmocka_unit_test (test_ssc32_serial),
     cmocka_unit_test (test_serial_lost_and_back),
     cmocka_unit_test (test_full_disk),
+    cmocka_unit_test (test_log_fills_up),
     cmocka_unit_test (test_no_glib_criticals),
   };
 
