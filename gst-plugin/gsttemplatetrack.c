@@ -790,9 +790,9 @@ write_tracks_file (GstTemplateTrack * self, gint count)
 
     /* g_ascii_formatd: a '.' whatever the locale. */
     g_ascii_formatd (score, sizeof score, "%.3f", t->score);
-    gst_lt_file_printf (&self->tracks_file, "%" G_GUINT64_FORMAT ",%d,%d,%d,%d,%d,%s,"
-        "-1,-1,-1\n", self->frame_count, t->id, t->x - self->n / 2,
-        t->y - self->n / 2, self->n, self->n, score);
+    gst_lt_file_printf (&self->tracks_file, "%" G_GUINT64_FORMAT
+        ",%d,%d,%d,%d,%d,%s,-1,-1,-1\n", self->frame_count, t->id,
+        t->x - self->n / 2, t->y - self->n / 2, self->n, self->n, score);
   }
 }
 
@@ -822,8 +822,8 @@ write_stats_row (GstTemplateTrack * self, GstClockTime pts,
         (gdouble) pts / GST_SECOND);
   g_ascii_formatd (flow, sizeof flow, "%.3f", st->flow_per_minute);
   gst_lt_file_printf (&self->stats_file, "%" G_GUINT64_FORMAT ",%s,%d,%"
-      G_GINT64_FORMAT
-      ",%s", self->frame_count, pts_text, st->in_view, st->total, flow);
+      G_GINT64_FORMAT ",%s", self->frame_count, pts_text, st->in_view,
+      st->total, flow);
   for (o = 0; o < LT_SIDE_COUNT; o++)
     for (d = 0; d < LT_SIDE_COUNT; d++)
       gst_lt_file_printf (&self->stats_file, ",%" G_GINT64_FORMAT,
@@ -1127,9 +1127,10 @@ gst_template_track_stop (GstBaseTransform * trans)
   GstTemplateTrack *self = GST_TEMPLATE_TRACK (trans);
 
   /* A file that cannot be written to the end is an error on the bus, but
-   * the stop itself succeeds: a FALSE here fails the pads' deactivation,
-   * the bin then leaves the elements upstream running, and a pipeline
-   * being shut down never reaches NULL. */
+   * the stop itself succeeds: a FALSE here fails the pads' deactivation
+   * (GstBaseTransform ANDs it in), the bin gives up the state change
+   * here, the elements upstream stay PAUSED with their streaming threads
+   * parked, and the pipeline never reaches NULL. */
   gst_lt_file_close (&self->tracks_file, GST_ELEMENT (self));
   gst_lt_file_close (&self->stats_file, GST_ELEMENT (self));
   gst_lt_file_clear (&self->tracks_file);
