@@ -1,7 +1,10 @@
 #!/bin/sh
 # Installs the Debian 12 packages that libtrack needs and that are missing.
-# Usage: scripts/deps.sh GROUP...   with groups:
-#   build  compiler, Meson, ninja, pkg-config, libusb (the Maestro's USB)
+# Usage: scripts/deps.sh GROUP...          installs what is missing
+#        scripts/deps.sh --list GROUP...   prints the packages, one a line
+# with groups:
+#   build  compiler (and its C library: libc6-dev is only a recommends of
+#          gcc), Meson, ninja, pkg-config, libusb (the Maestro's USB)
 #   test   cmocka, OpenCV (the tests' oracle), a C++ compiler, umockdev
 #          (an emulated Maestro for the USB servo test), Xvfb and xdotool
 #          (the click test, in a real X display), valgrind (the
@@ -16,20 +19,40 @@
 #          examples/track-app.py
 #   fuzz   clang, its libFuzzer and sanitizer runtimes, llvm-symbolizer
 #          (.ci/fuzz)
+#   aarch64  the cross compiler with the arm64 C library it links against
+#          (libc6-dev-arm64-cross, only a recommends of the compiler),
+#          qemu-user, cmocka for arm64 (multiarch: the arm64 architecture
+#          is added when missing), Meson (.ci/cross-aarch64)
+#   fresh  mmdebstrap and git (scripts/fresh-check.sh)
+# Packages are installed with --no-install-recommends, so every group names
+# all it needs; tests/scripts checks each group against an empty system.
 set -eu
+
+list=0
+if [ "${1:-}" = --list ]; then
+  list=1
+  shift
+fi
 
 pkgs=""
 for group in "$@"; do
   case "$group" in
-    build) pkgs="$pkgs gcc meson ninja-build pkg-config libusb-1.0-0-dev" ;;
+    build) pkgs="$pkgs gcc libc6-dev meson ninja-build pkg-config libusb-1.0-0-dev" ;;
     test) pkgs="$pkgs g++ libcmocka-dev libopencv-dev libusb-1.0-0-dev libumockdev-dev umockdev xvfb xdotool valgrind" ;;
     bench) pkgs="$pkgs g++ libopencv-dev python3-matplotlib" ;;
     gst) pkgs="$pkgs libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-tools"
       pkgs="$pkgs gstreamer1.0-plugins-ugly gstreamer1.0-libav gstreamer1.0-x gstreamer1.0-plugins-base-apps python3-gi python3-gst-1.0" ;;
     fuzz) pkgs="$pkgs clang libclang-rt-14-dev llvm-14" ;;
+    fresh) pkgs="$pkgs mmdebstrap git" ;;
+    aarch64) pkgs="$pkgs gcc-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user meson ninja-build pkg-config libcmocka-dev:arm64" ;;
     *) echo "deps.sh: unknown group '$group'" >&2; exit 2 ;;
   esac
 done
+
+if [ "$list" = 1 ]; then
+  for p in $pkgs; do echo "$p"; done | awk '!seen[$0]++'
+  exit 0
+fi
 
 missing=""
 for p in $pkgs; do
@@ -44,6 +67,12 @@ echo "Installing missing Debian packages:$missing"
 sudo=""
 [ "$(id -u)" -eq 0 ] || sudo="sudo"
 export DEBIAN_FRONTEND=noninteractive
+# Multiarch packages (name:arch) need their architecture added first.
+for arch in $(printf '%s\n' $missing | sed -n 's/^[^:]*://p' | sort -u); do
+  if ! dpkg --print-foreign-architectures | grep -qx "$arch"; then
+    $sudo dpkg --add-architecture "$arch"
+  fi
+done
 $sudo apt-get update -qq
 # shellcheck disable=SC2086
 $sudo apt-get install -y -qq --no-install-recommends $missing
