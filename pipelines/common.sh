@@ -12,10 +12,16 @@
 #                    fakesink can stand in for a camera and a window.
 #   EXTRACT_OPTS     extra vehicleextract properties, e.g. "min-width=16"
 #   TRACK_OPTS       extra templatetrack properties, e.g. "mode=manual"
+#   PANTILT_OPTS     extra pantiltsink properties, e.g. "step=2"
 #   LAUNCH_OPTS      extra gst-launch-1.0 options, e.g. "-v"
+# A number in EXTRACT_OPTS, TRACK_OPTS or PANTILT_OPTS outside its
+# property's range is an error (exit status 2) before anything runs; an
+# unknown property or a value that is no value of its type, gst-launch-1.0's
+# own error (exit status 1).
 
 pipelines_dir=$(cd "$(dirname "$0")" && pwd)
 top_dir=$(dirname "$pipelines_dir")
+. "$top_dir/scripts/files.sh"
 
 if [ -z "${GST_PLUGIN_PATH:-}" ]; then
   build_dir=${LIBTRACK_BUILD:-$top_dir/build}
@@ -29,7 +35,8 @@ fi
 set -f
 
 # Fails early, naming the element and where it was looked for, rather
-# than with gst-launch-1.0's "no element" in the middle of a parse.
+# than with gst-launch-1.0's "no element" in the middle of a parse; then
+# checks the properties that the environment gives a libtrack element.
 need_elements() {
   for e in "$@"; do
     if ! gst-inspect-1.0 "$e" >/dev/null 2>&1; then
@@ -38,14 +45,107 @@ need_elements() {
         "(meson setup build && ninja -C build) or set LIBTRACK_BUILD" >&2
       exit 1
     fi
+    case "$e" in
+      vehicleextract) check_props EXTRACT_OPTS "$e" ${EXTRACT_OPTS:-} ;;
+      templatetrack) check_props TRACK_OPTS "$e" ${TRACK_OPTS:-} ;;
+      pantiltsink) check_props PANTILT_OPTS "$e" ${PANTILT_OPTS:-} ;;
+    esac
   done
+}
+
+# check_props VAR ELEMENT PROP=VALUE...: exits 2, naming the property and
+# its range as gst-inspect-1.0 gives it, when a VALUE that is a number lies
+# outside its numeric property's range (gst-launch-1.0 would only print a
+# GLib warning and run with the default).
+check_props() {
+  var_=$1
+  el_=$2
+  shift 2
+  [ $# -gt 0 ] || return 0
+  gst-inspect-1.0 "$el_" 2>/dev/null | awk -v me="$(basename "$0")" \
+    -v var="$var_" -v el="$el_" -v words="$*" '
+    BEGIN {
+      n = split(words, w, " ")
+      for (i = 1; i <= n; i++)
+        if ((e = index(w[i], "=")) > 1)
+          val[substr(w[i], 1, e - 1)] = substr(w[i], e + 1)
+    }
+    # "  alpha               : Template update rate ..."
+    /^  [a-z][a-z0-9-]* *: / { prop = $0; sub(/ *: .*/, "", prop); sub(/^ +/, "", prop); next }
+    # "                        Double. Range:   0 -   1 Default:   0.025"
+    (prop in val) && /^ +[A-Za-z0-9 ]+\. Range: / {
+      line = $0
+      sub(/^ +/, "", line)
+      type = line
+      sub(/\. Range:.*/, "", type)
+      r = line
+      sub(/.*Range: +/, "", r)
+      sub(/ +Default:.*/, "", r)
+      if (split(r, lim, / +- +/) != 2)
+        next
+      v = val[prop]
+      number = "^[-+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?$"
+      if (v ~ number && (v + 0 < lim[1] + 0 || v + 0 > lim[2] + 0)) {
+        printf "%s: %s: %s=%s is out of range: %s'\''s property %s is %s %s from %s to %s\n",
+          me, var, prop, v, el, prop, type ~ /^[AEIOU]/ ? "an" : "a",
+          tolower(type), lim[1], lim[2] > "/dev/stderr"
+        bad = 1
+      }
+    }
+    END { exit bad ? 2 : 0 }
+  ' || exit 2
+}
+
+# video_info FILE: prints gst-discoverer-1.0's report of FILE, or fails
+# (status 1) with "no video stream in FILE" (and the reason, when it has
+# one) unless FILE is a file holding a video stream.  Prints nothing, and
+# succeeds, when gst-discoverer-1.0 (gstreamer1.0-plugins-base-apps) is
+# missing: then the pipeline's own error is what the user sees.
+video_info() {
+  if [ -d "$1" ]; then
+    echo "$(basename "$0"): no video stream in $1: it is a directory" >&2
+    return 1
+  fi
+  if [ ! -s "$1" ]; then
+    echo "$(basename "$0"): no video stream in $1: it is empty" >&2
+    return 1
+  fi
+  command -v gst-discoverer-1.0 >/dev/null 2>&1 || return 0
+  info_=$(gst-discoverer-1.0 "$1" 2>&1) || true
+  if ! printf '%s\n' "$info_" | grep -q '^ *video #[0-9]*: '; then
+    why_=$(printf '%s\n' "$info_" | awk '
+      /^An error was encountered/ { e = 1; next }
+      e && NF { sub(/^ +/, ""); print; exit }')
+    # "    audio #1: Vorbis" -> "only audio: Vorbis"
+    [ -n "$why_" ] || why_=$(printf '%s\n' "$info_" | awk '
+      /^ *[a-z]+ #[0-9]+: / && $1 != "container" {
+        kind = $1
+        sub(/^ *[a-z]+ #[0-9]+: /, "")
+        s = s (s ? ", " : "") kind ": " $0
+      }
+      END { if (s) print "only " s }')
+    echo "$(basename "$0"): no video stream in $1${why_:+ ($why_)}" >&2
+    return 1
+  fi
+  printf '%s\n' "$info_"
 }
 
 # Prints the pipeline (the arguments), then runs it with -e so that an
 # interrupt (Ctrl-C) ends it with end-of-stream: muxers finish their files
-# and the elements flush theirs.
+# and the elements flush theirs.  launch replaces the shell; run_launch
+# returns gst-launch-1.0's exit status, the script going on after an
+# interrupt (which gst-launch-1.0 answers with end-of-stream).
 launch() {
   echo "gst-launch-1.0 -e ${LAUNCH_OPTS:-} $*" >&2
   # shellcheck disable=SC2086
   exec gst-launch-1.0 -e ${LAUNCH_OPTS:-} "$@"
+}
+run_launch() {
+  echo "gst-launch-1.0 -e ${LAUNCH_OPTS:-} $*" >&2
+  trap : INT
+  st_=0
+  # shellcheck disable=SC2086
+  gst-launch-1.0 -e ${LAUNCH_OPTS:-} "$@" || st_=$?
+  trap - INT
+  return "$st_"
 }

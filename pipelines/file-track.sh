@@ -24,6 +24,12 @@
 #   FRAMES    the input's frame count M, for the percentage (default: from
 #             gst-discoverer-1.0, else the percentage is progressreport's,
 #             from the stream's time)
+# The three files are written beside their places under temporary names
+# and moved into place only when the pipeline succeeded: a failed run
+# leaves the results of an earlier one as they were.  (A target that is no
+# regular file, /dev/null say, is written in place.)  An input with no
+# video stream in it (gst-discoverer-1.0 tells) is an error before any.
+# Every warning and error of the pipeline goes to stderr, PROGRESS or not.
 set -eu
 . "$(dirname "$0")/common.sh"
 need_elements vehicleextract templatetrack
@@ -34,9 +40,13 @@ if [ -z "$IN" ] && [ -z "${SRC:-}" ]; then
   echo "usage: $(basename "$0") INPUT [OUTDIR]   (or SRC=... $(basename "$0"))" >&2
   exit 2
 fi
-if [ -n "$IN" ] && [ -z "${SRC:-}" ] && [ ! -r "$IN" ]; then
-  echo "$(basename "$0"): cannot read the input video '$IN'" >&2
-  exit 1
+info=""
+if [ -n "$IN" ] && [ -z "${SRC:-}" ]; then
+  if [ ! -d "$IN" ] && [ ! -r "$IN" ]; then
+    echo "$(basename "$0"): cannot read the input video '$IN'" >&2
+    exit 1
+  fi
+  info=$(video_info "$IN") || exit 1
 fi
 mkdir -p "$OUTDIR"
 OUT=${OUT:-$OUTDIR/annotated.mkv}
@@ -46,6 +56,37 @@ ENC=${ENC:-x264enc speed-preset=veryfast}
 MUX=${MUX:-matroskamux}
 need_elements "${ENC%% *}" "${MUX%% *}"
 PROGRESS=${PROGRESS:-0}
+
+# The new files, under temporary names until the run has succeeded.
+out_tmp=""
+tracks_tmp=""
+stats_tmp=""
+status=""
+cleanup() {
+  [ -z "$out_tmp" ] || out_discard "$out_tmp" "$OUT"
+  [ -z "$tracks_tmp" ] || out_discard "$tracks_tmp" "$TRACKS"
+  [ -z "$stats_tmp" ] || out_discard "$stats_tmp" "$STATS"
+  [ -z "$status" ] || rm -f "$status"
+}
+trap cleanup EXIT
+trap 'exit 129' HUP
+trap 'exit 143' TERM
+out_tmp=$(out_tmp "$OUT")
+tracks_tmp=$(out_tmp "$TRACKS")
+stats_tmp=$(out_tmp "$STATS")
+
+# finish STATUS: the files into place when STATUS is 0; exits STATUS.
+finish() {
+  if [ "$1" -eq 0 ]; then
+    out_commit "$out_tmp" "$OUT" && out_tmp="" &&
+      out_commit "$tracks_tmp" "$TRACKS" && tracks_tmp="" &&
+      out_commit "$stats_tmp" "$STATS" && stats_tmp="" || exit 1
+  else
+    echo "$(basename "$0"): the pipeline failed (exit status $1);" \
+      "$OUT, $TRACKS and $STATS are as they were" >&2
+  fi
+  exit "$1"
+}
 
 # The pipeline, built as the positional parameters so that the paths stay
 # whole words whatever they hold.
@@ -59,25 +100,26 @@ set -- "$@" ! videoconvert ! vehicleextract
 # shellcheck disable=SC2086
 [ -n "${EXTRACT_OPTS:-}" ] && set -- "$@" $EXTRACT_OPTS
 [ "$PROGRESS" = 1 ] && set -- "$@" ! progressreport update-freq=1 silent=true
-set -- "$@" ! templatetrack draw=true tracks-location="$TRACKS" \
-  stats-location="$STATS"
+set -- "$@" ! templatetrack draw=true tracks-location="$tracks_tmp" \
+  stats-location="$stats_tmp"
 [ "$PROGRESS" = 1 ] && set -- "$@" post-messages=true
 # shellcheck disable=SC2086
 [ -n "${TRACK_OPTS:-}" ] && set -- "$@" $TRACK_OPTS
 # 4:2:0, which every player plays (from RGB, x264enc would take 4:4:4).
 # shellcheck disable=SC2086
 set -- "$@" ! videoconvert ! video/x-raw,format=I420 ! $ENC ! $MUX ! \
-  filesink location="$OUT"
+  filesink location="$out_tmp"
 
 if [ "$PROGRESS" != 1 ]; then
-  launch "$@"
+  st=0
+  run_launch "$@" || st=$?
+  finish "$st"
 fi
 
 # The frame count, when not given: the input's duration times its frame
 # rate, as gst-discoverer-1.0 (gstreamer1.0-plugins-base-apps) reads them.
-if [ -z "${FRAMES:-}" ] && [ -n "$IN" ] && [ -z "${SRC:-}" ] &&
-  command -v gst-discoverer-1.0 >/dev/null 2>&1; then
-  FRAMES=$(gst-discoverer-1.0 -v "$IN" 2>/dev/null | awk '
+if [ -z "${FRAMES:-}" ] && [ -n "$info" ]; then
+  FRAMES=$(printf '%s\n' "$info" | awk '
     $1 == "Duration:" && !d { split($2, t, ":"); d = t[1] * 3600 + t[2] * 60 + t[3] }
     $1 == "Frame" && $2 == "rate:" && !r { split($3, f, "/"); if (f[2] > 0) r = f[1] / f[2] }
     END { if (d > 0 && r > 0) printf "%.0f\n", d * r }')
@@ -87,15 +129,28 @@ fi
 # per-frame "templatetrack" message carries the frame number,
 # progressreport's "progress" message the percentage of the stream's time,
 # and the last line the time it all took.
-# awk keeps one line a second of them; errors go to stderr untouched.
+# awk keeps one line a second of them, and passes gst-launch-1.0's
+# warnings and errors (with their debug info) on to stderr; the rest of
+# stderr goes there untouched.  An interrupt (Ctrl-C) reaches gst-launch-1.0,
+# which ends the stream; awk and this shell stay to finish.
 echo "gst-launch-1.0 -e -m ${LAUNCH_OPTS:-} $*" >&2
 status=$(mktemp)
-trap 'rm -f "$status"' EXIT
+trap : INT
 {
   # shellcheck disable=SC2086
   gst-launch-1.0 -e -m ${LAUNCH_OPTS:-} "$@" && echo 0 >"$status" ||
     echo $? >"$status"
-} | awk -v total="${FRAMES:-0}" '
+} | (trap '' INT; exec awk -v total="${FRAMES:-0}" '
+  function to_stderr() {
+    print | "cat 1>&2"
+    fflush("cat 1>&2")
+  }
+  # "WARNING: from element ...: ...", then "Additional debug info:" and
+  # the line that holds it.
+  /^(WARNING|ERROR): / { to_stderr(); more = 1; next }
+  more == 1 && /^Additional debug info:$/ { to_stderr(); more = 2; next }
+  more == 2 { to_stderr(); more = 0; next }
+  { more = 0 }
   # Frames per second over the last report interval, or on average.
   function report(final,   fps) {
     if (frame == 0)
@@ -138,6 +193,6 @@ trap 'rm -f "$status"' EXIT
   }
   { now = systime(); if (now > last_t) report(0) }
   END { now = systime(); report(1) }
-'
-rc=$(cat "$status")
-exit "$rc"
+')
+trap - INT
+finish "$(cat "$status")"

@@ -17,6 +17,7 @@
 set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
+. "$top/scripts/files.sh"
 scripts/deps.sh build gst
 
 build=${LIBTRACK_BUILD:-$top/build}
@@ -49,15 +50,16 @@ make_clip() {
   clip=$1
   shift
   st=$(mktemp)
+  part=$(out_tmp "$clip")
   echo 0 >"$st"
   { "$@" || echo $? >"$st"; } |
     gst-launch-1.0 -q -e fdsrc ! \
       rawvideoparse width=$width height=$height format=rgb framerate=$fps/1 ! \
-      $encode ! filesink location="$clip.part" >/dev/null || echo 1 >"$st"
+      $encode ! filesink location="$part" >/dev/null || echo 1 >"$st"
   rc=$(cat "$st")
   rm -f "$st"
-  [ "$rc" -eq 0 ] || { rm -f "$clip.part"; return 1; }
-  mv "$clip.part" "$clip"
+  [ "$rc" -eq 0 ] || { out_discard "$part" "$clip"; return 1; }
+  out_commit "$part" "$clip"
 }
 
 truth=""
@@ -85,12 +87,24 @@ EXTRACT_OPTS=${EXTRACT_OPTS:-min-width=16 min-height=16}
 export EXTRACT_OPTS FRAMES
 echo "Tracking vehicles in $input ..."
 mkdir -p "$out"
-PROGRESS=1 "$top/pipelines/file-track.sh" "$input" "$out" \
-  2>"$out/pipeline.log" || {
-  cat "$out/pipeline.log" >&2
-  echo "main.sh: the pipeline failed (its log: $out/pipeline.log)" >&2
-  exit 1
-}
+# The progress lines to stdout; everything on stderr (the pipeline, and
+# every warning and error) both to the terminal and to pipeline.log.  An
+# interrupt (Ctrl-C) ends the stream; the results of what ran are kept.
+log=$out/pipeline.log
+st=$(mktemp)
+echo 0 >"$st"
+trap : INT
+{
+  { PROGRESS=1 "$top/pipelines/file-track.sh" "$input" "$out" 2>&1 1>&3 3>&- ||
+      echo $? >"$st"; } | (trap '' INT; exec tee "$log") >&2
+} 3>&1
+trap - INT
+rc=$(cat "$st")
+rm -f "$st"
+if [ "$rc" -ne 0 ]; then
+  echo "main.sh: the pipeline failed, exit status $rc (its log: $log)" >&2
+  exit "$rc"
+fi
 
 # The summary, from the files: frames (the statistics' rows), tracks (the
 # distinct ids of the tracks file), and the traffic measures of the last

@@ -25,6 +25,12 @@ pipeline_tests = {
   'pipeline-camera-track' : ['gst', 'run-pipeline.sh', ['camera-track']],
   'pipeline-camera-pantilt' : ['gst', 'run-pipeline.sh', ['camera-pantilt']],
   'pipeline-file-track' : ['gst', 'run-pipeline.sh', ['file-track']],
+  # a failed run (no video in the input) leaves earlier results as they were
+  'pipeline-file-track-failures' : ['gst', 'run-pipeline.sh',
+    ['file-track-failures']],
+  # warnings and errors reach the terminal and pipeline.log; a property out
+  # of its range is an error (scripts/main.sh, pipelines/*.sh)
+  'pipeline-messages' : ['gst', 'run-pipeline.sh', ['messages']],
   'pipeline-rtp' : ['gst', 'run-pipeline.sh', ['rtp']],
   'pipeline-element-examples' : ['gst', 'run-pipeline.sh',
     ['element-examples']],
@@ -55,6 +61,8 @@ foreach name, t : pipeline_tests
   env.set('GST_PLUGIN_SYSTEM_PATH', gst_dep.get_variable('pluginsdir'))
   env.set('GST_REGISTRY', meson.current_build_dir() / 'registry-' + name + '.bin')
   env.set('LT_PIPELINE_TEST_DIR', meson.current_build_dir())
+  # scripts/main.sh's LIBTRACK_BUILD: this build (already built)
+  env.set('LT_BUILD_DIR', meson.project_build_root())
   if pipeline_preload != ''
     env.set('LT_TEST_PRELOAD', pipeline_preload)
     env.append('ASAN_OPTIONS', pipeline_asan_options, separator : ':')

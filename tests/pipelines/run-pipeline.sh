@@ -8,6 +8,8 @@
 #
 # Usage: run-pipeline.sh CASE, with CASE one of
 #   camera-track camera-pantilt file-track rtp element-examples
+#   file-track-failures   failed runs keep earlier results
+#   messages   warnings reach the terminal and the log; out-of-range values
 #   coverage   every script in pipelines/ has a case here and every
 #              element's example launch line is in pipelines/
 # Environment: GST_PLUGIN_PATH (the built plugin), LT_PIPELINE_TEST_DIR.
@@ -88,6 +90,143 @@ run_file_track() {
   check_stats "$d/out/stats.csv" 60
   n=$(count_frames "$d/out/annotated.mkv" 640 480)
   [ "$n" -eq 60 ] || fail "annotated.mkv: $n frames, expected 60"
+}
+
+# ball_clip FILE FRAMES: the ball, H.264 in Matroska.
+ball_clip() {
+  st_=0
+  gst-launch-1.0 -q $(ball_src "$2") ! videoconvert ! x264enc ! matroskamux ! \
+    filesink location="$1" >"$1.log" 2>&1 || st_=$?
+  ok "$st_" "the input clip's encoding" "$1.log"
+}
+
+# same_files DIR COPY: DIR's annotated.mkv, tracks.txt and stats.csv are
+# byte for byte COPY's,
+# and DIR holds nothing else but pipeline.log (no temporary file is left).
+same_files() {
+  for n in annotated.mkv tracks.txt stats.csv; do
+    cmp -s "$1/$n" "$2/$n" || fail "$1/$n is not as it was"
+  done
+  left=$(ls -A "$1" | grep -vx 'annotated.mkv\|tracks.txt\|stats.csv\|pipeline.log' || true)
+  [ -z "$left" ] || fail "left in $1: $left"
+}
+
+# A run whose input has no video (a text file, an empty file, a directory,
+# an audio file) fails with "no video stream in FILE" and leaves the
+# results of an earlier good run in the same folder byte for byte as they
+# were; likewise through scripts/main.sh, and for a pipeline that fails.
+run_file_track_failures() {
+  gst-inspect-1.0 x264enc >/dev/null 2>&1 ||
+    skip "no x264enc (gstreamer1.0-plugins-ugly)"
+  d=$(work_dir file-track-failures)
+  ball_clip "$d/input.mkv" 30
+  st=0
+  PROGRESS=1 FRAMES=30 EXTRACT_OPTS="min-width=16 min-height=16" \
+    TRACK_OPTS="$BALL_TRACK_OPTS" \
+    "$pipelines_dir/file-track.sh" "$d/input.mkv" "$d/out" \
+    >"$d/log" 2>&1 || st=$?
+  ok "$st" "file-track.sh on a good input" "$d/log"
+  check_nonempty "$d/out/annotated.mkv" "$d/out/tracks.txt" "$d/out/stats.csv"
+  check_stats "$d/out/stats.csv" 30
+  mkdir "$d/good"
+  cp -p "$d/out/annotated.mkv" "$d/out/tracks.txt" "$d/out/stats.csv" "$d/good/"
+
+  echo "not a video" >"$d/text.mkv"
+  : >"$d/empty.mkv"
+  mkdir "$d/directory.mkv"
+  st=0
+  gst-launch-1.0 -q audiotestsrc num-buffers=20 ! wavenc ! \
+    filesink location="$d/audio.wav" >"$d/audio.log" 2>&1 || st=$?
+  ok "$st" "the audio file's encoding" "$d/audio.log"
+  for f in text.mkv empty.mkv directory.mkv audio.wav; do
+    st=0
+    PROGRESS=1 "$pipelines_dir/file-track.sh" "$d/$f" "$d/out" \
+      >"$d/$f.out" 2>"$d/$f.err" || st=$?
+    [ "$st" -ne 0 ] || fail "file-track.sh $f exited 0"
+    grep -qF "no video stream in $d/$f" "$d/$f.err" ||
+      { cat "$d/$f.err"; fail "file-track.sh $f: no 'no video stream in $d/$f'"; }
+    same_files "$d/out" "$d/good"
+    echo "$f: exit $st, $(head -n 1 "$d/$f.err"); the earlier results are intact"
+  done
+  # Through the main job.
+  st=0
+  LIBTRACK_BUILD=$LT_BUILD_DIR OUTDIR=$d/out "$top_dir/scripts/main.sh" \
+    "$d/text.mkv" >"$d/main.out" 2>"$d/main.err" || st=$?
+  [ "$st" -ne 0 ] || fail "main.sh text.mkv exited 0"
+  grep -qF "no video stream in $d/text.mkv" "$d/main.err" ||
+    { cat "$d/main.out" "$d/main.err"; fail "main.sh text.mkv: no 'no video stream'"; }
+  same_files "$d/out" "$d/good"
+  echo "main.sh text.mkv: exit $st; the earlier results are intact"
+  # A pipeline that fails on the way (a caps filter nothing can meet).
+  st=0
+  SRC="$(ball_src 10) ! video/x-raw,width=7" \
+    "$pipelines_dir/file-track.sh" "" "$d/out" >"$d/caps.log" 2>&1 || st=$?
+  [ "$st" -ne 0 ] || fail "file-track.sh with a failing pipeline exited 0"
+  same_files "$d/out" "$d/good"
+  echo "a failing pipeline: exit $st; the earlier results are intact"
+}
+
+# Every warning and error of the pipeline reaches the terminal (stderr) and
+# pipeline.log through scripts/main.sh, and file-track.sh's stderr with
+# PROGRESS=1; a number out of its property's range is an error, exit
+# status 2, that names the property and its range, before any pipeline.
+run_messages() {
+  gst-inspect-1.0 x264enc >/dev/null 2>&1 ||
+    skip "no x264enc (gstreamer1.0-plugins-ugly)"
+  d=$(work_dir messages)
+  ball_clip "$d/input.mkv" 10
+  garbage='Ignoring "garbage" in the targets property'
+  st=0
+  LIBTRACK_BUILD=$LT_BUILD_DIR OUTDIR=$d/out TRACK_OPTS=targets=garbage \
+    "$top_dir/scripts/main.sh" "$d/input.mkv" >"$d/main.out" 2>"$d/main.err" ||
+    st=$?
+  ok "$st" "main.sh TRACK_OPTS=targets=garbage" "$d/main.out" "$d/main.err"
+  grep -qF "WARNING: from element /GstPipeline:pipeline0/GstTemplateTrack:templatetrack0: $garbage" \
+    "$d/main.err" || { cat "$d/main.err"; fail "main.sh: the warning is not on stderr"; }
+  grep -qF "$garbage" "$d/out/pipeline.log" ||
+    { cat "$d/out/pipeline.log"; fail "main.sh: the warning is not in pipeline.log"; }
+  grep -q '^frames: *10$' "$d/main.out" || { cat "$d/main.out"; fail "main.sh: no summary"; }
+  grep -qF "$garbage" "$d/main.out" && fail "main.sh: the warning is on stdout, among the progress"
+  echo "main.sh: the element's warning is on the terminal and in pipeline.log"
+  cp -p "$d/out/annotated.mkv" "$d/out/tracks.txt" "$d/out/stats.csv" "$d/"
+
+  # Out of range: through main.sh, then each script and each property set.
+  st=0
+  LIBTRACK_BUILD=$LT_BUILD_DIR OUTDIR=$d/out TRACK_OPTS=alpha=2 \
+    "$top_dir/scripts/main.sh" "$d/input.mkv" >"$d/range.out" 2>"$d/range.err" ||
+    st=$?
+  [ "$st" -eq 2 ] || { cat "$d/range.out" "$d/range.err"; fail "main.sh alpha=2 exited $st, not 2"; }
+  want="file-track.sh: TRACK_OPTS: alpha=2 is out of range: templatetrack's property alpha is a double from 0 to 1"
+  grep -qxF "$want" "$d/range.err" || { cat "$d/range.err"; fail "main.sh alpha=2: no '$want'"; }
+  grep -qxF "$want" "$d/out/pipeline.log" || fail "main.sh alpha=2: not in pipeline.log"
+  same_files "$d/out" "$d"
+  echo "main.sh TRACK_OPTS=alpha=2: exit 2, $want"
+  for c in "file-track TRACK_OPTS template-size=-5 templatetrack's property template-size is an integer from 0 to 255" \
+    "file-track EXTRACT_OPTS saturation-threshold=1.5 vehicleextract's property saturation-threshold is a double from 0 to 1" \
+    "camera-track TRACK_OPTS max-targets=0 templatetrack's property max-targets is an integer from 1 to 4096" \
+    "camera-pantilt PANTILT_OPTS pan-channel=32 pantiltsink's property pan-channel is an integer from 0 to 31" \
+    "rtp-drone EXTRACT_OPTS min-width=65537 vehicleextract's property min-width is an integer from 0 to 65536"; do
+    set -- $c
+    script=$1 var=$2 opt=$3
+    shift 3
+    st=0
+    env "$var=$opt" SRC="$(ball_src 5)" SINK=fakesink DEVICE=dry-run \
+      "$pipelines_dir/$script.sh" "$d/input.mkv" "$d/out" \
+      >"$d/$script.out" 2>"$d/$script.err" || st=$?
+    [ "$st" -eq 2 ] || { cat "$d/$script.err"; fail "$script.sh $var=$opt exited $st, not 2"; }
+    want="$script.sh: $var: $opt is out of range: $*"
+    grep -qxF "$want" "$d/$script.err" || { cat "$d/$script.err"; fail "$script.sh: no '$want'"; }
+    grep -q '^gst-launch-1.0' "$d/$script.err" && fail "$script.sh $var=$opt ran its pipeline"
+    echo "$script.sh $var=$opt: exit 2"
+  done
+  same_files "$d/out" "$d"
+  # The limits themselves are in range.
+  st=0
+  TRACK_OPTS="alpha=1 max-targets=4096 template-size=48" \
+    EXTRACT_OPTS="saturation-threshold=0 min-width=16 min-height=16" \
+    "$pipelines_dir/file-track.sh" "$d/input.mkv" "$d/limits" >"$d/limits.log" 2>&1 || st=$?
+  ok "$st" "file-track.sh with the range's limits" "$d/limits.log"
+  echo "the limits of each range are accepted"
 }
 
 run_rtp() {
@@ -178,6 +317,8 @@ case "${1:-}" in
   camera-track) run_camera_track ;;
   camera-pantilt) run_camera_pantilt ;;
   file-track) run_file_track ;;
+  file-track-failures) run_file_track_failures ;;
+  messages) run_messages ;;
   rtp) run_rtp ;;
   element-examples) run_element_examples ;;
   coverage) run_coverage ;;
