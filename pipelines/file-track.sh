@@ -29,7 +29,8 @@
 # leaves the results of an earlier one as they were.  (A target that is no
 # regular file, /dev/null say, is written in place.)  An input with no
 # video stream in it (gst-discoverer-1.0 tells) is an error before any.
-# Every warning and error of the pipeline goes to stderr, PROGRESS or not.
+# Every warning and error of the pipeline reaches the terminal: with
+# PROGRESS=1, the progress filter passes them on to stderr.
 set -eu
 . "$(dirname "$0")/common.sh"
 need_elements vehicleextract templatetrack

@@ -2,6 +2,7 @@
 # Installs the Debian 12 packages that libtrack needs and that are missing.
 # Usage: scripts/deps.sh GROUP...          installs what is missing
 #        scripts/deps.sh --list GROUP...   prints the packages, one a line
+#        scripts/deps.sh --groups          prints the groups
 # with groups:
 #   build  compiler (and its C library: libc6-dev is only a recommends of
 #          gcc), Meson, ninja, pkg-config, libusb (the Maestro's USB)
@@ -28,6 +29,11 @@
 # all it needs; tests/scripts checks each group against an empty system.
 set -eu
 
+groups="build test bench gst fuzz aarch64 fresh"
+if [ "${1:-}" = --groups ]; then
+  echo "$groups"
+  exit 0
+fi
 list=0
 if [ "${1:-}" = --list ]; then
   list=1
@@ -45,7 +51,7 @@ for group in "$@"; do
     fuzz) pkgs="$pkgs clang libclang-rt-14-dev llvm-14" ;;
     fresh) pkgs="$pkgs mmdebstrap git" ;;
     aarch64) pkgs="$pkgs gcc-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user meson ninja-build pkg-config libcmocka-dev:arm64" ;;
-    *) echo "deps.sh: unknown group '$group'" >&2; exit 2 ;;
+    *) echo "deps.sh: unknown group '$group' (groups: $groups)" >&2; exit 2 ;;
   esac
 done
 

@@ -8,7 +8,11 @@
 #   5. the ThreadSanitizer test (suite tsan) in a -Db_sanitize=thread
 #      build of only the plugin and that test,
 #   6. cross-built for aarch64 (NEON) and run under qemu-user,
-#   7. libFuzzer targets (fuzz/, clang), FUZZ_SECONDS each (default 60).
+#   7. libFuzzer targets (fuzz/, clang), FUZZ_SECONDS each (default 60),
+#   8. with LIBTRACK_FRESH_CHECK=1 (and root), scripts/fresh-check.sh: both
+#      of the README's commands in a fresh Debian 12 root (long: it builds
+#      everything again, from the installation of the packages on),
+# and last, a check that /dev/null is still the character device it was.
 # Usage: scripts/test.sh      (build directories go under ./build-ci/)
 set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
@@ -55,3 +59,18 @@ echo "== aarch64 cross build under qemu-user"
 
 echo "== libFuzzer targets, ${FUZZ_SECONDS:-60} s each"
 .ci/fuzz "$out/fuzz"
+
+if [ "${LIBTRACK_FRESH_CHECK:-0}" = 1 ]; then
+  echo "== the two commands in a fresh Debian 12 root"
+  scripts/fresh-check.sh "$out/fresh"
+fi
+
+# Nothing above may have removed or replaced a device: /dev/null is still
+# the null device (character device 1:3), not a file that took its place.
+echo "== /dev/null is still the null device"
+if [ ! -c /dev/null ] || [ "$(stat -c %t:%T /dev/null)" != 1:3 ]; then
+  ls -l /dev/null >&2
+  echo "test.sh: FAIL: /dev/null is no longer the null device" \
+    "(character device 1:3): something removed or replaced it" >&2
+  exit 1
+fi

@@ -107,6 +107,9 @@ if opencv_dep.found()
   endforeach
 endif
 
+# The scripts' install lists and file helpers.
+subdir('scripts')
+
 # The GStreamer elements, through GstHarness; the pipelines/ scripts and
 # the example applications, as a person runs them.
 if gst_found and gstcheck_dep.found()
