@@ -6,6 +6,12 @@ set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
 build=$1
 work=$2
+# WORK_DIR is removed first: never a system directory.
+case "$(realpath -m -- "$work")" in
+  / | /dev | /dev/* | /proc | /proc/* | /sys | /sys/* | /usr | /etc | /root | /home)
+    echo "check-install.sh: refusing to use $work as its work directory" >&2
+    exit 2 ;;
+esac
 rm -rf "$work"
 mkdir -p "$work"
 

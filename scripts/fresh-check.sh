@@ -46,18 +46,24 @@ mkdir -p "$work"
 work=$(cd "$work" && pwd)
 root=$work/root
 
-# remove_root: deletes the root, unless something is still mounted in it
-# (then it says so and keeps it: rm -r must never reach a bound directory).
+# remove_root: deletes the root, but only one that this script made
+# (WORKDIR/made-root says so: WORKDIR may be anything) and only when
+# nothing is mounted in it (rm -r must never reach a bound directory).
 remove_root() {
   [ -e "$root" ] || return 0
+  if [ ! -f "$work/made-root" ]; then
+    echo "fresh-check.sh: $root was not made by fresh-check.sh; not removed" >&2
+    return 1
+  fi
   if awk -v r="$root" '$2 == r || index($2, r "/") == 1 { found = 1 }
       END { exit !found }' /proc/self/mounts; then
     echo "fresh-check.sh: $root still has mounts; not removed" >&2
     return 1
   fi
   rm -rf --one-file-system "$root"
+  rm -f "$work/made-root"
 }
-remove_root
+remove_root || exit 1
 
 if ! git -C "$top" diff --quiet HEAD 2>/dev/null; then
   echo "fresh-check.sh: note: uncommitted changes are not checked (HEAD is)"
@@ -65,6 +71,7 @@ fi
 
 start=$(date +%s)
 echo "== a minimal Debian 12 root (mmdebstrap --variant=minbase $suite)"
+: >"$work/made-root"
 # shellcheck disable=SC2086
 if ! mmdebstrap --variant=minbase --mode=root "$suite" "$root" $sources \
   >"$work/mmdebstrap.log" 2>&1; then
