@@ -2,8 +2,8 @@
 # The install lists, against a system on which nothing is installed: each
 # group of scripts/deps.sh (through which scripts/main.sh, scripts/test.sh,
 # .ci/cross-aarch64, .ci/fuzz and bench/run install) goes through
-# `apt-get install --simulate --no-install-recommends`, as deps.sh installs
-# it, with an empty dpkg status and package lists of its own (fetched from
+# `apt-get install --print-uris --no-install-recommends` (what it would
+# fetch), as deps.sh installs it, with an empty dpkg status and package lists of its own (fetched from
 # this machine's apt sources, for its architecture and arm64).  Fails when
 #   - a package is not found or cannot be installed (a wrong name, a
 #     conflict, a multiarch package of an architecture not there);
@@ -72,14 +72,26 @@ for group in $("$deps" --groups); do
   # shellcheck disable=SC2046
   set -- $("$deps" --list "$group")
   [ $# -gt 0 ] || fail "deps.sh --list $group lists nothing"
-  sim=$dir/$group.sim
-  if ! apt_ apt-get install --simulate --no-install-recommends "$@" >"$sim" 2>&1; then
+  # --print-uris: what apt-get would fetch, the resolver's answer without
+  # --simulate's ordering of the unpacking (four times the work).  Every
+  # package is fetched, nothing being installed: "'URI' NAME_VERSION_ARCH.deb
+  # SIZE HASH" for each, NAME:ARCH for another architecture's.
+  sim=$dir/$group.uris
+  if ! apt_ apt-get install -qq --print-uris --no-install-recommends "$@" \
+      >"$sim" 2>&1; then
     cat "$sim"
     echo "FAIL: $group: apt-get cannot install $* on an empty system"
     failed=1
     continue
   fi
-  inst=$(awk '$1 == "Inst" { print $2 }' "$sim")
+  inst=$(awk -v native="$native" '
+    $2 ~ /[.]deb$/ {
+      n = split($2, f, "_")
+      a = f[n]
+      sub(/[.]deb$/, "", a)
+      print f[1] (a == native || a == "all" ? "" : ":" a)
+    }' "$sim")
+  [ -n "$inst" ] || { cat "$sim"; fail "$group: apt-get would fetch nothing"; }
   # Each package's recommends, one group of alternatives a line.
   # shellcheck disable=SC2086
   missing=$(apt_ apt-cache depends --no-depends --no-pre-depends --no-suggests \
