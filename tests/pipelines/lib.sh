@@ -15,14 +15,17 @@ top_dir=$(cd "$tests_dir/../.." && pwd)
 pipelines_dir=$top_dir/pipelines
 
 # Under -Db_sanitize=address (LT_TEST_PRELOAD names ASan's runtime): the
-# programs that load the plugin, gst-launch-1.0, gst-inspect-1.0 and
-# python3, get the runtime first through wrappers put first in PATH; the
+# programs that load the plugin, gst-launch-1.0, gst-inspect-1.0,
+# gst-discoverer-1.0 (pipelines/file-track.sh) and python3, get the runtime
+# first through wrappers put first in PATH; the
 # other programs (sh, awk, Xvfb ...) run as they are.
 PYTHON=/usr/bin/python3
 if [ -n "${LT_TEST_PRELOAD:-}" ]; then
   wrap_dir=${LT_PIPELINE_TEST_DIR:-${TMPDIR:-/tmp}}/preload-bin
   mkdir -p "$wrap_dir"
-  for prog in /usr/bin/gst-launch-1.0 /usr/bin/gst-inspect-1.0 /usr/bin/python3; do
+  for prog in /usr/bin/gst-launch-1.0 /usr/bin/gst-inspect-1.0 \
+    /usr/bin/gst-discoverer-1.0 /usr/bin/python3; do
+    [ -x "$prog" ] || continue
     # Tests run at once write the same wrappers: each appears whole.
     w=$wrap_dir/$(basename "$prog")
     printf '#!/bin/sh\nLD_PRELOAD=%s exec %s "$@"\n' "$LT_TEST_PRELOAD" \
