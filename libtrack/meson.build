@@ -56,6 +56,7 @@ subdir('sad')
 subdir('extract')
 subdir('luma')
 subdir('servo')
+subdir('detect')
 
 lt_public_headers = files(
   'include/libtrack/libtrack.h',
@@ -67,6 +68,8 @@ lt_public_headers = files(
   'include/libtrack/lt-traffic.h',
   'include/libtrack/lt-servo.h',
   'include/libtrack/lt-targets.h',
+  'include/libtrack/lt-detect.h',
+  'include/libtrack/lt-roi.h',
 )
 install_headers(lt_public_headers, subdir : 'libtrack')
 

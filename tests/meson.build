@@ -26,6 +26,8 @@ c_tests = {
   'traffic' : [files('test-traffic.c'), 'unit'],
   # the targets list and the rule that makes vehicles new targets
   'targets' : [files('test-targets.c'), 'unit'],
+  # the detector's plain-C half: decoding, NMS, letterbox, tiles
+  'detect' : [files('test-detect.c'), 'unit'],
   # servo protocols: encoders, device strings, serial backends through a
   # pty byte for byte, reconnection, dry run and log
   'servo' : [files('test-servo.c'), 'unit'],

@@ -24,6 +24,15 @@ test_cpp(void **)
     assert_int_equal(lt_targets_check_vehicle(tr, &v, &x, &y), LT_VEHICLE_NEW);
     assert_int_equal(x, 110);
     lt_tracker_free(tr);
+    lt_roi *roi = nullptr;
+    assert_int_equal(lt_roi_new(&roi), LT_OK);
+    assert_int_equal(lt_roi_parse(roi, "0,0 4,0 0,4", nullptr, nullptr), 1);
+    assert_int_equal(lt_roi_contains(roi, 5, 5), 0);
+    lt_roi_free(roi);
+    lt_rect tile = { 0, 0, 1920, 1080 };
+    lt_letterbox lb;
+    assert_int_equal(lt_letterbox_fit(&tile, 640, 640, 0, &lb), LT_OK);
+    assert_int_equal(lb.scaled_height, 360);
     assert_string_equal(lt_strerror(LT_ERROR_NULL),
                         "A required pointer is NULL");
 }

@@ -30,6 +30,17 @@ test_c99(void **state)
         assert_int_equal(item.x, 3);
         assert_int_equal(item.y, 4);
     }
+    {
+        lt_decode_config cfg;
+        lt_roi *roi = NULL;
+
+        lt_decode_config_init(&cfg);
+        assert_int_equal(cfg.layout, LT_LAYOUT_AUTO);
+        assert_int_equal(lt_roi_new(&roi), LT_OK);
+        assert_int_equal(lt_roi_parse(roi, "0,0 4,0 0,4", NULL, NULL), 1);
+        assert_int_equal(lt_roi_contains(roi, 1, 1), 1);
+        lt_roi_free(roi);
+    }
 }
 
 int

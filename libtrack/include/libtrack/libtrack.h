@@ -11,6 +11,8 @@
 #include <libtrack/lt-traffic.h>
 #include <libtrack/lt-servo.h>
 #include <libtrack/lt-targets.h>
+#include <libtrack/lt-detect.h>
+#include <libtrack/lt-roi.h>
 
 #ifdef __cplusplus
 extern "C" {

@@ -1,8 +1,10 @@
 /* libtrack: regions of interest, as polygons in image coordinates.
  *
  * Written as "x,y x,y x,y;x,y x,y x,y x,y": polygons separated by ';',
- * vertices by blanks, the two coordinates of a vertex by a comma (numbers
- * as strtod reads them, finite).  A point is inside the region when it is
+ * vertices by blanks, the two coordinates of a vertex by a comma with no
+ * blank inside the vertex (decimal numbers as strtod reads them in the C
+ * locale, whatever the process's locale: sign, digits, a '.', an
+ * exponent; no hex, inf or nan; at most 1e9 in size).  A point is inside the region when it is
  * inside any of its polygons (even-odd rule; a point exactly on an edge
  * counts as inside).  An empty region (no polygon) contains every point:
  * it is the "no restriction" of an element whose roi property is empty.
@@ -23,7 +25,9 @@ typedef struct lt_roi lt_roi;
 
 /* Called by lt_roi_parse() once for each malformed polygon that it skips
  * (fewer than 3 vertices, more than LT_ROI_MAX_VERTICES, a vertex that is
- * not "x,y", a non-finite number, a polygon beyond LT_ROI_MAX_POLYGONS):
+ * not "x,y", a number that is not finite or beyond 1e9 in size, a polygon
+ * beyond LT_ROI_MAX_POLYGONS); blank entries (";;", a trailing ';') are
+ * no polygon and are skipped silently:
  * entry is that polygon's text (not NUL-terminated: entry_len bytes), why
  * a short reason. */
 typedef void (*lt_roi_warn_fn)(const char *entry, size_t entry_len,
@@ -35,7 +39,7 @@ LT_API void lt_roi_free(lt_roi *roi);
 
 /* Replaces roi's polygons with those of text (NULL or "" = none), skipping
  * malformed ones (each reported through warn, which may be NULL).  Returns
- * how many polygons were kept. */
+ * how many polygons were kept, or LT_ERROR_NULL for a NULL roi. */
 LT_API int lt_roi_parse(lt_roi *roi, const char *text, lt_roi_warn_fn warn,
                         void *user);
 
@@ -47,8 +51,10 @@ LT_API int lt_roi_count(const lt_roi *roi);
 LT_API int lt_roi_contains(const lt_roi *roi, double x, double y);
 
 /* Writes the region back as text in the form above into buf (always
- * NUL-terminated when size > 0); returns the length it needs, without the
- * NUL. */
+ * NUL-terminated when size > 0; buf may be NULL when size is 0), each
+ * number in the fewest digits that read back as the same double, so that
+ * lt_roi_parse() of the text gives the same region; returns the length it
+ * needs, without the NUL. */
 LT_API int lt_roi_format(const lt_roi *roi, char *buf, size_t size);
 
 #ifdef __cplusplus
