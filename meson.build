@@ -38,6 +38,16 @@ host_cpu = host_machine.cpu_family()
 
 subdir('libtrack')
 
+# OpenCV is an independent oracle in tests and a peer in benchmarks, never
+# a dependency of libtrack; its dnn module runs vehicledetect's net in a
+# library of its own (dnn/: libtrack-dnn), which the plugin links.
+if have_cpp
+  opencv_dep = dependency('opencv4', required : get_option('opencv'))
+else
+  opencv_dep = dependency('', required : false)
+endif
+subdir('dnn')
+
 # The GStreamer plugin (gst-plugin/), optional: -Dgst=enabled|disabled|auto.
 gst_opt = get_option('gst')
 gst_dep = dependency('gstreamer-1.0', version : '>= 1.22', required : gst_opt)
@@ -54,13 +64,6 @@ if gst_found
   subdir('gst-plugin')
 endif
 
-# OpenCV is an independent oracle in tests and a peer in benchmarks, never
-# a dependency of libtrack.
-if have_cpp
-  opencv_dep = dependency('opencv4', required : get_option('opencv'))
-else
-  opencv_dep = dependency('', required : false)
-endif
 cmocka_dep = dependency('cmocka', required : get_option('tests'))
 
 subdir('bench')
@@ -75,6 +78,7 @@ endif
 summary({
   'SIMD kernels' : simd_summary,
   'OpenCV oracle / peer' : opencv_dep.found(),
+  'OpenCV DNN (vehicledetect)' : lt_dnn_dep.found(),
   'tests' : cmocka_dep.found(),
   'GStreamer plugin' : gst_found,
 }, section : 'libtrack')

@@ -34,19 +34,31 @@ gst_lt_image_from_frame (lt_image * img, const GstVideoFrame * frame,
 }
 
 GstVideoRegionOfInterestMeta *
-gst_lt_add_vehicle_meta (GstBuffer * buffer, const lt_blob * blob, gint index)
+gst_lt_add_vehicle_meta_full (GstBuffer * buffer, gint x, gint y, gint w,
+    gint h, gdouble cx, gdouble cy, gint area, gint index,
+    gdouble confidence)
 {
   GstVideoRegionOfInterestMeta *meta;
+  GstStructure *s;
 
   meta = gst_buffer_add_video_region_of_interest_meta (buffer,
-      GST_LT_ROI_VEHICLE, blob->x, blob->y, blob->width, blob->height);
+      GST_LT_ROI_VEHICLE, x, y, w, h);
   meta->id = index;
   meta->parent_id = -1;
-  gst_video_region_of_interest_meta_add_param (meta,
-      gst_structure_new (GST_LT_VEHICLE_PARAMS,
-          "cx", G_TYPE_DOUBLE, blob->cx, "cy", G_TYPE_DOUBLE, blob->cy,
-          "area", G_TYPE_INT, blob->area, NULL));
+  s = gst_structure_new (GST_LT_VEHICLE_PARAMS,
+      "cx", G_TYPE_DOUBLE, cx, "cy", G_TYPE_DOUBLE, cy,
+      "area", G_TYPE_INT, area, NULL);
+  if (confidence >= 0.0)
+    gst_structure_set (s, "confidence", G_TYPE_DOUBLE, confidence, NULL);
+  gst_video_region_of_interest_meta_add_param (meta, s);
   return meta;
+}
+
+GstVideoRegionOfInterestMeta *
+gst_lt_add_vehicle_meta (GstBuffer * buffer, const lt_blob * blob, gint index)
+{
+  return gst_lt_add_vehicle_meta_full (buffer, blob->x, blob->y, blob->width,
+      blob->height, blob->cx, blob->cy, blob->area, index, -1.0);
 }
 
 GstVideoRegionOfInterestMeta *

@@ -6,7 +6,8 @@
  *   - roi_type "vehicle" (vehicleextract): the bounding box of a detection,
  *     meta->id its index in the frame, one parameter structure
  *     "libtrack/vehicle" with cx, cy (G_TYPE_DOUBLE, centre of gravity in
- *     frame pixels) and area (G_TYPE_INT, pixels);
+ *     frame pixels) and area (G_TYPE_INT, pixels), plus confidence
+ *     (G_TYPE_DOUBLE, 0..1) from vehicledetect;
  *   - roi_type "track" (templatetrack): the template's box centred on the
  *     tracked position, meta->id the track id, one parameter structure
  *     "libtrack/track" with id (G_TYPE_INT), x, y (G_TYPE_INT, the tracked
@@ -43,6 +44,11 @@ void gst_lt_image_from_frame (lt_image * img, const GstVideoFrame * frame,
 
 GstVideoRegionOfInterestMeta *gst_lt_add_vehicle_meta (GstBuffer * buffer,
     const lt_blob * blob, gint index);
+/* The same from its parts; confidence >= 0 (vehicledetect's) is added to
+ * the parameters as "confidence" (G_TYPE_DOUBLE), < 0 leaves it out. */
+GstVideoRegionOfInterestMeta *gst_lt_add_vehicle_meta_full (GstBuffer *
+    buffer, gint x, gint y, gint w, gint h, gdouble cx, gdouble cy,
+    gint area, gint index, gdouble confidence);
 
 /* The box is the size x size template centred on (x, y) as libtrack places
  * it: its top-left pixel at (x - size / 2, y - size / 2). */

@@ -6,11 +6,33 @@ gst_plugin_sources = files(
   'plugin.c',
   'gstltmeta.c',
   'gstltdraw.c',
+  'gstltroi.c',
   'gstvehicleextract.c',
   'gsttemplatetrack.c',
   'gstpantiltsink.c',
 )
 gst_plugin_deps = [libtrack_dep, gst_dep, gstbase_dep, gstvideo_dep, m_dep]
+gst_plugin_c_args = []
+
+# vehicledetect needs libtrack-dnn (OpenCV's dnn module): without it the
+# plugin is built without that element.  The project's model is installed
+# into DATADIR/libtrack and, in the build tree, copied beside the built
+# plugin, where the element looks first.
+fs = import('fs')
+lt_model_dir = get_option('prefix') / get_option('datadir') / 'libtrack'
+if lt_dnn_dep.found()
+  gst_plugin_sources += files('gstvehicledetect.c')
+  gst_plugin_deps += lt_dnn_dep
+  gst_plugin_c_args += ['-DLT_HAVE_DNN=1',
+    '-DLT_MODEL_DIR="@0@"'.format(lt_model_dir)]
+  foreach f : ['vehicles.onnx', 'vehicles.json']
+    model_file = meson.project_source_root() / 'models' / f
+    if fs.is_file(model_file)
+      configure_file(input : model_file, output : f, copy : true)
+      install_data(model_file, install_dir : lt_model_dir)
+    endif
+  endforeach
+endif
 
 gst_plugin_dir = get_option('libdir') / 'gstreamer-1.0'
 gst_plugin = shared_module('gstlibtrack', gst_plugin_sources,
@@ -19,7 +41,7 @@ gst_plugin = shared_module('gstlibtrack', gst_plugin_sources,
     '-DPACKAGE="libtrack"',
     '-DPACKAGE_NAME="libtrack"',
     '-DPACKAGE_ORIGIN="Unknown package origin"',
-  ],
+  ] + gst_plugin_c_args,
   dependencies : gst_plugin_deps,
   gnu_symbol_visibility : 'hidden',
   install : true,

@@ -6,7 +6,15 @@
 #define LIBTRACK_ELEMENTS(E) \
   E (vehicleextract) \
   E (templatetrack) \
-  E (pantiltsink)
+  E (pantiltsink) \
+  LIBTRACK_DNN_ELEMENTS (E)
+
+/* vehicledetect only where libtrack-dnn (OpenCV's dnn module) is built. */
+#ifdef LT_HAVE_DNN
+#define LIBTRACK_DNN_ELEMENTS(E) E (vehicledetect)
+#else
+#define LIBTRACK_DNN_ELEMENTS(E)
+#endif
 
 #define DECLARE_ELEMENT(name) GST_ELEMENT_REGISTER_DECLARE (name);
 #define REGISTER_ELEMENT(name) ret |= GST_ELEMENT_REGISTER (name, plugin);

@@ -14,7 +14,25 @@ if usb_dep.found() and umockdev_dep.found() and umockdev_wrapper.found()
   gst_test_usb = { 'pantiltsink' : files('../maestro-emu.c') }
 endif
 
-foreach name : ['vehicleextract', 'templatetrack', 'pantiltsink', 'badinput']
+# vehicledetect's test, where libtrack-dnn is built: it runs libtrack-dnn
+# directly too, and makes its ONNX nets with Debian's python3-onnx (the
+# system Python: /usr/bin/python3).
+gst_test_names = ['vehicleextract', 'templatetrack', 'pantiltsink', 'badinput']
+gst_test_extra_deps = {}
+gst_test_extra_args = {}
+if lt_dnn_dep.found()
+  gst_test_names += 'vehicledetect'
+  gst_test_extra_deps += { 'vehicledetect' : [lt_dnn_dep] }
+  system_python = find_program('/usr/bin/python3', 'python3', required : false)
+  gst_test_extra_args += { 'vehicledetect' : [
+    '-DLT_PYTHON="@0@"'.format(system_python.found() ?
+      system_python.full_path() : 'python3'),
+    '-DLT_MAKE_MODELS="@0@"'.format(meson.current_source_dir() / 'make-models.py'),
+    '-DLT_SOURCE_DIR="@0@"'.format(meson.project_source_root()),
+  ] }
+endif
+
+foreach name : gst_test_names
   usb = name in gst_test_usb
   env = environment()
   env.set('GST_PLUGIN_PATH', gst_plugin_build_dir)
@@ -35,8 +53,10 @@ foreach name : ['vehicleextract', 'templatetrack', 'pantiltsink', 'badinput']
   exe = executable('test-' + name, 'test-' + name + '.c',
     gst_test_usb.get(name, []),
     link_with : gst_test_lib,
-    c_args : usb ? ['-DLT_TEST_UMOCKDEV=1'] : [],
-    dependencies : gst_test_deps + (usb ? [usb_dep, umockdev_dep] : []))
+    c_args : (usb ? ['-DLT_TEST_UMOCKDEV=1'] : []) +
+      gst_test_extra_args.get(name, []),
+    dependencies : gst_test_deps + (usb ? [usb_dep, umockdev_dep] : []) +
+      gst_test_extra_deps.get(name, []))
   test(name, exe, suite : 'gst', env : env, depends : gst_plugin,
     timeout : 300)
   if usb

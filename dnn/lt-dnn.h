@@ -1,0 +1,70 @@
+/* libtrack-dnn: a convolutional detector's forward pass through OpenCV's
+ * DNN module, behind a C API.
+ *
+ * This is the one part of the detector that needs C++ and OpenCV; it is a
+ * library of its own (libtrack-dnn), built only where OpenCV's dnn module is
+ * found, so that libtrack itself keeps needing only a C compiler.  The rest
+ * of the chain, the letterbox geometry, the decoding of the output tensor,
+ * the tiling and the non-maximum suppression, is plain C in libtrack
+ * (lt-detect.h).
+ *
+ * A model is an ONNX file whose first graph input is a float tensor
+ * 1 x 3 x H x W, RGB in [0, 1] (the convention of the common YOLO exports).
+ * lt_dnn_run() scales a tile of the frame into that input as an
+ * lt_letterbox says (bilinear), pads the rest with grey 114/255, runs the
+ * net and hands back its first output.
+ *
+ * Errors are negative lt_error codes; lt_dnn_last_error() gives the message
+ * of the calling thread's last failure (it names the file and what was
+ * wrong with it).  A handle is used by one thread at a time.
+ */
+#ifndef LIBTRACK_LT_DNN_H
+#define LIBTRACK_LT_DNN_H
+
+#include <libtrack/lt-common.h>
+#include <libtrack/lt-detect.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct lt_dnn lt_dnn;
+
+/* Reads and loads the ONNX model at path.  LT_ERROR_IO when the file is
+ * missing or unreadable, LT_ERROR_FORMAT when it is not an ONNX model (not
+ * a protocol buffer with a graph, truncated) or OpenCV cannot import it;
+ * lt_dnn_last_error() then names the file and the reason. */
+int lt_dnn_new(const char *path, lt_dnn **out);
+void lt_dnn_free(lt_dnn *dnn);
+
+/* The net's input size, as the model's first graph input declares it
+ * (0 for a dimension that is not fixed), or as lt_dnn_set_input_size()
+ * set it. */
+int lt_dnn_input_size(const lt_dnn *dnn, int *width, int *height);
+
+/* Feeds the net width x height inputs from now on (both >= 1): for models
+ * whose input size is not fixed, or to run a fixed one at another size
+ * (which OpenCV may refuse at the next run). */
+int lt_dnn_set_input_size(lt_dnn *dnn, int width, int height);
+
+/* Runs the net on lb->tile of frame (an RGB-family or GRAY8 view), scaled
+ * to lb->scaled_width x lb->scaled_height at (lb->pad_x, lb->pad_y) of a
+ * lb->net_width x lb->net_height input, which must be the net's input size.
+ * frame NULL runs it on padding alone (to learn the output's shape).  On
+ * success *data, *dims and *ndims describe the first output (row-major
+ * float32), owned by dnn and valid until its next run or its free. */
+int lt_dnn_run(lt_dnn *dnn, const lt_image *frame, const lt_letterbox *lb,
+               const float **data, const int **dims, int *ndims);
+
+/* OpenCV's worker threads for every net of the process (cv::setNumThreads:
+ * 0 runs on the calling thread only, < 0 OpenCV's default). */
+void lt_dnn_set_threads(int n);
+
+/* The calling thread's last error message, "" if none. */
+const char *lt_dnn_last_error(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

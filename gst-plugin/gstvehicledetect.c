@@ -1,0 +1,890 @@
+/* libtrack plugin: the vehicledetect element (GObject glue around
+ * libtrack-dnn's forward pass and libtrack's lt-detect decoding, tiling and
+ * suppression, and lt-roi's regions). */
+
+/**
+ * SECTION:element-vehicledetect
+ * @title: vehicledetect
+ *
+ * Finds vehicles of any colour in packed RGB video with a convolutional
+ * detector, run on the CPU through OpenCV's DNN module.  The default model
+ * is the project's own (vehicles.onnx, trained from scratch on real aerial
+ * images; see models/ in the source tree), installed with the plugin and
+ * found without configuration; #GstVehicleDetect:model takes any ONNX
+ * export in the YOLOv8 layout ([1, 4 + C, N]: cx, cy, w, h in input
+ * pixels, then C class scores) or the YOLOv5 layout ([1, N, 5 + C]: the
+ * same with an objectness before the class scores), told apart by the
+ * output's shape.  Its input is a 1 x 3 x H x W float tensor, RGB in
+ * [0, 1]; #GstVehicleDetect:classes says which class ids are vehicles.
+ *
+ * The picture passes unchanged (in place, any size, any stride).  A frame
+ * larger than the net's input at #GstVehicleDetect:scale is cut into
+ * overlapping tiles (#GstVehicleDetect:tile, #GstVehicleDetect:tile-overlap)
+ * so that vehicles of 10-20 pixels are seen near their own scale; each tile
+ * (or the whole frame) is scaled into the input keeping its aspect ratio
+ * and padded with grey, so a frame smaller than the input is padded, never
+ * refused.  The boxes of all tiles, mapped back to the frame, go through
+ * one greedy non-maximum suppression (#GstVehicleDetect:nms-iou; across
+ * tiles a box lying for more than 80% inside a more confident one is
+ * dropped too), then through #GstVehicleDetect:roi on their centres.
+ *
+ * Each detection is attached to the buffer as a
+ * #GstVideoRegionOfInterestMeta of type "vehicle", as vehicleextract does,
+ * so that `vehicledetect ! templatetrack` works as `vehicleextract !
+ * templatetrack`: the box rounded to whole pixels, the index in the frame
+ * (most confident first) as id, and a "libtrack/vehicle" parameter
+ * structure with the box's centre (cx, cy: doubles, frame pixels, a pixel's
+ * centre at its integer coordinates), its area (int, pixels) and the
+ * detector's confidence (double, 0..1).
+ *
+ * #GstVehicleDetect:interval runs the net on one frame in interval + 1 (the
+ * first, then every interval + 1); the frames in between pass with no
+ * "vehicle" metas and a templatetrack downstream carries the tracks over
+ * them (keep interval below templatetrack's expiry, or tracks taken from
+ * vehicles end between two detections).
+ *
+ * With #GstVehicleDetect:post-messages, an element message named
+ * "vehicledetect" is posted for every frame the net ran on, with:
+ *
+ * * `frame` (guint64): the frame's number, counted from 1 since start;
+ * * `pts`, `running-time` (guint64, nanoseconds, GST_CLOCK_TIME_NONE if
+ *   unknown);
+ * * `tiles` (gint): how many times the net ran on the frame;
+ * * `vehicles` (GstValueArray of GstStructure "vehicle"), most confident
+ *   first: x, y, width, height, area (gint) and cx, cy, confidence
+ *   (gdouble); the names and types of vehicleextract's messages.
+ *
+ * A model file that is missing, unreadable or not ONNX, and a model whose
+ * output is in neither layout, are errors when the element starts, naming
+ * the file and what was wrong.
+ *
+ * ## Example launch line
+ * |[
+ * gst-launch-1.0 -m videotestsrc pattern=ball num-buffers=100 ! video/x-raw,format=RGB,width=960,height=540 ! vehicledetect interval=4 post-messages=true ! templatetrack draw=true ! videoconvert ! autovideosink
+ * ]|
+ */
+
+#include <math.h>
+#include <string.h>
+
+#include <lt-dnn.h>
+
+#include "gstltmeta.h"
+#include "gstltroi.h"
+#include "gstvehicledetect.h"
+
+GST_DEBUG_CATEGORY_STATIC (gst_vehicle_detect_debug);
+#define GST_CAT_DEFAULT gst_vehicle_detect_debug
+
+#define MODEL_FILE "vehicles.onnx"
+
+/* -1: the model's own, from the JSON file beside it, else these. */
+#define DEFAULT_CONFIDENCE -1.0
+#define FALLBACK_CONFIDENCE 0.25
+#define DEFAULT_SCALE 0.0
+#define FALLBACK_SCALE 1.0
+#define DEFAULT_NMS_IOU 0.45
+/* Across tiles: a box mostly inside a more confident one is the same
+ * vehicle cut by a tile's edge. */
+#define TILE_IOS 0.8f
+#define DEFAULT_INTERVAL 0
+#define DEFAULT_INPUT_SIZE 0
+/* For a model whose input size is not fixed, with input-size 0. */
+#define FALLBACK_INPUT_SIZE 640
+#define DEFAULT_TILE GST_VEHICLE_DETECT_TILE_AUTO
+#define DEFAULT_TILE_OVERLAP 48
+#define DEFAULT_MAX_DETECTIONS 256
+#define DEFAULT_THREADS -1
+#define DEFAULT_POST_MESSAGES FALSE
+
+#define MAX_INPUT_SIZE 8192
+#define MAX_DETECTIONS 65536
+#define MAX_TILES 4096
+
+enum
+{
+  PROP_0,
+  PROP_MODEL,
+  PROP_CONFIDENCE,
+  PROP_NMS_IOU,
+  PROP_INTERVAL,
+  PROP_INPUT_SIZE,
+  PROP_TILE,
+  PROP_TILE_OVERLAP,
+  PROP_SCALE,
+  PROP_CLASSES,
+  PROP_ROI,
+  PROP_MAX_DETECTIONS,
+  PROP_THREADS,
+  PROP_POST_MESSAGES
+};
+
+struct _GstVehicleDetect
+{
+  GstVideoFilter parent;
+
+  /* Properties, under the object lock. */
+  gchar *model;
+  gdouble confidence;
+  gdouble nms_iou;
+  guint interval;
+  gint input_size;
+  GstVehicleDetectTile tile;
+  gint tile_overlap;
+  gdouble scale;
+  gchar *classes;
+  gboolean classes_changed;
+  gchar *roi_text;
+  gboolean roi_changed;
+  gint max_detections;
+  gint threads;
+  gboolean post_messages;
+
+  /* Streaming state: the streaming thread, and start / stop / set_info,
+   * which GstBaseTransform serialises with it. */
+  lt_dnn *dnn;
+  gchar *model_path;            /* the file in use */
+  gint net_width, net_height;
+  lt_layout layout;
+  gint n_classes;
+  gdouble model_confidence, model_scale;  /* from the JSON, or fallbacks */
+  lt_decode_config decode;
+  lt_roi *roi;
+  lt_format format;
+  lt_rect *tiles;
+  gint tiles_len;
+  lt_detection *dets;           /* every tile's, then merged */
+  gint dets_len;
+  gpointer vehicles;            /* Vehicle[vehicles_len], the kept ones */
+  gint vehicles_len;
+  guint64 frame_count;
+};
+
+#define VIDEO_CAPS GST_VIDEO_CAPS_MAKE ("{ " GST_LT_RGB_FORMATS " }")
+
+static GstStaticPadTemplate sink_template = GST_STATIC_PAD_TEMPLATE ("sink",
+    GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS (VIDEO_CAPS));
+static GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE ("src",
+    GST_PAD_SRC, GST_PAD_ALWAYS, GST_STATIC_CAPS (VIDEO_CAPS));
+
+#define gst_vehicle_detect_parent_class parent_class
+G_DEFINE_TYPE (GstVehicleDetect, gst_vehicle_detect, GST_TYPE_VIDEO_FILTER);
+GST_ELEMENT_REGISTER_DEFINE_WITH_CODE (vehicledetect, "vehicledetect",
+    GST_RANK_NONE, GST_TYPE_VEHICLE_DETECT,
+    GST_DEBUG_CATEGORY_INIT (gst_vehicle_detect_debug, "vehicledetect", 0,
+        "vehicle detection by a convolutional detector"));
+
+GType
+gst_vehicle_detect_tile_get_type (void)
+{
+  static GType type = 0;
+  static const GEnumValue values[] = {
+    {GST_VEHICLE_DETECT_TILE_AUTO,
+        "Overlapping tiles when the frame exceeds the net's input at scale",
+        "auto"},
+    {GST_VEHICLE_DETECT_TILE_OFF,
+        "The whole frame scaled into one input", "off"},
+    {0, NULL, NULL}
+  };
+
+  if (g_once_init_enter (&type)) {
+    GType t = g_enum_register_static ("GstVehicleDetectTile", values);
+
+    g_once_init_leave (&type, t);
+  }
+  return type;
+}
+
+static void
+gst_vehicle_detect_init (GstVehicleDetect * self)
+{
+  self->model = NULL;
+  self->confidence = DEFAULT_CONFIDENCE;
+  self->nms_iou = DEFAULT_NMS_IOU;
+  self->interval = DEFAULT_INTERVAL;
+  self->input_size = DEFAULT_INPUT_SIZE;
+  self->tile = DEFAULT_TILE;
+  self->tile_overlap = DEFAULT_TILE_OVERLAP;
+  self->scale = DEFAULT_SCALE;
+  self->max_detections = DEFAULT_MAX_DETECTIONS;
+  self->threads = DEFAULT_THREADS;
+  self->post_messages = DEFAULT_POST_MESSAGES;
+  gst_base_transform_set_in_place (GST_BASE_TRANSFORM (self), TRUE);
+  /* A late frame is still measured: a tracker downstream needs them all. */
+  gst_base_transform_set_qos_enabled (GST_BASE_TRANSFORM (self), FALSE);
+}
+
+static void
+gst_vehicle_detect_set_property (GObject * object, guint prop_id,
+    const GValue * value, GParamSpec * pspec)
+{
+  GstVehicleDetect *self = GST_VEHICLE_DETECT (object);
+
+  GST_OBJECT_LOCK (self);
+  switch (prop_id) {
+    case PROP_MODEL:
+      g_free (self->model);
+      self->model = g_value_dup_string (value);
+      break;
+    case PROP_CONFIDENCE:
+      self->confidence = g_value_get_double (value);
+      break;
+    case PROP_NMS_IOU:
+      self->nms_iou = g_value_get_double (value);
+      break;
+    case PROP_INTERVAL:
+      self->interval = g_value_get_uint (value);
+      break;
+    case PROP_INPUT_SIZE:
+      self->input_size = g_value_get_int (value);
+      break;
+    case PROP_TILE:
+      self->tile = g_value_get_enum (value);
+      break;
+    case PROP_TILE_OVERLAP:
+      self->tile_overlap = g_value_get_int (value);
+      break;
+    case PROP_SCALE:
+      self->scale = g_value_get_double (value);
+      break;
+    case PROP_CLASSES:
+      g_free (self->classes);
+      self->classes = g_value_dup_string (value);
+      self->classes_changed = TRUE;
+      break;
+    case PROP_ROI:
+      g_free (self->roi_text);
+      self->roi_text = g_value_dup_string (value);
+      self->roi_changed = TRUE;
+      break;
+    case PROP_MAX_DETECTIONS:
+      self->max_detections = g_value_get_int (value);
+      break;
+    case PROP_THREADS:
+      self->threads = g_value_get_int (value);
+      break;
+    case PROP_POST_MESSAGES:
+      self->post_messages = g_value_get_boolean (value);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      break;
+  }
+  GST_OBJECT_UNLOCK (self);
+}
+
+static void
+gst_vehicle_detect_get_property (GObject * object, guint prop_id,
+    GValue * value, GParamSpec * pspec)
+{
+  GstVehicleDetect *self = GST_VEHICLE_DETECT (object);
+
+  GST_OBJECT_LOCK (self);
+  switch (prop_id) {
+    case PROP_MODEL:
+      g_value_set_string (value, self->model);
+      break;
+    case PROP_CONFIDENCE:
+      g_value_set_double (value, self->confidence);
+      break;
+    case PROP_NMS_IOU:
+      g_value_set_double (value, self->nms_iou);
+      break;
+    case PROP_INTERVAL:
+      g_value_set_uint (value, self->interval);
+      break;
+    case PROP_INPUT_SIZE:
+      g_value_set_int (value, self->input_size);
+      break;
+    case PROP_TILE:
+      g_value_set_enum (value, self->tile);
+      break;
+    case PROP_TILE_OVERLAP:
+      g_value_set_int (value, self->tile_overlap);
+      break;
+    case PROP_SCALE:
+      g_value_set_double (value, self->scale);
+      break;
+    case PROP_CLASSES:
+      g_value_set_string (value, self->classes);
+      break;
+    case PROP_ROI:
+      g_value_set_string (value, self->roi_text);
+      break;
+    case PROP_MAX_DETECTIONS:
+      g_value_set_int (value, self->max_detections);
+      break;
+    case PROP_THREADS:
+      g_value_set_int (value, self->threads);
+      break;
+    case PROP_POST_MESSAGES:
+      g_value_set_boolean (value, self->post_messages);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      break;
+  }
+  GST_OBJECT_UNLOCK (self);
+}
+
+static void
+free_streaming_state (GstVehicleDetect * self)
+{
+  lt_dnn_free (self->dnn);
+  self->dnn = NULL;
+  lt_roi_free (self->roi);
+  self->roi = NULL;
+  g_clear_pointer (&self->model_path, g_free);
+  g_clear_pointer (&self->tiles, g_free);
+  self->tiles_len = 0;
+  g_clear_pointer (&self->dets, g_free);
+  self->dets_len = 0;
+  g_clear_pointer (&self->vehicles, g_free);
+  self->vehicles_len = 0;
+}
+
+static void
+gst_vehicle_detect_finalize (GObject * object)
+{
+  GstVehicleDetect *self = GST_VEHICLE_DETECT (object);
+
+  free_streaming_state (self);
+  g_free (self->model);
+  g_free (self->classes);
+  g_free (self->roi_text);
+  G_OBJECT_CLASS (parent_class)->finalize (object);
+}
+
+/* ---- the model ---- */
+
+/* The project's model when the model property is unset: beside the plugin
+ * (the build tree, where meson copies it next to the built plugin), else
+ * where it is installed. */
+static gchar *
+default_model_path (GstVehicleDetect * self)
+{
+  GstElementFactory *factory = gst_element_get_factory (GST_ELEMENT (self));
+  GstPlugin *plugin = factory ?
+      gst_plugin_feature_get_plugin (GST_PLUGIN_FEATURE (factory)) : NULL;
+  gchar *path = NULL;
+
+  if (plugin) {
+    const gchar *file = gst_plugin_get_filename (plugin);
+
+    if (file) {
+      gchar *dir = g_path_get_dirname (file);
+
+      path = g_build_filename (dir, MODEL_FILE, NULL);
+      g_free (dir);
+      if (!g_file_test (path, G_FILE_TEST_IS_REGULAR))
+        g_clear_pointer (&path, g_free);
+    }
+    gst_object_unref (plugin);
+  }
+  if (!path)
+    path = g_build_filename (LT_MODEL_DIR, MODEL_FILE, NULL);
+  return path;
+}
+
+/* A number named key in the JSON text (the first "key": NUMBER found), or
+ * fallback.  The model's description is a flat file its trainer writes;
+ * a full JSON parser would be a dependency for two numbers. */
+static gdouble
+json_number (const gchar * json, const gchar * key, gdouble fallback)
+{
+  gchar *quoted = g_strdup_printf ("\"%s\"", key);
+  const gchar *p = json ? strstr (json, quoted) : NULL;
+  gdouble v = fallback;
+
+  if (p) {
+    gchar *end;
+
+    p += strlen (quoted);
+    while (g_ascii_isspace (*p))
+      p++;
+    if (*p == ':') {
+      gdouble d = g_ascii_strtod (p + 1, &end);
+
+      if (end != p + 1 && isfinite (d))
+        v = d;
+    }
+  }
+  g_free (quoted);
+  return v;
+}
+
+/* The recommended confidence and scale from MODEL.json (the model's path
+ * with .json for .onnx), when there is one. */
+static void
+read_model_description (GstVehicleDetect * self)
+{
+  gchar *base = g_str_has_suffix (self->model_path, ".onnx") ?
+      g_strndup (self->model_path, strlen (self->model_path) - 5) :
+      g_strdup (self->model_path);
+  gchar *json_path = g_strconcat (base, ".json", NULL);
+  gchar *json = NULL;
+
+  if (g_file_get_contents (json_path, &json, NULL, NULL))
+    GST_INFO_OBJECT (self, "model description %s", json_path);
+  self->model_confidence = CLAMP (json_number (json, "confidence",
+          FALLBACK_CONFIDENCE), 0.0, 1.0);
+  self->model_scale = json_number (json, "scale", FALLBACK_SCALE);
+  if (!(self->model_scale > 0.0 && self->model_scale <= 64.0))
+    self->model_scale = FALLBACK_SCALE;
+  g_free (json);
+  g_free (json_path);
+  g_free (base);
+}
+
+static gboolean
+gst_vehicle_detect_start (GstBaseTransform * trans)
+{
+  GstVehicleDetect *self = GST_VEHICLE_DETECT (trans);
+  lt_letterbox lb;
+  lt_rect whole;
+  const float *data;
+  const int *dims;
+  gint ndims, size, threads, i;
+  gchar *shape;
+
+  GST_OBJECT_LOCK (self);
+  self->model_path = self->model && *self->model ? g_strdup (self->model) :
+      NULL;
+  size = self->input_size;
+  threads = self->threads;
+  self->classes_changed = TRUE;
+  self->roi_changed = TRUE;
+  GST_OBJECT_UNLOCK (self);
+  if (!self->model_path)
+    self->model_path = default_model_path (self);
+
+  if (threads >= 0)
+    lt_dnn_set_threads (threads);
+  if (lt_dnn_new (self->model_path, &self->dnn) < 0) {
+    GST_ELEMENT_ERROR (self, RESOURCE, OPEN_READ,
+        ("Could not load the detector's model: %s.", lt_dnn_last_error ()),
+        ("model \"%s\"", self->model_path));
+    goto fail;
+  }
+  lt_dnn_input_size (self->dnn, &self->net_width, &self->net_height);
+  if (size > 0 || self->net_width < 1 || self->net_height < 1) {
+    if (size <= 0) {
+      size = FALLBACK_INPUT_SIZE;
+      GST_INFO_OBJECT (self, "the model's input size is not fixed: %d",
+          size);
+    }
+    self->net_width = self->net_height = size;
+    lt_dnn_set_input_size (self->dnn, size, size);
+  }
+  read_model_description (self);
+
+  /* One run on padding: the output's shape says its layout. */
+  whole.x = whole.y = 0;
+  whole.width = self->net_width;
+  whole.height = self->net_height;
+  if (lt_letterbox_fit (&whole, self->net_width, self->net_height, 0,
+          &lb) < 0 || lt_dnn_run (self->dnn, NULL, &lb, &data, &dims,
+          &ndims) < 0) {
+    GST_ELEMENT_ERROR (self, LIBRARY, INIT,
+        ("Could not run the detector's model \"%s\": %s.", self->model_path,
+            lt_dnn_last_error ()), (NULL));
+    goto fail;
+  }
+  if (lt_detect_guess_layout (dims, ndims, &self->layout,
+          &self->n_classes) < 0) {
+    GST_ELEMENT_ERROR (self, STREAM, WRONG_TYPE,
+        ("The output of the model \"%s\" is in no layout vehicledetect "
+            "knows: %s. It takes YOLOv8 exports ([1, 4 + classes, boxes]) "
+            "and YOLOv5 exports ([1, boxes, 5 + classes]).",
+            self->model_path, lt_last_error ()), (NULL));
+    goto fail;
+  }
+  shape = g_strdup ("");
+  for (i = 0; i < ndims; i++) {
+    gchar *s = g_strdup_printf ("%s%s%d", shape, i ? ", " : "", dims[i]);
+
+    g_free (shape);
+    shape = s;
+  }
+  GST_INFO_OBJECT (self, "model %s: input %dx%d, output [%s], %s layout, "
+      "%d classes", self->model_path, self->net_width, self->net_height,
+      shape, lt_layout_name (self->layout), self->n_classes);
+  g_free (shape);
+
+  if (lt_roi_new (&self->roi) < 0) {
+    GST_ELEMENT_ERROR (self, RESOURCE, NO_SPACE_LEFT, (NULL),
+        ("lt_roi_new: %s", lt_last_error ()));
+    goto fail;
+  }
+  lt_decode_config_init (&self->decode);
+  self->decode.layout = self->layout;
+  self->frame_count = 0;
+  return TRUE;
+
+fail:
+  free_streaming_state (self);
+  return FALSE;
+}
+
+static gboolean
+gst_vehicle_detect_stop (GstBaseTransform * trans)
+{
+  free_streaming_state (GST_VEHICLE_DETECT (trans));
+  return TRUE;
+}
+
+static gboolean
+gst_vehicle_detect_set_info (GstVideoFilter * filter, GstCaps * incaps,
+    GstVideoInfo * in_info, GstCaps * outcaps, GstVideoInfo * out_info)
+{
+  GstVehicleDetect *self = GST_VEHICLE_DETECT (filter);
+
+  (void) incaps;
+  (void) outcaps;
+  (void) out_info;
+
+  if (!gst_lt_format_from_video (GST_VIDEO_INFO_FORMAT (in_info),
+          &self->format) || self->format == LT_FORMAT_GRAY8) {
+    GST_ELEMENT_ERROR (self, CORE, NEGOTIATION, (NULL),
+        ("unsupported format %s", gst_video_format_to_string
+            (GST_VIDEO_INFO_FORMAT (in_info))));
+    return FALSE;
+  }
+  return TRUE;
+}
+
+/* ---- one frame ---- */
+
+/* The tiles of a width x height frame, in self->tiles; how many. */
+static gint
+make_tiles (GstVehicleDetect * self, gint width, gint height,
+    GstVehicleDetectTile tile, gdouble scale, gint overlap)
+{
+  gint tw, th, n;
+
+  if (tile == GST_VEHICLE_DETECT_TILE_OFF) {
+    tw = width;
+    th = height;
+  } else {
+    tw = (gint) ceil (self->net_width / scale);
+    th = (gint) ceil (self->net_height / scale);
+    tw = CLAMP (tw, 1, width);
+    th = CLAMP (th, 1, height);
+  }
+  /* The overlap must leave the tiles room to advance. */
+  overlap = MIN (overlap, MIN (tw, th) - 1);
+  overlap = MAX (overlap, 0);
+  n = lt_detect_tiles (width, height, tw, th, overlap, self->tiles,
+      self->tiles_len);
+  if (n > self->tiles_len) {
+    if (n > MAX_TILES) {
+      GST_WARNING_OBJECT (self, "%dx%d frame: %d tiles of %dx%d, only the "
+          "first %d used", width, height, n, tw, th, MAX_TILES);
+      n = MAX_TILES;
+    }
+    self->tiles = g_renew (lt_rect, self->tiles, n);
+    self->tiles_len = n;
+    lt_detect_tiles (width, height, tw, th, overlap, self->tiles, n);
+  }
+  return n;
+}
+
+/* A detection as the metas and messages carry it: the box rounded to
+ * whole pixels, its centre with a pixel's centre at its integer
+ * coordinates (as vehicleextract's centroids), and its area. */
+typedef struct
+{
+  gint x, y, width, height, area;
+  gdouble cx, cy, confidence;
+} Vehicle;
+
+static void
+to_vehicle (const lt_detection * d, Vehicle * v)
+{
+  gdouble x = d->x, y = d->y, w = d->width, h = d->height;
+  gint x1 = (gint) lround (x + w), y1 = (gint) lround (y + h);
+
+  v->x = (gint) lround (x);
+  v->y = (gint) lround (y);
+  v->width = MAX (x1 - v->x, 1);
+  v->height = MAX (y1 - v->y, 1);
+  v->area = v->width * v->height;
+  v->cx = x + w / 2.0 - 0.5;
+  v->cy = y + h / 2.0 - 0.5;
+  v->confidence = d->confidence;
+}
+
+static void
+post_detections (GstVehicleDetect * self, GstBuffer * buffer,
+    const Vehicle * vehicles, gint n, gint tiles)
+{
+  GstBaseTransform *trans = GST_BASE_TRANSFORM (self);
+  GstClockTime pts = GST_BUFFER_PTS (buffer);
+  GValue list = G_VALUE_INIT;
+  GstStructure *s;
+  gint i;
+
+  g_value_init (&list, GST_TYPE_ARRAY);
+  for (i = 0; i < n; i++) {
+    const Vehicle *v = &vehicles[i];
+    GValue e = G_VALUE_INIT;
+
+    g_value_init (&e, GST_TYPE_STRUCTURE);
+    g_value_take_boxed (&e, gst_structure_new ("vehicle",
+            "x", G_TYPE_INT, v->x, "y", G_TYPE_INT, v->y,
+            "width", G_TYPE_INT, v->width, "height", G_TYPE_INT, v->height,
+            "cx", G_TYPE_DOUBLE, v->cx, "cy", G_TYPE_DOUBLE, v->cy,
+            "area", G_TYPE_INT, v->area,
+            "confidence", G_TYPE_DOUBLE, v->confidence, NULL));
+    gst_value_array_append_and_take_value (&list, &e);
+  }
+  s = gst_structure_new ("vehicledetect",
+      "frame", G_TYPE_UINT64, self->frame_count,
+      "pts", G_TYPE_UINT64, pts,
+      "running-time", G_TYPE_UINT64,
+      gst_segment_to_running_time (&trans->segment, GST_FORMAT_TIME, pts),
+      "tiles", G_TYPE_INT, tiles, NULL);
+  gst_structure_take_value (s, "vehicles", &list);
+  gst_element_post_message (GST_ELEMENT (self),
+      gst_message_new_element (GST_OBJECT (self), s));
+}
+
+/* The classes and roi properties, when they changed: parsed here, on the
+ * streaming thread (or at the first frame), so that their warnings reach
+ * the bus. */
+static void
+update_filters (GstVehicleDetect * self)
+{
+  gchar *classes = NULL, *roi = NULL;
+  gboolean classes_changed, roi_changed;
+
+  GST_OBJECT_LOCK (self);
+  classes_changed = self->classes_changed;
+  roi_changed = self->roi_changed;
+  if (classes_changed)
+    classes = g_strdup (self->classes);
+  if (roi_changed)
+    roi = g_strdup (self->roi_text);
+  self->classes_changed = self->roi_changed = FALSE;
+  GST_OBJECT_UNLOCK (self);
+
+  if (classes_changed) {
+    lt_decode_config cfg = self->decode;
+
+    gint ret = lt_decode_parse_classes (&cfg, classes ? classes : ""), i;
+
+    for (i = 0; ret >= 0 && i < cfg.n_classes; i++)
+      if (cfg.classes[i] >= self->n_classes) {
+        GST_ELEMENT_WARNING (self, LIBRARY, SETTINGS,
+            ("Ignoring classes=\"%s\": the model has no class %d (its "
+                "classes are 0 to %d). The previous classes stay in force.",
+                classes, cfg.classes[i], self->n_classes - 1), (NULL));
+        ret = LT_ERROR_RANGE;
+      }
+    if (ret == LT_ERROR_PARSE || ret == LT_ERROR_NULL)
+      GST_ELEMENT_WARNING (self, LIBRARY, SETTINGS,
+          ("Ignoring classes=\"%s\": %s. The previous classes stay in force.",
+              classes, lt_last_error ()), (NULL));
+    else if (ret >= 0)
+      self->decode = cfg;
+  }
+  if (roi_changed)
+    gst_lt_roi_parse (GST_ELEMENT (self), self->roi, roi);
+  g_free (classes);
+  g_free (roi);
+}
+
+static GstFlowReturn
+gst_vehicle_detect_transform_frame_ip (GstVideoFilter * filter,
+    GstVideoFrame * frame)
+{
+  GstVehicleDetect *self = GST_VEHICLE_DETECT (filter);
+  gint width = GST_VIDEO_FRAME_WIDTH (frame);
+  gint height = GST_VIDEO_FRAME_HEIGHT (frame);
+  gdouble confidence, nms_iou, scale;
+  GstVehicleDetectTile tile;
+  gint overlap, max_det, n_tiles, n, kept, i;
+  guint interval;
+  gboolean post;
+  Vehicle *vehicles;
+  lt_image img;
+
+  GST_OBJECT_LOCK (self);
+  confidence = self->confidence;
+  nms_iou = self->nms_iou;
+  scale = self->scale;
+  tile = self->tile;
+  overlap = self->tile_overlap;
+  max_det = self->max_detections;
+  interval = self->interval;
+  post = self->post_messages;
+  GST_OBJECT_UNLOCK (self);
+
+  /* Frames 1, interval + 2, 2 interval + 3, ... (counted from 1). */
+  self->frame_count++;
+  if ((self->frame_count - 1) % ((guint64) interval + 1) != 0)
+    return GST_FLOW_OK;
+
+  update_filters (self);
+  self->decode.confidence = confidence >= 0.0 ? confidence :
+      self->model_confidence;
+  if (scale <= 0.0)
+    scale = self->model_scale;
+
+  n_tiles = make_tiles (self, width, height, tile, scale, overlap);
+  /* Room for 16 tiles' worth; beyond that the boxes so far are merged
+   * whenever the next tile's might not fit. */
+  if (self->dets_len < MIN (n_tiles, 16) * max_det) {
+    self->dets_len = MIN (n_tiles, 16) * max_det;
+    self->dets = g_renew (lt_detection, self->dets, self->dets_len);
+  }
+
+  gst_lt_image_from_frame (&img, frame, self->format);
+  n = 0;
+  for (i = 0; i < n_tiles; i++) {
+    lt_letterbox lb;
+    const float *data;
+    const int *dims;
+    gint ndims, got;
+
+    if (n + max_det > self->dets_len)
+      n = lt_detect_nms (self->dets, n, (float) nms_iou, TILE_IOS);
+    if (lt_letterbox_fit (&self->tiles[i], self->net_width,
+            self->net_height, scale > 1.0, &lb) < 0) {
+      GST_ELEMENT_ERROR (self, STREAM, FAILED, (NULL),
+          ("lt_letterbox_fit: %s", lt_last_error ()));
+      return GST_FLOW_ERROR;
+    }
+    if (lt_dnn_run (self->dnn, &img, &lb, &data, &dims, &ndims) < 0) {
+      GST_ELEMENT_ERROR (self, STREAM, FAILED,
+          ("The detector failed on a %dx%d frame: %s.", width, height,
+              lt_dnn_last_error ()), (NULL));
+      return GST_FLOW_ERROR;
+    }
+    got = lt_detect_decode (data, dims, ndims, &self->decode,
+        self->dets + n, max_det);
+    if (got < 0) {
+      GST_ELEMENT_ERROR (self, STREAM, FAILED, (NULL),
+          ("lt_detect_decode: %s", lt_last_error ()));
+      return GST_FLOW_ERROR;
+    }
+    n += lt_detect_map (self->dets + n, got, &lb);
+  }
+  n = lt_detect_nms (self->dets, n, (float) nms_iou,
+      n_tiles > 1 ? TILE_IOS : 1.0f);
+
+  if (self->vehicles_len < max_det) {
+    self->vehicles_len = max_det;
+    self->vehicles = g_renew (Vehicle, self->vehicles, max_det);
+  }
+  vehicles = self->vehicles;
+  kept = 0;
+  for (i = 0; i < n && kept < max_det; i++) {
+    Vehicle *v = &vehicles[kept];
+
+    to_vehicle (&self->dets[i], v);
+    if (lt_roi_contains (self->roi, v->cx, v->cy) != 1)
+      continue;
+    gst_lt_add_vehicle_meta_full (frame->buffer, v->x, v->y, v->width,
+        v->height, v->cx, v->cy, v->area, kept, v->confidence);
+    kept++;
+  }
+  GST_LOG_OBJECT (self, "frame %" G_GUINT64_FORMAT ": %d tiles, %d boxes, "
+      "%d vehicles", self->frame_count, n_tiles, n, kept);
+  if (post)
+    post_detections (self, frame->buffer, vehicles, kept, n_tiles);
+  return GST_FLOW_OK;
+}
+
+static void
+gst_vehicle_detect_class_init (GstVehicleDetectClass * klass)
+{
+  GObjectClass *gobject_class = G_OBJECT_CLASS (klass);
+  GstElementClass *element_class = GST_ELEMENT_CLASS (klass);
+  GstBaseTransformClass *trans_class = GST_BASE_TRANSFORM_CLASS (klass);
+  GstVideoFilterClass *filter_class = GST_VIDEO_FILTER_CLASS (klass);
+  const GParamFlags rw = G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS;
+  const GParamFlags rwp = rw | GST_PARAM_MUTABLE_PLAYING;
+
+  gobject_class->set_property = gst_vehicle_detect_set_property;
+  gobject_class->get_property = gst_vehicle_detect_get_property;
+  gobject_class->finalize = gst_vehicle_detect_finalize;
+
+  g_object_class_install_property (gobject_class, PROP_MODEL,
+      g_param_spec_string ("model", "Model",
+          "The detector, an ONNX file (YOLOv8 or YOLOv5 output layout); "
+          "unset: the project's own " MODEL_FILE ", beside the plugin in a "
+          "build tree, else in " LT_MODEL_DIR, NULL, rw));
+  g_object_class_install_property (gobject_class, PROP_CONFIDENCE,
+      g_param_spec_double ("confidence", "Confidence",
+          "Keep detections at least this confident (-1: the model's own, "
+          "from the JSON file beside it, else 0.25)", -1.0, 1.0,
+          DEFAULT_CONFIDENCE, rwp | GST_PARAM_CONTROLLABLE));
+  g_object_class_install_property (gobject_class, PROP_NMS_IOU,
+      g_param_spec_double ("nms-iou", "NMS IoU",
+          "Non-maximum suppression: a box overlapping a more confident one "
+          "by more than this intersection over union is dropped", 0.0, 1.0,
+          DEFAULT_NMS_IOU, rwp | GST_PARAM_CONTROLLABLE));
+  g_object_class_install_property (gobject_class, PROP_INTERVAL,
+      g_param_spec_uint ("interval", "Interval",
+          "Frames skipped between two detections (0: detect on every frame; "
+          "skipped frames pass with no vehicle metadata)", 0, G_MAXINT,
+          DEFAULT_INTERVAL, rwp));
+  g_object_class_install_property (gobject_class, PROP_INPUT_SIZE,
+      g_param_spec_int ("input-size", "Input size",
+          "Side of the square net input in pixels (0: the model's own; "
+          "640 for a model whose size is not fixed)", 0, MAX_INPUT_SIZE,
+          DEFAULT_INPUT_SIZE, rw));
+  g_object_class_install_property (gobject_class, PROP_TILE,
+      g_param_spec_enum ("tile", "Tile",
+          "Cut frames larger than the net's input at scale into "
+          "overlapping tiles, or scale the whole frame into one input",
+          GST_TYPE_VEHICLE_DETECT_TILE, DEFAULT_TILE, rwp));
+  g_object_class_install_property (gobject_class, PROP_TILE_OVERLAP,
+      g_param_spec_int ("tile-overlap", "Tile overlap",
+          "Least overlap of neighbouring tiles in frame pixels: a vehicle "
+          "up to this long is whole in some tile", 0, 4096,
+          DEFAULT_TILE_OVERLAP, rwp));
+  g_object_class_install_property (gobject_class, PROP_SCALE,
+      g_param_spec_double ("scale", "Scale",
+          "Net pixels per frame pixel at which tiles are cut (0: the "
+          "model's own, from the JSON file beside it, else 1)", 0.0, 64.0,
+          DEFAULT_SCALE, rwp));
+  g_object_class_install_property (gobject_class, PROP_CLASSES,
+      g_param_spec_string ("classes", "Classes",
+          "The model's class ids that are vehicles, \"0,2,3\" (unset or "
+          "empty: every class)", NULL, rwp));
+  g_object_class_install_property (gobject_class, PROP_ROI,
+      g_param_spec_string ("roi", "Regions of interest", GST_LT_ROI_BLURB,
+          NULL, rwp));
+  g_object_class_install_property (gobject_class, PROP_MAX_DETECTIONS,
+      g_param_spec_int ("max-detections", "Maximum detections",
+          "Most vehicles reported per frame (the most confident)", 1,
+          MAX_DETECTIONS, DEFAULT_MAX_DETECTIONS, rwp));
+  g_object_class_install_property (gobject_class, PROP_THREADS,
+      g_param_spec_int ("threads", "Threads",
+          "OpenCV's worker threads for the net, for the whole process "
+          "(cv::setNumThreads; 0: the streaming thread only; -1: OpenCV's "
+          "default), applied at start", -1, 256, DEFAULT_THREADS, rw));
+  g_object_class_install_property (gobject_class, PROP_POST_MESSAGES,
+      g_param_spec_boolean ("post-messages", "Post messages",
+          "Post a \"vehicledetect\" element message on the bus for every "
+          "frame the net runs on, listing the detections",
+          DEFAULT_POST_MESSAGES, rwp));
+
+  gst_element_class_set_static_metadata (element_class,
+      "Vehicle detection (learned)", "Filter/Analyzer/Video",
+      "Detects vehicles with a convolutional detector (ONNX, OpenCV DNN) and "
+      "attaches them as \"vehicle\" region-of-interest metadata (libtrack)",
+      "libtrack developers");
+  gst_element_class_add_static_pad_template (element_class, &sink_template);
+  gst_element_class_add_static_pad_template (element_class, &src_template);
+
+  trans_class->start = GST_DEBUG_FUNCPTR (gst_vehicle_detect_start);
+  trans_class->stop = GST_DEBUG_FUNCPTR (gst_vehicle_detect_stop);
+  filter_class->set_info = GST_DEBUG_FUNCPTR (gst_vehicle_detect_set_info);
+  filter_class->transform_frame_ip =
+      GST_DEBUG_FUNCPTR (gst_vehicle_detect_transform_frame_ip);
+
+  gst_type_mark_as_plugin_api (GST_TYPE_VEHICLE_DETECT_TILE, 0);
+}
