@@ -28,6 +28,8 @@ c_tests = {
   'targets' : [files('test-targets.c'), 'unit'],
   # the detector's plain-C half: decoding, NMS, letterbox, tiles
   'detect' : [files('test-detect.c'), 'unit'],
+  # polygon regions of interest: text form, point in region
+  'roi' : [files('test-roi.c'), 'unit'],
   # servo protocols: encoders, device strings, serial backends through a
   # pty byte for byte, reconnection, dry run and log
   'servo' : [files('test-servo.c'), 'unit'],

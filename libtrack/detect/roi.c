@@ -156,6 +156,7 @@ parse_polygon(const char *s, size_t n, polygon *p)
 int
 lt_roi_parse(lt_roi *roi, const char *text, lt_roi_warn_fn warn, void *user)
 {
+    polygon p;
     size_t i = 0;
 
     if (!roi)
@@ -178,14 +179,14 @@ lt_roi_parse(lt_roi *roi, const char *text, lt_roi_warn_fn warn, void *user)
         len = end - start;
         /* Blank entries (";;", a trailing ';') are no polygon at all. */
         if (len > 0) {
-            why = parse_polygon(text + start, len, &roi->poly[roi->n]);
+            why = parse_polygon(text + start, len, &p);
             if (!why && roi->n == LT_ROI_MAX_POLYGONS)
                 why = "more than " STR(LT_ROI_MAX_POLYGONS) " polygons";
             if (why) {
                 if (warn)
                     warn(text + start, len, why, user);
             } else {
-                roi->n++;
+                roi->poly[roi->n++] = p;
             }
         }
         if (text[i] == '\0')
@@ -237,14 +238,17 @@ lt_roi_contains(const lt_roi *roi, double x, double y)
     return 0;
 }
 
-/* The shortest "%.*g" of v that reads back as v, with a '.' whatever the
- * locale's decimal point.  Returns its length. */
+/* v in as few digits as read back as v, with a '.' whatever the locale's
+ * decimal point: whole numbers (every coordinate is at most 1e9) as
+ * integers, others as the shortest "%.*g".  Returns the length. */
 static int
 format_number(double v, char *buf, size_t size)
 {
     const char *point = localeconv()->decimal_point;
     int len = 0;
 
+    if (v == floor(v) && fabs(v) <= MAX_COORD)
+        return snprintf(buf, size, "%.0f", v);
     for (int prec = 1; prec <= 17; prec++) {
         char *p;
 
