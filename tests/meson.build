@@ -102,6 +102,8 @@ if opencv_dep.found()
   cpp_tests = {
     'sad-opencv' : files('test-sad-opencv.cpp'),
     'extract-opencv' : files('test-extract-opencv.cpp'),
+    # lt_detect_nms against cv::dnn::NMSBoxes
+    'detect-opencv' : files('test-detect-opencv.cpp'),
   }
   foreach name, src : cpp_tests
     exe = executable('test-' + name, src,
