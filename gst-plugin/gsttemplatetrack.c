@@ -53,6 +53,11 @@
  * vehicleextract sees nothing, does not stay counted as a vehicle.  Targets
  * from clicks, signals and the targets property never expire.
  *
+ * #GstTemplateTrack:roi ("x,y x,y x,y;..." polygons in frame pixels)
+ * restricts the vehicles taken: a "vehicle" meta whose centre lies outside
+ * every polygon neither becomes a target nor confirms one.  A malformed
+ * polygon is skipped with a warning naming it.
+ *
  * Ids count up from 1 and are never reused by one element, across runs
  * and renegotiations.  A change of frame size (caps renegotiation) resets
  * the tracks: the tracker is made anew for the new size (tracked positions
@@ -113,6 +118,7 @@
 
 #include "gstltdraw.h"
 #include "gstltmeta.h"
+#include "gstltroi.h"
 #include "gsttemplatetrack.h"
 
 GST_DEBUG_CATEGORY_STATIC (gst_template_track_debug);
@@ -156,7 +162,8 @@ enum
   PROP_STATS_LOCATION,
   PROP_POST_MESSAGES,
   PROP_EXPIRY,
-  PROP_SEARCH_MODE
+  PROP_SEARCH_MODE,
+  PROP_ROI
 };
 
 enum
@@ -214,6 +221,8 @@ struct _GstTemplateTrack
   gboolean post_messages;
   guint expiry;
   GstTemplateTrackSearch search_mode;
+  gchar *roi_text;
+  gboolean roi_changed;         /* parsed by the streaming thread */
 
   /* Shared with application and sink threads, under the object lock. */
   GArray *pending;              /* TargetOp, applied on the next frame */
@@ -241,6 +250,7 @@ struct _GstTemplateTrack
   GstTemplateTrackSearch tracker_search;
   FILE *tracks_file, *stats_file;
   gchar *tracks_path, *stats_path;
+  lt_roi *roi;                  /* vehicles taken: centres inside */
 };
 
 #define VIDEO_CAPS \
@@ -377,6 +387,11 @@ gst_template_track_set_property (GObject * object, guint prop_id,
     case PROP_POST_MESSAGES:
       self->post_messages = g_value_get_boolean (value);
       break;
+    case PROP_ROI:
+      g_free (self->roi_text);
+      self->roi_text = g_value_dup_string (value);
+      self->roi_changed = TRUE;
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
       break;
@@ -430,6 +445,9 @@ gst_template_track_get_property (GObject * object, guint prop_id,
       break;
     case PROP_POST_MESSAGES:
       g_value_set_boolean (value, self->post_messages);
+      break;
+    case PROP_ROI:
+      g_value_set_string (value, self->roi_text);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
@@ -707,6 +725,9 @@ add_targets_from_vehicles (GstTemplateTrack * self, const lt_image * img,
     v.w = roi->w;
     v.h = roi->h;
     gst_lt_vehicle_meta_get (roi, &v.cx, &v.cy, &area);
+    /* Outside the regions of interest: not a vehicle of ours. */
+    if (self->roi && lt_roi_contains (self->roi, v.cx, v.cy) != 1)
+      continue;
     lt_targets_confirm_vehicle (self->tracker, &v);
     verdict = lt_targets_check_vehicle (self->tracker, &v, &x, &y);
     if (verdict != LT_VEHICLE_NEW) {
@@ -913,8 +934,14 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   guint expiry;
   GArray *swap;
   gint count, i, ret;
+  gchar *roi_text = NULL;
+  gboolean roi_changed;
 
   GST_OBJECT_LOCK (self);
+  roi_changed = self->roi_changed;
+  if (roi_changed)
+    roi_text = g_strdup (self->roi_text);
+  self->roi_changed = FALSE;
   alpha = self->alpha;
   max_score = self->max_score;
   expiry = self->expiry;
@@ -956,6 +983,7 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   ret = lt_tracker_update (self->tracker, &img);
   if (ret < 0) {
     g_free (targets);
+    g_free (roi_text);
     GST_ELEMENT_ERROR (self, STREAM, FAILED, (NULL),
         ("lt_tracker_update: %s", lt_last_error ()));
     return GST_FLOW_ERROR;
@@ -977,6 +1005,13 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
     g_free (targets);
   }
   apply_ops (self, &img);
+  if (roi_changed) {
+    if (!self->roi && lt_roi_new (&self->roi) < 0)
+      GST_WARNING_OBJECT (self, "lt_roi_new: %s", lt_last_error ());
+    if (self->roi)
+      gst_lt_roi_parse (GST_ELEMENT (self), self->roi, roi_text);
+    g_free (roi_text);
+  }
   if (mode != GST_TEMPLATE_TRACK_MODE_MANUAL)
     add_targets_from_vehicles (self, &img, buffer, expiry);
 
@@ -1169,6 +1204,7 @@ gst_template_track_start (GstBaseTransform * trans)
   self->tracks_path = g_strdup (self->tracks_location);
   self->stats_path = g_strdup (self->stats_location);
   self->targets_pending = self->targets != NULL;
+  self->roi_changed = TRUE;
   GST_OBJECT_UNLOCK (self);
 
   if ((self->tracks_path && *self->tracks_path &&
@@ -1230,6 +1266,8 @@ gst_template_track_finalize (GObject * object)
   g_free (self->targets);
   g_free (self->tracks_location);
   g_free (self->stats_location);
+  g_free (self->roi_text);
+  lt_roi_free (self->roi);
   g_array_unref (self->pending);
   g_array_unref (self->ops);
   g_array_unref (self->active);
@@ -1320,6 +1358,11 @@ gst_template_track_class_init (GstTemplateTrackClass * klass)
       g_param_spec_boolean ("post-messages", "Post messages",
           "Post a \"templatetrack\" element message on the bus for every "
           "frame, listing the tracks", DEFAULT_POST_MESSAGES,
+          rw | GST_PARAM_MUTABLE_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_ROI,
+      g_param_spec_string ("roi", "Regions of interest", GST_LT_ROI_BLURB
+          " (upstream vehicle metadata only; targets from clicks, signals "
+          "and the targets property are not restricted)", NULL,
           rw | GST_PARAM_MUTABLE_PLAYING));
 
   /**

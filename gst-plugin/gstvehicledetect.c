@@ -60,7 +60,7 @@
  *
  * ## Example launch line
  * |[
- * gst-launch-1.0 -m videotestsrc pattern=ball num-buffers=100 ! video/x-raw,format=RGB,width=960,height=540 ! vehicledetect interval=4 post-messages=true ! templatetrack draw=true ! videoconvert ! autovideosink
+ * gst-launch-1.0 -m videotestsrc pattern=ball ! video/x-raw,format=RGB,width=960,height=540 ! vehicledetect interval=4 post-messages=true ! templatetrack draw=true ! videoconvert ! autovideosink
  * ]|
  */
 
@@ -733,7 +733,8 @@ gst_vehicle_detect_transform_frame_ip (GstVideoFilter * filter,
 
   n_tiles = make_tiles (self, width, height, tile, scale, overlap);
   /* Room for 16 tiles' worth; beyond that the boxes so far are merged
-   * whenever the next tile's might not fit. */
+   * whenever the next tile's might not fit, and the room grows when that
+   * leaves too little. */
   if (self->dets_len < MIN (n_tiles, 16) * max_det) {
     self->dets_len = MIN (n_tiles, 16) * max_det;
     self->dets = g_renew (lt_detection, self->dets, self->dets_len);
@@ -747,8 +748,13 @@ gst_vehicle_detect_transform_frame_ip (GstVideoFilter * filter,
     const int *dims;
     gint ndims, got;
 
-    if (n + max_det > self->dets_len)
+    if (n + max_det > self->dets_len) {
       n = lt_detect_nms (self->dets, n, (float) nms_iou, TILE_IOS);
+      if (n + max_det > self->dets_len) {
+        self->dets_len = n + 16 * max_det;
+        self->dets = g_renew (lt_detection, self->dets, self->dets_len);
+      }
+    }
     if (lt_letterbox_fit (&self->tiles[i], self->net_width,
             self->net_height, scale > 1.0, &lb) < 0) {
       GST_ELEMENT_ERROR (self, STREAM, FAILED, (NULL),

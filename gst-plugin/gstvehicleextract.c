@@ -22,6 +22,10 @@
  * pixels).  A downstream templatetrack (mode auto or both) takes them as
  * targets.
  *
+ * #GstVehicleExtract:roi keeps only the components whose centre of gravity
+ * lies inside one of its polygons ("x,y x,y x,y;..." in frame pixels; a
+ * malformed polygon is skipped with a warning naming it).
+ *
  * Every frame is processed, late or not (#GstBaseTransform:qos is off by
  * default), so that a tracker downstream sees them all.
  *
@@ -46,6 +50,7 @@
 #include <string.h>
 
 #include "gstltmeta.h"
+#include "gstltroi.h"
 #include "gstvehicleextract.h"
 
 GST_DEBUG_CATEGORY_STATIC (gst_vehicle_extract_debug);
@@ -81,7 +86,8 @@ enum
   PROP_MAX_HEIGHT,
   PROP_MAX_DETECTIONS,
   PROP_SHOW,
-  PROP_POST_MESSAGES
+  PROP_POST_MESSAGES,
+  PROP_ROI
 };
 
 struct _GstVehicleExtract
@@ -99,6 +105,8 @@ struct _GstVehicleExtract
   gboolean post_messages;
   /* An extraction setting changed since the extractor was made. */
   gboolean config_changed;
+  gchar *roi_text;
+  gboolean roi_changed;         /* parsed by the streaming thread */
 
   /* Streaming state, touched only by the streaming thread (and by
    * set_info / stop, which GstBaseTransform serialises with it). */
@@ -109,6 +117,7 @@ struct _GstVehicleExtract
   guint8 *stage;                /* width x height grey, for show */
   gint stage_stride;
   guint64 frame_count;
+  lt_roi *roi;                  /* the blobs kept: centroids inside */
 };
 
 #define VIDEO_CAPS GST_VIDEO_CAPS_MAKE ("{ " GST_LT_RGB_FORMATS " }")
@@ -221,6 +230,11 @@ gst_vehicle_extract_set_property (GObject * object, guint prop_id,
     case PROP_POST_MESSAGES:
       self->post_messages = g_value_get_boolean (value);
       break;
+    case PROP_ROI:
+      g_free (self->roi_text);
+      self->roi_text = g_value_dup_string (value);
+      self->roi_changed = TRUE;
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
       break;
@@ -270,6 +284,9 @@ gst_vehicle_extract_get_property (GObject * object, guint prop_id,
     case PROP_POST_MESSAGES:
       g_value_set_boolean (value, self->post_messages);
       break;
+    case PROP_ROI:
+      g_value_set_string (value, self->roi_text);
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
       break;
@@ -285,12 +302,15 @@ free_streaming_state (GstVehicleExtract * self)
   g_clear_pointer (&self->blobs, g_free);
   self->blobs_len = 0;
   g_clear_pointer (&self->stage, g_free);
+  lt_roi_free (self->roi);
+  self->roi = NULL;
 }
 
 static void
 gst_vehicle_extract_finalize (GObject * object)
 {
   free_streaming_state (GST_VEHICLE_EXTRACT (object));
+  g_free (GST_VEHICLE_EXTRACT (object)->roi_text);
   G_OBJECT_CLASS (parent_class)->finalize (object);
 }
 
@@ -384,6 +404,9 @@ gst_vehicle_extract_start (GstBaseTransform * trans)
   GstVehicleExtract *self = GST_VEHICLE_EXTRACT (trans);
 
   self->frame_count = 0;
+  GST_OBJECT_LOCK (self);
+  self->roi_changed = TRUE;
+  GST_OBJECT_UNLOCK (self);
   return TRUE;
 }
 
@@ -468,9 +491,15 @@ gst_vehicle_extract_transform_frame_ip (GstVideoFilter * filter,
   gboolean post, changed;
   lt_extract_config cfg;
   lt_image img;
-  gint n, i;
+  gchar *roi = NULL;
+  gboolean roi_changed;
+  gint n, i, kept;
 
   GST_OBJECT_LOCK (self);
+  roi_changed = self->roi_changed;
+  if (roi_changed)
+    roi = g_strdup (self->roi_text);
+  self->roi_changed = FALSE;
   show = self->show;
   post = self->post_messages;
   changed = self->config_changed;
@@ -493,6 +522,20 @@ gst_vehicle_extract_transform_frame_ip (GstVideoFilter * filter,
     return GST_FLOW_ERROR;
   }
   self->frame_count++;
+
+  /* Only the vehicles whose centroid lies in the regions of interest. */
+  if (roi_changed) {
+    if (!self->roi && lt_roi_new (&self->roi) < 0)
+      GST_WARNING_OBJECT (self, "lt_roi_new: %s", lt_last_error ());
+    if (self->roi)
+      gst_lt_roi_parse (GST_ELEMENT (self), self->roi, roi);
+    g_free (roi);
+  }
+  for (i = 0, kept = 0; i < n; i++)
+    if (!self->roi || lt_roi_contains (self->roi, self->blobs[i].cx,
+            self->blobs[i].cy) == 1)
+      self->blobs[kept++] = self->blobs[i];
+  n = kept;
   GST_LOG_OBJECT (self, "frame %" G_GUINT64_FORMAT ": %d vehicles",
       self->frame_count, n);
 
@@ -571,6 +614,9 @@ gst_vehicle_extract_class_init (GstVehicleExtractClass * klass)
       g_param_spec_boolean ("post-messages", "Post messages",
           "Post a \"vehicleextract\" element message on the bus for every "
           "frame, listing the detections", DEFAULT_POST_MESSAGES, rw));
+  g_object_class_install_property (gobject_class, PROP_ROI,
+      g_param_spec_string ("roi", "Regions of interest", GST_LT_ROI_BLURB,
+          NULL, rw));
 
   gst_element_class_set_static_metadata (element_class,
       "Vehicle extraction", "Filter/Analyzer/Video",

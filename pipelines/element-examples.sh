@@ -7,10 +7,14 @@
 #   templatetrack   the ball found and tracked, drawn, with the tracks and
 #                   statistics files tracks.txt and stats.csv;
 #   pantiltsink     a dry run of the pan-tilt head following the ball,
-#                   every command in pantilt.csv.
+#                   every command in pantilt.csv;
+#   vehicledetect   the learned detector on one frame in five at 960x540,
+#                   its "vehicledetect" messages (gst-launch -m), and
+#                   templatetrack carrying the tracks in between (where
+#                   the plugin was built with OpenCV's dnn module).
 # The files are written to the current directory.
 #
-# Usage: pipelines/element-examples.sh vehicleextract|templatetrack|pantiltsink
+# Usage: pipelines/element-examples.sh vehicleextract|templatetrack|pantiltsink|vehicledetect
 # Environment (and pipelines/common.sh's):
 #   SINK         instead of autovideosink, e.g. fakesink
 #   NUM_BUFFERS  frames to play (default: without end, or as written)
@@ -28,8 +32,11 @@ case "${1:-}" in
   pantiltsink)
     line='gst-launch-1.0 videotestsrc pattern=ball foreground-color=0xffff2020 background-color=0xff808080 num-buffers=250 ! video/x-raw,format=RGB,width=640,height=480 ! vehicleextract min-width=8 min-height=8 ! templatetrack ! pantiltsink device=dry-run log-location=pantilt.csv'
     ;;
+  vehicledetect)
+    line='gst-launch-1.0 -m videotestsrc pattern=ball ! video/x-raw,format=RGB,width=960,height=540 ! vehicledetect interval=4 post-messages=true ! templatetrack draw=true ! videoconvert ! autovideosink'
+    ;;
   *)
-    echo "usage: $(basename "$0") vehicleextract|templatetrack|pantiltsink" >&2
+    echo "usage: $(basename "$0") vehicleextract|templatetrack|pantiltsink|vehicledetect" >&2
     exit 2
     ;;
 esac

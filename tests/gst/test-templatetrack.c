@@ -125,7 +125,7 @@ test_property_docs_and_defaults (void **state)
     assert_true (strlen (g_param_spec_get_nick (specs[i])) > 2);
   }
   g_free (specs);
-  assert_int_equal (own, 13);
+  assert_int_equal (own, 14);
   /* Every frame is analysed, late or not. */
   g_object_get (e, "qos", &qos, NULL);
   assert_false (qos);
@@ -567,6 +567,50 @@ test_auto_targets_foreign_metas (void **state)
   assert_int_equal (gt_roi_count (out, "vehicle"), 6);
   assert_int_equal (gt_roi_count (out, "person"), 1);
   gst_buffer_unref (out);
+  gst_harness_teardown (h);
+}
+
+/* roi: only the vehicles whose centre lies inside a polygon become
+ * targets; a malformed polygon is skipped with a warning naming it; a
+ * designated target is not restricted. */
+static void
+test_auto_targets_roi (void **state)
+{
+  GstVideoFormat fmt = GST_VIDEO_FORMAT_GRAY8;
+  GstHarness *h = gt_harness_new ("templatetrack", fmt, 160, 120, "roi",
+      "0,0 80,0 80,120 0,120;1,1 2,2", NULL);
+  GstBus *bus = gt_bus (h->element);
+  GstBuffer *in = scene (fmt, 160, 120, 0, 0, 0, 0), *out;
+  gchar *text = NULL;
+  gint id;
+
+  (void) state;
+  /* Centres (51.5, 39.5), inside, and (109.5, 69.5), outside. */
+  gst_buffer_add_video_region_of_interest_meta (in, "vehicle", 40, 30, 24,
+      20);
+  gst_buffer_add_video_region_of_interest_meta (in, "vehicle", 100, 60, 20,
+      20);
+  out = gt_run (h, in);
+  assert_int_equal (gt_roi_count (out, "track"), 1);
+  assert_track (out, 0, 1, 52, 40, 16, 0.0);
+  gst_buffer_unref (out);
+  assert_int_equal (gt_count_messages (bus, GST_MESSAGE_WARNING, &text), 1);
+  assert_non_null (strstr (text, "\"1,1 2,2\""));
+  g_free (text);
+
+  /* A click-like target outside the region is taken. */
+  g_signal_emit_by_name (h->element, "add-target", 120, 90, &id);
+  assert_int_equal (id, 2);
+  /* The region widened while playing: the second vehicle too. */
+  g_object_set (h->element, "roi", "0,0 160,0 160,120 0,120", NULL);
+  in = scene (fmt, 160, 120, 0, 0, 0, 0);
+  gst_buffer_add_video_region_of_interest_meta (in, "vehicle", 100, 60, 20,
+      20);
+  out = gt_run (h, in);
+  assert_int_equal (gt_roi_count (out, "track"), 3);
+  assert_track (out, 2, 3, 110, 70, 16, 0.0);
+  gst_buffer_unref (out);
+  gst_object_unref (bus);
   gst_harness_teardown (h);
 }
 
@@ -1128,6 +1172,7 @@ main (void)
     cmocka_unit_test (test_renegotiate),
     cmocka_unit_test (test_bad_settings),
     cmocka_unit_test (test_alpha_while_playing),
+    cmocka_unit_test (test_auto_targets_roi),
     cmocka_unit_test (test_no_glib_criticals),
   };
 

@@ -676,6 +676,17 @@ test_tiles (void **state)
   assert_int_equal (gt_roi_count (out, "vehicle"), 16);
   gst_message_unref (msg);
   gst_buffer_unref (out);
+  /* At most one a frame: room for 16 tiles' boxes, the 31 tiles' 16
+   * distinct ones merged and the room grown (ASan would see an overrun);
+   * the most confident, the first, is reported. */
+  g_object_set (h->element, "max-detections", 1, NULL);
+  out = run (h, bus, plain_frame (fmt, 1000, 64, 0, 9, 9, 9), &msg);
+  assert_int_equal (message_int (gst_message_get_structure (msg), "tiles"),
+      31);
+  assert_int_equal (gt_roi_count (out, "vehicle"), 1);
+  assert_meta (out, 0, &t0, 1e-6);
+  gst_message_unref (msg);
+  gst_buffer_unref (out);
   gst_object_unref (bus);
   gst_harness_teardown (h);
 }

@@ -80,7 +80,7 @@ test_property_docs_and_defaults (void **state)
     assert_true (specs[i]->flags & G_PARAM_READWRITE);
   }
   g_free (specs);
-  assert_int_equal (own, 10);
+  assert_int_equal (own, 11);
   /* Every frame is analysed, late or not. */
   g_object_get (e, "qos", &qos, NULL);
   assert_false (qos);
@@ -557,6 +557,57 @@ test_tiny_frames (void **state)
   }
 }
 
+/* roi: only the components whose centroid lies inside a polygon are
+ * reported (metas and messages); a malformed polygon is skipped with a
+ * warning naming it. */
+static void
+test_roi (void **state)
+{
+  static const guint8 red[3] = { 220, 30, 40 };
+  GstVideoFormat fmt = GST_VIDEO_FORMAT_RGB;
+  GstHarness *h = gt_harness_new ("vehicleextract", fmt, 64, 48,
+      "post-messages", TRUE, "roi", "30,0 64,0 64,48 30,48;x,1 2,2 3,3",
+      NULL);
+  GstBus *bus = gt_bus (h->element);
+  GstBuffer *in = frame_with_rect (fmt, 64, 48, 0, 4, 4, 10, 8, red);
+  GstBuffer *out;
+  GstVideoFrame f;
+  GstMessage *msg;
+  gchar *text = NULL;
+
+  (void) state;
+  /* A second vehicle, right of x = 30: centroid (44.5, 29.5). */
+  gt_map (in, fmt, 64, 48, &f, GST_MAP_WRITE);
+  gt_fill (&f, 40, 26, 10, 8, red[0], red[1], red[2]);
+  gst_video_frame_unmap (&f);
+  out = gt_run (h, in);
+  assert_int_equal (gt_roi_count (out, "vehicle"), 1);
+  assert_vehicle (out, 0, 40, 26, 10, 8, 44.5, 29.5, 80);
+  gst_buffer_unref (out);
+  assert_int_equal (gt_count_messages (bus, GST_MESSAGE_WARNING, &text), 1);
+  assert_non_null (strstr (text, "\"x,1 2,2 3,3\""));
+  g_free (text);
+  gst_object_unref (bus);
+
+  /* Unset while playing: both, in the messages too. */
+  bus = gt_bus (h->element);
+  g_object_set (h->element, "roi", NULL, NULL);
+  in = frame_with_rect (fmt, 64, 48, 0, 4, 4, 10, 8, red);
+  gt_map (in, fmt, 64, 48, &f, GST_MAP_WRITE);
+  gt_fill (&f, 40, 26, 10, 8, red[0], red[1], red[2]);
+  gst_video_frame_unmap (&f);
+  out = gt_run (h, in);
+  assert_int_equal (gt_roi_count (out, "vehicle"), 2);
+  msg = gt_pop_element (bus, "vehicleextract");
+  assert_non_null (msg);
+  assert_int_equal (gst_value_array_get_size (gst_structure_get_value
+          (gst_message_get_structure (msg), "vehicles")), 2);
+  gst_message_unref (msg);
+  gst_buffer_unref (out);
+  gst_object_unref (bus);
+  gst_harness_teardown (h);
+}
+
 static void
 test_no_glib_criticals (void **state)
 {
@@ -577,6 +628,7 @@ main (void)
     cmocka_unit_test (test_renegotiate),
     cmocka_unit_test (test_bad_settings),
     cmocka_unit_test (test_tiny_frames),
+    cmocka_unit_test (test_roi),
     cmocka_unit_test (test_no_glib_criticals),
   };
 

@@ -130,7 +130,19 @@ run_rtp() {
 }
 
 run_element_examples() {
-  for e in vehicleextract templatetrack pantiltsink; do
+  for e in vehicleextract templatetrack pantiltsink vehicledetect; do
+    # vehicledetect: only in a plugin built with OpenCV's dnn module, and
+    # with the project's model beside it.
+    if [ "$e" = vehicledetect ]; then
+      if ! gst-inspect-1.0 vehicledetect >/dev/null 2>&1; then
+        echo "vehicledetect: not in this plugin (no OpenCV dnn): skipped"
+        continue
+      fi
+      if [ ! -f "${GST_PLUGIN_PATH%%:*}/vehicles.onnx" ]; then
+        echo "vehicledetect: no vehicles.onnx beside the plugin: skipped"
+        continue
+      fi
+    fi
     d=$(work_dir "element-examples/$e")
     st=0
     (cd "$d" && SINK=fakesink NUM_BUFFERS=30 \
@@ -146,6 +158,10 @@ run_element_examples() {
         check_stats "$d/stats.csv" 30 ;;
       pantiltsink)
         check_nonempty "$d/pantilt.csv" ;;
+      vehicledetect)
+        # Frames 1, 6, ... 26 of 30.
+        n=$(grep -c '(element): vehicledetect, frame=' "$d/log" || true)
+        [ "$n" -eq 6 ] || fail "$e: $n vehicledetect messages, expected 6" ;;
     esac
     echo "$e: the example launch line runs"
   done
