@@ -9,7 +9,9 @@
  * float blob in the net's RGB order. */
 #include "lt-dnn.h"
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
@@ -30,6 +32,8 @@ struct lt_dnn {
     cv::Mat output;
     std::vector<int> dims;
     float lut[256];
+    std::vector<lt_rect> tiles;       /* lt_dnn_detect's */
+    std::vector<lt_detection> dets;
 };
 
 namespace {
@@ -471,6 +475,111 @@ int lt_dnn_run(lt_dnn *dnn, const lt_image *frame, const lt_letterbox *lb,
     *dims = dnn->dims.data();
     *ndims = (int) dnn->dims.size();
     return LT_OK;
+}
+
+void lt_dnn_detect_config_init(lt_dnn_detect_config *cfg)
+{
+    if (!cfg)
+        return;
+    cfg->scale = 1.0;
+    cfg->tile_overlap = 48;
+    cfg->nms_iou = 0.45f;
+    cfg->tile_ios = 0.8f;
+    cfg->max_detections = 256;
+    cfg->max_tiles = 4096;
+}
+
+int lt_dnn_detect(lt_dnn *dnn, const lt_image *frame,
+                  const lt_decode_config *decode,
+                  const lt_dnn_detect_config *cfg, const lt_detection **out,
+                  int *n_tiles)
+{
+    if (!dnn || !frame || !decode || !cfg || !out)
+        return fail(LT_ERROR_NULL, "lt_dnn_detect: %s is NULL",
+                    !dnn ? "dnn" : !frame ? "frame" : !decode ? "decode" :
+                    !cfg ? "cfg" : "out");
+    if (cfg->max_detections < 1 || cfg->max_tiles < 1 ||
+        cfg->tile_overlap < 0 || !(cfg->nms_iou >= 0.0f) ||
+        !(cfg->tile_ios >= 0.0f) || !std::isfinite(cfg->scale))
+        return fail(LT_ERROR_RANGE, "lt_dnn_detect: a setting is out of "
+                    "range (max_detections %d, max_tiles %d, tile_overlap "
+                    "%d, nms_iou %g, tile_ios %g, scale %g)",
+                    cfg->max_detections, cfg->max_tiles, cfg->tile_overlap,
+                    (double) cfg->nms_iou, (double) cfg->tile_ios,
+                    cfg->scale);
+    if (lt_image_check(frame) < 0)
+        return fail(LT_ERROR_RANGE, "lt_dnn_detect: the frame is not a "
+                    "usable view (%dx%d, stride %d)", frame->width,
+                    frame->height, frame->stride);
+    const int w = frame->width, h = frame->height;
+    const int max_det = cfg->max_detections;
+    int tw = w, th = h;
+    if (cfg->scale > 0.0) {
+        tw = std::clamp((int) std::ceil(dnn->width / cfg->scale), 1, w);
+        th = std::clamp((int) std::ceil(dnn->height / cfg->scale), 1, h);
+    }
+    /* The overlap must leave the tiles room to advance. */
+    const int overlap = std::max(0, std::min(cfg->tile_overlap,
+                                             std::min(tw, th) - 1));
+    int n_t = lt_detect_tiles(w, h, tw, th, overlap, nullptr, 0);
+    if (n_t < 1)
+        return fail(n_t < 0 ? n_t : LT_ERROR_SIZE, "lt_dnn_detect: %dx%d "
+                    "tiles of a %dx%d frame: %s", tw, th, w, h,
+                    lt_last_error());
+    n_t = std::min(n_t, cfg->max_tiles);
+    try {
+        if ((int) dnn->tiles.size() < n_t)
+            dnn->tiles.resize(n_t);
+        /* Room for 16 tiles' worth; beyond that the boxes so far are
+         * merged whenever the next tile's might not fit, and the room
+         * grows when that leaves too little. */
+        size_t room = (size_t) std::min(n_t, 16) * max_det;
+        if (dnn->dets.size() < room)
+            dnn->dets.resize(room);
+    } catch (const std::exception &e) {
+        return fail(LT_ERROR_NO_MEMORY, "lt_dnn_detect: %s", e.what());
+    }
+    lt_detect_tiles(w, h, tw, th, overlap, dnn->tiles.data(), n_t);
+
+    int n = 0;
+    const float ios = n_t > 1 ? cfg->tile_ios : 1.0f;
+    for (int i = 0; i < n_t; i++) {
+        lt_letterbox lb;
+        const float *data;
+        const int *dims;
+        int ndims;
+
+        if ((size_t) n + max_det > dnn->dets.size()) {
+            n = lt_detect_nms(dnn->dets.data(), n, cfg->nms_iou, ios);
+            if ((size_t) n + max_det > dnn->dets.size()) {
+                try {
+                    dnn->dets.resize((size_t) n + 16 * (size_t) max_det);
+                } catch (const std::exception &e) {
+                    return fail(LT_ERROR_NO_MEMORY, "lt_dnn_detect: %s",
+                                e.what());
+                }
+            }
+        }
+        int ret = lt_letterbox_fit(&dnn->tiles[i], dnn->width, dnn->height,
+                                   cfg->scale > 1.0, &lb);
+        if (ret < 0)
+            return fail(ret, "lt_letterbox_fit: %s", lt_last_error());
+        ret = lt_dnn_run(dnn, frame, &lb, &data, &dims, &ndims);
+        if (ret < 0)
+            return ret;
+        int got = lt_detect_decode(data, dims, ndims, decode,
+                                   dnn->dets.data() + n, max_det);
+        if (got < 0)
+            return fail(got, "lt_detect_decode: %s", lt_last_error());
+        n += lt_detect_map(dnn->dets.data() + n, got, &lb);
+    }
+    n = lt_detect_nms(dnn->dets.data(), n, cfg->nms_iou, ios);
+    if (n < 0)
+        return fail(n, "lt_detect_nms: %s", lt_last_error());
+    if (n_tiles)
+        *n_tiles = n_t;
+    *out = dnn->dets.data();
+    return n;
 }
 
 }  // extern "C"

@@ -56,6 +56,39 @@ int lt_dnn_set_input_size(lt_dnn *dnn, int width, int height);
 int lt_dnn_run(lt_dnn *dnn, const lt_image *frame, const lt_letterbox *lb,
                const float **data, const int **dims, int *ndims);
 
+/* The whole detector on a frame, as vehicledetect runs it. */
+typedef struct {
+    /* Net pixels per frame pixel at which the frame is cut into tiles of
+     * the net's input size (> 0), or <= 0 for the whole frame in one
+     * input.  A frame that fits one tile is one tile; tiles are enlarged
+     * into the input only when scale > 1. */
+    double scale;
+    int tile_overlap;     /* least overlap of neighbouring tiles, pixels */
+    float nms_iou;        /* lt_detect_nms's IoU threshold */
+    /* Across tiles, a box lying more than this inside a more confident one
+     * is the same vehicle cut by a tile's edge (lt_detect_nms's IoS
+     * threshold; one tile uses none). */
+    float tile_ios;
+    int max_detections;   /* per tile (>= 1) */
+    int max_tiles;        /* the first ones are used when more are needed */
+} lt_dnn_detect_config;
+
+/* Defaults: scale 1, overlap 48, IoU 0.45, IoS 0.8, 256 detections, 4096
+ * tiles. */
+void lt_dnn_detect_config_init(lt_dnn_detect_config *cfg);
+
+/* Tiles frame (lt_detect_tiles), letterboxes and runs the net on each
+ * (lt_letterbox_fit, lt_dnn_run), decodes with decode (lt_detect_decode),
+ * maps the boxes to the frame (lt_detect_map) and merges them
+ * (lt_detect_nms).  *out points to the detections in frame pixels, most
+ * confident first, owned by dnn (valid until its next run or its free);
+ * *n_tiles (may be NULL) receives how many times the net ran.  Returns how
+ * many there are, or a negative lt_error (lt_dnn_last_error() says why). */
+int lt_dnn_detect(lt_dnn *dnn, const lt_image *frame,
+                  const lt_decode_config *decode,
+                  const lt_dnn_detect_config *cfg, const lt_detection **out,
+                  int *n_tiles);
+
 /* OpenCV's worker threads for every net of the process (cv::setNumThreads:
  * 0 runs on the calling thread only, < 0 OpenCV's default). */
 void lt_dnn_set_threads(int n);

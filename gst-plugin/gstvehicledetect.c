@@ -82,7 +82,11 @@ GST_DEBUG_CATEGORY_STATIC (gst_vehicle_detect_debug);
 #define DEFAULT_CONFIDENCE -1.0
 #define FALLBACK_CONFIDENCE 0.25
 #define DEFAULT_SCALE 0.0
-#define FALLBACK_SCALE 1.0
+/* Without a scale in the model's JSON: the project's model's rule, frames
+ * of 1.5 megapixels or more (1920x1080 video, 4000x2250 photographs) at
+ * 1/2, smaller ones at their own resolution. */
+#define LARGE_FRAME_PIXELS 1500000
+#define LARGE_FRAME_SCALE 0.5
 #define DEFAULT_NMS_IOU 0.45
 /* Across tiles: a box mostly inside a more confident one is the same
  * vehicle cut by a tile's edge. */
@@ -147,14 +151,11 @@ struct _GstVehicleDetect
   gint net_width, net_height;
   lt_layout layout;
   gint n_classes;
-  gdouble model_confidence, model_scale;  /* from the JSON, or fallbacks */
+  gdouble model_confidence;     /* from the JSON, or the fallback */
+  gdouble model_scale;          /* from the JSON, or 0: by frame size */
   lt_decode_config decode;
   lt_roi *roi;
   lt_format format;
-  lt_rect *tiles;
-  gint tiles_len;
-  lt_detection *dets;           /* every tile's, then merged */
-  gint dets_len;
   gpointer vehicles;            /* Vehicle[vehicles_len], the kept ones */
   gint vehicles_len;
   guint64 frame_count;
@@ -335,10 +336,6 @@ free_streaming_state (GstVehicleDetect * self)
   lt_roi_free (self->roi);
   self->roi = NULL;
   g_clear_pointer (&self->model_path, g_free);
-  g_clear_pointer (&self->tiles, g_free);
-  self->tiles_len = 0;
-  g_clear_pointer (&self->dets, g_free);
-  self->dets_len = 0;
   g_clear_pointer (&self->vehicles, g_free);
   self->vehicles_len = 0;
 }
@@ -428,9 +425,9 @@ read_model_description (GstVehicleDetect * self)
     GST_INFO_OBJECT (self, "model description %s", json_path);
   self->model_confidence = CLAMP (json_number (json, "confidence",
           FALLBACK_CONFIDENCE), 0.0, 1.0);
-  self->model_scale = json_number (json, "scale", FALLBACK_SCALE);
+  self->model_scale = json_number (json, "scale", 0.0);
   if (!(self->model_scale > 0.0 && self->model_scale <= 64.0))
-    self->model_scale = FALLBACK_SCALE;
+    self->model_scale = 0.0;
   g_free (json);
   g_free (json_path);
   g_free (base);
@@ -555,40 +552,6 @@ gst_vehicle_detect_set_info (GstVideoFilter * filter, GstCaps * incaps,
 
 /* ---- one frame ---- */
 
-/* The tiles of a width x height frame, in self->tiles; how many. */
-static gint
-make_tiles (GstVehicleDetect * self, gint width, gint height,
-    GstVehicleDetectTile tile, gdouble scale, gint overlap)
-{
-  gint tw, th, n;
-
-  if (tile == GST_VEHICLE_DETECT_TILE_OFF) {
-    tw = width;
-    th = height;
-  } else {
-    tw = (gint) ceil (self->net_width / scale);
-    th = (gint) ceil (self->net_height / scale);
-    tw = CLAMP (tw, 1, width);
-    th = CLAMP (th, 1, height);
-  }
-  /* The overlap must leave the tiles room to advance. */
-  overlap = MIN (overlap, MIN (tw, th) - 1);
-  overlap = MAX (overlap, 0);
-  n = lt_detect_tiles (width, height, tw, th, overlap, self->tiles,
-      self->tiles_len);
-  if (n > self->tiles_len) {
-    if (n > MAX_TILES) {
-      GST_WARNING_OBJECT (self, "%dx%d frame: %d tiles of %dx%d, only the "
-          "first %d used", width, height, n, tw, th, MAX_TILES);
-      n = MAX_TILES;
-    }
-    self->tiles = g_renew (lt_rect, self->tiles, n);
-    self->tiles_len = n;
-    lt_detect_tiles (width, height, tw, th, overlap, self->tiles, n);
-  }
-  return n;
-}
-
 /* A detection as the metas and messages carry it: the box rounded to
  * whole pixels, its centre with a pixel's centre at its integer
  * coordinates (as vehicleextract's centroids), and its area. */
@@ -708,6 +671,8 @@ gst_vehicle_detect_transform_frame_ip (GstVideoFilter * filter,
   gboolean post;
   Vehicle *vehicles;
   lt_image img;
+  lt_dnn_detect_config dcfg;
+  const lt_detection *dets;
 
   GST_OBJECT_LOCK (self);
   confidence = self->confidence;
@@ -730,54 +695,26 @@ gst_vehicle_detect_transform_frame_ip (GstVideoFilter * filter,
       self->model_confidence;
   if (scale <= 0.0)
     scale = self->model_scale;
+  if (scale <= 0.0)
+    scale = (gint64) width * height >= LARGE_FRAME_PIXELS ?
+        LARGE_FRAME_SCALE : 1.0;
 
-  n_tiles = make_tiles (self, width, height, tile, scale, overlap);
-  /* Room for 16 tiles' worth; beyond that the boxes so far are merged
-   * whenever the next tile's might not fit, and the room grows when that
-   * leaves too little. */
-  if (self->dets_len < MIN (n_tiles, 16) * max_det) {
-    self->dets_len = MIN (n_tiles, 16) * max_det;
-    self->dets = g_renew (lt_detection, self->dets, self->dets_len);
-  }
-
+  lt_dnn_detect_config_init (&dcfg);
+  dcfg.scale = tile == GST_VEHICLE_DETECT_TILE_OFF ? 0.0 : scale;
+  dcfg.tile_overlap = overlap;
+  dcfg.nms_iou = (float) nms_iou;
+  dcfg.tile_ios = TILE_IOS;
+  dcfg.max_detections = max_det;
+  dcfg.max_tiles = MAX_TILES;
   gst_lt_image_from_frame (&img, frame, self->format);
-  n = 0;
-  for (i = 0; i < n_tiles; i++) {
-    lt_letterbox lb;
-    const float *data;
-    const int *dims;
-    gint ndims, got;
-
-    if (n + max_det > self->dets_len) {
-      n = lt_detect_nms (self->dets, n, (float) nms_iou, TILE_IOS);
-      if (n + max_det > self->dets_len) {
-        self->dets_len = n + 16 * max_det;
-        self->dets = g_renew (lt_detection, self->dets, self->dets_len);
-      }
-    }
-    if (lt_letterbox_fit (&self->tiles[i], self->net_width,
-            self->net_height, scale > 1.0, &lb) < 0) {
-      GST_ELEMENT_ERROR (self, STREAM, FAILED, (NULL),
-          ("lt_letterbox_fit: %s", lt_last_error ()));
-      return GST_FLOW_ERROR;
-    }
-    if (lt_dnn_run (self->dnn, &img, &lb, &data, &dims, &ndims) < 0) {
-      GST_ELEMENT_ERROR (self, STREAM, FAILED,
-          ("The detector failed on a %dx%d frame: %s.", width, height,
-              lt_dnn_last_error ()), (NULL));
-      return GST_FLOW_ERROR;
-    }
-    got = lt_detect_decode (data, dims, ndims, &self->decode,
-        self->dets + n, max_det);
-    if (got < 0) {
-      GST_ELEMENT_ERROR (self, STREAM, FAILED, (NULL),
-          ("lt_detect_decode: %s", lt_last_error ()));
-      return GST_FLOW_ERROR;
-    }
-    n += lt_detect_map (self->dets + n, got, &lb);
+  n = lt_dnn_detect (self->dnn, &img, &self->decode, &dcfg, &dets,
+      &n_tiles);
+  if (n < 0) {
+    GST_ELEMENT_ERROR (self, STREAM, FAILED,
+        ("The detector failed on a %dx%d frame: %s.", width, height,
+            lt_dnn_last_error ()), (NULL));
+    return GST_FLOW_ERROR;
   }
-  n = lt_detect_nms (self->dets, n, (float) nms_iou,
-      n_tiles > 1 ? TILE_IOS : 1.0f);
 
   if (self->vehicles_len < max_det) {
     self->vehicles_len = max_det;
@@ -788,7 +725,7 @@ gst_vehicle_detect_transform_frame_ip (GstVideoFilter * filter,
   for (i = 0; i < n && kept < max_det; i++) {
     Vehicle *v = &vehicles[kept];
 
-    to_vehicle (&self->dets[i], v);
+    to_vehicle (&dets[i], v);
     if (lt_roi_contains (self->roi, v->cx, v->cy) != 1)
       continue;
     gst_lt_add_vehicle_meta_full (frame->buffer, v->x, v->y, v->width,
@@ -854,7 +791,8 @@ gst_vehicle_detect_class_init (GstVehicleDetectClass * klass)
   g_object_class_install_property (gobject_class, PROP_SCALE,
       g_param_spec_double ("scale", "Scale",
           "Net pixels per frame pixel at which tiles are cut (0: the "
-          "model's own, from the JSON file beside it, else 1)", 0.0, 64.0,
+          "model's own, from the JSON file beside it, else 1/2 for frames "
+          "of 1.5 megapixels or more and 1 below)", 0.0, 64.0,
           DEFAULT_SCALE, rwp));
   g_object_class_install_property (gobject_class, PROP_CLASSES,
       g_param_spec_string ("classes", "Classes",

@@ -691,6 +691,75 @@ test_tiles (void **state)
   gst_harness_teardown (h);
 }
 
+/* The scale when none is set: the model's JSON's, else by frame size;
+ * the JSON's confidence too. */
+static void
+test_model_defaults (void **state)
+{
+  GstVideoFormat fmt = GST_VIDEO_FORMAT_RGB;
+  GstHarness *h;
+  GstBus *bus;
+  GstMessage *msg;
+  GstBuffer *out;
+  gchar *data = NULL, *src, *copy, *json;
+  gsize len;
+
+  (void) state;
+  NEED_MODELS ();
+  /* 200x100 (under 1.5 megapixels) at scale 1: 64x64 tiles overlapping by
+   * the default 48, 1 + ceil(136 / 16) = 10 by 1 + ceil(36 / 16) = 4. */
+  h = detect_harness ("tile.onnx", fmt, 200, 100, NULL);
+  bus = gt_bus (h->element);
+  out = run (h, bus, plain_frame (fmt, 200, 100, 0, 9, 9, 9), &msg);
+  assert_int_equal (message_int (gst_message_get_structure (msg), "tiles"),
+      40);
+  gst_message_unref (msg);
+  gst_buffer_unref (out);
+  gst_object_unref (bus);
+  gst_harness_teardown (h);
+
+  /* 1600x1000 at scale 1/2: 128x128 tiles, 1 + ceil(1472 / 80) = 20 by
+   * 1 + ceil(872 / 80) = 12. */
+  h = detect_harness ("tile.onnx", fmt, 1600, 1000, NULL);
+  bus = gt_bus (h->element);
+  out = run (h, bus, plain_frame (fmt, 1600, 1000, 0, 9, 9, 9), &msg);
+  assert_int_equal (message_int (gst_message_get_structure (msg), "tiles"),
+      240);
+  gst_message_unref (msg);
+  gst_buffer_unref (out);
+  gst_object_unref (bus);
+  gst_harness_teardown (h);
+
+  /* A JSON beside the model: scale 1/4 (200x100 is then one tile, the
+   * frame scaled by 64/200) and confidence 0.95, above the box's 0.9. */
+  src = model ("tile.onnx");
+  copy = model ("described.onnx");
+  json = model ("described.json");
+  assert_true (g_file_get_contents (src, &data, &len, NULL));
+  assert_true (g_file_set_contents (copy, data, len, NULL));
+  assert_true (g_file_set_contents (json, "{\n  \"input\": [64, 64],\n"
+          "  \"confidence\": 0.95,\n  \"scale\" : 0.25\n}\n", -1, NULL));
+  h = detect_harness ("described.onnx", fmt, 200, 100, NULL);
+  bus = gt_bus (h->element);
+  out = run (h, bus, plain_frame (fmt, 200, 100, 0, 9, 9, 9), &msg);
+  assert_int_equal (message_int (gst_message_get_structure (msg), "tiles"),
+      1);
+  assert_int_equal (gt_roi_count (out, "vehicle"), 0);
+  gst_message_unref (msg);
+  gst_buffer_unref (out);
+  g_object_set (h->element, "confidence", 0.5, NULL);
+  out = run (h, bus, plain_frame (fmt, 200, 100, 0, 9, 9, 9), &msg);
+  assert_int_equal (gt_roi_count (out, "vehicle"), 1);
+  gst_message_unref (msg);
+  gst_buffer_unref (out);
+  gst_object_unref (bus);
+  gst_harness_teardown (h);
+  g_free (data);
+  g_free (src);
+  g_free (copy);
+  g_free (json);
+}
+
 /* ---- regions of interest ---- */
 
 static void
@@ -1010,6 +1079,7 @@ main (void)
     cmocka_unit_test (test_v8_classes_and_confidence),
     cmocka_unit_test (test_interval),
     cmocka_unit_test (test_tiles),
+    cmocka_unit_test (test_model_defaults),
     cmocka_unit_test (test_roi),
     cmocka_unit_test (test_bad_models),
     cmocka_unit_test (test_project_model),
