@@ -792,6 +792,21 @@ test_map(void **state)
     d[0] = det(640, 0, 20, 20, 0.9f, 0);
     assert_int_equal(lt_detect_map(d, 1, &lb), 0);
 
+    /* Beyond 2^24 floats are 4 apart: the edges are rounded inwards, so
+     * the box still lies inside the tile (the fuzzer's find). */
+    {
+        lt_rect far = { 50529027, 1069, 1548, 2116 };
+
+        assert_int_equal(lt_letterbox_fit(&far, 640, 640, 0, &lb), LT_OK);
+        d[0] = det(0, 0, 640, 640, 0.9f, 0);
+        assert_int_equal(lt_detect_map(d, 1, &lb), 1);
+        assert_true(d[0].x >= far.x);
+        assert_true((double)d[0].x + (double)d[0].width <=
+                    (double)far.x + far.width);
+        assert_true(d[0].width >= far.width - 8);
+        assert_true(d[0].y == 1069 && d[0].height == 2116);
+    }
+
     assert_int_equal(lt_detect_map(NULL, 0, &lb), 0);
     assert_int_equal(lt_detect_map(NULL, 1, &lb), LT_ERROR_NULL);
     assert_int_equal(lt_detect_map(d, -1, &lb), LT_ERROR_RANGE);

@@ -66,10 +66,16 @@ map_axis(float lo, float hi, int pad, int scaled, int t0, int tlen,
         b = (double)t0 + tlen;
     if (!(b > a))
         return false;
+    /* In floats, still inside the tile: the edges rounded inwards where
+     * they are not exact (beyond 2^24), and the float sum must not pass
+     * the far edge. */
     fa = (float)a;
     fb = (float)b;
+    while ((double)fa < t0)
+        fa = nextafterf(fa, INFINITY);
+    while ((double)fb > (double)t0 + tlen)
+        fb = nextafterf(fb, -INFINITY);
     l = fb - fa;
-    /* The float sum must not pass the tile's edge. */
     while (l > 0 && (double)fa + (double)l > (double)fb)
         l = nextafterf(l, 0);
     if (!(l > 0))
