@@ -1,0 +1,108 @@
+"""Exports a trained VehicleNet to ONNX (fixed input size, decoding in the
+graph, YOLOv8 layout) and writes the reference outputs that check-onnx.py
+compares OpenCV's result against.
+
+    python train/export.py CHECKPOINT.pt models/vehicles.onnx
+"""
+import argparse
+import os
+import sys
+
+import numpy as np
+import torch
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import checkinputs  # noqa: E402
+from model import Exported, VehicleNet  # noqa: E402
+
+
+def fold_bn(net):
+    """Folds every BatchNorm into the conv before it (eval mode), so the graph
+    has no BatchNormalization nodes."""
+    def fold(seq):
+        mods = list(seq)
+        out = []
+        i = 0
+        while i < len(mods):
+            m = mods[i]
+            if (isinstance(m, (torch.nn.Conv2d, torch.nn.ConvTranspose2d))
+                    and i + 1 < len(mods) and isinstance(mods[i + 1], torch.nn.BatchNorm2d)):
+                bn = mods[i + 1]
+                s = bn.weight / torch.sqrt(bn.running_var + bn.eps)
+                b = bn.bias - bn.running_mean * s
+                w = m.weight.detach().clone()
+                if isinstance(m, torch.nn.Conv2d):
+                    w = w * s.reshape(-1, 1, 1, 1)
+                else:   # ConvTranspose weight is [in, out / groups, kh, kw]
+                    w = w * s.reshape(1, -1, 1, 1)
+                if m.bias is not None:
+                    b = b + m.bias * s
+                m.weight = torch.nn.Parameter(w)
+                m.bias = torch.nn.Parameter(b.detach())
+                out.append(m)
+                i += 2
+            else:
+                out.append(m)
+                i += 1
+        return torch.nn.Sequential(*out)
+
+    for name, child in list(net.named_children()):
+        if isinstance(child, torch.nn.Sequential):
+            fold_bn(child)
+            setattr(net, name, fold(child))
+        else:
+            fold_bn(child)
+    return net
+
+
+def load(path):
+    ck = torch.load(path, map_location="cpu", weights_only=False)
+    net = VehicleNet(**ck.get("arch", {}))
+    net.load_state_dict(ck["model"])
+    net.eval()
+    return net, ck
+
+
+def export(net, out, height, width):
+    folded = fold_bn(net).eval()
+    model = Exported(folded, height, width).eval()
+    x = torch.zeros(1, 3, height, width)
+    torch.onnx.export(model, (x,), out, dynamo=False, opset_version=12,
+                      do_constant_folding=True, input_names=["images"],
+                      output_names=["output0"])
+    return model
+
+
+def write_reference(model, onnx_path, height, width):
+    """Outputs of the framework on the check inputs, sampled (the whole
+    tensors would be megabytes): the 200 highest scores and 1000 fixed
+    cells of each, all five rows, plus row sums."""
+    ref = {"input_hw": np.array([height, width])}
+    for k, x in enumerate(checkinputs.inputs(height, width)):
+        with torch.no_grad():
+            y = model(torch.from_numpy(x)).numpy()[0]
+        idx = checkinputs.sample_cells(y[4], k)
+        ref["idx%d" % k] = idx
+        ref["val%d" % k] = y[:, idx]
+        ref["sum%d" % k] = y.astype(np.float64).sum(axis=1)
+    path = os.path.splitext(onnx_path)[0] + "-check.npz"
+    np.savez_compressed(path, **ref)
+    return path
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("checkpoint")
+    ap.add_argument("out")
+    ap.add_argument("--width", type=int, default=960)
+    ap.add_argument("--height", type=int, default=544)
+    a = ap.parse_args()
+    torch.set_num_threads(2)
+    net, _ = load(a.checkpoint)
+    model = export(net, a.out, a.height, a.width)
+    print("wrote", a.out, os.path.getsize(a.out), "bytes")
+    print("wrote", write_reference(model, a.out, a.height, a.width))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,34 @@
+#!/bin/sh
+# Trains the project's vehicle detector from scratch and exports it:
+#   train/train.sh [OUT_DIR]
+# Creates a virtual environment (VENV, default /work/venv-train; outside the
+# repository) with train/requirements.txt, trains on ../shared/data (DATA to
+# override) with the fixed seed, exports models/vehicles.onnx and its check
+# reference, checks it in Debian's OpenCV (python3-opencv) when present, and
+# evaluates it on the held-out images of train/split.txt.
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+repo=$(dirname "$here")
+out=${1:-/work/train-out}
+venv=${VENV:-/work/venv-train}
+data=${DATA:-$repo/../shared/data}
+py=${PYTHON:-/usr/bin/python3}
+
+if [ ! -d "$data/aerial-cars-dev" ]; then
+    echo "train.sh: no training data at $data (set DATA)" >&2
+    exit 1
+fi
+if [ ! -x "$venv/bin/python" ]; then
+    "$py" -m venv "$venv"
+fi
+"$venv/bin/pip" install --quiet -r "$here/requirements.txt"
+mkdir -p "$out"
+/usr/bin/time -v "$venv/bin/python" "$here/train.py" --data "$data" \
+    --out "$out/vehicles.pt" 2>&1 | tee "$out/train.log"
+"$venv/bin/python" "$here/export.py" "$out/vehicles.pt" "$repo/models/vehicles.onnx"
+if /usr/bin/python3 -c 'import cv2' 2>/dev/null; then
+    /usr/bin/python3 "$here/check-onnx.py" "$repo/models/vehicles.onnx"
+    /usr/bin/python3 "$here/evaluate.py" --data "$data" "$repo/models/vehicles.onnx"
+else
+    echo "train.sh: python3-opencv not installed: ONNX check and evaluation skipped" >&2
+fi
