@@ -81,3 +81,20 @@ if gst_found and bench_gstapp_dep.found() and get_option('bench').allowed()
     link_with : [scene_lib, eval_lib],
     dependencies : [gst_dep, bench_gstapp_dep, m_dep])
 endif
+
+# The learned detector beside the paper's extraction (bench/detect-eval.cpp):
+# accuracy on the held-out real images and cost on one core, through
+# libtrack-dnn and in GStreamer pipelines; built with libtrack-dnn.
+if (lt_dnn_dep.found() and gst_found and bench_gstapp_dep.found() and
+    get_option('bench').allowed())
+  detect_eval_gst_args = ['-DBENCH_GST',
+    '-DBENCH_PLUGIN_DIR="@0@"'.format(gst_plugin_build_dir),
+    '-DBENCH_REGISTRY="@0@"'.format(
+      meson.current_build_dir() / 'registry-detect-eval.bin')]
+  executable('detect-eval', 'detect-eval.cpp', 'bench-common.c',
+    c_args : detect_eval_gst_args,
+    cpp_args : detect_eval_gst_args + [
+      '-DLT_SOURCE_DIR="@0@"'.format(meson.project_source_root())],
+    dependencies : [lt_dnn_dep, gst_dep, bench_gstapp_dep, opencv_dep,
+      m_dep])
+endif
