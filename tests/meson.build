@@ -98,6 +98,14 @@ if have_cpp
     suite : 'api')
 endif
 
+# libtrack-dnn's C API, compiled as C99 -pedantic.
+if lt_dnn_dep.found()
+  test('dnn', executable('test-dnn', 'test-dnn.c',
+      c_args : ['-std=c99', '-pedantic', '-Werror', '-Wall', '-Wextra'],
+      dependencies : [lt_dnn_dep, cmocka_dep]),
+    suite : 'api')
+endif
+
 if opencv_dep.found()
   cpp_tests = {
     'sad-opencv' : files('test-sad-opencv.cpp'),
