@@ -32,6 +32,7 @@ struct lt_dnn {
     cv::Mat output;
     std::vector<int> dims;
     float lut[256];
+    int pad = 0;
     std::vector<lt_rect> tiles;       /* lt_dnn_detect's */
     std::vector<lt_detection> dets;
 };
@@ -374,6 +375,17 @@ int lt_dnn_set_input_size(lt_dnn *dnn, int width, int height)
     return LT_OK;
 }
 
+int lt_dnn_set_pad(lt_dnn *dnn, int value)
+{
+    if (!dnn)
+        return fail(LT_ERROR_NULL, "lt_dnn_set_pad: dnn is NULL");
+    if (value < 0 || value > 255)
+        return fail(LT_ERROR_RANGE, "lt_dnn_set_pad: %d is out of 0..255",
+                    value);
+    dnn->pad = value;
+    return LT_OK;
+}
+
 static int check_letterbox(const lt_dnn *dnn, const lt_image *frame,
                            const lt_letterbox *lb)
 {
@@ -424,7 +436,7 @@ int lt_dnn_run(lt_dnn *dnn, const lt_image *frame, const lt_letterbox *lb,
         float *planes[3];
         for (int c = 0; c < 3; c++)
             planes[c] = dnn->blob.ptr<float>() + (size_t) c * w * h;
-        const float pad = dnn->lut[114];
+        const float pad = dnn->lut[dnn->pad];
         for (int c = 0; c < 3; c++)
             std::fill(planes[c], planes[c] + (size_t) w * h, pad);
 
@@ -561,9 +573,20 @@ int lt_dnn_detect(lt_dnn *dnn, const lt_image *frame,
             }
         }
         int ret = lt_letterbox_fit(&dnn->tiles[i], dnn->width, dnn->height,
-                                   cfg->scale > 1.0, &lb);
+                                   cfg->scale > 0.0, &lb);
         if (ret < 0)
             return fail(ret, "lt_letterbox_fit: %s", lt_last_error());
+        /* Never beyond the scale asked for: a smaller tile is padded. */
+        if (cfg->scale > 0.0 && lb.scale > cfg->scale) {
+            const lt_rect &t = dnn->tiles[i];
+            lb.scale = cfg->scale;
+            lb.scaled_width = std::clamp((int) std::lround(t.width *
+                                         cfg->scale), 1, dnn->width);
+            lb.scaled_height = std::clamp((int) std::lround(t.height *
+                                          cfg->scale), 1, dnn->height);
+            lb.pad_x = (dnn->width - lb.scaled_width) / 2;
+            lb.pad_y = (dnn->height - lb.scaled_height) / 2;
+        }
         ret = lt_dnn_run(dnn, frame, &lb, &data, &dims, &ndims);
         if (ret < 0)
             return ret;

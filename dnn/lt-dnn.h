@@ -11,8 +11,8 @@
  * A model is an ONNX file whose first graph input is a float tensor
  * 1 x 3 x H x W, RGB in [0, 1] (the convention of the common YOLO exports).
  * lt_dnn_run() scales a tile of the frame into that input as an
- * lt_letterbox says (bilinear), pads the rest with grey 114/255, runs the
- * net and hands back its first output.
+ * lt_letterbox says (bilinear), pads the rest (black by default,
+ * lt_dnn_set_pad()), runs the net and hands back its first output.
  *
  * Errors are negative lt_error codes; lt_dnn_last_error() gives the message
  * of the calling thread's last failure (it names the file and what was
@@ -47,6 +47,10 @@ int lt_dnn_input_size(const lt_dnn *dnn, int *width, int *height);
  * (which OpenCV may refuse at the next run). */
 int lt_dnn_set_input_size(lt_dnn *dnn, int width, int height);
 
+/* The grey level 0..255 of the padding around a letterboxed tile (0, the
+ * default, for the project's model; YOLO exports were trained with 114). */
+int lt_dnn_set_pad(lt_dnn *dnn, int value);
+
 /* Runs the net on lb->tile of frame (an RGB-family or GRAY8 view), scaled
  * to lb->scaled_width x lb->scaled_height at (lb->pad_x, lb->pad_y) of a
  * lb->net_width x lb->net_height input, which must be the net's input size.
@@ -58,10 +62,11 @@ int lt_dnn_run(lt_dnn *dnn, const lt_image *frame, const lt_letterbox *lb,
 
 /* The whole detector on a frame, as vehicledetect runs it. */
 typedef struct {
-    /* Net pixels per frame pixel at which the frame is cut into tiles of
-     * the net's input size (> 0), or <= 0 for the whole frame in one
-     * input.  A frame that fits one tile is one tile; tiles are enlarged
-     * into the input only when scale > 1. */
+    /* Net pixels per frame pixel (> 0): the frame is cut into tiles of
+     * the net's input size divided by scale, each scaled by scale (a
+     * tile smaller than that, a frame that fits one, is padded rather
+     * than enlarged beyond scale).  <= 0: the whole frame in one input,
+     * shrunk to fit it, never enlarged. */
     double scale;
     int tile_overlap;     /* least overlap of neighbouring tiles, pixels */
     float nms_iou;        /* lt_detect_nms's IoU threshold */

@@ -28,6 +28,13 @@
  * tiles a box lying for more than 80% inside a more confident one is
  * dropped too), then through #GstVehicleDetect:roi on their centres.
  *
+ * Settings left at -1 (confidence, nms-iou, tile-overlap) and scale 0 take
+ * the model's own, from the JSON file beside it (MODEL.json for
+ * MODEL.onnx; the first number found for the keys confidence, nms_iou,
+ * nms_ios, tile_overlap, scale and pad_value, the grey 0..255 of the
+ * letterbox's padding), else 0.25, 0.45, 0.8, 48, the frame-size rule and
+ * black.
+ *
  * Each detection is attached to the buffer as a
  * #GstVideoRegionOfInterestMeta of type "vehicle", as vehicleextract does,
  * so that `vehicledetect ! templatetrack` works as `vehicleextract !
@@ -87,16 +94,19 @@ GST_DEBUG_CATEGORY_STATIC (gst_vehicle_detect_debug);
  * 1/2, smaller ones at their own resolution. */
 #define LARGE_FRAME_PIXELS 1500000
 #define LARGE_FRAME_SCALE 0.5
-#define DEFAULT_NMS_IOU 0.45
+#define DEFAULT_NMS_IOU -1.0
+#define FALLBACK_NMS_IOU 0.45
 /* Across tiles: a box mostly inside a more confident one is the same
- * vehicle cut by a tile's edge. */
-#define TILE_IOS 0.8f
+ * vehicle cut by a tile's edge (the JSON's nms_ios overrides). */
+#define FALLBACK_TILE_IOS 0.8
+#define FALLBACK_PAD 0
 #define DEFAULT_INTERVAL 0
 #define DEFAULT_INPUT_SIZE 0
 /* For a model whose input size is not fixed, with input-size 0. */
 #define FALLBACK_INPUT_SIZE 640
 #define DEFAULT_TILE GST_VEHICLE_DETECT_TILE_AUTO
-#define DEFAULT_TILE_OVERLAP 48
+#define DEFAULT_TILE_OVERLAP -1
+#define FALLBACK_TILE_OVERLAP 48
 #define DEFAULT_MAX_DETECTIONS 256
 #define DEFAULT_THREADS -1
 #define DEFAULT_POST_MESSAGES FALSE
@@ -151,8 +161,10 @@ struct _GstVehicleDetect
   gint net_width, net_height;
   lt_layout layout;
   gint n_classes;
-  gdouble model_confidence;     /* from the JSON, or the fallback */
-  gdouble model_scale;          /* from the JSON, or 0: by frame size */
+  /* From the JSON beside the model, or the fallbacks. */
+  gdouble model_confidence, model_nms_iou, model_tile_ios;
+  gint model_tile_overlap;
+  gdouble model_scale;          /* 0: by frame size */
   lt_decode_config decode;
   lt_roi *roi;
   lt_format format;
@@ -425,6 +437,14 @@ read_model_description (GstVehicleDetect * self)
     GST_INFO_OBJECT (self, "model description %s", json_path);
   self->model_confidence = CLAMP (json_number (json, "confidence",
           FALLBACK_CONFIDENCE), 0.0, 1.0);
+  self->model_nms_iou = CLAMP (json_number (json, "nms_iou",
+          FALLBACK_NMS_IOU), 0.0, 1.0);
+  self->model_tile_ios = CLAMP (json_number (json, "nms_ios",
+          FALLBACK_TILE_IOS), 0.0, 1.0);
+  self->model_tile_overlap = (gint) CLAMP (json_number (json, "tile_overlap",
+          FALLBACK_TILE_OVERLAP), 0, 4096);
+  lt_dnn_set_pad (self->dnn, (gint) CLAMP (json_number (json, "pad_value",
+              FALLBACK_PAD), 0, 255));
   self->model_scale = json_number (json, "scale", 0.0);
   if (!(self->model_scale > 0.0 && self->model_scale <= 64.0))
     self->model_scale = 0.0;
@@ -701,9 +721,9 @@ gst_vehicle_detect_transform_frame_ip (GstVideoFilter * filter,
 
   lt_dnn_detect_config_init (&dcfg);
   dcfg.scale = tile == GST_VEHICLE_DETECT_TILE_OFF ? 0.0 : scale;
-  dcfg.tile_overlap = overlap;
-  dcfg.nms_iou = (float) nms_iou;
-  dcfg.tile_ios = TILE_IOS;
+  dcfg.tile_overlap = overlap >= 0 ? overlap : self->model_tile_overlap;
+  dcfg.nms_iou = (float) (nms_iou >= 0.0 ? nms_iou : self->model_nms_iou);
+  dcfg.tile_ios = (float) self->model_tile_ios;
   dcfg.max_detections = max_det;
   dcfg.max_tiles = MAX_TILES;
   gst_lt_image_from_frame (&img, frame, self->format);
@@ -766,7 +786,8 @@ gst_vehicle_detect_class_init (GstVehicleDetectClass * klass)
   g_object_class_install_property (gobject_class, PROP_NMS_IOU,
       g_param_spec_double ("nms-iou", "NMS IoU",
           "Non-maximum suppression: a box overlapping a more confident one "
-          "by more than this intersection over union is dropped", 0.0, 1.0,
+          "by more than this intersection over union is dropped (-1: the "
+          "model's own, nms_iou in its JSON, else 0.45)", -1.0, 1.0,
           DEFAULT_NMS_IOU, rwp | GST_PARAM_CONTROLLABLE));
   g_object_class_install_property (gobject_class, PROP_INTERVAL,
       g_param_spec_uint ("interval", "Interval",
@@ -786,7 +807,8 @@ gst_vehicle_detect_class_init (GstVehicleDetectClass * klass)
   g_object_class_install_property (gobject_class, PROP_TILE_OVERLAP,
       g_param_spec_int ("tile-overlap", "Tile overlap",
           "Least overlap of neighbouring tiles in frame pixels: a vehicle "
-          "up to this long is whole in some tile", 0, 4096,
+          "up to this long is whole in some tile (-1: the model's own, "
+          "tile_overlap in its JSON, else 48)", -1, 4096,
           DEFAULT_TILE_OVERLAP, rwp));
   g_object_class_install_property (gobject_class, PROP_SCALE,
       g_param_spec_double ("scale", "Scale",

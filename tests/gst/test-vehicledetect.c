@@ -268,11 +268,11 @@ test_property_docs_and_defaults (void **state)
   assert_false (qos);
   assert_null (modelp);
   assert_true (conf == -1.0);
-  assert_true (iou == 0.45);
+  assert_true (iou == -1.0);
   assert_int_equal (interval, 0);
   assert_int_equal (size, 0);
   assert_int_equal (tile, 0);
-  assert_int_equal (overlap, 48);
+  assert_int_equal (overlap, -1);
   assert_true (scale == 0.0);
   assert_null (classes);
   assert_null (roi);
@@ -381,8 +381,8 @@ test_v8_odd_size (void **state)
 static gdouble
 mean_of (gint inside, guint8 v)
 {
-  /* inside pixels of v, the rest of the 64x64 input grey 114. */
-  return (inside * (v / 255.0) + (4096 - inside) * (114 / 255.0)) / 4096;
+  /* inside pixels of v, the rest of the 64x64 input black. */
+  return (inside * (v / 255.0)) / 4096;
 }
 
 static void
@@ -750,6 +750,57 @@ test_model_defaults (void **state)
   g_object_set (h->element, "confidence", 0.5, NULL);
   out = run (h, bus, plain_frame (fmt, 200, 100, 0, 9, 9, 9), &msg);
   assert_int_equal (gt_roi_count (out, "vehicle"), 1);
+  gst_message_unref (msg);
+  gst_buffer_unref (out);
+  gst_object_unref (bus);
+  gst_harness_teardown (h);
+  g_free (json);
+  g_free (copy);
+
+  /* tile_overlap and nms_iou from the JSON: test_tiles' 128x64 case. */
+  copy = model ("described2.onnx");
+  json = model ("described2.json");
+  assert_true (g_file_set_contents (copy, data, len, NULL));
+  assert_true (g_file_set_contents (json, "{\"recommended\": {\"scale\": "
+          "\"a text, not a number\", \"tile_overlap\": 32, \"nms_iou\": "
+          "0.25}}", -1, NULL));
+  h = detect_harness ("described2.onnx", fmt, 128, 64, NULL);
+  bus = gt_bus (h->element);
+  out = run (h, bus, plain_frame (fmt, 128, 64, 0, 9, 9, 9), &msg);
+  assert_int_equal (message_int (gst_message_get_structure (msg), "tiles"),
+      3);
+  assert_int_equal (gt_roi_count (out, "vehicle"), 2);
+  gst_message_unref (msg);
+  gst_buffer_unref (out);
+  gst_object_unref (bus);
+  gst_harness_teardown (h);
+  g_free (json);
+  g_free (copy);
+  g_free (data);
+  g_free (src);
+
+  /* pad_value: mean.onnx's red score over a 40x30 frame padded with grey
+   * 114 to 64x64. */
+  src = model ("mean.onnx");
+  copy = model ("grey.onnx");
+  json = model ("grey.json");
+  assert_true (g_file_get_contents (src, &data, &len, NULL));
+  assert_true (g_file_set_contents (copy, data, len, NULL));
+  assert_true (g_file_set_contents (json, "{\"pad_value\": 114}", -1,
+          NULL));
+  h = detect_harness ("grey.onnx", fmt, 40, 30, "confidence", 0.0,
+      "classes", "0", NULL);
+  bus = gt_bus (h->element);
+  out = run (h, bus, plain_frame (fmt, 40, 30, 0, 200, 100, 50), &msg);
+  assert_int_equal (gt_roi_count (out, "vehicle"), 1);
+  {
+    GstStructure *p = gst_video_region_of_interest_meta_get_param (gt_roi
+        (out, "vehicle", 0), "libtrack/vehicle");
+    gdouble conf, want = (1200 * 200 + 2896 * 114) / 255.0 / 4096;
+
+    assert_true (gst_structure_get_double (p, "confidence", &conf));
+    assert_true (fabs (conf - want) < 4e-5);
+  }
   gst_message_unref (msg);
   gst_buffer_unref (out);
   gst_object_unref (bus);
