@@ -5,6 +5,7 @@ compares OpenCV's result against.
     python train/export.py CHECKPOINT.pt models/vehicles.onnx
 """
 import argparse
+import json
 import os
 import sys
 
@@ -90,6 +91,63 @@ def write_reference(model, onnx_path, height, width):
     return path
 
 
+def card(ck, onnx_path, height, width):
+    """The model card beside the model: the contract the element codes
+    against, the rule for feeding frames, and how the model was made.
+    card.py adds the confidence chosen on the training images and the
+    held-out figures."""
+    info = ck.get("info", {})
+    return {
+        "name": "libtrack vehicles",
+        "file": os.path.basename(onnx_path),
+        "licence": "CC-BY-SA 4.0 (see LICENSE.md)",
+        "input": {"name": "images", "shape": [1, 3, height, width], "width": width,
+                  "height": height, "format": "float32 NCHW, RGB, pixel / 255 in [0, 1]",
+                  "fixed": True},
+        "output": {"name": "output0", "shape": [1, 5, (height // 4) * (width // 4)],
+                   "layout": "yolov8",
+                   "rows": ["cx", "cy", "w", "h", "vehicle"],
+                   "units": "cx, cy, w, h in input pixels; vehicle score in [0, 1], "
+                            "sigmoid applied in the graph; one candidate per cell of "
+                            "a stride-4 grid (raster order), so NMS is needed"},
+        "classes": ["vehicle"],
+        "label_classes_trained": {"0 car": "vehicle", "1 truck": "vehicle",
+                                  "2 bus": "vehicle", "3 minibus": "vehicle",
+                                  "4 cyclist": "not a target (none in these labels)"},
+        "vehicle_size_px": {
+            "trained": "cars 12-90 px long in net input (buses and trucks up to "
+                       "about 3x that); best at 25-50 px",
+            "per_source_labels": {}},
+        "recommended": {
+            "scale": "net pixels per frame pixel: 0.5 for frames of 1.5 megapixels "
+                     "or more (1920x1080 video and 4000x2250 photographs of a drone "
+                     "at about 100 m), 1.0 (native) for smaller frames such as the "
+                     "KIT aerial images; in general a scale that makes cars 25-50 px "
+                     "long",
+            "tiling": "after scaling, tiles of at most %dx%d frame pixels overlapping "
+                      "by tile_overlap (lt_detect_tiles), each put in the input at "
+                      "scale 1 centred on a black (0) pad (lt_letterbox_fit, "
+                      "allow_upscale 0); detections mapped back and merged by NMS "
+                      "over the frame" % (width, height),
+            "tile_overlap": 96,
+            "confidence": 0.3,
+            "nms_iou": 0.5,
+            "nms_ios": 1.0},
+        "training": {
+            "command": "train/train.sh (python train/train.py --out OUT/vehicles.pt, "
+                       "then train/export.py)",
+            "seed": info.get("seed"),
+            "steps": info.get("steps"), "batch": info.get("batch"),
+            "crop": info.get("size"), "threads": info.get("threads"),
+            "wall_seconds": info.get("wall_s"), "cpu_seconds": info.get("cpu_s"),
+            "framework": "PyTorch %s, ONNX opset 12 (TorchScript exporter)"
+                         % info.get("torch"),
+            "split": "train/split.txt",
+            "images": info.get("training_images"),
+            "shipped": "this model is the one trained without the held-out images"},
+    }
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("checkpoint")
@@ -98,9 +156,14 @@ def main():
     ap.add_argument("--height", type=int, default=544)
     a = ap.parse_args()
     torch.set_num_threads(2)
-    net, _ = load(a.checkpoint)
+    net, ck = load(a.checkpoint)
     model = export(net, a.out, a.height, a.width)
     print("wrote", a.out, os.path.getsize(a.out), "bytes")
+    cpath = os.path.splitext(a.out)[0] + ".json"
+    with open(cpath, "w") as f:
+        json.dump(card(ck, a.out, a.height, a.width), f, indent=1)
+        f.write("\n")
+    print("wrote", cpath)
     print("wrote", write_reference(model, a.out, a.height, a.width))
 
 

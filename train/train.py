@@ -4,7 +4,9 @@ held out whole) and writes a checkpoint.
 
     python train/train.py --out /work/train-out/vehicles.pt [--steps N] [--seed S]
 
-Deterministic: a fixed seed for numpy and torch, 2 threads,
+Deterministic: a fixed seed for numpy and torch, one thread (--threads;
+on this 2-core machine shared with other work a step cost 0.22 CPU seconds
+with one thread and 1.34 with two, the second thread mostly waiting),
 torch.use_deterministic_algorithms(True), samples made in the main process
 in a fixed order.
 """
@@ -60,12 +62,12 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", required=True, help="checkpoint to write (.pt)")
     ap.add_argument("--data", default=None, help="the shared data folder")
-    ap.add_argument("--steps", type=int, default=2400)
+    ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--batch", type=int, default=16)
     ap.add_argument("--size", type=int, default=192, help="training crop side")
     ap.add_argument("--lr", type=float, default=4e-3)
     ap.add_argument("--seed", type=int, default=20261217)
-    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--threads", type=int, default=1)
     a = ap.parse_args()
 
     t_wall, t_cpu = time.time(), cpu_seconds()

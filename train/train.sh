@@ -27,8 +27,18 @@ mkdir -p "$out"
     --out "$out/vehicles.pt" 2>&1 | tee "$out/train.log"
 "$venv/bin/python" "$here/export.py" "$out/vehicles.pt" "$repo/models/vehicles.onnx"
 if /usr/bin/python3 -c 'import cv2' 2>/dev/null; then
-    /usr/bin/python3 "$here/check-onnx.py" "$repo/models/vehicles.onnx"
-    /usr/bin/python3 "$here/evaluate.py" --data "$data" "$repo/models/vehicles.onnx"
+    m=$repo/models/vehicles.onnx
+    /usr/bin/python3 "$here/check-onnx.py" "$m"
+    # The confidence is chosen on the training images, then the held-out
+    # figures are measured at it.
+    /usr/bin/python3 "$here/evaluate.py" --data "$data" --which train \
+        --json "$out/eval-train.json" "$m"
+    /usr/bin/python3 "$here/card.py" threshold "$repo/models/vehicles.json" "$out/eval-train.json"
+    /usr/bin/python3 "$here/evaluate.py" --data "$data" --json "$out/eval-heldout.json" "$m"
+    /usr/bin/python3 "$here/evaluate.py" --data "$data" --scale native \
+        --json "$out/eval-heldout-native.json" "$m"
+    /usr/bin/python3 "$here/card.py" figures "$repo/models/vehicles.json" \
+        "$out/eval-heldout.json" "$out/eval-heldout-native.json"
 else
     echo "train.sh: python3-opencv not installed: ONNX check and evaluation skipped" >&2
 fi
