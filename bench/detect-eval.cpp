@@ -7,9 +7,9 @@
  * independent evaluation are never read), with its labels (YOLO text,
  * classes 0-3 are vehicles, 4 cyclists is not).
  *   - vehicledetect's chain: libtrack-dnn's lt_dnn_detect with the
- *     element's defaults (the model's confidence and scale from
- *     vehicles.json, else 0.25 and the frame-size rule; NMS IoU 0.45, IoS
- *     0.8 across tiles, overlap 48);
+ *     element's defaults, the model card's settings (vehicles.json beside
+ *     the model: confidence, NMS IoU and IoS, tile overlap, scale, pad;
+ *     lt_dnn_card_read);
  *   - vehicleextract's: lt_extract with the paper's threshold and closing,
  *     its size filter set from the vehicles' real size, as bench/real-footage.sh
  *     does: per source, min = 0.5 x the median label's short side, max = 2 x
@@ -267,77 +267,42 @@ Counts score(const std::vector<Box> &labels,
     return c;
 }
 
-/* The model's recommended confidence (vehicles.json beside it), as the
- * element reads it; fallback 0.25. */
-double model_confidence(const std::string &model)
-{
-    std::string json = stem(model) + ".json";
-    std::ifstream f(json);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    std::string s = ss.str();
-    size_t k = s.find("\"confidence\"");
-    if (k != std::string::npos) {
-        size_t colon = s.find(':', k);
-        if (colon != std::string::npos) {
-            char *end;
-            double v = std::strtod(s.c_str() + colon + 1, &end);
-            if (end != s.c_str() + colon + 1 && std::isfinite(v))
-                return v;
-        }
-    }
-    return 0.25;
-}
-
-double model_scale_json(const std::string &model)
-{
-    std::ifstream f(stem(model) + ".json");
-    std::stringstream ss;
-    ss << f.rdbuf();
-    std::string s = ss.str();
-    size_t k = s.find("\"scale\"");
-    if (k != std::string::npos) {
-        size_t colon = s.find(':', k);
-        if (colon != std::string::npos)
-            return std::strtod(s.c_str() + colon + 1, nullptr);
-    }
-    return 0.0;
-}
-
-/* vehicledetect's scale rule (gstvehicledetect.c). */
-double frame_scale(const std::string &model, int w, int h)
-{
-    double s = model_scale_json(model);
-    if (s > 0)
-        return s;
-    return (long long) w * h >= 1500000 ? 0.5 : 1.0;
-}
-
+/* vehicledetect's chain with the element's defaults: the model card's
+ * settings (lt_dnn_card_read). */
 struct Detector {
     lt_dnn *dnn = nullptr;
     lt_decode_config decode;
-    std::string model;
+    lt_dnn_card card;
 
     bool open(const std::string &path)
     {
-        model = path;
         if (lt_dnn_new(path.c_str(), &dnn) < 0) {
             std::printf("detect-eval: %s\n", lt_dnn_last_error());
             return false;
         }
+        lt_dnn_card_read(path.c_str(), &card);
+        lt_dnn_set_pad(dnn, card.pad_value);
         lt_decode_config_init(&decode);
-        decode.confidence = (float) model_confidence(path);
+        decode.confidence = (float) card.confidence;
         return true;
     }
     ~Detector() { lt_dnn_free(dnn); }
+
+    void config(int w, int h, lt_dnn_detect_config *cfg) const
+    {
+        lt_dnn_detect_config_init(cfg);
+        cfg->scale = lt_dnn_card_scale(&card, w, h);
+        cfg->tile_overlap = card.tile_overlap;
+        cfg->nms_iou = (float) card.nms_iou;
+        cfg->tile_ios = (float) card.nms_ios;
+    }
 
     int run(const lt_image &img, std::vector<std::pair<double, double>> *c,
             int *tiles)
     {
         lt_dnn_detect_config cfg;
         const lt_detection *d;
-        lt_dnn_detect_config_init(&cfg);
-        cfg.scale = frame_scale(model, img.width, img.height);
+        config(img.width, img.height, &cfg);
         int n = lt_dnn_detect(dnn, &img, &decode, &cfg, &d, tiles);
         if (n < 0) {
             std::printf("detect-eval: %s\n", lt_dnn_last_error());
@@ -695,10 +660,11 @@ int cost(const std::string &data, const std::string &model, int frames)
         double t_det = cpu_time(det_once, &da, 2.0);
 
         CvArg ca{&net, &rgb, {}, cv::Size(nw, nh)};
-        double sc = frame_scale(model, rgb.cols, rgb.rows);
-        int tw = std::min(rgb.cols, (int) std::ceil(nw / sc));
-        int th = std::min(rgb.rows, (int) std::ceil(nh / sc));
-        int ov = std::min(48, std::min(tw, th) - 1);
+        lt_dnn_detect_config dc;
+        det.config(rgb.cols, rgb.rows, &dc);
+        int tw = std::min(rgb.cols, (int) std::ceil(nw / dc.scale));
+        int th = std::min(rgb.rows, (int) std::ceil(nh / dc.scale));
+        int ov = std::min(dc.tile_overlap, std::min(tw, th) - 1);
         int nt = lt_detect_tiles(rgb.cols, rgb.rows, tw, th, ov, nullptr, 0);
         ca.tiles.resize(nt);
         lt_detect_tiles(rgb.cols, rgb.rows, tw, th, ov, ca.tiles.data(), nt);

@@ -489,6 +489,70 @@ int lt_dnn_run(lt_dnn *dnn, const lt_image *frame, const lt_letterbox *lb,
     return LT_OK;
 }
 
+/* The first number after "key" (and a ':') in json, if in [lo, hi]. */
+static void card_number(const std::string &json, const char *key, double lo,
+                        double hi, double *out)
+{
+    std::string quoted = std::string("\"") + key + "\"";
+    size_t k = json.find(quoted);
+    if (k == std::string::npos)
+        return;
+    size_t p = json.find_first_not_of(" \t\r\n", k + quoted.size());
+    if (p == std::string::npos || json[p] != ':')
+        return;
+    const char *start = json.c_str() + p + 1;
+    char *end;
+    double v = std::strtod(start, &end);
+    if (end != start && std::isfinite(v) && v >= lo && v <= hi)
+        *out = v;
+}
+
+void lt_dnn_card_read(const char *model_path, lt_dnn_card *card)
+{
+    if (!card)
+        return;
+    card->confidence = 0.25;
+    card->nms_iou = 0.45;
+    card->nms_ios = 0.8;
+    card->tile_overlap = 48;
+    card->scale = 0.0;
+    card->pad_value = 0;
+    card->found = 0;
+    if (!model_path)
+        return;
+    std::string path = model_path;
+    size_t n = path.size();
+    if (n > 5 && path.compare(n - 5, 5, ".onnx") == 0)
+        path.resize(n - 5);
+    path += ".json";
+    FILE *f = std::fopen(path.c_str(), "rb");
+    if (!f)
+        return;
+    std::string json;
+    char buf[4096];
+    size_t got;
+    while ((got = std::fread(buf, 1, sizeof buf, f)) > 0 && json.size() < 1 << 20)
+        json.append(buf, got);
+    std::fclose(f);
+    card->found = 1;
+    double overlap = card->tile_overlap, pad = card->pad_value;
+    card_number(json, "confidence", 0.0, 1.0, &card->confidence);
+    card_number(json, "nms_iou", 0.0, 1.0, &card->nms_iou);
+    card_number(json, "nms_ios", 0.0, 1.0, &card->nms_ios);
+    card_number(json, "tile_overlap", 0.0, 4096.0, &overlap);
+    card_number(json, "scale", 1e-3, 64.0, &card->scale);
+    card_number(json, "pad_value", 0.0, 255.0, &pad);
+    card->tile_overlap = (int) overlap;
+    card->pad_value = (int) pad;
+}
+
+double lt_dnn_card_scale(const lt_dnn_card *card, int width, int height)
+{
+    if (card && card->scale > 0.0)
+        return card->scale;
+    return (long long) width * height >= 1500000 ? 0.5 : 1.0;
+}
+
 void lt_dnn_detect_config_init(lt_dnn_detect_config *cfg)
 {
     if (!cfg)

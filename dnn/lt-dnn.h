@@ -94,6 +94,29 @@ int lt_dnn_detect(lt_dnn *dnn, const lt_image *frame,
                   const lt_dnn_detect_config *cfg, const lt_detection **out,
                   int *n_tiles);
 
+/* How a model is meant to be fed, from the JSON file beside it (its
+ * "model card": MODEL.json for MODEL.onnx), each field the first number
+ * found after its key ("confidence", "nms_iou", "nms_ios", "tile_overlap",
+ * "scale", "pad_value"), anywhere in the file; a key that is absent, or
+ * whose value is not a number in range, keeps the fallback. */
+typedef struct {
+    double confidence;   /* 0.25 */
+    double nms_iou;      /* 0.45 */
+    double nms_ios;      /* 0.8: across tiles */
+    int tile_overlap;    /* 48 */
+    double scale;        /* 0: by frame size, lt_dnn_card_scale() */
+    int pad_value;       /* 0 */
+    int found;           /* 1 when the JSON file was read */
+} lt_dnn_card;
+
+/* Fills card from model_path's JSON, or with the fallbacks. */
+void lt_dnn_card_read(const char *model_path, lt_dnn_card *card);
+
+/* The scale for a width x height frame: card->scale when > 0, else the
+ * project's model's rule, 1/2 for frames of 1.5 megapixels or more
+ * (1920x1080 video, 4000x2250 photographs), 1 below. */
+double lt_dnn_card_scale(const lt_dnn_card *card, int width, int height);
+
 /* OpenCV's worker threads for every net of the process (cv::setNumThreads:
  * 0 runs on the calling thread only, < 0 OpenCV's default). */
 void lt_dnn_set_threads(int n);

@@ -85,28 +85,17 @@ GST_DEBUG_CATEGORY_STATIC (gst_vehicle_detect_debug);
 
 #define MODEL_FILE "vehicles.onnx"
 
-/* -1: the model's own, from the JSON file beside it, else these. */
+/* -1 (scale: 0): the model's own, from the JSON file beside it
+ * (lt_dnn_card_read), else libtrack-dnn's fallbacks. */
 #define DEFAULT_CONFIDENCE -1.0
-#define FALLBACK_CONFIDENCE 0.25
 #define DEFAULT_SCALE 0.0
-/* Without a scale in the model's JSON: the project's model's rule, frames
- * of 1.5 megapixels or more (1920x1080 video, 4000x2250 photographs) at
- * 1/2, smaller ones at their own resolution. */
-#define LARGE_FRAME_PIXELS 1500000
-#define LARGE_FRAME_SCALE 0.5
 #define DEFAULT_NMS_IOU -1.0
-#define FALLBACK_NMS_IOU 0.45
-/* Across tiles: a box mostly inside a more confident one is the same
- * vehicle cut by a tile's edge (the JSON's nms_ios overrides). */
-#define FALLBACK_TILE_IOS 0.8
-#define FALLBACK_PAD 0
 #define DEFAULT_INTERVAL 0
 #define DEFAULT_INPUT_SIZE 0
 /* For a model whose input size is not fixed, with input-size 0. */
 #define FALLBACK_INPUT_SIZE 640
 #define DEFAULT_TILE GST_VEHICLE_DETECT_TILE_AUTO
 #define DEFAULT_TILE_OVERLAP -1
-#define FALLBACK_TILE_OVERLAP 48
 #define DEFAULT_MAX_DETECTIONS 256
 #define DEFAULT_THREADS -1
 #define DEFAULT_POST_MESSAGES FALSE
@@ -161,10 +150,7 @@ struct _GstVehicleDetect
   gint net_width, net_height;
   lt_layout layout;
   gint n_classes;
-  /* From the JSON beside the model, or the fallbacks. */
-  gdouble model_confidence, model_nms_iou, model_tile_ios;
-  gint model_tile_overlap;
-  gdouble model_scale;          /* 0: by frame size */
+  lt_dnn_card card;             /* the JSON beside the model */
   lt_decode_config decode;
   lt_roi *roi;
   lt_format format;
@@ -395,64 +381,6 @@ default_model_path (GstVehicleDetect * self)
   return path;
 }
 
-/* A number named key in the JSON text (the first "key": NUMBER found), or
- * fallback.  The model's description is a flat file its trainer writes;
- * a full JSON parser would be a dependency for two numbers. */
-static gdouble
-json_number (const gchar * json, const gchar * key, gdouble fallback)
-{
-  gchar *quoted = g_strdup_printf ("\"%s\"", key);
-  const gchar *p = json ? strstr (json, quoted) : NULL;
-  gdouble v = fallback;
-
-  if (p) {
-    gchar *end;
-
-    p += strlen (quoted);
-    while (g_ascii_isspace (*p))
-      p++;
-    if (*p == ':') {
-      gdouble d = g_ascii_strtod (p + 1, &end);
-
-      if (end != p + 1 && isfinite (d))
-        v = d;
-    }
-  }
-  g_free (quoted);
-  return v;
-}
-
-/* The recommended confidence and scale from MODEL.json (the model's path
- * with .json for .onnx), when there is one. */
-static void
-read_model_description (GstVehicleDetect * self)
-{
-  gchar *base = g_str_has_suffix (self->model_path, ".onnx") ?
-      g_strndup (self->model_path, strlen (self->model_path) - 5) :
-      g_strdup (self->model_path);
-  gchar *json_path = g_strconcat (base, ".json", NULL);
-  gchar *json = NULL;
-
-  if (g_file_get_contents (json_path, &json, NULL, NULL))
-    GST_INFO_OBJECT (self, "model description %s", json_path);
-  self->model_confidence = CLAMP (json_number (json, "confidence",
-          FALLBACK_CONFIDENCE), 0.0, 1.0);
-  self->model_nms_iou = CLAMP (json_number (json, "nms_iou",
-          FALLBACK_NMS_IOU), 0.0, 1.0);
-  self->model_tile_ios = CLAMP (json_number (json, "nms_ios",
-          FALLBACK_TILE_IOS), 0.0, 1.0);
-  self->model_tile_overlap = (gint) CLAMP (json_number (json, "tile_overlap",
-          FALLBACK_TILE_OVERLAP), 0, 4096);
-  lt_dnn_set_pad (self->dnn, (gint) CLAMP (json_number (json, "pad_value",
-              FALLBACK_PAD), 0, 255));
-  self->model_scale = json_number (json, "scale", 0.0);
-  if (!(self->model_scale > 0.0 && self->model_scale <= 64.0))
-    self->model_scale = 0.0;
-  g_free (json);
-  g_free (json_path);
-  g_free (base);
-}
-
 static gboolean
 gst_vehicle_detect_start (GstBaseTransform * trans)
 {
@@ -493,7 +421,13 @@ gst_vehicle_detect_start (GstBaseTransform * trans)
     self->net_width = self->net_height = size;
     lt_dnn_set_input_size (self->dnn, size, size);
   }
-  read_model_description (self);
+  lt_dnn_card_read (self->model_path, &self->card);
+  if (self->card.found)
+    GST_INFO_OBJECT (self, "model card beside %s: confidence %g, NMS IoU "
+        "%g, IoS %g, overlap %d, scale %g, pad %d", self->model_path,
+        self->card.confidence, self->card.nms_iou, self->card.nms_ios,
+        self->card.tile_overlap, self->card.scale, self->card.pad_value);
+  lt_dnn_set_pad (self->dnn, self->card.pad_value);
 
   /* One run on padding: the output's shape says its layout. */
   whole.x = whole.y = 0;
@@ -712,18 +646,15 @@ gst_vehicle_detect_transform_frame_ip (GstVideoFilter * filter,
 
   update_filters (self);
   self->decode.confidence = confidence >= 0.0 ? confidence :
-      self->model_confidence;
+      self->card.confidence;
   if (scale <= 0.0)
-    scale = self->model_scale;
-  if (scale <= 0.0)
-    scale = (gint64) width * height >= LARGE_FRAME_PIXELS ?
-        LARGE_FRAME_SCALE : 1.0;
+    scale = lt_dnn_card_scale (&self->card, width, height);
 
   lt_dnn_detect_config_init (&dcfg);
   dcfg.scale = tile == GST_VEHICLE_DETECT_TILE_OFF ? 0.0 : scale;
-  dcfg.tile_overlap = overlap >= 0 ? overlap : self->model_tile_overlap;
-  dcfg.nms_iou = (float) (nms_iou >= 0.0 ? nms_iou : self->model_nms_iou);
-  dcfg.tile_ios = (float) self->model_tile_ios;
+  dcfg.tile_overlap = overlap >= 0 ? overlap : self->card.tile_overlap;
+  dcfg.nms_iou = (float) (nms_iou >= 0.0 ? nms_iou : self->card.nms_iou);
+  dcfg.tile_ios = (float) self->card.nms_ios;
   dcfg.max_detections = max_det;
   dcfg.max_tiles = MAX_TILES;
   gst_lt_image_from_frame (&img, frame, self->format);
