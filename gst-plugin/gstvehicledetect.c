@@ -17,16 +17,18 @@
  * output's shape.  Its input is a 1 x 3 x H x W float tensor, RGB in
  * [0, 1]; #GstVehicleDetect:classes says which class ids are vehicles.
  *
- * The picture passes unchanged (in place, any size, any stride).  A frame
- * larger than the net's input at #GstVehicleDetect:scale is cut into
- * overlapping tiles (#GstVehicleDetect:tile, #GstVehicleDetect:tile-overlap)
- * so that vehicles of 10-20 pixels are seen near their own scale; each tile
- * (or the whole frame) is scaled into the input keeping its aspect ratio
- * and padded with grey, so a frame smaller than the input is padded, never
- * refused.  The boxes of all tiles, mapped back to the frame, go through
- * one greedy non-maximum suppression (#GstVehicleDetect:nms-iou; across
- * tiles a box lying for more than 80% inside a more confident one is
- * dropped too), then through #GstVehicleDetect:roi on their centres.
+ * The picture passes unchanged (in place, any size, any stride).  Frames
+ * are scaled by #GstVehicleDetect:scale (net pixels per frame pixel) so
+ * that vehicles of 10-20 pixels come to the size the net knows; a frame
+ * larger than the net's input at that scale is cut into overlapping tiles
+ * (#GstVehicleDetect:tile, #GstVehicleDetect:tile-overlap), each scaled
+ * into the input keeping its aspect ratio, centred and padded (a tile or
+ * frame smaller than the input is padded, never refused).  With tile=off
+ * the whole frame is shrunk to fit one input (never enlarged).  The boxes
+ * of all tiles, mapped back to the frame, go through one greedy
+ * non-maximum suppression (#GstVehicleDetect:nms-iou; across tiles a box
+ * lying mostly inside a more confident one is dropped too), then through
+ * #GstVehicleDetect:roi on their centres.
  *
  * Settings left at -1 (confidence, nms-iou, tile-overlap) and scale 0 take
  * the model's own, from the JSON file beside it (MODEL.json for
