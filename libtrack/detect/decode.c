@@ -201,50 +201,72 @@ lt_detect_guess_layout(const int *dims, int ndims, lt_layout *layout,
     return LT_OK;
 }
 
-/* Row i as a detection, if it passes: finite, a sane box, and its best
- * class among cfg's at the threshold or above. */
-static bool
-decode_row(const float *data, const tensor_shape *ts, int i,
-           const lt_decode_config *cfg, lt_detection *d)
-{
-    const float *p = data + (size_t)i * ts->row_step;
-    size_t step = ts->value_step;
-    float cx = p[0], cy = p[step], w = p[2 * step], h = p[3 * step];
-    float obj = 1.0f, best_conf = 0.0f;
-    int first = 4, best = -1;
-    int count = cfg->n_classes ? cfg->n_classes : ts->n_classes;
+/* Rows are decoded a block at a time, class by class within the block:
+ * in the YOLOv8 layout a class's scores lie along the rows, and a block
+ * of either layout stays in the cache while its classes are read. */
+#define ROW_BLOCK 64
 
-    if (!isfinite(cx) || !isfinite(cy) || !isfinite(w) || !isfinite(h))
-        return false;
-    if (!(w > 0 && h > 0 && w <= MAX_COORD && h <= MAX_COORD &&
-          fabsf(cx) <= MAX_COORD && fabsf(cy) <= MAX_COORD))
-        return false;
-    if (ts->layout == LT_LAYOUT_YOLOV5) {
-        obj = p[4 * step];
-        first = 5;
-        if (!isfinite(obj))
-            return false;
+/* Rows [i0, i0 + n) that pass (finite, a sane box, and the best class
+ * among cfg's at the threshold or above, the lower id at a tie), in row
+ * order into d; returns how many. */
+static int
+decode_block(const float *data, const tensor_shape *ts, int i0, int n,
+             const lt_decode_config *cfg, lt_detection *d)
+{
+    float obj[ROW_BLOCK], best[ROW_BLOCK];
+    int cls[ROW_BLOCK];
+    bool ok[ROW_BLOCK];
+    size_t step = ts->value_step, rs = ts->row_step;
+    const float *base = data + (size_t)i0 * rs;
+    int first = ts->layout == LT_LAYOUT_YOLOV5 ? 5 : 4;
+    int count = cfg->n_classes ? cfg->n_classes : ts->n_classes, m = 0;
+
+    for (int k = 0; k < n; k++) {
+        const float *p = base + (size_t)k * rs;
+        float cx = p[0], cy = p[step], w = p[2 * step], h = p[3 * step];
+
+        obj[k] = ts->layout == LT_LAYOUT_YOLOV5 ? p[4 * step] : 1.0f;
+        best[k] = 0;
+        cls[k] = -1;
+        ok[k] = isfinite(cx) && isfinite(cy) && isfinite(w) && isfinite(h) &&
+                isfinite(obj[k]) && w > 0 && h > 0 && w <= MAX_COORD &&
+                h <= MAX_COORD && fabsf(cx) <= MAX_COORD &&
+                fabsf(cy) <= MAX_COORD;
     }
     for (int j = 0; j < count; j++) {
         int c = cfg->n_classes ? cfg->classes[j] : j;
-        float s = p[(size_t)(first + c) * step], conf = obj * s;
+        const float *s = base + (size_t)(first + c) * step;
 
-        if (!isfinite(conf))
-            return false;
-        if (best < 0 || conf > best_conf || (conf == best_conf && c < best)) {
-            best = c;
-            best_conf = conf;
+        for (int k = 0; k < n; k++) {
+            float conf;
+
+            if (!ok[k])
+                continue;
+            conf = obj[k] * s[(size_t)k * rs];
+            if (!isfinite(conf))
+                ok[k] = false;
+            else if (cls[k] < 0 || conf > best[k] ||
+                     (conf == best[k] && c < cls[k])) {
+                cls[k] = c;
+                best[k] = conf;
+            }
         }
     }
-    if (best < 0 || !(best_conf >= cfg->confidence))
-        return false;
-    d->x = cx - w / 2;
-    d->y = cy - h / 2;
-    d->width = w;
-    d->height = h;
-    d->confidence = best_conf;
-    d->class_id = best;
-    return true;
+    for (int k = 0; k < n; k++) {
+        const float *p = base + (size_t)k * rs;
+        float cx = p[0], cy = p[step], w = p[2 * step], h = p[3 * step];
+
+        if (!ok[k] || cls[k] < 0 || !(best[k] >= cfg->confidence))
+            continue;
+        d[m].x = cx - w / 2;
+        d[m].y = cy - h / 2;
+        d[m].width = w;
+        d[m].height = h;
+        d[m].confidence = best[k];
+        d[m].class_id = cls[k];
+        m++;
+    }
+    return m;
 }
 
 /* A min-heap of detections on confidence, for the max_out most confident. */
@@ -273,7 +295,7 @@ lt_detect_decode(const float *data, const int *dims, int ndims,
                  const lt_decode_config *cfg, lt_detection *out, int max_out)
 {
     tensor_shape ts;
-    lt_detection d;
+    lt_detection block[ROW_BLOCK];
     float t;
     int ret, n = 0, greater = 0, ties;
     bool heaped = false;
@@ -305,21 +327,24 @@ lt_detect_decode(const float *data, const int *dims, int ndims,
     if (max_out == 0)
         return 0;
 
-    for (int i = 0; i < ts.rows; i++) {
-        if (!decode_row(data, &ts, i, cfg, &d))
-            continue;
-        if (n < max_out) {
-            out[n++] = d;
-            continue;
-        }
-        if (!heaped) {
-            for (int k = n / 2 - 1; k >= 0; k--)
-                heap_down(out, n, k);
-            heaped = true;
-        }
-        if (d.confidence > out[0].confidence) {
-            out[0] = d;
-            heap_down(out, n, 0);
+    for (int i0 = 0; i0 < ts.rows; i0 += ROW_BLOCK) {
+        int m = decode_block(data, &ts, i0, ts.rows - i0 < ROW_BLOCK ?
+                             ts.rows - i0 : ROW_BLOCK, cfg, block);
+
+        for (int k = 0; k < m; k++) {
+            if (n < max_out) {
+                out[n++] = block[k];
+                continue;
+            }
+            if (!heaped) {
+                for (int h = n / 2 - 1; h >= 0; h--)
+                    heap_down(out, n, h);
+                heaped = true;
+            }
+            if (block[k].confidence > out[0].confidence) {
+                out[0] = block[k];
+                heap_down(out, n, 0);
+            }
         }
     }
     if (!heaped)
@@ -333,11 +358,14 @@ lt_detect_decode(const float *data, const int *dims, int ndims,
         greater += out[k].confidence > t;
     ties = max_out - greater;
     n = 0;
-    for (int i = 0; i < ts.rows && n < max_out; i++) {
-        if (!decode_row(data, &ts, i, cfg, &d))
-            continue;
-        if (d.confidence > t || (d.confidence == t && ties-- > 0))
-            out[n++] = d;
+    for (int i0 = 0; i0 < ts.rows && n < max_out; i0 += ROW_BLOCK) {
+        int m = decode_block(data, &ts, i0, ts.rows - i0 < ROW_BLOCK ?
+                             ts.rows - i0 : ROW_BLOCK, cfg, block);
+
+        for (int k = 0; k < m && n < max_out; k++)
+            if (block[k].confidence > t ||
+                (block[k].confidence == t && ties-- > 0))
+                out[n++] = block[k];
     }
     return n;
 }
