@@ -831,6 +831,42 @@ greedy_count(int len, int t, int overlap)
     return n;
 }
 
+/* The fewest tiles of at most t pixels covering 0..len, each sharing at
+ * least overlap pixels with the one before, by trying every placement:
+ * a breadth-first search over the last tile's (start, end). */
+static int
+brute_count(int len, int t, int overlap)
+{
+    enum { MAXL = 64 };
+    static int depth[MAXL + 1][MAXL + 1];
+    int best = INT_MAX;
+
+    assert_true(len <= MAXL);
+    for (int a = 0; a <= len; a++)
+        for (int b = 0; b <= len; b++)
+            depth[a][b] = 0;
+    /* First tiles start at 0. */
+    for (int b = 1; b <= len && b <= t; b++)
+        depth[0][b] = 1;
+    for (int d = 1; d <= len && best == INT_MAX; d++) {
+        for (int a = 0; a < len; a++) {
+            for (int b = a + 1; b <= len; b++) {
+                if (depth[a][b] != d)
+                    continue;
+                if (b == len)
+                    best = d;
+                /* The next starts after a, early enough to share
+                 * overlap pixels, and ends past b. */
+                for (int na = a + 1; na <= b - overlap; na++)
+                    for (int nb = b + 1; nb <= len && nb - na <= t; nb++)
+                        if (!depth[na][nb])
+                            depth[na][nb] = d + 1;
+            }
+        }
+    }
+    return best;
+}
+
 static void
 check_tiling(int fw, int fh, int tw, int th, int overlap)
 {
@@ -842,6 +878,10 @@ check_tiling(int fw, int fh, int tw, int th, int overlap)
     print_message("%dx%d in %dx%d tiles, overlap %d: %d tiles\n", fw, fh, tw,
                   th, overlap, n);
     assert_int_equal(n, nx * ny);
+    if (fw <= 64)
+        assert_int_equal(nx, brute_count(fw, tw, overlap));
+    if (fh <= 64)
+        assert_int_equal(ny, brute_count(fh, th, overlap));
     r = calloc((size_t)n + 1, sizeof *r);
     cover = calloc((size_t)fw * fh, 1);
     assert_non_null(r);
@@ -939,6 +979,8 @@ test_tiles(void **state)
     check_tiling(33, 17, 40, 40, 5);
     check_tiling(33, 17, 20, 40, 5);
     check_tiling(640, 640, 640, 640, 64);
+    check_tiling(64, 61, 9, 7, 2);
+    check_tiling(50, 23, 10, 10, 9);
 
     /* Exact values: 1920 in 640 tiles overlapping by 64 takes 4 (3 would
      * overlap by 0), 1080 takes 2; starts evenly spaced. */
