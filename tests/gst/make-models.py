@@ -105,6 +105,10 @@ def main():
         helper.make_node("Add", ["padded", "box"], ["output"]),
     ]
     save(os.path.join(out, "mean.onnx"), nodes, inits, (1, 7, 1))
+    # The same with an input size that is not fixed (H x W named, not
+    # given).
+    save(os.path.join(out, "dynamic.onnx"), nodes, inits, (1, 7, 1),
+         (1, 3, "height", "width"))
 
 
 main()

@@ -443,6 +443,59 @@ test_letterbox_pixels (void **state)
   }
 }
 
+/* A net whose input size is not fixed: input-size, else 640. */
+static void
+test_input_size (void **state)
+{
+  GstVideoFormat fmt = GST_VIDEO_FORMAT_BGRA;
+  GstHarness *h;
+  GstBus *bus;
+  GstMessage *msg;
+  GstBuffer *out;
+  GstStructure *p;
+  gdouble conf;
+
+  (void) state;
+  NEED_MODELS ();
+  /* 64x64: an 80x60 frame scaled by 0.8 to 64x48 (the net's box, at its
+   * centre, stays inside the frame). */
+  h = detect_harness ("dynamic.onnx", fmt, 80, 60, "input-size", 64,
+      "tile", 1, "confidence", 0.0, "classes", "0", NULL);
+  bus = gt_bus (h->element);
+  out = run (h, bus, plain_frame (fmt, 80, 60, 0, 200, 100, 50), &msg);
+  assert_int_equal (gt_roi_count (out, "vehicle"), 1);
+  p = gst_video_region_of_interest_meta_get_param (gt_roi (out, "vehicle",
+          0), "libtrack/vehicle");
+  assert_true (gst_structure_get_double (p, "confidence", &conf));
+  assert_true (fabs (conf - 64 * 48 * (200 / 255.0) / 4096) < 4e-5);
+  gst_message_unref (msg);
+  gst_buffer_unref (out);
+  gst_object_unref (bus);
+  gst_harness_teardown (h);
+
+  /* Unset: 640x640, a 600x600 frame padded (at (20, 20)). */
+  h = detect_harness ("dynamic.onnx", fmt, 600, 600, "tile", 1,
+      "confidence", 0.0, "classes", "0", NULL);
+  bus = gt_bus (h->element);
+  out = run (h, bus, plain_frame (fmt, 600, 600, 0, 200, 100, 50), &msg);
+  assert_int_equal (gt_roi_count (out, "vehicle"), 1);
+  assert_int_equal (gt_roi (out, "vehicle", 0)->x, 4);
+  assert_int_equal (gt_roi (out, "vehicle", 0)->y, 8);
+  p = gst_video_region_of_interest_meta_get_param (gt_roi (out, "vehicle",
+          0), "libtrack/vehicle");
+  assert_true (gst_structure_get_double (p, "confidence", &conf));
+  /* OpenCV's float sum of 409600 values is 0.3% short (the same net run
+   * on a blob made by hand gives 0.687394): a looser bound, which still
+   * tells 640x640 from the next sizes (632: 0.707, 648: 0.672). */
+  if (fabs (conf - 600 * 600 * (200 / 255.0) / (640 * 640)) > 5e-3)
+    fail_msg ("mean red %.6f, expected %.6f", conf,
+        600 * 600 * (200 / 255.0) / (640 * 640));
+  gst_message_unref (msg);
+  gst_buffer_unref (out);
+  gst_object_unref (bus);
+  gst_harness_teardown (h);
+}
+
 /* ---- YOLOv5 and classes ---- */
 
 static void
@@ -1126,6 +1179,7 @@ main (void)
     cmocka_unit_test (test_v8_every_format),
     cmocka_unit_test (test_v8_odd_size),
     cmocka_unit_test (test_letterbox_pixels),
+    cmocka_unit_test (test_input_size),
     cmocka_unit_test (test_v5_and_classes),
     cmocka_unit_test (test_v8_classes_and_confidence),
     cmocka_unit_test (test_interval),
