@@ -864,6 +864,50 @@ test_model_defaults (void **state)
   g_free (json);
 }
 
+/* Frames far smaller than the net's input are padded, not refused, with
+ * tile=auto and off alike: at the input's centre, where v8.onnx's first
+ * box (24..40 x 28..36) covers them, clipped to the frame. */
+static void
+test_tiny_frames (void **state)
+{
+  /* width, height, and the clipped box x, y, w, h */
+  static const gint cases[][6] = {
+    {1, 1, 0, 0, 1, 1},         /* at (31, 31) */
+    {3, 2, 0, 0, 3, 2},         /* at (30, 31) */
+    {2, 63, 0, 28, 2, 8},       /* at (31, 0) */
+  };
+  guint z, t;
+
+  (void) state;
+  NEED_MODELS ();
+  for (z = 0; z < G_N_ELEMENTS (cases); z++)
+    for (t = 0; t < 2; t++) {
+      GstVideoFormat fmt = GST_VIDEO_FORMAT_xRGB;
+      const gint *c = cases[z];
+      GstHarness *h = detect_harness ("v8.onnx", fmt, c[0], c[1], "tile", t,
+          NULL);
+      GstBus *bus = gt_bus (h->element);
+      GstMessage *msg;
+      GstBuffer *out = run (h, bus, plain_frame (fmt, c[0], c[1], 3, 9, 9,
+              9), &msg);
+      GstVideoRegionOfInterestMeta *roi;
+
+      assert_non_null (msg);
+      assert_int_equal (message_int (gst_message_get_structure (msg),
+              "tiles"), 1);
+      assert_int_equal (gt_roi_count (out, "vehicle"), 1);
+      roi = gt_roi (out, "vehicle", 0);
+      assert_int_equal (roi->x, c[2]);
+      assert_int_equal (roi->y, c[3]);
+      assert_int_equal (roi->w, c[4]);
+      assert_int_equal (roi->h, c[5]);
+      gst_message_unref (msg);
+      gst_buffer_unref (out);
+      gst_object_unref (bus);
+      gst_harness_teardown (h);
+    }
+}
+
 /* ---- regions of interest ---- */
 
 static void
@@ -1185,6 +1229,7 @@ main (void)
     cmocka_unit_test (test_interval),
     cmocka_unit_test (test_tiles),
     cmocka_unit_test (test_model_defaults),
+    cmocka_unit_test (test_tiny_frames),
     cmocka_unit_test (test_roi),
     cmocka_unit_test (test_bad_models),
     cmocka_unit_test (test_project_model),
