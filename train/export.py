@@ -134,8 +134,11 @@ def card(ck, onnx_path, height, width):
             "nms_iou": 0.5,
             "nms_ios": 1.0},
         "training": {
-            "command": "train/train.sh (python train/train.py --out OUT/vehicles.pt, "
-                       "then train/export.py)",
+            "command": "train/train.sh, which runs python train/train.py --steps %s "
+                       "--batch %s --size %s --lr %s --seed %s --threads %s "
+                       "--out OUT/vehicles.pt, then train/export.py OUT/vehicles.pt "
+                       "models/vehicles.onnx" % tuple(info.get(k) for k in (
+                           "steps", "batch", "size", "lr", "seed", "threads")),
             "seed": info.get("seed"),
             "steps": info.get("steps"), "batch": info.get("batch"),
             "crop": info.get("size"), "threads": info.get("threads"),
