@@ -22,7 +22,8 @@
  *
  * Cost (--cost), on one core (the process pins itself to CPU 0 and sets
  * cv::setNumThreads(1); bench/run runs it under taskset -c 0 as well), at
- * 640x480, 960x540 and 1920x1080 (the last tiled by the scale rule):
+ * 640x480, 960x540 and 1920x1080 (at the card's scale, 1/2 there, and at
+ * scale 1, tiled):
  *   - one detection through lt_dnn_detect (letterbox, forward, decode,
  *     merge), and OpenCV's own path for the same net inputs:
  *     cv::dnn::blobFromImage of each tile (resize to the input, 1/255, RGB)
@@ -273,6 +274,7 @@ struct Detector {
     lt_dnn *dnn = nullptr;
     lt_decode_config decode;
     lt_dnn_card card;
+    double scale = 0;   /* > 0: instead of the card's */
 
     bool open(const std::string &path)
     {
@@ -291,7 +293,7 @@ struct Detector {
     void config(int w, int h, lt_dnn_detect_config *cfg) const
     {
         lt_dnn_detect_config_init(cfg);
-        cfg->scale = lt_dnn_card_scale(&card, w, h);
+        cfg->scale = scale > 0 ? scale : lt_dnn_card_scale(&card, w, h);
         cfg->tile_overlap = card.tile_overlap;
         cfg->nms_iou = (float) card.nms_iou;
         cfg->tile_ios = (float) card.nms_ios;
@@ -642,18 +644,25 @@ int cost(const std::string &data, const std::string &model, int frames)
     net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
     net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
 
-    static const int sizes[][2] = {{640, 480}, {960, 540}, {1920, 1080}};
+    /* 1920x1080 at the card's scale (1/2: one input) and at 1 (tiled). */
+    struct Size {
+        int w, h;
+        double scale;
+    };
+    static const Size sizes[] = {{640, 480, 0}, {960, 540, 0},
+                                 {1920, 1080, 0}, {1920, 1080, 1.0}};
     std::printf("\nCost on one core (CPU 0, cv::setNumThreads(1); CPU time, "
                 "median of 5 batches; load %s), %s, net input %dx%d, %s; "
                 "frames: %s\n\n", bench_loadavg(), model.c_str(), nw, nh,
                 bench_cpu_name(), is_dir(data + "/minsk-dji0005") ?
                 "the first minsk-dji0005 image, scaled" : "noise (no data)");
-    std::printf("| frame | tiles | vehicledetect chain (ms) | detections/s "
-                "| OpenCV blobFromImage + forward (ms) | ratio | "
+    std::printf("| frame | scale | tiles | vehicledetect chain (ms) | "
+                "detections/s | OpenCV blobFromImage + forward (ms) | ratio | "
                 "vehicleextract (ms) |\n");
-    std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
-    for (const auto &s : sizes) {
-        cv::Mat rgb = cost_picture(data, s[0], s[1]);
+    std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
+    for (const Size &s : sizes) {
+        cv::Mat rgb = cost_picture(data, s.w, s.h);
+        det.scale = s.scale;
         DetArg da{&det, {}, 0, 0};
         lt_image_init(&da.img, rgb.data, (int) rgb.step, rgb.cols, rgb.rows,
                       LT_FORMAT_RGB);
@@ -679,10 +688,11 @@ int cost(const std::string &data, const std::string &model, int frames)
         double t_ex = cpu_time(ex_once, &ea, 1.0);
         lt_extractor_free(ea.ex);
 
-        std::printf("| %dx%d | %d | %.1f | %.1f | %.1f | %.2f | %.2f |\n",
-                    s[0], s[1], da.tiles, t_det * 1e3, 1.0 / t_det,
-                    t_cv * 1e3, t_cv / t_det, t_ex * 1e3);
+        std::printf("| %dx%d | %.2g | %d | %.1f | %.1f | %.1f | %.2f | "
+                    "%.2f |\n", s.w, s.h, dc.scale, da.tiles, t_det * 1e3,
+                    1.0 / t_det, t_cv * 1e3, t_cv / t_det, t_ex * 1e3);
     }
+    det.scale = 0;
 
     std::printf("\nThe element in a pipeline, appsrc ! DETECTOR ! "
                 "templatetrack ! fakesink sync=false, %d timed frames of one "
@@ -691,27 +701,32 @@ int cost(const std::string &data, const std::string &model, int frames)
     std::printf("| frame | detector | frames/s | ms/frame |\n");
     std::printf("|---|---|---:|---:|\n");
     double fps_0_540 = 0, fps_4_540 = 0;
-    for (const auto &s : sizes) {
-        cv::Mat rgb = cost_picture(data, s[0], s[1]);
+    for (const Size &s : sizes) {
+        cv::Mat rgb = cost_picture(data, s.w, s.h);
+        std::string scale = s.scale > 0 ? " scale=" +
+            std::to_string(s.scale).substr(0, 3) : "";
         for (int interval : {0, 4, 9}) {
             double fps, ms;
             std::string el = "vehicledetect threads=1 model=" + model +
-                             " interval=" + std::to_string(interval) +
+                             scale + " interval=" + std::to_string(interval) +
                              " ! templatetrack";
             if (!pipeline_fps(el, rgb, frames, &fps, &ms))
                 return 1;
-            std::printf("| %dx%d | vehicledetect interval=%d | %.1f | %.2f "
-                        "|\n", s[0], s[1], interval, fps, ms);
-            if (s[0] == 960 && interval == 0)
+            std::printf("| %dx%d | vehicledetect%s interval=%d | %.1f | "
+                        "%.2f |\n", s.w, s.h, scale.c_str(), interval, fps,
+                        ms);
+            if (s.w == 960 && interval == 0)
                 fps_0_540 = fps;
-            if (s[0] == 960 && interval == 4)
+            if (s.w == 960 && interval == 4)
                 fps_4_540 = fps;
         }
+        if (s.scale > 0)
+            continue;
         double fps, ms;
         if (!pipeline_fps("vehicleextract ! templatetrack", rgb, frames, &fps,
                           &ms))
             return 1;
-        std::printf("| %dx%d | vehicleextract | %.1f | %.2f |\n", s[0], s[1],
+        std::printf("| %dx%d | vehicleextract | %.1f | %.2f |\n", s.w, s.h,
                     fps, ms);
     }
     std::printf("\nAims (issue 10) at 960x540 on one core: >= 10 detections "
