@@ -26,6 +26,10 @@ c_tests = {
   'traffic' : [files('test-traffic.c'), 'unit'],
   # the targets list and the rule that makes vehicles new targets
   'targets' : [files('test-targets.c'), 'unit'],
+  # the detector's plain-C half: decoding, NMS, letterbox, tiles
+  'detect' : [files('test-detect.c'), 'unit'],
+  # polygon regions of interest: text form, point in region
+  'roi' : [files('test-roi.c'), 'unit'],
   # servo protocols: encoders, device strings, serial backends through a
   # pty byte for byte, reconnection, dry run and log
   'servo' : [files('test-servo.c'), 'unit'],
@@ -94,10 +98,20 @@ if have_cpp
     suite : 'api')
 endif
 
+# libtrack-dnn's C API, compiled as C99 -pedantic.
+if lt_dnn_dep.found()
+  test('dnn', executable('test-dnn', 'test-dnn.c',
+      c_args : ['-std=c99', '-pedantic', '-Werror', '-Wall', '-Wextra'],
+      dependencies : [lt_dnn_dep, cmocka_dep]),
+    suite : 'api')
+endif
+
 if opencv_dep.found()
   cpp_tests = {
     'sad-opencv' : files('test-sad-opencv.cpp'),
     'extract-opencv' : files('test-extract-opencv.cpp'),
+    # lt_detect_nms against cv::dnn::NMSBoxes
+    'detect-opencv' : files('test-detect-opencv.cpp'),
   }
   foreach name, src : cpp_tests
     exe = executable('test-' + name, src,
