@@ -10,7 +10,8 @@
 #          (an emulated Maestro for the USB servo test), Xvfb and xdotool
 #          (the click test, in a real X display), valgrind (the
 #          reliability tests' memcheck run), python3-onnx (the small
-#          ONNX nets that vehicledetect's test makes), locales (the
+#          ONNX nets that vehicledetect's test makes), python3-opencv (the
+#          project's model checked in OpenCV's importer), locales (the
 #          sources from which test-roi builds a decimal-comma locale)
 #   bench  OpenCV (the benchmarks' peer), matplotlib for bench/plot.py
 #   gst    GStreamer 1.22 development files, base and good plugins, the
@@ -46,7 +47,7 @@ pkgs=""
 for group in "$@"; do
   case "$group" in
     build) pkgs="$pkgs gcc libc6-dev meson ninja-build pkg-config libusb-1.0-0-dev" ;;
-    test) pkgs="$pkgs g++ libcmocka-dev libopencv-dev libusb-1.0-0-dev libumockdev-dev umockdev xvfb xdotool valgrind python3-onnx locales" ;;
+    test) pkgs="$pkgs g++ libcmocka-dev libopencv-dev libusb-1.0-0-dev libumockdev-dev umockdev xvfb xdotool valgrind python3-onnx python3-opencv locales" ;;
     bench) pkgs="$pkgs g++ libopencv-dev python3-matplotlib" ;;
     gst) pkgs="$pkgs libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-tools"
       pkgs="$pkgs gstreamer1.0-plugins-ugly gstreamer1.0-libav gstreamer1.0-x gstreamer1.0-plugins-base-apps python3-gi python3-gst-1.0" ;;

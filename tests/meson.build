@@ -121,6 +121,19 @@ if opencv_dep.found()
   endforeach
 endif
 
+# The project's model in OpenCV 4.6's ONNX importer (Debian's python3-opencv,
+# the same OpenCV as the element's): it loads, and its output equals
+# PyTorch's at export within 1e-4 on fixed inputs (train/check-onnx.py with
+# models/vehicles-check.npz).
+debian_python = find_program('/usr/bin/python3', required : false)
+if debian_python.found() and not meson.is_cross_build() and run_command(
+    debian_python, '-c', 'import cv2, numpy', check : false).returncode() == 0
+  test('model-onnx', debian_python,
+    args : [meson.project_source_root() / 'train' / 'check-onnx.py',
+      meson.project_source_root() / 'models' / 'vehicles.onnx'],
+    suite : 'oracle', timeout : 120)
+endif
+
 # The scripts' install lists and file helpers.
 subdir('scripts')
 
