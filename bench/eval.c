@@ -779,6 +779,23 @@ match_within(const eval_box *tb, const int *trow, int nr, const eval_box *hb,
     return 0;
 }
 
+/* The most truth boxes and the most track boxes in any of frames
+ * 1..frames. */
+static void
+frame_maxima(const eval_seq *truth, const eval_seq *tracks, int frames,
+             size_t *maxt, size_t *maxh)
+{
+    *maxt = *maxh = 0;
+    for (int f = 1; f <= frames; f++) {
+        const eval_box *b;
+        size_t n = eval_seq_frame(truth, f, &b);
+
+        *maxt = n > *maxt ? n : *maxt;
+        n = eval_seq_frame(tracks, f, &b);
+        *maxh = n > *maxh ? n : *maxh;
+    }
+}
+
 /* CLEAR-MOT and IDF1; with target_hits (one per distinct track id, in
  * *hyp_ids_out order), also how often each track matched target_id. */
 static int
@@ -801,14 +818,7 @@ clear_run(const eval_seq *truth, const eval_seq *tracks, int frames,
     hids = distinct_ids(tracks, &nhid);
     if (tids == NULL || hids == NULL)
         goto out;
-    for (int f = 1; f <= frames; f++) {
-        const eval_box *b;
-        size_t n = eval_seq_frame(truth, f, &b);
-
-        maxt = n > maxt ? n : maxt;
-        n = eval_seq_frame(tracks, f, &b);
-        maxh = n > maxh ? n : maxh;
-    }
+    frame_maxima(truth, tracks, frames, &maxt, &maxh);
     last = malloc(((size_t)ntid + 1) * sizeof(*last));
     crow = malloc((maxt + 1) * sizeof(*crow));
     irow = malloc((maxt + 1) * sizeof(*irow));
@@ -1100,5 +1110,263 @@ eval_target(const eval_seq *truth, const eval_seq *tracks, int frames,
 out:
     free(err);
     free(iou);
+    return ret;
+}
+
+double
+eval_hota_alpha(int k)
+{
+    return (k + 1) / 20.0;
+}
+
+/* One frame as HOTA sees it: the counted truth boxes (id indices in gi),
+ * the track boxes kept (hi) and their IoUs sim[r * nh + c].  Tracks
+ * matched (Hungarian on the IoU, IoU >= 0.5) to truth boxes less visible
+ * than min_visible are dropped, and so are those truth boxes. */
+typedef struct {
+    int *gi, *hi, *all_pair, *keep_t;
+    double *sim, *cost;
+    int nt, nh;
+} hota_frame;
+
+static int
+hota_frame_get(hota_frame *w, const eval_seq *truth, const eval_seq *tracks,
+               int f, double min_visible, const int *tids, int ntid,
+               const int *hids, int nhid)
+{
+    const eval_box *tb, *hb;
+    int nt = (int)eval_seq_frame(truth, f, &tb);
+    int nh = (int)eval_seq_frame(tracks, f, &hb);
+    bool any_ignored = false;
+
+    w->nt = w->nh = 0;
+    for (int c = 0; c < nh; c++)
+        w->keep_t[c] = 1;
+    for (int r = 0; r < nt; r++)
+        any_ignored |= tb[r].visible < min_visible;
+    if (any_ignored && nh > 0) {
+        for (int r = 0; r < nt; r++)
+            for (int c = 0; c < nh; c++) {
+                double iou = eval_iou(&tb[r], &hb[c]);
+
+                w->cost[(size_t)r * nh + c] = iou >= 0.5 - 1e-9 ? -iou : 0;
+            }
+        if (eval_hungarian(w->cost, nt, nh, w->all_pair, NULL) < 0)
+            return -1;
+        for (int r = 0; r < nt; r++) {
+            int c = w->all_pair[r];
+
+            if (c >= 0 && tb[r].visible < min_visible &&
+                w->cost[(size_t)r * nh + c] < 0)
+                w->keep_t[c] = 0;
+        }
+    }
+    for (int c = 0; c < nh; c++)
+        if (w->keep_t[c])
+            w->hi[w->nh++] = c;
+    for (int r = 0; r < nt; r++) {
+        if (tb[r].visible < min_visible)
+            continue;
+        for (int c = 0; c < w->nh; c++)
+            w->sim[(size_t)w->nt * w->nh + c] = eval_iou(&tb[r],
+                                                         &hb[w->hi[c]]);
+        w->gi[w->nt++] = id_index(tids, ntid, tb[r].id);
+    }
+    for (int c = 0; c < w->nh; c++)
+        w->hi[c] = id_index(hids, nhid, hb[w->hi[c]].id);
+    return 0;
+}
+
+int
+eval_hota(const eval_seq *truth, const eval_seq *tracks, int frames,
+          const eval_params *p, eval_hota_result *out)
+{
+    hota_frame w = { 0 };
+    int *tids = NULL, *hids = NULL, *pair = NULL;
+    int ntid = 0, nhid = 0, ret = -1;
+    size_t maxt = 0, maxh = 0, nid;
+    double *potential = NULL, *align = NULL, *colsum = NULL;
+    double loca[EVAL_HOTA_ALPHAS] = { 0 };
+    long *gt_count = NULL, *hyp_count = NULL, *matches = NULL;
+
+    if (truth == NULL || tracks == NULL || frames < 0 || !params_ok(p) ||
+        out == NULL)
+        return -1;
+    memset(out, 0, sizeof(*out));
+    tids = distinct_ids(truth, &ntid);
+    hids = distinct_ids(tracks, &nhid);
+    if (tids == NULL || hids == NULL)
+        goto out;
+    frame_maxima(truth, tracks, frames, &maxt, &maxh);
+    nid = (size_t)ntid * nhid;
+    w.gi = malloc((maxt + 1) * sizeof(*w.gi));
+    w.all_pair = malloc((maxt + 1) * sizeof(*w.all_pair));
+    w.hi = malloc((maxh + 1) * sizeof(*w.hi));
+    w.keep_t = malloc((maxh + 1) * sizeof(*w.keep_t));
+    w.sim = malloc((maxt * maxh + 1) * sizeof(*w.sim));
+    w.cost = malloc((maxt * maxh + 1) * sizeof(*w.cost));
+    pair = malloc((maxt + 1) * sizeof(*pair));
+    colsum = malloc((maxh + 1) * sizeof(*colsum));
+    potential = calloc(nid + 1, sizeof(*potential));
+    align = calloc(nid + 1, sizeof(*align));
+    gt_count = calloc((size_t)ntid + 1, sizeof(*gt_count));
+    hyp_count = calloc((size_t)nhid + 1, sizeof(*hyp_count));
+    matches = calloc(nid * EVAL_HOTA_ALPHAS + 1, sizeof(*matches));
+    if (!w.gi || !w.all_pair || !w.hi || !w.keep_t || !w.sim || !w.cost ||
+        !pair || !colsum || !potential || !align || !gt_count ||
+        !hyp_count || !matches)
+        goto out;
+
+    /* Pass 1: how much each truth id and track id overlap overall. */
+    for (int f = 1; f <= frames; f++) {
+        if (hota_frame_get(&w, truth, tracks, f, p->min_visible, tids, ntid,
+                           hids, nhid) < 0)
+            goto out;
+        out->gt += w.nt;
+        out->hyp += w.nh;
+        for (int r = 0; r < w.nt; r++)
+            gt_count[w.gi[r]]++;
+        for (int c = 0; c < w.nh; c++)
+            hyp_count[w.hi[c]]++;
+        for (int c = 0; c < w.nh; c++) {
+            colsum[c] = 0;
+            for (int r = 0; r < w.nt; r++)
+                colsum[c] += w.sim[(size_t)r * w.nh + c];
+        }
+        for (int r = 0; r < w.nt; r++) {
+            double row = 0;
+
+            for (int c = 0; c < w.nh; c++)
+                row += w.sim[(size_t)r * w.nh + c];
+            for (int c = 0; c < w.nh; c++) {
+                double s = w.sim[(size_t)r * w.nh + c], den;
+
+                if (s <= 0)
+                    continue;
+                den = row + colsum[c] - s;
+                if (den > 0)
+                    potential[(size_t)w.gi[r] * nhid + w.hi[c]] += s / den;
+            }
+        }
+    }
+    if (out->gt + out->hyp == 0) {
+        out->hota = out->deta = out->assa = out->loca = DNAN;
+        out->detre = out->detpr = out->assre = out->asspr = DNAN;
+        for (int a = 0; a < EVAL_HOTA_ALPHAS; a++)
+            out->hota_a[a] = out->deta_a[a] = out->assa_a[a] =
+                out->loca_a[a] = DNAN;
+        ret = 0;
+        goto out;
+    }
+    for (int g = 0; g < ntid; g++)
+        for (int t = 0; t < nhid; t++) {
+            size_t k = (size_t)g * nhid + t;
+            double den = gt_count[g] + hyp_count[t] - potential[k];
+
+            align[k] = den > 0 ? potential[k] / den : 0;
+        }
+
+    /* Pass 2: per frame, the matching that maximises the aligned IoU. */
+    for (int f = 1; f <= frames; f++) {
+        if (hota_frame_get(&w, truth, tracks, f, p->min_visible, tids, ntid,
+                           hids, nhid) < 0)
+            goto out;
+        for (int r = 0; r < w.nt; r++)
+            pair[r] = -1;
+        if (w.nt > 0 && w.nh > 0) {
+            for (int r = 0; r < w.nt; r++)
+                for (int c = 0; c < w.nh; c++)
+                    w.cost[(size_t)r * w.nh + c] =
+                        -align[(size_t)w.gi[r] * nhid + w.hi[c]] *
+                        w.sim[(size_t)r * w.nh + c];
+            if (eval_hungarian(w.cost, w.nt, w.nh, pair, NULL) < 0)
+                goto out;
+        }
+        for (int a = 0; a < EVAL_HOTA_ALPHAS; a++) {
+            double alpha = eval_hota_alpha(a);
+            long tp = 0;
+
+            for (int r = 0; r < w.nt; r++) {
+                double s;
+
+                if (pair[r] < 0)
+                    continue;
+                s = w.sim[(size_t)r * w.nh + pair[r]];
+                if (s < alpha - 1e-9)
+                    continue;
+                tp++;
+                loca[a] += s;
+                matches[(size_t)a * nid + (size_t)w.gi[r] * nhid +
+                        w.hi[pair[r]]]++;
+            }
+            out->tp[a] += tp;
+            out->fn[a] += w.nt - tp;
+            out->fp[a] += w.nh - tp;
+        }
+    }
+
+    for (int a = 0; a < EVAL_HOTA_ALPHAS; a++) {
+        const long *m = matches + (size_t)a * nid;
+        double assa = 0, assre = 0, asspr = 0, tp = (double)out->tp[a];
+        double detre, detpr;
+
+        for (int g = 0; g < ntid; g++)
+            for (int t = 0; t < nhid; t++) {
+                double c = (double)m[(size_t)g * nhid + t];
+
+                if (c == 0)
+                    continue;
+                assa += c * c / (gt_count[g] + hyp_count[t] - c);
+                assre += c * c / gt_count[g];
+                asspr += c * c / hyp_count[t];
+            }
+        if (tp > 0) {
+            assa /= tp;
+            assre /= tp;
+            asspr /= tp;
+        }
+        out->deta_a[a] = tp / (tp + out->fn[a] + out->fp[a]);
+        out->assa_a[a] = assa;
+        out->hota_a[a] = sqrt(out->deta_a[a] * assa);
+        out->loca_a[a] = tp > 0 ? loca[a] / tp : 1;
+        detre = out->tp[a] + out->fn[a] > 0 ?
+            tp / (out->tp[a] + out->fn[a]) : 0;
+        detpr = out->tp[a] + out->fp[a] > 0 ?
+            tp / (out->tp[a] + out->fp[a]) : 0;
+        out->hota += out->hota_a[a];
+        out->deta += out->deta_a[a];
+        out->assa += assa;
+        out->loca += out->loca_a[a];
+        out->detre += detre;
+        out->detpr += detpr;
+        out->assre += assre;
+        out->asspr += asspr;
+    }
+    /* Sums then one division, so that 19 ones make exactly 1. */
+    out->hota /= EVAL_HOTA_ALPHAS;
+    out->deta /= EVAL_HOTA_ALPHAS;
+    out->assa /= EVAL_HOTA_ALPHAS;
+    out->loca /= EVAL_HOTA_ALPHAS;
+    out->detre /= EVAL_HOTA_ALPHAS;
+    out->detpr /= EVAL_HOTA_ALPHAS;
+    out->assre /= EVAL_HOTA_ALPHAS;
+    out->asspr /= EVAL_HOTA_ALPHAS;
+    ret = 0;
+out:
+    free(tids);
+    free(hids);
+    free(pair);
+    free(colsum);
+    free(w.gi);
+    free(w.all_pair);
+    free(w.hi);
+    free(w.keep_t);
+    free(w.sim);
+    free(w.cost);
+    free(potential);
+    free(align);
+    free(gt_count);
+    free(hyp_count);
+    free(matches);
     return ret;
 }

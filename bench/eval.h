@@ -1,8 +1,8 @@
 /* Tracking evaluation: readers for tracks, ground truth and the
  * templatetrack statistics, and the measures bench/evaluate prints (count
- * accuracy, CLEAR-MOT and IDF1, single-target precision and success), as a
- * small library so that tests call them directly.  Plain C and libm: no
- * libtrack, no OpenCV.
+ * accuracy, CLEAR-MOT, IDF1 and HOTA, single-target precision and
+ * success), as a small library so that tests call them directly.  Plain C
+ * and libm: no libtrack, no OpenCV.
  *
  * Coordinates: every box is left, top, width, height in image pixels with
  * pixel (i, j) centred on (i, j) (scenegen's and templatetrack's
@@ -162,6 +162,46 @@ typedef struct {
 
 int eval_clear_mot(const eval_seq *truth, const eval_seq *tracks, int frames,
                    const eval_params *p, eval_mot_result *out);
+
+/* HOTA (Luiten et al. 2020, "HOTA: A Higher Order Metric for Evaluating
+ * Multi-Object Tracking", IJCV), with IoU as the similarity, as
+ * TrackEval's MOTChallenge evaluation computes it.
+ *
+ * For each localisation threshold alpha = k / 20, k = 1..19 (0.05..0.95):
+ * per frame, truth boxes and track boxes are matched one to one by the
+ * Hungarian algorithm maximising the sum of A(g, t) * IoU(g, t), where
+ * A(g, t) is the global alignment of truth id g and track id t over the
+ * whole sequence (the sum over frames of IoU / (row sum + column sum -
+ * IoU), divided by the frames of g plus the frames of t less that sum); a
+ * matched pair is a true positive at alpha if its IoU >= alpha (within
+ * 1e-9).  Unmatched truth are FN, unmatched tracks FP.
+ *   DetA = TP / (TP + FN + FP)
+ *   AssA = sum over TP pairs (g, t) of TPA / (TPA + FNA + FPA), / TP,
+ *          where TPA = frames matched as (g, t), TPA + FNA + FPA = frames
+ *          of g + frames of t - TPA
+ *   HOTA = sqrt(DetA * AssA)
+ *   LocA = mean IoU of the TP pairs (1 when TP = 0, as TrackEval)
+ * The reported HOTA, DetA, AssA and LocA are the means over the 19
+ * thresholds; the per-alpha values are kept too.  Truth boxes with visible
+ * < min_visible are ignored as MOTChallenge's distractors are: first every
+ * truth box is matched to the tracks (Hungarian, largest IoU, pairs with
+ * IoU >= 0.5), and a track matched to an ignored one is dropped from that
+ * frame; then the ignored truth is dropped.  Both empty: NaN. */
+#define EVAL_HOTA_ALPHAS 19
+
+typedef struct {
+    double hota, deta, assa, loca;      /* means over the alphas */
+    double detre, detpr, assre, asspr;  /* means over the alphas */
+    double hota_a[EVAL_HOTA_ALPHAS], deta_a[EVAL_HOTA_ALPHAS];
+    double assa_a[EVAL_HOTA_ALPHAS], loca_a[EVAL_HOTA_ALPHAS];
+    long tp[EVAL_HOTA_ALPHAS], fn[EVAL_HOTA_ALPHAS], fp[EVAL_HOTA_ALPHAS];
+    long gt, hyp;       /* counted truth boxes, track boxes kept */
+} eval_hota_result;
+
+/* The alpha of index k (0..EVAL_HOTA_ALPHAS - 1): (k + 1) / 20. */
+double eval_hota_alpha(int k);
+int eval_hota(const eval_seq *truth, const eval_seq *tracks, int frames,
+              const eval_params *p, eval_hota_result *out);
 
 /* One designated target against one track, over the frames where the
  * target is in the truth (and counted).  track_id < 0: the track that the

@@ -32,6 +32,10 @@
  * --csv         print one CSV line instead of the summary (--csv-header
  *               prints its header).
  *
+ * HOTA (eval_hota) matches by IoU, not by --threshold: with tracks whose
+ * box is the 16x16 template rather than the vehicle it is low even when
+ * every centre is within the threshold.
+ *
  * Exit status: 0, 1 on an unreadable or malformed file, 2 on bad
  * arguments.
  */
@@ -50,7 +54,8 @@ static const char csv_header[] =
     "frames,count_accuracy,count_frames,zero_frames,mean_actual,"
     "mean_estimated,gt,hyp,matches,misses,fp,switches,mota,motp,idf1,idp,"
     "idr,gt_ids,hyp_ids,threshold,min_visible,target_id,track_id,"
-    "target_frames,target_tracked,rms,precision20,success_auc,mean_iou";
+    "target_frames,target_tracked,rms,precision20,success_auc,mean_iou,"
+    "hota,deta,assa,loca,detre,detpr,assre,asspr";
 
 static void
 usage(FILE *f)
@@ -145,6 +150,7 @@ main(int argc, char **argv)
     eval_count_result cnt;
     eval_mot_result mot;
     eval_target_result tgt;
+    eval_hota_result hota;
 
     eval_params_init(&p);
     eval_seq_init(&truth);
@@ -262,6 +268,7 @@ main(int argc, char **argv)
     if (eval_count_accuracy(&truth, &counts, frames, p.min_visible,
                             &cnt) < 0 ||
         eval_clear_mot(&truth, &tracks, frames, &p, &mot) < 0 ||
+        eval_hota(&truth, &tracks, frames, &p, &hota) < 0 ||
         eval_target(&truth, &tracks, frames, &p, target, track, &tgt) < 0) {
         fprintf(stderr, "evaluate: out of memory\n");
         goto out;
@@ -269,14 +276,16 @@ main(int argc, char **argv)
 
     if (csv) {
         printf("%d,%.6f,%d,%d,%.4f,%.4f,%ld,%ld,%ld,%ld,%ld,%ld,%.6f,%.4f,"
-               "%.6f,%.6f,%.6f,%d,%d,%g,%g,%d,%d,%d,%d,%.4f,%.6f,%.6f,%.6f\n",
+               "%.6f,%.6f,%.6f,%d,%d,%g,%g,%d,%d,%d,%d,%.4f,%.6f,%.6f,%.6f,"
+               "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
                frames, cnt.accuracy, cnt.frames, cnt.zero_frames,
                cnt.mean_actual, cnt.mean_estimated, mot.gt, mot.hyp,
                mot.matches, mot.misses, mot.fp, mot.switches, mot.mota,
                mot.motp, mot.idf1, mot.idp, mot.idr, mot.gt_ids, mot.hyp_ids,
                p.threshold, p.min_visible, tgt.target_id, tgt.track_id,
                tgt.frames, tgt.tracked, tgt.rms, tgt.precision, tgt.auc,
-               tgt.mean_iou);
+               tgt.mean_iou, hota.hota, hota.deta, hota.assa, hota.loca,
+               hota.detre, hota.detpr, hota.assre, hota.asspr);
     } else {
         printf("frames %d, truth %s (%d ids), tracks %s (%d ids)\n", frames,
                truth_path[0], mot.gt_ids, tracks_path, mot.hyp_ids);
@@ -306,6 +315,13 @@ main(int argc, char **argv)
         if (mot.ignored > 0)
             printf("  %ld track boxes on ignored truth left out\n",
                    mot.ignored);
+        printf("HOTA                %.4f  (DetA %.4f, AssA %.4f, LocA "
+               "%.4f; IoU, mean over alpha 0.05..0.95)\n", hota.hota,
+               hota.deta, hota.assa, hota.loca);
+        printf("  DetRe %.4f, DetPr %.4f, AssRe %.4f, AssPr %.4f; at alpha "
+               "0.5: HOTA %.4f (TP %ld, FN %ld, FP %ld)\n", hota.detre,
+               hota.detpr, hota.assre, hota.asspr, hota.hota_a[9],
+               hota.tp[9], hota.fn[9], hota.fp[9]);
         printf("\ntarget %d", tgt.target_id);
         if (tgt.track_id >= 0)
             printf(" against track %d%s", tgt.track_id,

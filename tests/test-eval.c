@@ -526,6 +526,214 @@ test_stats_malformed(void **state)
     }
 }
 
+/* HOTA of truth gt against tracks tr (MOT text), all frames. */
+static void
+hota_of(const char *gt, const char *tr, double min_visible,
+        eval_hota_result *r)
+{
+    eval_seq t, h;
+    eval_params p;
+
+    params(&p);
+    p.min_visible = min_visible;
+    load(gt, EVAL_MOT, &t);
+    load(tr, EVAL_TRACKS, &h);
+    assert_int_equal(eval_hota(&t, &h, t.last_frame > h.last_frame ?
+                               t.last_frame : h.last_frame, &p, r), 0);
+    eval_seq_free(&t);
+    eval_seq_free(&h);
+}
+
+static void
+test_hota_alphas(void **state)
+{
+    (void)state;
+    assert_true(eval_hota_alpha(0) == 0.05);
+    assert_true(eval_hota_alpha(9) == 0.5);
+    assert_true(eval_hota_alpha(18) == 0.95);
+}
+
+static void
+test_hota_perfect(void **state)
+{
+    /* Two vehicles over three frames, every box exact (IoU 1): every
+     * alpha has TP 6, no FN or FP; each id pair matched in all 3 of its
+     * frames: A = 3 / (3 + 3 - 3) = 1.  HOTA = DetA = AssA = LocA = 1. */
+    const char *gt = "1,1,0,0,20,20\n1,2,100,100,20,20\n"
+                     "2,1,5,0,20,20\n2,2,100,105,20,20\n"
+                     "3,1,10,0,20,20\n3,2,100,110,20,20\n";
+    const char *tr = "1,7,0,0,20,20\n1,9,100,100,20,20\n"
+                     "2,7,5,0,20,20\n2,9,100,105,20,20\n"
+                     "3,7,10,0,20,20\n3,9,100,110,20,20\n";
+    eval_hota_result r;
+
+    (void)state;
+    hota_of(gt, tr, 0, &r);
+    assert_true(r.hota == 1);
+    assert_true(r.deta == 1);
+    assert_true(r.assa == 1);
+    assert_true(r.loca == 1);
+    assert_true(r.detre == 1 && r.detpr == 1 && r.assre == 1 &&
+                r.asspr == 1);
+    assert_int_equal(r.gt, 6);
+    assert_int_equal(r.hyp, 6);
+    for (int a = 0; a < EVAL_HOTA_ALPHAS; a++) {
+        assert_int_equal(r.tp[a], 6);
+        assert_int_equal(r.fn[a], 0);
+        assert_int_equal(r.fp[a], 0);
+    }
+}
+
+static void
+test_hota_switch(void **state)
+{
+    /* One vehicle over 4 frames; track 5 on it (exactly) in frames 1-2,
+     * track 6 in frames 3-4.  Every alpha: TP 4, DetA 1.  Each pair has
+     * TPA 2 and TPA + FNA + FPA = 4 + 2 - 2 = 4: A = 0.5 for each of the 4
+     * TPs, AssA 0.5.  HOTA = sqrt(1 * 0.5); AssRe = 2/4 = 0.5, AssPr =
+     * 2/2 = 1. */
+    const char *gt = "1,1,0,0,20,20\n2,1,0,0,20,20\n3,1,0,0,20,20\n"
+                     "4,1,0,0,20,20\n";
+    const char *tr = "1,5,0,0,20,20\n2,5,0,0,20,20\n3,6,0,0,20,20\n"
+                     "4,6,0,0,20,20\n";
+    eval_hota_result r;
+
+    (void)state;
+    hota_of(gt, tr, 0, &r);
+    assert_true(r.deta == 1);
+    assert_true(r.assa == 0.5);
+    assert_true(fabs(r.hota - sqrt(0.5)) < EPS);
+    assert_true(r.assre == 0.5);
+    assert_true(r.asspr == 1);
+    for (int a = 0; a < EVAL_HOTA_ALPHAS; a++)
+        assert_true(r.hota_a[a] == sqrt(0.5));
+}
+
+static void
+test_hota_missed(void **state)
+{
+    /* Two vehicles over 2 frames; only vehicle 1 is tracked (exactly).
+     * Every alpha: TP 2, FN 2, FP 0: DetA = 2 / 4 = 0.5, DetRe 0.5, DetPr
+     * 1; the one pair, TPA 2 of 2 + 2 - 2: AssA 1.  HOTA = sqrt(0.5). */
+    const char *gt = "1,1,0,0,20,20\n1,2,100,0,20,20\n"
+                     "2,1,0,0,20,20\n2,2,100,0,20,20\n";
+    const char *tr = "1,3,0,0,20,20\n2,3,0,0,20,20\n";
+    eval_hota_result r;
+
+    (void)state;
+    hota_of(gt, tr, 0, &r);
+    assert_true(r.deta == 0.5);
+    assert_true(r.assa == 1);
+    assert_true(r.detre == 0.5);
+    assert_true(r.detpr == 1);
+    assert_true(fabs(r.hota - sqrt(0.5)) < EPS);
+    assert_int_equal(r.tp[0], 2);
+    assert_int_equal(r.fn[18], 2);
+    assert_int_equal(r.fp[5], 0);
+}
+
+static void
+test_hota_localisation(void **state)
+{
+    /* One frame, truth 0,0,30,30, track 10,0,30,30: IoU 600 / 1200 = 0.5.
+     * A true positive for alpha 0.05 .. 0.50 (10 thresholds, HOTA 1 each,
+     * LocA 0.5), none for 0.55 .. 0.95 (9: FN 1, FP 1, HOTA 0, LocA 1 by
+     * convention).  HOTA = DetA = AssA = 10 / 19; LocA = (10 * 0.5 + 9) /
+     * 19 = 14 / 19. */
+    eval_hota_result r;
+
+    (void)state;
+    hota_of("1,1,0,0,30,30\n", "1,4,10,0,30,30\n", 0, &r);
+    assert_true(fabs(r.hota - 10.0 / 19) < EPS);
+    assert_true(fabs(r.deta - 10.0 / 19) < EPS);
+    assert_true(fabs(r.assa - 10.0 / 19) < EPS);
+    assert_true(fabs(r.loca - 14.0 / 19) < EPS);
+    assert_int_equal(r.tp[9], 1);
+    assert_int_equal(r.tp[10], 0);
+    assert_int_equal(r.fn[10], 1);
+    assert_int_equal(r.fp[10], 1);
+    assert_true(r.loca_a[0] == 0.5);
+}
+
+static void
+test_hota_alignment(void **state)
+{
+    /* The matching maximises alignment x IoU, not IoU.  Truth A =
+     * 0,0,100,10 in frames 1-4; track 1 on it exactly in frames 1-3 and at
+     * 25,0,100,10 in frame 4 (IoU 750 / 1250 = 0.6); track 2 only in frame
+     * 4, at 0,0,70,10 (IoU 0.7).  Alignment (A,1): 3 + 0.6 / (1.3 + 0.6 -
+     * 0.6) = 3.4615 over 4 + 4 - 3.4615: 0.763; (A,2): 0.538 / (4 + 1 -
+     * 0.538) = 0.121.  So frame 4 takes track 1 (0.763 x 0.6 > 0.121 x
+     * 0.7; by IoU alone track 2).
+     * alpha <= 0.6 (12 thresholds): TP 4, FP 1 (track 2): DetA 0.8;
+     * (A,1) TPA 4 of 4 + 4 - 4: AssA 1; HOTA sqrt(0.8).
+     * alpha >= 0.65 (7): TP 3, FN 1, FP 2: DetA 0.5; TPA 3 of 4 + 4 - 3:
+     * AssA 0.6; HOTA sqrt(0.3).
+     * HOTA = (12 sqrt(0.8) + 7 sqrt(0.3)) / 19; AssA = (12 + 4.2) / 19. */
+    const char *gt = "1,1,0,0,100,10\n2,1,0,0,100,10\n3,1,0,0,100,10\n"
+                     "4,1,0,0,100,10\n";
+    const char *tr = "1,1,0,0,100,10\n2,1,0,0,100,10\n3,1,0,0,100,10\n"
+                     "4,1,25,0,100,10\n4,2,0,0,70,10\n";
+    eval_hota_result r;
+
+    (void)state;
+    hota_of(gt, tr, 0, &r);
+    assert_int_equal(r.tp[11], 4);
+    assert_int_equal(r.fp[11], 1);
+    assert_int_equal(r.tp[12], 3);
+    assert_int_equal(r.fn[12], 1);
+    assert_int_equal(r.fp[12], 2);
+    assert_true(fabs(r.assa_a[11] - 1) < EPS);
+    assert_true(fabs(r.assa_a[12] - 0.6) < EPS);
+    assert_true(fabs(r.hota - (12 * sqrt(0.8) + 7 * sqrt(0.3)) / 19) < EPS);
+    assert_true(fabs(r.assa - 16.2 / 19) < EPS);
+    assert_true(fabs(r.deta - (12 * 0.8 + 7 * 0.5) / 19) < EPS);
+}
+
+static void
+test_hota_ignored_and_empty(void **state)
+{
+    /* Truth 2 is 10% visible and ignored at min_visible 0.5: the track on
+     * it (IoU 1 >= 0.5) is dropped rather than a false positive; truth 1
+     * is tracked exactly: HOTA 1 with one truth box and one track box.
+     * At min_visible 0 truth 2 counts, and so does its track: both
+     * matched, HOTA 1 with 2 truth and 2 track boxes. */
+    const char *gt = "1,1,0,0,20,20,1,1,1\n1,2,100,0,20,20,1,1,0.1\n";
+    const char *tr = "1,7,0,0,20,20\n1,8,100,0,20,20\n";
+    const char *tr_off = "1,7,0,0,20,20\n1,8,50,0,20,20\n";
+    eval_hota_result r;
+    eval_seq t, h;
+    eval_params p;
+
+    (void)state;
+    hota_of(gt, tr, 0.5, &r);
+    assert_true(r.hota == 1);
+    assert_int_equal(r.gt, 1);
+    assert_int_equal(r.hyp, 1);
+    hota_of(gt, tr, 0, &r);
+    assert_true(r.hota == 1);
+    assert_int_equal(r.gt, 2);
+    assert_int_equal(r.hyp, 2);
+    /* A track far from the ignored truth (IoU 0) stays a false positive:
+     * TP 1, FP 1: DetA 0.5, AssA 1. */
+    hota_of(gt, tr_off, 0.5, &r);
+    assert_int_equal(r.hyp, 2);
+    assert_true(r.deta == 0.5);
+    assert_true(r.assa == 1);
+    /* Nothing at all: NaN; bad arguments: -1. */
+    params(&p);
+    eval_seq_init(&t);
+    eval_seq_init(&h);
+    assert_int_equal(eval_seq_finish(&t, "t", NULL, 0), 0);
+    assert_int_equal(eval_seq_finish(&h, "h", NULL, 0), 0);
+    assert_int_equal(eval_hota(&t, &h, 3, &p, &r), 0);
+    assert_true(isnan(r.hota) && isnan(r.deta) && isnan(r.assa));
+    assert_int_equal(eval_hota(NULL, &h, 3, &p, &r), -1);
+    assert_int_equal(eval_hota(&t, &h, -1, &p, &r), -1);
+    eval_seq_free(&t);
+    eval_seq_free(&h);
+}
+
 int
 main(void)
 {
@@ -543,6 +751,13 @@ main(void)
         cmocka_unit_test(test_uav123),
         cmocka_unit_test(test_malformed),
         cmocka_unit_test(test_stats_malformed),
+        cmocka_unit_test(test_hota_alphas),
+        cmocka_unit_test(test_hota_perfect),
+        cmocka_unit_test(test_hota_switch),
+        cmocka_unit_test(test_hota_missed),
+        cmocka_unit_test(test_hota_localisation),
+        cmocka_unit_test(test_hota_alignment),
+        cmocka_unit_test(test_hota_ignored_and_empty),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);
