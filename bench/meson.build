@@ -23,6 +23,18 @@ evaluate_exe = executable('evaluate', 'evaluate.c',
   link_with : eval_lib,
   dependencies : m_dep)
 
+# A hovering camera over a labelled aerial photograph (bench/hover): the
+# geometry in plain C and libm (tests/test-hover.c), the CLI with libpng
+# and libjpeg (scripts/deps.sh bench), built when both are found.
+hover_lib = static_library('lt-hover', 'hover-geom.c', dependencies : m_dep)
+hover_png_dep = dependency('libpng', required : false)
+hover_jpeg_dep = dependency('libjpeg', required : false)
+if hover_png_dep.found() and hover_jpeg_dep.found()
+  executable('hover', 'hover.c',
+    link_with : hover_lib,
+    dependencies : [hover_png_dep, hover_jpeg_dep, m_dep])
+endif
+
 # The paper's experiments (figure 7's alpha sweep, the camera-motion and
 # occlusion limits) on scene.c's clips, with libtrack: built always, no
 # OpenCV; bench/plot.py draws the PNGs.

@@ -55,6 +55,13 @@ test('eval', executable('test-eval', 'test-eval.c',
     dependencies : [cmocka_dep, m_dep]),
   suite : 'unit')
 
+# bench/hover's geometry (bench/hover-geom.c).
+test('hover', executable('test-hover', 'test-hover.c',
+    include_directories : synth_inc,
+    link_with : hover_lib,
+    dependencies : [cmocka_dep, m_dep]),
+  suite : 'unit')
+
 # The Maestro's USB backend through the real libusb, against Maestros that
 # umockdev emulates in the test's process.  umockdev-wrapper preloads
 # libumockdev-preload, which comes before ASan's runtime in the library
