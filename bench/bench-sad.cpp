@@ -94,8 +94,8 @@ run_map(void *arg)
 {
     map_job *j = static_cast<map_job *>(arg);
 
-    j->k(j->src, j->stride, j->tmpl, j->n, j->n, j->side, j->side, j->map,
-         j->side);
+    j->k(j->src, j->stride, j->tmpl, j->n, j->n, j->n, j->side, j->side,
+         j->map, j->side);
 }
 
 struct cv_job {

@@ -60,6 +60,7 @@ subdir('servo')
 lt_public_headers = files(
   'include/libtrack/libtrack.h',
   'include/libtrack/lt-common.h',
+  'include/libtrack/lt-simd.h',
   'include/libtrack/lt-sad.h',
   'include/libtrack/lt-tracker.h',
   'include/libtrack/lt-extract.h',

@@ -3,7 +3,8 @@
  * value, and lt_sad_search's match must be the arg-min of that oracle map
  * under the tie rule (smallest SAD, then closest to the centre, then
  * smaller dy, then smaller dx), for every kernel set, with windows clipped
- * at the frame's borders. */
+ * at the frame's borders; the same for rectangular templates and windows
+ * (lt_sad_map_rect, lt_sad_search_rect). */
 #include <cstdint>
 #include <cstdlib>
 #include <vector>
@@ -31,22 +32,27 @@ struct oracle_match {
     int candidates;
 };
 
-/* The oracle's arg-min over every candidate of the clipped window. */
+/* The oracle's arg-min over every candidate of the clipped window: a
+ * template of tmpl.cols x tmpl.rows, offsets up to search_w / 2 across and
+ * search_h / 2 down. */
 static oracle_match
 oracle_search(const cv::Mat &frame, const cv::Mat &tmpl, int cx, int cy,
-              int search)
+              int search_w, int search_h)
 {
-    int n = tmpl.cols, r = search / 2, half = n / 2;
+    int tw = tmpl.cols, th = tmpl.rows;
+    int rx = search_w / 2, ry = search_h / 2, hx = tw / 2, hy = th / 2;
     oracle_match best = { 0, 0, -1, 0 };
 
-    for (int dy = -r; dy <= r; dy++) {
-        for (int dx = -r; dx <= r; dx++) {
-            int x0 = cx - half + dx, y0 = cy - half + dy;
+    for (int dy = -ry; dy <= ry; dy++) {
+        for (int dx = -rx; dx <= rx; dx++) {
+            int x0 = cx - hx + dx, y0 = cy - hy + dy;
             double sad, d2, bd2;
 
-            if (x0 < 0 || y0 < 0 || x0 + n > frame.cols || y0 + n > frame.rows)
+            if (x0 < 0 || y0 < 0 || x0 + tw > frame.cols ||
+                y0 + th > frame.rows)
                 continue;
-            sad = cv::norm(frame(cv::Rect(x0, y0, n, n)), tmpl, cv::NORM_L1);
+            sad = cv::norm(frame(cv::Rect(x0, y0, tw, th)), tmpl,
+                           cv::NORM_L1);
             d2 = (double)dx * dx + (double)dy * dy;
             bd2 = (double)best.dx * best.dx + (double)best.dy * best.dy;
             best.candidates++;
@@ -149,7 +155,7 @@ test_argmin_vs_norm(void **state)
 
         if (i % 2 == 0)
             tmpl.copyTo(frame(cv::Rect(px, py, n, n)));
-        want = oracle_search(frame, tmpl, cx, cy, search);
+        want = oracle_search(frame, tmpl, cx, cy, search, search);
         lt_image_init(&img, frame.data, (int)frame.step, w, h,
                       LT_FORMAT_GRAY8);
         for (lt_simd s : all_sets) {
@@ -177,12 +183,119 @@ test_argmin_vs_norm(void **state)
     lt_simd_select(LT_SIMD_AUTO);
 }
 
+/* Rectangular maps against cv::norm at every offset: vehicle shapes,
+ * odd sides, wider than high and higher than wide. */
+static void
+test_rect_map_vs_norm(void **state)
+{
+    static const int shapes[][2] = { { 24, 12 }, { 40, 20 }, { 64, 32 },
+                                     { 12, 24 }, { 7, 3 }, { 1, 9 },
+                                     { 33, 17 }, { 20, 1 } };
+    lt_rng rng;
+
+    (void)state;
+    lt_rng_seed(&rng, 79);
+    for (int i = 0; i < 8; i++) {
+        int tw = shapes[i][0], th = shapes[i][1];
+        int w = 100 + i * 9, h = 60 + i * 5;
+        cv::Mat frame = random_mat(&rng, w, h, 256);
+        cv::Mat tmpl = random_mat(&rng, tw, th, 256);
+        int cols = w - tw + 1 < 70 ? w - tw + 1 : 70;
+        int rows = h - th + 1 < 9 ? h - th + 1 : 9;
+        int x0 = lt_rng_range(&rng, 0, w - tw + 1 - cols);
+        int y0 = lt_rng_range(&rng, 0, h - th + 1 - rows);
+        std::vector<uint32_t> map((size_t)cols * rows);
+        lt_image img;
+
+        lt_image_init(&img, frame.data, (int)frame.step, w, h,
+                      LT_FORMAT_GRAY8);
+        for (lt_simd s : all_sets) {
+            if (!lt_simd_available(s))
+                continue;
+            assert_int_equal(lt_simd_select(s), LT_OK);
+            assert_int_equal(lt_sad_map_rect(&img, tmpl.data, (int)tmpl.step,
+                                             tw, th, x0, y0, cols, rows,
+                                             map.data(), cols), LT_OK);
+            for (int j = 0; j < rows; j++) {
+                for (int k = 0; k < cols; k++) {
+                    double want = cv::norm(frame(cv::Rect(x0 + k, y0 + j, tw,
+                                                          th)),
+                                           tmpl, cv::NORM_L1);
+
+                    if ((double)map[(size_t)j * cols + k] != want)
+                        fail_msg("%s %dx%d at (%d,%d): %u, cv::norm %.0f",
+                                 lt_simd_name(s), tw, th, x0 + k, y0 + j,
+                                 map[(size_t)j * cols + k], want);
+                }
+            }
+        }
+    }
+    lt_simd_select(LT_SIMD_AUTO);
+}
+
+/* The rectangular search's match is the oracle's arg-min over a
+ * rectangular window, clipped or not, with ties. */
+static void
+test_rect_argmin_vs_norm(void **state)
+{
+    static const int shapes[][2] = { { 24, 12 }, { 12, 20 }, { 9, 5 },
+                                     { 40, 20 } };
+    lt_rng rng;
+
+    (void)state;
+    lt_rng_seed(&rng, 80);
+    for (int i = 0; i < 40; i++) {
+        int w = 130, h = 90;
+        int tw = shapes[i % 4][0], th = shapes[i % 4][1];
+        int levels = i % 4 == 3 ? 2 : 256;
+        cv::Mat frame = random_mat(&rng, w, h, levels);
+        cv::Mat tmpl = random_mat(&rng, tw, th, levels);
+        int cx = lt_rng_range(&rng, -10, w + 10);
+        int cy = lt_rng_range(&rng, -10, h + 10);
+        int sw = lt_rng_range(&rng, 0, 64), sh = lt_rng_range(&rng, 0, 40);
+        int px = lt_rng_range(&rng, 0, w - tw);
+        int py = lt_rng_range(&rng, 0, h - th);
+        oracle_match want;
+        lt_image img;
+
+        if (i % 2 == 0)
+            tmpl.copyTo(frame(cv::Rect(px, py, tw, th)));
+        want = oracle_search(frame, tmpl, cx, cy, sw, sh);
+        lt_image_init(&img, frame.data, (int)frame.step, w, h,
+                      LT_FORMAT_GRAY8);
+        for (lt_simd s : all_sets) {
+            lt_match m;
+            int ret;
+
+            if (!lt_simd_available(s))
+                continue;
+            assert_int_equal(lt_simd_select(s), LT_OK);
+            ret = lt_sad_search_rect(&img, tmpl.data, (int)tmpl.step, tw, th,
+                                     cx, cy, sw, sh, &m);
+            if (want.candidates == 0) {
+                assert_int_equal(ret, LT_ERROR_RANGE);
+                continue;
+            }
+            assert_int_equal(ret, LT_OK);
+            assert_int_equal(m.dx, want.dx);
+            assert_int_equal(m.dy, want.dy);
+            assert_int_equal(m.x, cx + want.dx);
+            assert_int_equal(m.y, cy + want.dy);
+            assert_true((double)m.sad == want.sad);
+            assert_int_equal(m.candidates, want.candidates);
+        }
+    }
+    lt_simd_select(LT_SIMD_AUTO);
+}
+
 int
 main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_map_vs_norm),
         cmocka_unit_test(test_argmin_vs_norm),
+        cmocka_unit_test(test_rect_map_vs_norm),
+        cmocka_unit_test(test_rect_argmin_vs_norm),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

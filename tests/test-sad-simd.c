@@ -1,9 +1,11 @@
 /* Every SIMD SAD map kernel this build and CPU have, against the C
- * reference kernel, on the same seeded inputs: every template size 1..64
- * and 96, 128, 255, odd widths, padded strides, source and template
- * buffers that end (or start) at an inaccessible page, saturated inputs
- * that would overflow 16-bit partial sums, windows at every border of a
- * frame, and whole searches that must agree between every set. */
+ * reference kernel, on the same seeded inputs: every square template size
+ * 1..64 and 96, 128, 255, rectangular templates of every width 1..64 with
+ * random heights (and the large and vehicle-shaped ones), odd widths,
+ * padded strides, source and template buffers that end (or start) at an
+ * inaccessible page, saturated inputs that would overflow 16-bit partial
+ * sums, windows at every border of a frame, and whole searches, square and
+ * rectangular, that must agree between every set. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stdbool.h>
@@ -31,11 +33,12 @@ enum fill {
 };
 
 typedef struct {
-    int n, cols, rows;
+    int n, cols, rows;  /* n: the template's width */
     int ss, ts, ms;     /* strides: source, template, map */
     enum fill fill;
     bool at_start;      /* source starts right after an inaccessible page
                          * (else it ends right before one) */
+    int th;             /* the template's height; 0: n (square) */
 } sad_case;
 
 static size_t
@@ -73,10 +76,11 @@ fill(uint8_t *p, size_t len, int stride, enum fill how, bool is_src,
 static long
 run_case(lt_sad_map_fn k, const sad_case *c, lt_rng *rng)
 {
+    int tw = c->n, th = c->th ? c->th : c->n;
     /* Exactly the bytes the contract lets a kernel read. */
-    size_t src_len = (size_t)(c->rows - 1 + c->n - 1) * c->ss + c->cols - 1 +
-                     c->n;
-    size_t tmpl_len = (size_t)(c->n - 1) * c->ts + c->n;
+    size_t src_len = (size_t)(c->rows - 1 + th - 1) * c->ss + c->cols - 1 +
+                     tw;
+    size_t tmpl_len = (size_t)(th - 1) * c->ts + tw;
     size_t alloc = c->at_start ? round_page(src_len) : src_len;
     size_t map_len = (size_t)(c->rows - 1) * c->ms + c->cols;
     uint8_t *buf = lt_page_end_alloc(alloc);
@@ -91,12 +95,12 @@ run_case(lt_sad_map_fn k, const sad_case *c, lt_rng *rng)
     fill(src, src_len, c->ss, c->fill, true, rng);
     fill(tmpl, tmpl_len, c->ts, c->fill, false, rng);
     if (c->fill == FILL_SRC_MAX || c->fill == FILL_TMPL_MAX)
-        fixed = (uint32_t)(c->n * c->n * 255);
+        fixed = (uint32_t)(tw * th * 255);
     memset(got, 0xa5, map_len * sizeof *got);
     if (!fixed)
-        lt_sad_map_c(src, c->ss, tmpl, c->ts, c->n, c->cols, c->rows, ref,
+        lt_sad_map_c(src, c->ss, tmpl, c->ts, tw, th, c->cols, c->rows, ref,
                      c->ms);
-    k(src, c->ss, tmpl, c->ts, c->n, c->cols, c->rows, got, c->ms);
+    k(src, c->ss, tmpl, c->ts, tw, th, c->cols, c->rows, got, c->ms);
     for (int j = 0; j < c->rows; j++) {
         for (int i = 0; i < c->ms && (size_t)(j * c->ms + i) < map_len; i++) {
             uint32_t v = got[j * c->ms + i];
@@ -104,14 +108,14 @@ run_case(lt_sad_map_fn k, const sad_case *c, lt_rng *rng)
             if (i >= c->cols) {
                 /* The map's padding is not written. */
                 if (v != 0xa5a5a5a5u)
-                    fail_msg("n %d, %dx%d: padding at (%d,%d) written", c->n,
-                             c->cols, c->rows, i, j);
+                    fail_msg("%dx%d, %dx%d: padding at (%d,%d) written", tw,
+                             th, c->cols, c->rows, i, j);
                 continue;
             }
             if (v != (fixed ? fixed : ref[j * c->ms + i]))
-                fail_msg("n %d, %d cols x %d rows, strides %d/%d/%d, fill %d: "
-                         "(%d,%d) is %u, not %u", c->n, c->cols, c->rows,
-                         c->ss, c->ts, c->ms, (int)c->fill, i, j, v,
+                fail_msg("%dx%d, %d cols x %d rows, strides %d/%d/%d, fill "
+                         "%d: (%d,%d) is %u, not %u", tw, th, c->cols,
+                         c->rows, c->ss, c->ts, c->ms, (int)c->fill, i, j, v,
                          fixed ? fixed : ref[j * c->ms + i]);
         }
     }
@@ -161,7 +165,7 @@ test_every_size(void **state)
             int cases = nn <= 64 ? 5 : 2;
 
             for (int i = 0; i < cases; i++) {
-                sad_case c;
+                sad_case c = { 0 };
 
                 c.n = nn;
                 c.cols = some_cols[lt_rng_range(&rng, 0, NCOLS - 1)];
@@ -202,7 +206,7 @@ test_every_width(void **state)
         for (size_t ni = 0; ni < sizeof ns / sizeof ns[0]; ni++) {
             for (size_t ci = 0; ci < NCOLS; ci++) {
                 sad_case c = { ns[ni], some_cols[ci], 5, 0, ns[ni], 0,
-                               FILL_RANDOM, ci % 2 == 0 };
+                               FILL_RANDOM, ci % 2 == 0, 0 };
 
                 c.ss = c.cols + c.n - 1 + (int)(ci % 3);
                 c.ms = c.cols + (int)(ci % 2);
@@ -240,12 +244,116 @@ test_saturated(void **state)
                  * edge. */
                 sad_case c = { n, f == FILL_CHECKER && n > 64 ? 20 : 70,
                                f == FILL_CHECKER ? 2 : 5, 0, n, 0,
-                               (enum fill)f, f == FILL_TMPL_MAX };
+                               (enum fill)f, f == FILL_TMPL_MAX, 0 };
 
                 if (f == FILL_CHECKER && i % 8 != 1 && i <= 64)
                     continue;
                 c.ss = c.cols + n - 1 + 3;
                 c.ms = c.cols;
+                run_case(k, &c, &rng);
+            }
+        }
+    }
+}
+
+/* Rectangular templates: every width 1..64 and 96, 128, 200, 255, each
+ * with random heights 1..80 (a few up to 255), random geometry, padded
+ * strides and page-end buffers; then the vehicle shapes the tracker cuts,
+ * wider than high and higher than wide. */
+static void
+test_rect_sizes(void **state)
+{
+    static const int big[] = { 96, 128, 200, 255 };
+    static const int shapes[][2] = { { 24, 12 }, { 40, 20 }, { 64, 32 },
+                                     { 12, 24 }, { 20, 40 }, { 128, 64 },
+                                     { 32, 128 }, { 4, 128 }, { 128, 4 },
+                                     { 44, 13 }, { 15, 16 }, { 17, 16 } };
+
+    (void)state;
+    if (!sets_available())
+        skip();
+    for (size_t s = 0; s < NSETS; s++) {
+        lt_sad_map_fn k = lt_sad_map_kernel(simd_sets[s]);
+        lt_rng rng;
+        long compared = 0;
+
+        if (!lt_simd_available(simd_sets[s]))
+            continue;
+        assert_non_null(k);
+        lt_rng_seed(&rng, 6000 + s);
+        for (int w = 1; w <= 64 + 4; w++) {
+            int tw = w <= 64 ? w : big[w - 65];
+
+            for (int i = 0; i < 4; i++) {
+                sad_case c = { 0 };
+
+                c.n = tw;
+                c.th = i == 3 ? lt_rng_range(&rng, 81, 255)
+                              : lt_rng_range(&rng, 1, 80);
+                c.cols = some_cols[lt_rng_range(&rng, 0, NCOLS - 1)];
+                if ((tw > 64 || c.th > 80) && c.cols > 73)
+                    c.cols = 73;
+                c.rows = lt_rng_range(&rng, 1, c.th > 80 ? 2 : 9);
+                c.ss = c.cols + tw - 1 + (i % 2 ? lt_rng_range(&rng, 1, 37)
+                                                : 0);
+                c.ts = tw + (i % 3 == 1 ? lt_rng_range(&rng, 1, 9) : 0);
+                c.ms = c.cols + (i % 2 ? 0 : lt_rng_range(&rng, 1, 3));
+                c.fill = i == 2 ? FILL_LOW_CONTRAST : FILL_RANDOM;
+                c.at_start = i % 2 == 1;
+                compared += run_case(k, &c, &rng);
+            }
+        }
+        for (size_t i = 0; i < sizeof shapes / sizeof shapes[0]; i++) {
+            for (size_t ci = 0; ci < NCOLS; ci += 2) {
+                sad_case c = { 0 };
+
+                c.n = shapes[i][0];
+                c.th = shapes[i][1];
+                c.cols = some_cols[ci];
+                c.rows = 1 + (int)((ci + i) % 6);
+                c.ss = c.cols + c.n - 1 + (int)(ci % 3);
+                c.ts = c.n + (int)(i % 2);
+                c.ms = c.cols + (int)(ci % 2);
+                c.fill = FILL_RANDOM;
+                c.at_start = (ci + i) % 2 == 0;
+                compared += run_case(k, &c, &rng);
+            }
+        }
+        print_message("%s: %ld rectangular candidates compared\n",
+                      lt_simd_name(simd_sets[s]), compared);
+    }
+}
+
+/* Saturated rectangular inputs: SADs of tw * th * 255, the 16-bit partial
+ * sums of every kernel pushed to their limit by the tallest templates. */
+static void
+test_rect_saturated(void **state)
+{
+    static const int ths[] = { 1, 63, 64, 65, 128, 254, 255 };
+
+    (void)state;
+    if (!sets_available())
+        skip();
+    for (size_t s = 0; s < NSETS; s++) {
+        lt_sad_map_fn k = lt_sad_map_kernel(simd_sets[s]);
+        lt_rng rng;
+
+        if (!lt_simd_available(simd_sets[s]))
+            continue;
+        lt_rng_seed(&rng, 7000 + s);
+        for (int tw = 1; tw <= 68; tw += tw < 8 ? 1 : 5) {
+            for (size_t hi = 0; hi < sizeof ths / sizeof ths[0]; hi++) {
+                sad_case c = { 0 };
+
+                c.n = tw;
+                c.th = ths[hi];
+                c.cols = 70;
+                c.rows = 2;
+                c.ss = c.cols + tw - 1 + 3;
+                c.ts = tw;
+                c.ms = c.cols;
+                c.fill = hi % 2 ? FILL_SRC_MAX : FILL_TMPL_MAX;
+                c.at_start = hi % 2 == 0;
                 run_case(k, &c, &rng);
             }
         }
@@ -362,6 +470,62 @@ test_search_agrees(void **state)
     lt_page_end_free(f, (size_t)W * H);
 }
 
+/* Rectangular searches with rectangular windows, centres anywhere: the
+ * same match with every set. */
+static void
+test_search_rect_agrees(void **state)
+{
+    enum { W = 211, H = 97 };
+    uint8_t *f = lt_page_end_alloc((size_t)W * H);
+    uint8_t *t = malloc(96 * 64);
+    lt_image img;
+    lt_rng rng;
+
+    (void)state;
+    assert_non_null(t);
+    lt_rng_seed(&rng, 8000);
+    lt_image_init(&img, f, W, W, H, LT_FORMAT_GRAY8);
+    for (int i = 0; i < 120; i++) {
+        int tw = lt_rng_range(&rng, 1, 96), th = lt_rng_range(&rng, 1, 64);
+        int cx = lt_rng_range(&rng, -20, W + 20);
+        int cy = lt_rng_range(&rng, -20, H + 20);
+        int sw = lt_rng_range(&rng, 0, 130), sh = lt_rng_range(&rng, 0, 70);
+        lt_match ref, m;
+        int ret;
+
+        if (i % 10 == 0) {
+            memset(f, i, (size_t)W * H);
+            memset(t, i + (i % 20 ? 0 : 3), 96 * 64);
+        } else if (i % 10 == 1) {
+            lt_rng_fill(&rng, f, (size_t)W * H);
+            lt_rng_fill(&rng, t, 96 * 64);
+        } else if (i % 10 == 2) {
+            for (int p = 0; p < W * H; p++)
+                f[p] = (uint8_t)(lt_rng_u32(&rng) & 1);
+            for (int p = 0; p < 96 * 64; p++)
+                t[p] = (uint8_t)(lt_rng_u32(&rng) & 1);
+        }
+        assert_int_equal(lt_simd_select(LT_SIMD_C), LT_OK);
+        ret = lt_sad_search_rect(&img, t, 96, tw, th, cx, cy, sw, sh, &ref);
+        for (size_t s = 0; s < NSETS; s++) {
+            if (!lt_simd_available(simd_sets[s]))
+                continue;
+            assert_int_equal(lt_simd_select(simd_sets[s]), LT_OK);
+            assert_int_equal(lt_sad_search_rect(&img, t, 96, tw, th, cx, cy,
+                                                sw, sh, &m), ret);
+            if (ret < 0)
+                continue;
+            assert_int_equal(m.x, ref.x);
+            assert_int_equal(m.y, ref.y);
+            assert_int_equal(m.sad, ref.sad);
+            assert_int_equal(m.candidates, ref.candidates);
+        }
+    }
+    lt_simd_select(LT_SIMD_AUTO);
+    free(t);
+    lt_page_end_free(f, (size_t)W * H);
+}
+
 int
 main(void)
 {
@@ -371,6 +535,9 @@ main(void)
         cmocka_unit_test(test_saturated),
         cmocka_unit_test(test_frame_borders),
         cmocka_unit_test(test_search_agrees),
+        cmocka_unit_test(test_rect_sizes),
+        cmocka_unit_test(test_rect_saturated),
+        cmocka_unit_test(test_search_rect_agrees),
     };
 
     for (size_t s = 0; s < NSETS; s++)

@@ -1,7 +1,8 @@
 /* Tests of the SAD search driver: argument checks, the default sizes, the
  * choice of kernel set, exact results on constructed frames (a planted
  * patch, the tie rule), and clipping at every border of frames that end at
- * a page boundary, with every kernel set. */
+ * a page boundary, with every kernel set; the same for rectangular
+ * templates and windows, and the template size of a vehicle box. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stdbool.h>
@@ -27,25 +28,27 @@ contains(const char *s, const char *part)
 }
 
 /* The search, written out plainly: every candidate of the clipped window,
- * its SAD by two loops, the tie rule by comparisons. */
+ * its SAD by two loops, the tie rule by comparisons.  A tw x th template
+ * over a search_w x search_h window. */
 static lt_match
-ref_search(const uint8_t *f, int stride, int w, int h, const uint8_t *t,
-           int ts, int n, int cx, int cy, int search)
+ref_search_rect(const uint8_t *f, int stride, int w, int h, const uint8_t *t,
+                int ts, int tw, int th, int cx, int cy, int search_w,
+                int search_h)
 {
-    int r = search / 2, half = n / 2;
+    int rx = search_w / 2, ry = search_h / 2, hx = tw / 2, hy = th / 2;
     lt_match best = { 0, 0, 0, 0, UINT32_MAX, 0 };
     long bd2 = -1;
 
-    for (int dy = -r; dy <= r; dy++) {
-        for (int dx = -r; dx <= r; dx++) {
-            long x0 = (long)cx - half + dx, y0 = (long)cy - half + dy;
+    for (int dy = -ry; dy <= ry; dy++) {
+        for (int dx = -rx; dx <= rx; dx++) {
+            long x0 = (long)cx - hx + dx, y0 = (long)cy - hy + dy;
             long d2 = (long)dx * dx + (long)dy * dy;
             uint32_t sad = 0;
 
-            if (x0 < 0 || y0 < 0 || x0 + n > w || y0 + n > h)
+            if (x0 < 0 || y0 < 0 || x0 + tw > w || y0 + th > h)
                 continue;
-            for (int y = 0; y < n; y++)
-                for (int x = 0; x < n; x++)
+            for (int y = 0; y < th; y++)
+                for (int x = 0; x < tw; x++)
                     sad += (uint32_t)abs(f[(y0 + y) * stride + x0 + x] -
                                          t[y * ts + x]);
             best.candidates++;
@@ -64,6 +67,14 @@ ref_search(const uint8_t *f, int stride, int w, int h, const uint8_t *t,
     best.x = cx + best.dx;
     best.y = cy + best.dy;
     return best;
+}
+
+static lt_match
+ref_search(const uint8_t *f, int stride, int w, int h, const uint8_t *t,
+           int ts, int n, int cx, int cy, int search)
+{
+    return ref_search_rect(f, stride, w, h, t, ts, n, n, cx, cy, search,
+                           search);
 }
 
 static void
@@ -540,6 +551,361 @@ test_padded_stride(void **state)
     free(f);
 }
 
+static void
+test_rect_args(void **state)
+{
+    uint8_t px[40 * 24] = { 0 }, t[24 * 20] = { 0 };
+    uint32_t map[9 * 5];
+    lt_image img;
+    lt_match m;
+
+    (void)state;
+    lt_image_init(&img, px, 40, 40, 24, LT_FORMAT_GRAY8);
+    assert_int_equal(lt_sad_search_rect(&img, t, 24, 24, 8, 20, 12, 8, 4,
+                                        &m), LT_OK);
+    assert_int_equal(m.candidates, 9 * 5);
+    assert_int_equal(lt_sad_search_rect(NULL, t, 24, 24, 8, 20, 12, 8, 4,
+                                        &m), LT_ERROR_NULL);
+    assert_true(contains(lt_last_error(), "lt_sad_search_rect: frame"));
+    assert_int_equal(lt_sad_search_rect(&img, NULL, 24, 24, 8, 20, 12, 8, 4,
+                                        &m), LT_ERROR_NULL);
+    assert_string_equal(lt_last_error(), "lt_sad_search_rect: tmpl is NULL");
+    assert_int_equal(lt_sad_search_rect(&img, t, 24, 24, 8, 20, 12, 8, 4,
+                                        NULL), LT_ERROR_NULL);
+    assert_string_equal(lt_last_error(), "lt_sad_search_rect: out is NULL");
+    /* Each side in 1..255. */
+    assert_int_equal(lt_sad_search_rect(&img, t, 24, 0, 8, 20, 12, 8, 4,
+                                        &m), LT_ERROR_SIZE);
+    assert_true(contains(lt_last_error(), "template 0x8 is outside 1..255"));
+    assert_int_equal(lt_sad_search_rect(&img, t, 24, 24, 0, 20, 12, 8, 4,
+                                        &m), LT_ERROR_SIZE);
+    assert_true(contains(lt_last_error(), "template 24x0"));
+    assert_int_equal(lt_sad_search_rect(&img, t, 300, 256, 8, 20, 12, 8, 4,
+                                        &m), LT_ERROR_SIZE);
+    assert_int_equal(lt_sad_search_rect(&img, t, 24, 24, 256, 20, 12, 8, 4,
+                                        &m), LT_ERROR_SIZE);
+    /* The stride is checked against the width. */
+    assert_int_equal(lt_sad_search_rect(&img, t, 23, 24, 8, 20, 12, 8, 4,
+                                        &m), LT_ERROR_STRIDE);
+    assert_true(contains(lt_last_error(), "template stride 23"));
+    assert_int_equal(lt_sad_search_rect(&img, t, 8, 8, 24, 20, 12, 8, 4,
+                                        &m), LT_OK);
+    /* Wider or higher than the frame. */
+    assert_int_equal(lt_sad_search_rect(&img, t, 41, 41, 4, 20, 12, 8, 4,
+                                        &m), LT_ERROR_SIZE);
+    assert_true(contains(lt_last_error(), "template 41x4 is larger than the "
+                                          "frame 40x24"));
+    assert_int_equal(lt_sad_search_rect(&img, t, 4, 4, 25, 20, 12, 8, 4,
+                                        &m), LT_ERROR_SIZE);
+    /* Window sides in 0..131072, each. */
+    assert_int_equal(lt_sad_search_rect(&img, t, 24, 24, 8, 20, 12, -1, 4,
+                                        &m), LT_ERROR_SIZE);
+    assert_true(contains(lt_last_error(), "search window -1x4"));
+    assert_int_equal(lt_sad_search_rect(&img, t, 24, 24, 8, 20, 12, 8,
+                                        2 * 65536 + 1, &m), LT_ERROR_SIZE);
+    assert_int_equal(lt_sad_search_rect(&img, t, 24, 24, 8, 20, 12,
+                                        2 * 65536, 2 * 65536, &m), LT_OK);
+    assert_int_equal(m.candidates, (40 - 24 + 1) * (24 - 8 + 1));
+    /* No candidate left after clipping: the message gives both radii. */
+    assert_int_equal(lt_sad_search_rect(&img, t, 24, 24, 8, 80, 12, 8, 4,
+                                        &m), LT_ERROR_RANGE);
+    assert_true(contains(lt_last_error(), "no 24x8 patch within (4,2) of "
+                                          "(80,12)"));
+    assert_int_equal(lt_sad_search_rect(&img, t, 24, 24, 8, 20, 1, 8, 4,
+                                        &m), LT_ERROR_RANGE);
+    assert_int_equal(lt_sad_search_rect(&img, t, 24, 24, 8, 20, 2, 8, 4,
+                                        &m), LT_OK);
+    assert_int_equal(m.candidates, 9);
+
+    assert_int_equal(lt_sad_map_rect(&img, t, 24, 24, 8, 16, 16, 1, 1, map,
+                                     1), LT_OK);
+    assert_int_equal(lt_sad_map_rect(&img, t, 24, 24, 8, 17, 16, 1, 1, map,
+                                     1), LT_ERROR_RANGE);
+    assert_true(contains(lt_last_error(), "lt_sad_map_rect: patches"));
+    assert_int_equal(lt_sad_map_rect(&img, t, 24, 24, 8, 16, 17, 1, 1, map,
+                                     1), LT_ERROR_RANGE);
+    assert_int_equal(lt_sad_map_rect(&img, t, 24, 24, 8, 8, 12, 9, 5, map,
+                                     9), LT_OK);
+    assert_int_equal(lt_sad_map_rect(&img, t, 24, 24, 8, 8, 12, 9, 5, map,
+                                     8), LT_ERROR_STRIDE);
+    assert_int_equal(lt_sad_map_rect(&img, t, 24, 24, 8, 8, 12, 9, 5, NULL,
+                                     9), LT_ERROR_NULL);
+    assert_string_equal(lt_last_error(), "lt_sad_map_rect: map is NULL");
+    assert_int_equal(lt_sad_map_rect(&img, t, 24, 24, 0, 8, 12, 9, 5, map,
+                                     9), LT_ERROR_SIZE);
+}
+
+static void
+test_template_size(void **state)
+{
+    static const struct {
+        int bw, bh, fw, fh, tw, th;
+    } cases[] = {
+        { 24, 12, 640, 480, 24, 12 },  /* already valid */
+        { 21, 13, 640, 480, 20, 13 },  /* 5.25 quads: down */
+        { 22, 13, 640, 480, 24, 13 },  /* 5.5: halves up */
+        { 23, 9, 640, 480, 24, 9 },
+        { 26, 40, 640, 480, 28, 40 },
+        { 1, 1, 640, 480, 4, 4 },      /* at least 4 a side */
+        { 5, 3, 640, 480, 4, 4 },
+        { 300, 200, 1920, 1080, 128, 128 }, /* at most 128 */
+        { 127, 129, 1920, 1080, 128, 128 },
+        { 2147483647, 2147483647, 640, 480, 128, 128 },
+        { 100, 100, 50, 30, 48, 30 },  /* capped by the frame */
+        { 49, 100, 51, 30, 48, 30 },
+        { 10, 10, 3, 2, 3, 2 },        /* a frame below 4 a side */
+        { 1, 1, 6, 5, 4, 4 },
+    };
+    int tw, th;
+
+    (void)state;
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        tw = th = -1;
+        assert_int_equal(lt_sad_template_size(cases[i].bw, cases[i].bh,
+                                              cases[i].fw, cases[i].fh, &tw,
+                                              &th), LT_OK);
+        if (tw != cases[i].tw || th != cases[i].th)
+            fail_msg("box %dx%d in %dx%d: %dx%d, not %dx%d", cases[i].bw,
+                     cases[i].bh, cases[i].fw, cases[i].fh, tw, th,
+                     cases[i].tw, cases[i].th);
+    }
+    /* Every box of a realistic frame gives a template the search takes. */
+    for (int bw = 1; bw <= 200; bw += 3) {
+        for (int bh = 1; bh <= 200; bh += 7) {
+            assert_int_equal(lt_sad_template_size(bw, bh, 160, 90, &tw, &th),
+                             LT_OK);
+            assert_int_equal(tw % 4, 0);
+            assert_true(tw >= 4 && tw <= 128 && th >= 4 && th <= 90);
+            /* The nearest multiple of 4, the height as it is, clamped. */
+            if ((bw >= 4 && tw - bw > 2) || (bw <= 128 && bw - tw > 1) ||
+                th != (bh < 4 ? 4 : bh > 90 ? 90 : bh))
+                fail_msg("box %dx%d: template %dx%d", bw, bh, tw, th);
+        }
+    }
+    assert_int_equal(lt_sad_template_size(0, 10, 640, 480, &tw, &th),
+                     LT_ERROR_SIZE);
+    assert_true(contains(lt_last_error(), "box 0x10"));
+    assert_int_equal(lt_sad_template_size(10, -1, 640, 480, &tw, &th),
+                     LT_ERROR_SIZE);
+    assert_int_equal(lt_sad_template_size(10, 10, 0, 480, &tw, &th),
+                     LT_ERROR_SIZE);
+    assert_true(contains(lt_last_error(), "frame 0x480"));
+    assert_int_equal(lt_sad_template_size(10, 10, 640, 480, NULL, &th),
+                     LT_ERROR_NULL);
+    assert_int_equal(lt_sad_template_size(10, 10, 640, 480, &tw, NULL),
+                     LT_ERROR_NULL);
+}
+
+/* The square search and map are the rectangular ones with equal sides. */
+static void
+test_rect_square(void **state)
+{
+    enum { W = 90, H = 70 };
+    uint8_t f[W * H], t[20 * 20];
+    uint32_t a[30 * 6], b[30 * 6];
+    lt_image img;
+    lt_rng rng;
+
+    (void)state;
+    lt_rng_seed(&rng, 10);
+    lt_rng_fill(&rng, f, sizeof f);
+    lt_rng_fill(&rng, t, sizeof t);
+    lt_image_init(&img, f, W, W, H, LT_FORMAT_GRAY8);
+    for (int i = 0; i < 60; i++) {
+        int n = lt_rng_range(&rng, 1, 20);
+        int cx = lt_rng_range(&rng, -5, W + 5);
+        int cy = lt_rng_range(&rng, -5, H + 5);
+        int search = lt_rng_range(&rng, 0, 50);
+        lt_match ms, mr;
+        int rs = lt_sad_search(&img, t, 20, n, cx, cy, search, &ms);
+        int rr = lt_sad_search_rect(&img, t, 20, n, n, cx, cy, search, search,
+                                    &mr);
+
+        assert_int_equal(rs, rr);
+        if (rs == LT_OK)
+            assert_match_equal(&ms, &mr);
+        assert_int_equal(lt_sad_map(&img, t, 20, n, 3, 2, 30, 6, a, 30),
+                         LT_OK);
+        assert_int_equal(lt_sad_map_rect(&img, t, 20, n, n, 3, 2, 30, 6, b,
+                                         30), LT_OK);
+        assert_memory_equal(a, b, sizeof a);
+    }
+}
+
+/* A planted vehicle-shaped patch is found at its offset, the window's
+ * sides reach independently, and the centre is at (tw / 2, th / 2) from
+ * the corner, with odd sides too. */
+static void
+test_rect_planted(void **state)
+{
+    static const struct {
+        int tw, th, dx, dy;
+    } shapes[] = { { 40, 20, 9, -5 }, { 23, 11, -13, 3 }, { 12, 24, 4, 9 },
+                   { 1, 7, -2, -2 }, { 64, 32, 15, 0 } };
+    enum { W = 200, H = 120, CX = 100, CY = 60 };
+    uint8_t *f = malloc((size_t)W * H), t[64 * 32];
+    lt_image img;
+    lt_rng rng;
+
+    (void)state;
+    assert_non_null(f);
+    lt_rng_seed(&rng, 11);
+    lt_image_init(&img, f, W, W, H, LT_FORMAT_GRAY8);
+    for (size_t i = 0; i < sizeof shapes / sizeof shapes[0]; i++) {
+        int tw = shapes[i].tw, th = shapes[i].th;
+        int dx = shapes[i].dx, dy = shapes[i].dy;
+        int x0 = CX - tw / 2 + dx, y0 = CY - th / 2 + dy;
+        int sw = 2 * abs(dx), sh = 2 * abs(dy);
+        lt_match m, ref;
+
+        lt_rng_fill(&rng, f, (size_t)W * H);
+        lt_rng_fill(&rng, t, sizeof t);
+        for (int y = 0; y < th; y++)
+            memcpy(f + (y0 + y) * W + x0, t + y * tw, (size_t)tw);
+        for (size_t k = 0; k < NSETS; k++) {
+            if (!lt_simd_available(all_sets[k]))
+                continue;
+            lt_simd_select(all_sets[k]);
+            /* Just in reach on both axes. */
+            assert_int_equal(lt_sad_search_rect(&img, t, tw, tw, th, CX, CY,
+                                                sw, sh, &m), LT_OK);
+            assert_int_equal(m.sad, 0);
+            assert_int_equal(m.dx, dx);
+            assert_int_equal(m.dy, dy);
+            assert_int_equal(m.x, CX + dx);
+            assert_int_equal(m.y, CY + dy);
+            assert_int_equal(m.candidates, (sw + 1) * (sh + 1));
+            /* One short on an axis that moved: not found. */
+            if (dy != 0) {
+                assert_int_equal(lt_sad_search_rect(&img, t, tw, tw, th, CX,
+                                                    CY, sw, sh - 2, &m),
+                                 LT_OK);
+                assert_true(m.sad > 0);
+                assert_int_equal(m.candidates, (sw + 1) * (sh - 1));
+            }
+            if (dx != 0) {
+                assert_int_equal(lt_sad_search_rect(&img, t, tw, tw, th, CX,
+                                                    CY, sw - 2, sh, &m),
+                                 LT_OK);
+                assert_true(m.sad > 0);
+                ref = ref_search_rect(f, W, W, H, t, tw, tw, th, CX, CY,
+                                      sw - 2, sh);
+                assert_match_equal(&m, &ref);
+            }
+        }
+    }
+    lt_simd_select(LT_SIMD_AUTO);
+    free(f);
+}
+
+/* Flat frame and template: every SAD ties, and the candidate nearest the
+ * centre wins, clipped at a corner: with a 24 x 8 template at (2, 3), the
+ * first whole patch is the one with centre (12, 4). */
+static void
+test_rect_tie_rule(void **state)
+{
+    uint8_t f[60 * 40], t[24 * 8];
+    lt_image img;
+    lt_match m;
+
+    (void)state;
+    memset(f, 7, sizeof f);
+    memset(t, 7, sizeof t);
+    lt_image_init(&img, f, 60, 60, 40, LT_FORMAT_GRAY8);
+    for (size_t k = 0; k < NSETS; k++) {
+        if (!lt_simd_available(all_sets[k]))
+            continue;
+        lt_simd_select(all_sets[k]);
+        assert_int_equal(lt_sad_search_rect(&img, t, 24, 24, 8, 2, 3, 40, 40,
+                                            &m), LT_OK);
+        assert_int_equal(m.dx, 10);
+        assert_int_equal(m.dy, 1);
+        assert_int_equal(m.sad, 0);
+        /* The far corner: centre (59, 39) clips to (48, 36). */
+        assert_int_equal(lt_sad_search_rect(&img, t, 24, 24, 8, 59, 39, 40,
+                                            40, &m), LT_OK);
+        assert_int_equal(m.dx, 48 - 59);
+        assert_int_equal(m.dy, 36 - 39);
+        /* Unclipped, the centre itself. */
+        assert_int_equal(lt_sad_search_rect(&img, t, 24, 24, 8, 30, 20, 10,
+                                            6, &m), LT_OK);
+        assert_int_equal(m.dx, 0);
+        assert_int_equal(m.dy, 0);
+        assert_int_equal(m.candidates, 11 * 7);
+    }
+    lt_simd_select(LT_SIMD_AUTO);
+}
+
+/* Rectangular windows at and past every border of frames that start and
+ * end next to inaccessible pages, with templates wider than high and
+ * higher than wide: every set reads only the frame and agrees with the
+ * plain search. */
+static void
+test_rect_clipping(void **state)
+{
+    static const struct {
+        int w, h;
+    } sizes[] = { { 64, 64 }, { 67, 41 }, { 200, 23 } };
+    static const struct {
+        int tw, th;
+    } shapes[] = { { 1, 5 }, { 5, 1 }, { 24, 12 }, { 12, 20 }, { 17, 9 },
+                   { 40, 20 }, { 33, 3 } };
+    static const int searches[] = { 0, 9, 40, 300, 3 };
+    lt_rng rng;
+
+    (void)state;
+    lt_rng_seed(&rng, 12);
+    for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
+        int w = sizes[si].w, h = sizes[si].h;
+        uint8_t *f = lt_page_end_alloc((size_t)w * h);
+        lt_image img;
+
+        lt_rng_fill(&rng, f, (size_t)w * h);
+        lt_image_init(&img, f, w, w, h, LT_FORMAT_GRAY8);
+        for (size_t ni = 0; ni < sizeof shapes / sizeof shapes[0]; ni++) {
+            int tw = shapes[ni].tw, th = shapes[ni].th;
+            uint8_t *t;
+            const int xs[] = { -30, 0, tw / 2, w / 2, w - 1 - tw / 2, w - 1,
+                               w + 30 };
+            const int ys[] = { -30, 0, th / 2, h / 2, h - 1 - th / 2, h - 1,
+                               h + 30 };
+
+            if (th > h || tw > w)
+                continue;
+            t = lt_page_end_alloc((size_t)tw * th);
+            lt_rng_fill(&rng, t, (size_t)tw * th);
+            for (size_t xi = 0; xi < 7; xi++) {
+                for (size_t yi = 0; yi < 7; yi++) {
+                    int sw = searches[(xi + yi + ni) % 5];
+                    int sh = searches[(xi + 2 * yi + 3 * ni) % 5];
+                    lt_match ref = ref_search_rect(f, w, w, h, t, tw, tw, th,
+                                                   xs[xi], ys[yi], sw, sh);
+
+                    for (size_t k = 0; k < NSETS; k++) {
+                        lt_match m;
+                        int ret;
+
+                        if (!lt_simd_available(all_sets[k]))
+                            continue;
+                        lt_simd_select(all_sets[k]);
+                        ret = lt_sad_search_rect(&img, t, tw, tw, th, xs[xi],
+                                                 ys[yi], sw, sh, &m);
+                        if (ref.candidates == 0) {
+                            assert_int_equal(ret, LT_ERROR_RANGE);
+                            continue;
+                        }
+                        assert_int_equal(ret, LT_OK);
+                        assert_match_equal(&m, &ref);
+                    }
+                }
+            }
+            lt_page_end_free(t, (size_t)tw * th);
+        }
+        lt_page_end_free(f, (size_t)w * h);
+    }
+    lt_simd_select(LT_SIMD_AUTO);
+}
+
 int
 main(void)
 {
@@ -552,6 +918,12 @@ main(void)
         cmocka_unit_test(test_tie_rule),
         cmocka_unit_test(test_clipping),
         cmocka_unit_test(test_padded_stride),
+        cmocka_unit_test(test_rect_args),
+        cmocka_unit_test(test_template_size),
+        cmocka_unit_test(test_rect_square),
+        cmocka_unit_test(test_rect_planted),
+        cmocka_unit_test(test_rect_tie_rule),
+        cmocka_unit_test(test_rect_clipping),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

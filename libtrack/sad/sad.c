@@ -1,6 +1,8 @@
 /* libtrack: the SAD search driver: argument checks, clipping of the search
  * window to the frame, tiling of the candidates into blocks that a kernel
- * fills, and the arg-min with its tie rule. */
+ * fills, and the arg-min with its tie rule.  One driver serves square and
+ * rectangular templates: the square search is the rectangular one with
+ * tw = th = n. */
 #include <string.h>
 
 #include "sad-private.h"
@@ -59,52 +61,104 @@ lt_default_template_size(int width, int height)
     return n > 255 ? 255 : n;
 }
 
+int
+lt_sad_template_size(int box_w, int box_h, int frame_w, int frame_h, int *tw,
+                     int *th)
+{
+    int cap_w, cap_h, w, h;
+
+    if (!tw || !th)
+        return lt_fail(LT_ERROR_NULL, "lt_sad_template_size: %s is NULL",
+                       !tw ? "tw" : "th");
+    if (box_w < 1 || box_h < 1)
+        return lt_fail(LT_ERROR_SIZE, "lt_sad_template_size: box %dx%d is "
+                       "empty", box_w, box_h);
+    if (frame_w < 1 || frame_h < 1)
+        return lt_fail(LT_ERROR_SIZE, "lt_sad_template_size: frame %dx%d is "
+                       "empty", frame_w, frame_h);
+    cap_w = frame_w < LT_SAD_TEMPLATE_MAX ? frame_w : LT_SAD_TEMPLATE_MAX;
+    cap_h = frame_h < LT_SAD_TEMPLATE_MAX ? frame_h : LT_SAD_TEMPLATE_MAX;
+    if (cap_w >= LT_SAD_TEMPLATE_MIN)
+        cap_w -= cap_w % 4;
+    /* Nearest multiple of 4, halves up; box_w may be any int. */
+    w = box_w > cap_w ? cap_w : (box_w + 2) / 4 * 4;
+    h = box_h > cap_h ? cap_h : box_h;
+    w = w < LT_SAD_TEMPLATE_MIN ? LT_SAD_TEMPLATE_MIN : w;
+    h = h < LT_SAD_TEMPLATE_MIN ? LT_SAD_TEMPLATE_MIN : h;
+    *tw = w > cap_w ? cap_w : w;
+    *th = h > cap_h ? cap_h : h;
+    return LT_OK;
+}
+
+/* The checks of a template; fn names the public function, whose messages
+ * speak of a size n when it is square. */
 static int
-check_template(const char *fn, const uint8_t *tmpl, int tmpl_stride, int n,
-               const lt_image *frame)
+check_template(const char *fn, bool square, const uint8_t *tmpl,
+               int tmpl_stride, int tw, int th, const lt_image *frame)
 {
     if (!tmpl)
         return lt_fail(LT_ERROR_NULL, "%s: tmpl is NULL", fn);
-    if (n < 1 || n > 255)
+    if (square && (tw < 1 || tw > LT_SAD_MAX_SIDE))
         return lt_fail(LT_ERROR_SIZE, "%s: template size %d is outside "
-                       "1..255", fn, n);
-    if (tmpl_stride < n)
+                       "1..%d", fn, tw, LT_SAD_MAX_SIDE);
+    if (tw < 1 || tw > LT_SAD_MAX_SIDE || th < 1 || th > LT_SAD_MAX_SIDE)
+        return lt_fail(LT_ERROR_SIZE, "%s: template %dx%d is outside "
+                       "1..%d a side", fn, tw, th, LT_SAD_MAX_SIDE);
+    if (tmpl_stride < tw)
         return lt_fail(LT_ERROR_STRIDE, "%s: template stride %d is smaller "
-                       "than its row of %d bytes", fn, tmpl_stride, n);
-    if (n > frame->width || n > frame->height)
+                       "than its row of %d bytes", fn, tmpl_stride, tw);
+    if (tw > frame->width || th > frame->height)
         return lt_fail(LT_ERROR_SIZE, "%s: template %dx%d is larger than the "
-                       "frame %dx%d", fn, n, n, frame->width, frame->height);
+                       "frame %dx%d", fn, tw, th, frame->width,
+                       frame->height);
     return LT_OK;
+}
+
+static int
+map_rect(const char *fn, bool square, const lt_image *frame,
+         const uint8_t *tmpl, int tmpl_stride, int tw, int th, int x0, int y0,
+         int cols, int rows, uint32_t *map, int map_stride)
+{
+    int ret = lt_check_image(fn, "frame", frame, LT_FORMAT_GRAY8);
+
+    if (ret < 0)
+        return ret;
+    ret = check_template(fn, square, tmpl, tmpl_stride, tw, th, frame);
+    if (ret < 0)
+        return ret;
+    if (!map)
+        return lt_fail(LT_ERROR_NULL, "%s: map is NULL", fn);
+    if (cols < 1 || rows < 1)
+        return lt_fail(LT_ERROR_SIZE, "%s: %dx%d candidates", fn, cols, rows);
+    if (map_stride < cols)
+        return lt_fail(LT_ERROR_STRIDE, "%s: map stride %d is smaller than "
+                       "%d columns", fn, map_stride, cols);
+    if (x0 < 0 || y0 < 0 || x0 > frame->width - tw - (cols - 1) ||
+        y0 > frame->height - th - (rows - 1))
+        return lt_fail(LT_ERROR_RANGE, "%s: patches from (%d,%d) over %dx%d "
+                       "positions leave the %dx%d frame", fn, x0, y0, cols,
+                       rows, frame->width, frame->height);
+    lt_sad_map_kernel(lt_simd_current())(
+        frame->data + (ptrdiff_t)y0 * frame->stride + x0, frame->stride, tmpl,
+        tmpl_stride, tw, th, cols, rows, map, map_stride);
+    return LT_OK;
+}
+
+int
+lt_sad_map_rect(const lt_image *frame, const uint8_t *tmpl, int tmpl_stride,
+                int tw, int th, int x0, int y0, int cols, int rows,
+                uint32_t *map, int map_stride)
+{
+    return map_rect(__func__, false, frame, tmpl, tmpl_stride, tw, th, x0, y0,
+                    cols, rows, map, map_stride);
 }
 
 int
 lt_sad_map(const lt_image *frame, const uint8_t *tmpl, int tmpl_stride, int n,
            int x0, int y0, int cols, int rows, uint32_t *map, int map_stride)
 {
-    int ret = lt_check_image(__func__, "frame", frame, LT_FORMAT_GRAY8);
-
-    if (ret < 0)
-        return ret;
-    ret = check_template(__func__, tmpl, tmpl_stride, n, frame);
-    if (ret < 0)
-        return ret;
-    if (!map)
-        return lt_fail(LT_ERROR_NULL, "lt_sad_map: map is NULL");
-    if (cols < 1 || rows < 1)
-        return lt_fail(LT_ERROR_SIZE, "lt_sad_map: %dx%d candidates", cols,
-                       rows);
-    if (map_stride < cols)
-        return lt_fail(LT_ERROR_STRIDE, "lt_sad_map: map stride %d is smaller "
-                       "than %d columns", map_stride, cols);
-    if (x0 < 0 || y0 < 0 || x0 > frame->width - n - (cols - 1) ||
-        y0 > frame->height - n - (rows - 1))
-        return lt_fail(LT_ERROR_RANGE, "lt_sad_map: patches from (%d,%d) over "
-                       "%dx%d positions leave the %dx%d frame", x0, y0, cols,
-                       rows, frame->width, frame->height);
-    lt_sad_map_kernel(lt_simd_current())(
-        frame->data + (ptrdiff_t)y0 * frame->stride + x0, frame->stride, tmpl,
-        tmpl_stride, n, cols, rows, map, map_stride);
-    return LT_OK;
+    return map_rect(__func__, true, frame, tmpl, tmpl_stride, n, n, x0, y0,
+                    cols, rows, map, map_stride);
 }
 
 /* True if candidate (sad, dx, dy) beats the best so far: smaller SAD, then
@@ -160,35 +214,44 @@ row_min(const uint32_t *v, int count)
     return (uint32_t)m;
 }
 
-int
-lt_sad_search(const lt_image *frame, const uint8_t *tmpl, int tmpl_stride,
-              int n, int cx, int cy, int search, lt_match *out)
+/* The search of both public functions; fn names the one called, whose
+ * messages speak of sizes n and search when square. */
+static int
+search_rect(const char *fn, bool square, const lt_image *frame,
+            const uint8_t *tmpl, int tmpl_stride, int tw, int th, int cx,
+            int cy, int search_w, int search_h, lt_match *out)
 {
     lt_sad_map_fn kernel;
     uint32_t map[BLOCK_CANDIDATES];
-    int ret, r, half, x_lo, x_hi, y_lo, y_hi;
+    int ret, rx, ry, hx, hy, x_lo, x_hi, y_lo, y_hi;
     lt_match best;
 
-    ret = lt_check_image(__func__, "frame", frame, LT_FORMAT_GRAY8);
+    ret = lt_check_image(fn, "frame", frame, LT_FORMAT_GRAY8);
     if (ret < 0)
         return ret;
-    ret = check_template(__func__, tmpl, tmpl_stride, n, frame);
+    ret = check_template(fn, square, tmpl, tmpl_stride, tw, th, frame);
     if (ret < 0)
         return ret;
     if (!out)
-        return lt_fail(LT_ERROR_NULL, "lt_sad_search: out is NULL");
-    if (search < 0 || search > 2 * 65536)
-        return lt_fail(LT_ERROR_SIZE, "lt_sad_search: search size %d is "
-                       "outside 0..131072", search);
+        return lt_fail(LT_ERROR_NULL, "%s: out is NULL", fn);
+    if (square && (search_w < 0 || search_w > 2 * 65536))
+        return lt_fail(LT_ERROR_SIZE, "%s: search size %d is outside "
+                       "0..131072", fn, search_w);
+    if (search_w < 0 || search_w > 2 * 65536 || search_h < 0 ||
+        search_h > 2 * 65536)
+        return lt_fail(LT_ERROR_SIZE, "%s: search window %dx%d is outside "
+                       "0..131072 a side", fn, search_w, search_h);
 
-    r = search / 2;
-    half = n / 2;
+    rx = search_w / 2;
+    ry = search_h / 2;
+    hx = tw / 2;
+    hy = th / 2;
     /* Candidate top-left corners, clipped to patches inside the frame.
-     * Computed in 64 bits: cx and r may be anything an int holds. */
+     * Computed in 64 bits: cx and the radii may be anything an int holds. */
     {
-        int64_t xl = (int64_t)cx - half - r, xh = (int64_t)cx - half + r;
-        int64_t yl = (int64_t)cy - half - r, yh = (int64_t)cy - half + r;
-        int64_t xmax = frame->width - n, ymax = frame->height - n;
+        int64_t xl = (int64_t)cx - hx - rx, xh = (int64_t)cx - hx + rx;
+        int64_t yl = (int64_t)cy - hy - ry, yh = (int64_t)cy - hy + ry;
+        int64_t xmax = frame->width - tw, ymax = frame->height - th;
 
         if (xl < 0)
             xl = 0;
@@ -198,10 +261,15 @@ lt_sad_search(const lt_image *frame, const uint8_t *tmpl, int tmpl_stride,
             xh = xmax;
         if (yh > ymax)
             yh = ymax;
+        if ((xl > xh || yl > yh) && square)
+            return lt_fail(LT_ERROR_RANGE, "%s: no %dx%d patch within %d of "
+                           "(%d,%d) lies inside the %dx%d frame", fn, tw, th,
+                           rx, cx, cy, frame->width, frame->height);
         if (xl > xh || yl > yh)
-            return lt_fail(LT_ERROR_RANGE, "lt_sad_search: no %dx%d patch "
-                           "within %d of (%d,%d) lies inside the %dx%d frame",
-                           n, n, r, cx, cy, frame->width, frame->height);
+            return lt_fail(LT_ERROR_RANGE, "%s: no %dx%d patch within "
+                           "(%d,%d) of (%d,%d) lies inside the %dx%d frame",
+                           fn, tw, th, rx, ry, cx, cy, frame->width,
+                           frame->height);
         x_lo = (int)xl;
         x_hi = (int)xh;
         y_lo = (int)yl;
@@ -224,18 +292,19 @@ lt_sad_search(const lt_image *frame, const uint8_t *tmpl, int tmpl_stride,
             int rows = y_hi - by + 1 < block_rows ? y_hi - by + 1 : block_rows;
 
             kernel(frame->data + (ptrdiff_t)by * frame->stride + bx,
-                   frame->stride, tmpl, tmpl_stride, n, cols, rows, map, cols);
+                   frame->stride, tmpl, tmpl_stride, tw, th, cols, rows, map,
+                   cols);
             for (int j = 0; j < rows; j++) {
                 const uint32_t *row = map + j * cols;
                 uint32_t m = row_min(row, cols);
-                int dy = by + j + half - cy;
+                int dy = by + j + hy - cy;
 
                 /* Only a row's smallest SAD can improve on the best, and
                  * only if it is no worse; most rows are skipped whole. */
                 if (m > best.sad)
                     continue;
                 for (int i = 0; i < cols; i++) {
-                    int dx = bx + i + half - cx;
+                    int dx = bx + i + hx - cx;
 
                     if (row[i] == m && better(m, dx, dy, &best)) {
                         best.sad = m;
@@ -251,4 +320,21 @@ lt_sad_search(const lt_image *frame, const uint8_t *tmpl, int tmpl_stride,
     best.y = cy + best.dy;
     *out = best;
     return LT_OK;
+}
+
+int
+lt_sad_search_rect(const lt_image *frame, const uint8_t *tmpl,
+                   int tmpl_stride, int tw, int th, int cx, int cy,
+                   int search_w, int search_h, lt_match *out)
+{
+    return search_rect(__func__, false, frame, tmpl, tmpl_stride, tw, th, cx,
+                       cy, search_w, search_h, out);
+}
+
+int
+lt_sad_search(const lt_image *frame, const uint8_t *tmpl, int tmpl_stride,
+              int n, int cx, int cy, int search, lt_match *out)
+{
+    return search_rect(__func__, true, frame, tmpl, tmpl_stride, n, n, cx, cy,
+                       search, search, out);
 }

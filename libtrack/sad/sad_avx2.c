@@ -106,20 +106,20 @@ template_row(const uint8_t *s, ptrdiff_t ss, const uint8_t *t, int nq,
         pair_rows(s, ss, t, pi, true, nr, a0, b0, a1, b1, a2, b2, a3, b3);
 }
 
-/* The SAD over template columns x0 .. n - 1 (fewer than 4) of the
+/* The SAD over template columns x0 .. tw - 1 (fewer than 4) of the
  * candidates at s + 0 .. 31, in map order in w[0..3]. */
 static inline void
 columns(const uint8_t *s, ptrdiff_t ss, const uint8_t *tmpl, ptrdiff_t ts,
-        int n, int x0, __m256i *w)
+        int tw, int th, int x0, __m256i *w)
 {
     const __m256i low = _mm256_set1_epi16(0xff);
 
-    for (int x = x0; x < n; x++) {
+    for (int x = x0; x < tw; x++) {
         __m256i e = _mm256_setzero_si256(), o = _mm256_setzero_si256();
         __m256i lo, hi;
 
         /* At most 255 rows of 255: the 16-bit sums cannot overflow. */
-        for (int y = 0; y < n; y++) {
+        for (int y = 0; y < th; y++) {
             __m256i v = loadu(s + y * ss + x);
             __m256i tv = _mm256_set1_epi8((char)tmpl[y * ts + x]);
             __m256i d = _mm256_sub_epi8(_mm256_max_epu8(v, tv),
@@ -146,19 +146,19 @@ columns(const uint8_t *s, ptrdiff_t ss, const uint8_t *tmpl, ptrdiff_t ts,
  * out[r * ms + 0 .. GROUP - 1]. */
 static inline __attribute__((always_inline)) void
 group(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl, ptrdiff_t ts,
-      int n, int nr, uint32_t *out, ptrdiff_t ms)
+      int tw, int th, int nr, uint32_t *out, ptrdiff_t ms)
 {
     const __m256i low = _mm256_set1_epi32(0xffff);
-    int nq = n / 4;
-    int phase = nq ? 64 / nq : n;
+    int nq = tw / 4;
+    int phase = nq ? 64 / nq : th;
     /* 32-bit sums of the even and odd words of a[] and b[]. */
     __m256i ea[ROWS], oa[ROWS], eb[ROWS], ob[ROWS];
 
     LT_UNROLL
     for (int r = 0; r < nr; r++)
         ea[r] = oa[r] = eb[r] = ob[r] = _mm256_setzero_si256();
-    for (int y0 = 0; nq && y0 < n; y0 += phase) {
-        int y1 = y0 + phase < n ? y0 + phase : n;
+    for (int y0 = 0; nq && y0 < th; y0 += phase) {
+        int y1 = y0 + phase < th ? y0 + phase : th;
         __m256i a[ROWS], b[ROWS];
         __m256i a0 = _mm256_setzero_si256(), b0 = a0, a1 = a0, b1 = a0;
         __m256i a2 = a0, b2 = a0, a3 = a0, b3 = a0;
@@ -189,8 +189,8 @@ group(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl, ptrdiff_t ts,
         w[1] = _mm256_permute2x128_si256(lb, hb, 0x20);
         w[2] = _mm256_permute2x128_si256(la, ha, 0x31);
         w[3] = _mm256_permute2x128_si256(lb, hb, 0x31);
-        if (n % 4)
-            columns(src + r * ss, ss, tmpl, ts, n, 4 * nq, w);
+        if (tw % 4)
+            columns(src + r * ss, ss, tmpl, ts, tw, th, 4 * nq, w);
         storeu(o, w[0]);
         storeu(o + 8, w[1]);
         storeu(o + 16, w[2]);
@@ -200,35 +200,35 @@ group(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl, ptrdiff_t ts,
 
 static void
 group_rows(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl,
-           ptrdiff_t ts, int n, uint32_t *out, ptrdiff_t ms)
+           ptrdiff_t ts, int tw, int th, uint32_t *out, ptrdiff_t ms)
 {
-    group(src, ss, tmpl, ts, n, ROWS, out, ms);
+    group(src, ss, tmpl, ts, tw, th, ROWS, out, ms);
 }
 
 static void
 group_row(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl,
-          ptrdiff_t ts, int n, uint32_t *out, ptrdiff_t ms)
+          ptrdiff_t ts, int tw, int th, uint32_t *out, ptrdiff_t ms)
 {
-    group(src, ss, tmpl, ts, n, 1, out, ms);
+    group(src, ss, tmpl, ts, tw, th, 1, out, ms);
 }
 
 void
 lt_sad_map_avx2(const uint8_t *src, ptrdiff_t src_stride,
-                const uint8_t *tmpl, ptrdiff_t tmpl_stride, int n, int cols,
-                int rows, uint32_t *map, ptrdiff_t map_stride)
+                const uint8_t *tmpl, ptrdiff_t tmpl_stride, int tw, int th,
+                int cols, int rows, uint32_t *map, ptrdiff_t map_stride)
 {
-    int nq = n / 4, reach = 0, over, fast;
+    int nq = tw / 4, reach = 0, over, fast;
 
     /* How far past a group's first column its loads reach (exclusive), and
      * how far past that its patches go: the difference is the number of
      * columns at the right edge to leave to SSE2. */
     if (nq)
         reach = 8 * ((nq - 1) / 2 + 1) + 32;
-    over = reach - (GROUP + n - 1);
+    over = reach - (GROUP + tw - 1);
     fast = cols - (over > 0 ? over : 0);
     if (fast < GROUP) {
-        lt_sad_map_sse2(src, src_stride, tmpl, tmpl_stride, n, cols, rows,
-                        map, map_stride);
+        lt_sad_map_sse2(src, src_stride, tmpl, tmpl_stride, tw, th, cols,
+                        rows, map, map_stride);
         return;
     }
     for (int j = 0; j < rows;) {
@@ -240,11 +240,11 @@ lt_sad_map_avx2(const uint8_t *src, ptrdiff_t src_stride,
                 f = fast - GROUP;
             if (nr == ROWS)
                 group_rows(src + j * src_stride + f, src_stride, tmpl,
-                           tmpl_stride, n, map + j * map_stride + f,
+                           tmpl_stride, tw, th, map + j * map_stride + f,
                            map_stride);
             else
                 group_row(src + j * src_stride + f, src_stride, tmpl,
-                          tmpl_stride, n, map + j * map_stride + f,
+                          tmpl_stride, tw, th, map + j * map_stride + f,
                           map_stride);
             if (f == fast - GROUP)
                 break;
@@ -252,6 +252,6 @@ lt_sad_map_avx2(const uint8_t *src, ptrdiff_t src_stride,
         j += nr;
     }
     if (fast < cols)
-        lt_sad_map_sse2(src + fast, src_stride, tmpl, tmpl_stride, n,
+        lt_sad_map_sse2(src + fast, src_stride, tmpl, tmpl_stride, tw, th,
                         cols - fast, rows, map + fast, map_stride);
 }

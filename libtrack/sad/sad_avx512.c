@@ -33,8 +33,9 @@
 #define GROUP 64 /* candidate columns of a group */
 #define ROWS 4   /* candidate rows sharing each template quad load */
 /* Columns left over past the last whole group that SSE2 does instead: a
- * group costs 2 * (n / 4) * n vdbpsadbw per row whatever its width, one
- * candidate n * n / 16 psadbw, so up to 8 columns SSE2 costs less. */
+ * group costs 2 * (tw / 4) * th vdbpsadbw per row whatever its width, one
+ * candidate about tw * th / 16 psadbw, so up to 8 columns SSE2 costs
+ * less. */
 #define SSE2_COLS 8
 /* Loads of a group per source row, at most: 8-byte steps over the quads,
  * plus one. */
@@ -149,22 +150,22 @@ transpose(__m512i l0, __m512i l1, __m512i l2, __m512i l3, __m512i *w)
     w[3] = _mm512_shuffle_i64x2(t2, t3, 0xdd);
 }
 
-/* Adds the SAD over template columns x0 .. n - 1 (fewer than 4) of the
+/* Adds the SAD over template columns x0 .. tw - 1 (fewer than 4) of the
  * candidates at s + 0 .. 63 to w[0..3] (map order); lim bytes of each
  * source row past s may be read. */
 static inline void
 columns(const uint8_t *s, ptrdiff_t ss, const uint8_t *tmpl, ptrdiff_t ts,
-        int n, int x0, int lim, __m512i *w)
+        int tw, int th, int x0, int lim, __m512i *w)
 {
     const __m512i low = _mm512_set1_epi16(0xff);
 
-    for (int x = x0; x < n; x++) {
+    for (int x = x0; x < tw; x++) {
         __mmask64 k = mask_upto(lim - x);
         __m512i e = _mm512_setzero_si512(), o = _mm512_setzero_si512();
         __m512i lo, hi, u;
 
         /* At most 255 rows of 255: the 16-bit sums cannot overflow. */
-        for (int y = 0; y < n; y++) {
+        for (int y = 0; y < th; y++) {
             __m512i v = load(true, k, s + y * ss + x);
             __m512i tv = _mm512_set1_epi8((char)tmpl[y * ts + x]);
             __m512i d = _mm512_sub_epi8(_mm512_max_epu8(v, tv),
@@ -198,20 +199,20 @@ columns(const uint8_t *s, ptrdiff_t ss, const uint8_t *tmpl, ptrdiff_t ts,
  * at src + 8 * i. */
 static inline __attribute__((always_inline)) void
 group(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl, ptrdiff_t ts,
-      int n, int nr, int masked, const __mmask64 *mk, int lim, int width,
-      uint32_t *out, ptrdiff_t ms)
+      int tw, int th, int nr, int masked, const __mmask64 *mk, int lim,
+      int width, uint32_t *out, ptrdiff_t ms)
 {
     const __m512i low = _mm512_set1_epi32(0xffff);
-    int nq = n / 4;
-    int phase = nq ? 64 / nq : n;
+    int nq = tw / 4;
+    int phase = nq ? 64 / nq : th;
     /* 32-bit sums of the even and odd words of a[] and b[]. */
     __m512i ea[ROWS], oa[ROWS], eb[ROWS], ob[ROWS];
 
     LT_UNROLL
     for (int r = 0; r < nr; r++)
         ea[r] = oa[r] = eb[r] = ob[r] = _mm512_setzero_si512();
-    for (int y0 = 0; nq && y0 < n; y0 += phase) {
-        int y1 = y0 + phase < n ? y0 + phase : n;
+    for (int y0 = 0; nq && y0 < th; y0 += phase) {
+        int y1 = y0 + phase < th ? y0 + phase : th;
         __m512i a[ROWS], b[ROWS];
         __m512i a0 = _mm512_setzero_si512(), b0 = a0, a1 = a0, b1 = a0;
         __m512i a2 = a0, b2 = a0, a3 = a0, b3 = a0;
@@ -239,8 +240,8 @@ group(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl, ptrdiff_t ts,
                   _mm512_unpackhi_epi32(ea[r], oa[r]),
                   _mm512_unpacklo_epi32(eb[r], ob[r]),
                   _mm512_unpackhi_epi32(eb[r], ob[r]), w);
-        if (n % 4)
-            columns(src + r * ss, ss, tmpl, ts, n, 4 * nq, lim, w);
+        if (tw % 4)
+            columns(src + r * ss, ss, tmpl, ts, tw, th, 4 * nq, lim, w);
         if (width == GROUP) {
             for (int k = 0; k < 4; k++)
                 _mm512_storeu_si512(o + 16 * k, w[k]);
@@ -258,13 +259,18 @@ group(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl, ptrdiff_t ts,
 }
 
 /* The instances of group(): ROWS or 1 rows, by how many loads need masks. */
+typedef void group_fn(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl,
+                      ptrdiff_t ts, int tw, int th, const __mmask64 *mk,
+                      int lim, int width, uint32_t *out, ptrdiff_t ms);
+
 #define GROUP_FN(name, nr, masked)                                            \
     static void                                                               \
     name(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl,               \
-         ptrdiff_t ts, int n, const __mmask64 *mk, int lim, int width,        \
-         uint32_t *out, ptrdiff_t ms)                                         \
+         ptrdiff_t ts, int tw, int th, const __mmask64 *mk, int lim,         \
+         int width, uint32_t *out, ptrdiff_t ms)                              \
     {                                                                         \
-        group(src, ss, tmpl, ts, n, nr, masked, mk, lim, width, out, ms);     \
+        group(src, ss, tmpl, ts, tw, th, nr, masked, mk, lim, width, out,     \
+              ms);                                                            \
     }
 GROUP_FN(group4, ROWS, 0)
 GROUP_FN(group4_edge, ROWS, 1)
@@ -276,24 +282,18 @@ GROUP_FN(group1_masked, 1, 2)
 /* All candidate rows of the group at column f, width columns wide. */
 static void
 group_column(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl,
-             ptrdiff_t ts, int n, int cols, int rows, int f, int width,
-             uint32_t *map, ptrdiff_t ms)
+             ptrdiff_t ts, int tw, int th, int cols, int rows, int f,
+             int width, uint32_t *map, ptrdiff_t ms)
 {
-    int nq = n / 4;
+    int nq = tw / 4;
     /* Bytes of each source row from column f that may be read, and how far
      * the quad loads reach: masks only where they would pass it. */
-    int lim = cols + n - 1 - f;
+    int lim = cols + tw - 1 - f;
     int reach = nq ? 8 * ((nq - 1) / 2 + 1) + 64 : 0;
     /* In a whole group only the last quad pair's loads can pass lim. */
     int masked = width < GROUP ? 2 : reach > lim ? 1 : 0;
-    void (*const fn4[3])(const uint8_t *, ptrdiff_t, const uint8_t *,
-                         ptrdiff_t, int, const __mmask64 *, int, int,
-                         uint32_t *, ptrdiff_t) = {
-        group4, group4_edge, group4_masked };
-    void (*const fn1[3])(const uint8_t *, ptrdiff_t, const uint8_t *,
-                         ptrdiff_t, int, const __mmask64 *, int, int,
-                         uint32_t *, ptrdiff_t) = {
-        group1, group1_edge, group1_masked };
+    group_fn *const fn4[3] = { group4, group4_edge, group4_masked };
+    group_fn *const fn1[3] = { group1, group1_edge, group1_masked };
     __mmask64 mk[LOADS];
 
     for (int i = 0; i < LOADS; i++)
@@ -303,10 +303,10 @@ group_column(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl,
         uint32_t *o = map + j * ms + f;
 
         if (rows - j >= ROWS) {
-            fn4[masked](s, ss, tmpl, ts, n, mk, lim, width, o, ms);
+            fn4[masked](s, ss, tmpl, ts, tw, th, mk, lim, width, o, ms);
             j += ROWS;
         } else {
-            fn1[masked](s, ss, tmpl, ts, n, mk, lim, width, o, ms);
+            fn1[masked](s, ss, tmpl, ts, tw, th, mk, lim, width, o, ms);
             j++;
         }
     }
@@ -314,26 +314,26 @@ group_column(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl,
 
 void
 lt_sad_map_avx512(const uint8_t *src, ptrdiff_t src_stride,
-                  const uint8_t *tmpl, ptrdiff_t tmpl_stride, int n,
+                  const uint8_t *tmpl, ptrdiff_t tmpl_stride, int tw, int th,
                   int cols, int rows, uint32_t *map, ptrdiff_t map_stride)
 {
     int full = cols / GROUP * GROUP, left = cols - full;
 
     for (int f = 0; f < full; f += GROUP)
-        group_column(src, src_stride, tmpl, tmpl_stride, n, cols, rows, f,
-                     GROUP, map, map_stride);
+        group_column(src, src_stride, tmpl, tmpl_stride, tw, th, cols, rows,
+                     f, GROUP, map, map_stride);
     if (left == 0)
         return;
     /* A group costs the same whatever its width: a few columns left over
      * are cheaper per candidate in SSE2; more, in a group overlapping the
      * one before it, or stored in part if there is no group before. */
     if (left <= SSE2_COLS)
-        lt_sad_map_sse2(src + full, src_stride, tmpl, tmpl_stride, n, left,
-                        rows, map + full, map_stride);
+        lt_sad_map_sse2(src + full, src_stride, tmpl, tmpl_stride, tw, th,
+                        left, rows, map + full, map_stride);
     else if (full)
-        group_column(src, src_stride, tmpl, tmpl_stride, n, cols, rows,
+        group_column(src, src_stride, tmpl, tmpl_stride, tw, th, cols, rows,
                      cols - GROUP, GROUP, map, map_stride);
     else
-        group_column(src, src_stride, tmpl, tmpl_stride, n, cols, rows, 0,
-                     cols, map, map_stride);
+        group_column(src, src_stride, tmpl, tmpl_stride, tw, th, cols, rows,
+                     0, cols, map, map_stride);
 }

@@ -4,7 +4,7 @@
  * candidates compare the 16 source bytes at the same offset with that byte
  * broadcast, and uabal / uabal2 add the absolute differences into 16-bit
  * lanes.  A template byte broadcast serves two candidate rows.  The 16-bit
- * sums are widened to 32 bits every 257 / n template rows, before n * 255
+ * sums are widened to 32 bits every 257 / tw template rows, before tw * 255
  * per row could overflow them.
  *
  * A block of 16 candidates reads exactly the bytes its patches cover, so
@@ -22,22 +22,22 @@
  * out[r * ms + 0 ..]. */
 static inline __attribute__((always_inline)) void
 block(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl, ptrdiff_t ts,
-      int n, int nr, bool wide, uint32_t *out, ptrdiff_t ms)
+      int tw, int th, int nr, bool wide, uint32_t *out, ptrdiff_t ms)
 {
-    int phase = 257 / n;
+    int phase = 257 / tw;
     uint32x4_t w[ROWS][4];
 
     LT_UNROLL
     for (int r = 0; r < nr; r++)
         w[r][0] = w[r][1] = w[r][2] = w[r][3] = vdupq_n_u32(0);
-    for (int y0 = 0; y0 < n; y0 += phase) {
-        int y1 = y0 + phase < n ? y0 + phase : n;
+    for (int y0 = 0; y0 < th; y0 += phase) {
+        int y1 = y0 + phase < th ? y0 + phase : th;
         uint16x8_t lo0 = vdupq_n_u16(0), hi0 = lo0, lo1 = lo0, hi1 = lo0;
 
         for (int y = y0; y < y1; y++) {
             const uint8_t *s = src + y * ss, *t = tmpl + y * ts;
 
-            for (int x = 0; x < n; x++) {
+            for (int x = 0; x < tw; x++) {
                 uint8x16_t tv = vld1q_dup_u8(t + x);
 
                 if (wide) {
@@ -83,9 +83,9 @@ block(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl, ptrdiff_t ts,
 #define BLOCK_FN(name, nr, wide)                                              \
     static void                                                               \
     name(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl,               \
-         ptrdiff_t ts, int n, uint32_t *out, ptrdiff_t ms)                    \
+         ptrdiff_t ts, int tw, int th, uint32_t *out, ptrdiff_t ms)           \
     {                                                                         \
-        block(src, ss, tmpl, ts, n, nr, wide, out, ms);                       \
+        block(src, ss, tmpl, ts, tw, th, nr, wide, out, ms);                  \
     }
 BLOCK_FN(block16x2, ROWS, true)
 BLOCK_FN(block16x1, 1, true)
@@ -94,14 +94,14 @@ BLOCK_FN(block8x1, 1, false)
 
 void
 lt_sad_map_neon(const uint8_t *src, ptrdiff_t src_stride,
-                const uint8_t *tmpl, ptrdiff_t tmpl_stride, int n, int cols,
-                int rows, uint32_t *map, ptrdiff_t map_stride)
+                const uint8_t *tmpl, ptrdiff_t tmpl_stride, int tw, int th,
+                int cols, int rows, uint32_t *map, ptrdiff_t map_stride)
 {
     int width = cols >= 16 ? 16 : 8;
 
     if (cols < 8) {
-        lt_sad_map_c(src, src_stride, tmpl, tmpl_stride, n, cols, rows, map,
-                     map_stride);
+        lt_sad_map_c(src, src_stride, tmpl, tmpl_stride, tw, th, cols, rows,
+                     map, map_stride);
         return;
     }
     for (int j = 0; j < rows;) {
@@ -117,13 +117,17 @@ lt_sad_map_neon(const uint8_t *src, ptrdiff_t src_stride,
             s = src + j * src_stride + c;
             o = map + j * map_stride + c;
             if (width == 16 && nr == ROWS)
-                block16x2(s, src_stride, tmpl, tmpl_stride, n, o, map_stride);
+                block16x2(s, src_stride, tmpl, tmpl_stride, tw, th, o,
+                          map_stride);
             else if (width == 16)
-                block16x1(s, src_stride, tmpl, tmpl_stride, n, o, map_stride);
+                block16x1(s, src_stride, tmpl, tmpl_stride, tw, th, o,
+                          map_stride);
             else if (nr == ROWS)
-                block8x2(s, src_stride, tmpl, tmpl_stride, n, o, map_stride);
+                block8x2(s, src_stride, tmpl, tmpl_stride, tw, th, o,
+                         map_stride);
             else
-                block8x1(s, src_stride, tmpl, tmpl_stride, n, o, map_stride);
+                block8x1(s, src_stride, tmpl, tmpl_stride, tw, th, o,
+                         map_stride);
             if (c == cols - width)
                 break;
         }

@@ -10,7 +10,7 @@
  * it, which the contract allows everywhere except past the very last patch
  * byte: the template rows whose loads could reach that far (in the last
  * few source rows only) take checked loads.  The template is read strictly
- * inside its n x n bytes: the partial chunks are copied once per call.
+ * inside its tw x th bytes: the partial chunks are copied once per call.
  *
  * Besides being the SSE2 set, this kernel serves the AVX2 and AVX-512
  * kernels for the few columns at the right edge that their groups would
@@ -94,20 +94,20 @@ row_acc(__m128i *acc, int count, const uint8_t *s, ptrdiff_t step,
  * row, step ss: down a column), into out[i * ostep]. */
 static inline __attribute__((always_inline)) void
 block(const uint8_t *src, ptrdiff_t step, ptrdiff_t ss, const uint8_t *tmpl,
-      ptrdiff_t ts, const uint8_t *tails, int n, int count, uint32_t *out,
-      ptrdiff_t ostep, const uint8_t *end)
+      ptrdiff_t ts, const uint8_t *tails, int tw, int th, int count,
+      uint32_t *out, ptrdiff_t ostep, const uint8_t *end)
 {
-    int full = n / 16;
-    bool partial = n % 16 != 0;
+    int full = tw / 16;
+    bool partial = tw % 16 != 0;
     /* How far past a source row's start this block's loads reach. */
     ptrdiff_t reach = 16 * (full + partial) + (count - 1) * step;
-    __m128i mask = loadu(ones_zeros + 16 - n % 16);
+    __m128i mask = loadu(ones_zeros + 16 - tw % 16);
     __m128i acc[8];
 
     LT_UNROLL
     for (int i = 0; i < count; i++)
         acc[i] = _mm_setzero_si128();
-    for (int y = 0; y < n; y++) {
+    for (int y = 0; y < th; y++) {
         const uint8_t *s = src + y * ss;
         const uint8_t *t = tmpl + y * ts;
         const uint8_t *tail = partial ? tails + 16 * y : NULL;
@@ -133,46 +133,46 @@ block(const uint8_t *src, ptrdiff_t step, ptrdiff_t ss, const uint8_t *tmpl,
 /* Eight candidates along a row. */
 static void
 block_row(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl,
-          ptrdiff_t ts, const uint8_t *tails, int n, uint32_t *out,
+          ptrdiff_t ts, const uint8_t *tails, int tw, int th, uint32_t *out,
           const uint8_t *end)
 {
-    block(src, 1, ss, tmpl, ts, tails, n, 8, out, 1, end);
+    block(src, 1, ss, tmpl, ts, tails, tw, th, 8, out, 1, end);
 }
 
 /* Eight candidates down a column. */
 static void
 block_column(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl,
-             ptrdiff_t ts, const uint8_t *tails, int n, uint32_t *out,
-             ptrdiff_t ms, const uint8_t *end)
+             ptrdiff_t ts, const uint8_t *tails, int tw, int th,
+             uint32_t *out, ptrdiff_t ms, const uint8_t *end)
 {
-    block(src, ss, ss, tmpl, ts, tails, n, 8, out, ms, end);
+    block(src, ss, ss, tmpl, ts, tails, tw, th, 8, out, ms, end);
 }
 
 /* A single candidate. */
 static void
 block_one(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl,
-          ptrdiff_t ts, const uint8_t *tails, int n, uint32_t *out,
+          ptrdiff_t ts, const uint8_t *tails, int tw, int th, uint32_t *out,
           const uint8_t *end)
 {
-    block(src, 1, ss, tmpl, ts, tails, n, 1, out, 1, end);
+    block(src, 1, ss, tmpl, ts, tails, tw, th, 1, out, 1, end);
 }
 
 void
 lt_sad_map_sse2(const uint8_t *src, ptrdiff_t src_stride,
-                const uint8_t *tmpl, ptrdiff_t tmpl_stride, int n, int cols,
-                int rows, uint32_t *map, ptrdiff_t map_stride)
+                const uint8_t *tmpl, ptrdiff_t tmpl_stride, int tw, int th,
+                int cols, int rows, uint32_t *map, ptrdiff_t map_stride)
 {
     /* One past the last byte the contract lets us read. */
-    const uint8_t *end = src + (ptrdiff_t)(rows - 1 + n - 1) * src_stride +
-                         cols - 1 + n;
+    const uint8_t *end = src + (ptrdiff_t)(rows - 1 + th - 1) * src_stride +
+                         cols - 1 + tw;
     /* The partial last 16-byte chunk of each template row, zero-padded. */
     uint8_t tails[255 * 16];
 
-    if (n % 16) {
-        memset(tails, 0, (size_t)n * 16);
-        for (int y = 0; y < n; y++)
-            memcpy(tails + 16 * y, tmpl + y * tmpl_stride + n / 16 * 16,
-                   (size_t)(n % 16));
+    if (tw % 16) {
+        memset(tails, 0, (size_t)th * 16);
+        for (int y = 0; y < th; y++)
+            memcpy(tails + 16 * y, tmpl + y * tmpl_stride + tw / 16 * 16,
+                   (size_t)(tw % 16));
     }
     if (cols < 8) {
         /* Too narrow for blocks along a row: blocks down each column. */
@@ -181,12 +181,12 @@ lt_sad_map_sse2(const uint8_t *src, ptrdiff_t src_stride,
 
             for (; j + 8 <= rows; j += 8)
                 block_column(src + j * src_stride + i, src_stride, tmpl,
-                             tmpl_stride, tails, n, map + j * map_stride + i,
-                             map_stride, end);
+                             tmpl_stride, tails, tw, th,
+                             map + j * map_stride + i, map_stride, end);
             for (; j < rows; j++)
                 block_one(src + j * src_stride + i, src_stride, tmpl,
-                          tmpl_stride, tails, n, map + j * map_stride + i,
-                          end);
+                          tmpl_stride, tails, tw, th,
+                          map + j * map_stride + i, end);
         }
         return;
     }
@@ -196,11 +196,11 @@ lt_sad_map_sse2(const uint8_t *src, ptrdiff_t src_stride,
         int c = 0;
 
         for (; c + 8 <= cols; c += 8)
-            block_row(s + c, src_stride, tmpl, tmpl_stride, tails, n, m + c,
-                      end);
+            block_row(s + c, src_stride, tmpl, tmpl_stride, tails, tw, th,
+                      m + c, end);
         /* The last block overlaps the one before it. */
         if (c < cols)
-            block_row(s + cols - 8, src_stride, tmpl, tmpl_stride, tails, n,
-                      m + cols - 8, end);
+            block_row(s + cols - 8, src_stride, tmpl, tmpl_stride, tails, tw,
+                      th, m + cols - 8, end);
     }
 }

@@ -4,6 +4,7 @@
 #define LIBTRACK_LIBTRACK_H
 
 #include <libtrack/lt-common.h>
+#include <libtrack/lt-simd.h>
 #include <libtrack/lt-sad.h>
 #include <libtrack/lt-tracker.h>
 #include <libtrack/lt-extract.h>

@@ -1,47 +1,24 @@
-/* libtrack: exhaustive SAD template search, and the choice of SIMD kernels.
+/* libtrack: exhaustive SAD template search.
  *
- * The search compares an n x n 8-bit template against every n x n patch of a
- * grey frame whose centre lies within a square window around the target's
- * last position, and returns the offset with the smallest sum of absolute
- * differences (SAD).  Positions are template centres: the patch of centre
- * (x, y) has its top-left pixel at (x - n / 2, y - n / 2).
+ * The search compares an 8-bit template (n x n, or tw x th) against every
+ * patch of its size in a grey frame whose centre lies within a window
+ * around the target's last position, and returns the offset with the
+ * smallest sum of absolute differences (SAD).  Positions are template
+ * centres: the patch of centre (x, y) has its top-left pixel at
+ * (x - tw / 2, y - th / 2) (n / 2 for both in the square case).  The square
+ * search is exactly the rectangular one with tw = th = n and
+ * search_w = search_h = search.
  */
 #ifndef LIBTRACK_LT_SAD_H
 #define LIBTRACK_LT_SAD_H
 
 #include <libtrack/lt-common.h>
+/* lt_simd and its functions were declared here first. */
+#include <libtrack/lt-simd.h>
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* Kernel sets.  LT_SIMD_AUTO picks the fastest one the CPU has. */
-typedef enum {
-    LT_SIMD_AUTO = 0,
-    LT_SIMD_C,
-    LT_SIMD_SSE2,
-    LT_SIMD_AVX2,
-    LT_SIMD_AVX512,
-    LT_SIMD_NEON,
-    LT_SIMD_COUNT
-} lt_simd;
-
-/* "c", "sse2", "avx2", "avx512", "neon" or "auto"; NULL for a bad value. */
-LT_API const char *lt_simd_name(lt_simd simd);
-
-/* 1 if this build has the kernel set and this CPU runs it, else 0. */
-LT_API int lt_simd_available(lt_simd simd);
-
-/* The kernel set in use.  It is chosen on first use: the one named by the
- * environment variable LIBTRACK_SIMD (c, sse2, avx2, avx512, neon) if set,
- * else the fastest available.  A LIBTRACK_SIMD naming a set that is not
- * available is refused with a message on stderr, and the C kernels are used. */
-LT_API lt_simd lt_simd_active(void);
-
-/* Selects a kernel set for the whole process (benchmarks and tests).
- * LT_ERROR_NOT_SUPPORTED if it is not available; LT_SIMD_AUTO goes back to
- * the fastest one.  Not thread-safe against searches running meanwhile. */
-LT_API int lt_simd_select(lt_simd simd);
 
 /* The rules for the defaults, from the frame width:
  * search size N_search = W / 10 (the paper: motion up to W / 20 a frame), at
@@ -62,6 +39,27 @@ typedef struct {
     uint32_t sad;      /* its SAD */
     int candidates;    /* patches compared (after clipping to the frame) */
 } lt_match;
+
+/* Template sides: 1 .. LT_SAD_MAX_SIDE pixels each, so that a SAD fits in
+ * 32 bits.  Every side in that range is valid for every kernel set.  The
+ * kernels are fastest with a width that is a multiple of 4 (the AVX2 and
+ * AVX-512 kernels compare 4-byte quads; other widths add a per-column
+ * pass) and gain nothing from larger templates than a vehicle needs:
+ * lt_sad_template_size() gives templates in LT_SAD_TEMPLATE_MIN ..
+ * LT_SAD_TEMPLATE_MAX a side, widths a multiple of 4. */
+#define LT_SAD_MAX_SIDE 255
+#define LT_SAD_TEMPLATE_MIN 4
+#define LT_SAD_TEMPLATE_MAX 128
+
+/* The template size for a vehicle box of box_w x box_h pixels in a frame of
+ * frame_w x frame_h: the width rounded to the nearest multiple of 4 (halves
+ * up), the height as it is, each side then clamped to LT_SAD_TEMPLATE_MIN ..
+ * LT_SAD_TEMPLATE_MAX and to the frame (a width capped by the frame is
+ * rounded down to a multiple of 4; a frame narrower or lower than
+ * LT_SAD_TEMPLATE_MIN gives its own side).  Writes *tw and *th.  Returns 0,
+ * or LT_ERROR_NULL, or LT_ERROR_SIZE for a box or frame side below 1. */
+LT_API int lt_sad_template_size(int box_w, int box_h, int frame_w,
+                                int frame_h, int *tw, int *th);
 
 /* Searches frame (GRAY8) for the n x n template tmpl (rows tmpl_stride bytes
  * apart) around centre (cx, cy).  Offsets run from -(search / 2) to
@@ -85,6 +83,26 @@ LT_API int lt_sad_search(const lt_image *frame, const uint8_t *tmpl,
 LT_API int lt_sad_map(const lt_image *frame, const uint8_t *tmpl,
                       int tmpl_stride, int n, int x0, int y0, int cols,
                       int rows, uint32_t *map, int map_stride);
+
+/* lt_sad_search() for a tw x th template (each side 1..LT_SAD_MAX_SIDE,
+ * rows tmpl_stride bytes apart) over a search_w x search_h window: offsets
+ * dx from -(search_w / 2) to +(search_w / 2), dy from -(search_h / 2) to
+ * +(search_h / 2), each a patch with top-left (cx - tw / 2 + dx,
+ * cy - th / 2 + dy), clipped to the patches that lie wholly inside the
+ * frame exactly as lt_sad_search() does, with the same tie rule.  search_w
+ * and search_h are 0..131072.  Returns 0, or LT_ERROR_NULL / SIZE / STRIDE /
+ * FORMAT / RANGE (no candidate inside the frame). */
+LT_API int lt_sad_search_rect(const lt_image *frame, const uint8_t *tmpl,
+                              int tmpl_stride, int tw, int th, int cx, int cy,
+                              int search_w, int search_h, lt_match *out);
+
+/* lt_sad_map() for a tw x th template: the SADs of the patches with
+ * top-left corners (x0 + i, y0 + j), 0 <= i < cols, 0 <= j < rows, into
+ * map[j * map_stride + i]. */
+LT_API int lt_sad_map_rect(const lt_image *frame, const uint8_t *tmpl,
+                           int tmpl_stride, int tw, int th, int x0, int y0,
+                           int cols, int rows, uint32_t *map,
+                           int map_stride);
 
 #ifdef __cplusplus
 }
