@@ -142,6 +142,46 @@ sets_available(void)
     return count;
 }
 
+/* Every template width 1..64 and the large ones of big[], each over
+ * cases of random geometry: square (th = tw) or, if rect, with random
+ * heights 1..80 and one in four 81..255.  Returns the candidates
+ * compared with kernel k. */
+static long
+every_size(lt_sad_map_fn k, const int *big, int nbig, uint64_t seed,
+           bool rect)
+{
+    lt_rng rng;
+    long compared = 0;
+
+    lt_rng_seed(&rng, seed);
+    for (int n = 1; n <= 64 + nbig; n++) {
+        int nn = n <= 64 ? n : big[n - 65];
+        int cases = rect ? 4 : nn <= 64 ? 5 : 2;
+
+        for (int i = 0; i < cases; i++) {
+            sad_case c = { 0 };
+            bool tall;
+
+            c.n = nn;
+            if (rect)
+                c.th = i == 3 ? lt_rng_range(&rng, 81, 255)
+                              : lt_rng_range(&rng, 1, 80);
+            tall = nn > 64 || c.th > 80;
+            c.cols = some_cols[lt_rng_range(&rng, 0, NCOLS - 1)];
+            if (tall && c.cols > 73)
+                c.cols = 73;
+            c.rows = lt_rng_range(&rng, 1, tall ? 2 : 9);
+            c.ss = c.cols + nn - 1 + (i % 2 ? lt_rng_range(&rng, 1, 37) : 0);
+            c.ts = nn + (i % 3 == 1 ? lt_rng_range(&rng, 1, 9) : 0);
+            c.ms = c.cols + (i % 2 ? 0 : lt_rng_range(&rng, 1, 3));
+            c.fill = i == (rect ? 2 : 4) ? FILL_LOW_CONTRAST : FILL_RANDOM;
+            c.at_start = i % 2 == 1;
+            compared += run_case(k, &c, &rng);
+        }
+    }
+    return compared;
+}
+
 /* Every n in 1..64 and 96, 128, 255, with random geometry. */
 static void
 test_every_size(void **state)
@@ -153,36 +193,13 @@ test_every_size(void **state)
         skip();
     for (size_t s = 0; s < NSETS; s++) {
         lt_sad_map_fn k = lt_sad_map_kernel(simd_sets[s]);
-        lt_rng rng;
-        long compared = 0;
 
         if (!lt_simd_available(simd_sets[s]))
             continue;
         assert_non_null(k);
-        lt_rng_seed(&rng, 1000 + s);
-        for (int n = 1; n <= 64 + 3; n++) {
-            int nn = n <= 64 ? n : big[n - 65];
-            int cases = nn <= 64 ? 5 : 2;
-
-            for (int i = 0; i < cases; i++) {
-                sad_case c = { 0 };
-
-                c.n = nn;
-                c.cols = some_cols[lt_rng_range(&rng, 0, NCOLS - 1)];
-                if (nn > 64 && c.cols > 73)
-                    c.cols = 73;
-                c.rows = lt_rng_range(&rng, 1, nn > 64 ? 2 : 9);
-                c.ss = c.cols + nn - 1 + (i % 2 ? lt_rng_range(&rng, 1, 37)
-                                                : 0);
-                c.ts = nn + (i % 3 == 1 ? lt_rng_range(&rng, 1, 9) : 0);
-                c.ms = c.cols + (i % 2 ? 0 : lt_rng_range(&rng, 1, 3));
-                c.fill = i == 4 ? FILL_LOW_CONTRAST : FILL_RANDOM;
-                c.at_start = i % 2 == 1;
-                compared += run_case(k, &c, &rng);
-            }
-        }
         print_message("%s: %ld candidates compared\n",
-                      lt_simd_name(simd_sets[s]), compared);
+                      lt_simd_name(simd_sets[s]),
+                      every_size(k, big, 3, 1000 + s, false));
     }
 }
 
@@ -275,34 +292,13 @@ test_rect_sizes(void **state)
     for (size_t s = 0; s < NSETS; s++) {
         lt_sad_map_fn k = lt_sad_map_kernel(simd_sets[s]);
         lt_rng rng;
-        long compared = 0;
+        long compared;
 
         if (!lt_simd_available(simd_sets[s]))
             continue;
         assert_non_null(k);
-        lt_rng_seed(&rng, 6000 + s);
-        for (int w = 1; w <= 64 + 4; w++) {
-            int tw = w <= 64 ? w : big[w - 65];
-
-            for (int i = 0; i < 4; i++) {
-                sad_case c = { 0 };
-
-                c.n = tw;
-                c.th = i == 3 ? lt_rng_range(&rng, 81, 255)
-                              : lt_rng_range(&rng, 1, 80);
-                c.cols = some_cols[lt_rng_range(&rng, 0, NCOLS - 1)];
-                if ((tw > 64 || c.th > 80) && c.cols > 73)
-                    c.cols = 73;
-                c.rows = lt_rng_range(&rng, 1, c.th > 80 ? 2 : 9);
-                c.ss = c.cols + tw - 1 + (i % 2 ? lt_rng_range(&rng, 1, 37)
-                                                : 0);
-                c.ts = tw + (i % 3 == 1 ? lt_rng_range(&rng, 1, 9) : 0);
-                c.ms = c.cols + (i % 2 ? 0 : lt_rng_range(&rng, 1, 3));
-                c.fill = i == 2 ? FILL_LOW_CONTRAST : FILL_RANDOM;
-                c.at_start = i % 2 == 1;
-                compared += run_case(k, &c, &rng);
-            }
-        }
+        compared = every_size(k, big, 4, 6000 + s, true);
+        lt_rng_seed(&rng, 6100 + s);
         for (size_t i = 0; i < sizeof shapes / sizeof shapes[0]; i++) {
             for (size_t ci = 0; ci < NCOLS; ci += 2) {
                 sad_case c = { 0 };
@@ -413,50 +409,63 @@ test_frame_borders(void **state)
 }
 
 /* Whole searches, with centres anywhere (clipped at any border), give the
- * same match with every set. */
+ * same match with every set: square templates up to 48 through
+ * lt_sad_search, or (rect) templates up to 96 x 64 and windows up to
+ * 130 x 70 through lt_sad_search_rect. */
 static void
-test_search_agrees(void **state)
+searches_agree(uint64_t seed, bool rect)
 {
     enum { W = 211, H = 97 };
+    int ts = rect ? 96 : 64, tlen = ts * 64;
     uint8_t *f = lt_page_end_alloc((size_t)W * H);
-    uint8_t *t = malloc(64 * 64);
+    uint8_t *t = malloc((size_t)tlen);
     lt_image img;
     lt_rng rng;
 
-    (void)state;
     assert_non_null(t);
-    lt_rng_seed(&rng, 5000);
+    lt_rng_seed(&rng, seed);
     lt_image_init(&img, f, W, W, H, LT_FORMAT_GRAY8);
     for (int i = 0; i < 120; i++) {
-        int n = lt_rng_range(&rng, 1, 48);
+        int tw = lt_rng_range(&rng, 1, rect ? 96 : 48);
+        int th = rect ? lt_rng_range(&rng, 1, 64) : tw;
         int cx = lt_rng_range(&rng, -20, W + 20);
         int cy = lt_rng_range(&rng, -20, H + 20);
-        int search = lt_rng_range(&rng, 0, 130);
+        int sw = lt_rng_range(&rng, 0, 130);
+        int sh = rect ? lt_rng_range(&rng, 0, 70) : sw;
         lt_match ref, m;
         int ret;
 
         /* Every tenth frame is flat, so that every candidate ties. */
         if (i % 10 == 0) {
             memset(f, i, (size_t)W * H);
-            memset(t, i + (i % 20 ? 0 : 3), 64 * 64);
+            memset(t, i + (i % 20 ? 0 : 3), (size_t)tlen);
         } else if (i % 10 == 1) {
             lt_rng_fill(&rng, f, (size_t)W * H);
-            lt_rng_fill(&rng, t, 64 * 64);
+            lt_rng_fill(&rng, t, (size_t)tlen);
         } else if (i % 10 == 2) {
             /* Low contrast: many equal SADs, the tie rule decides. */
             for (int p = 0; p < W * H; p++)
                 f[p] = (uint8_t)(lt_rng_u32(&rng) & 1);
-            for (int p = 0; p < 64 * 64; p++)
+            for (int p = 0; p < tlen; p++)
                 t[p] = (uint8_t)(lt_rng_u32(&rng) & 1);
         }
-        assert_int_equal(lt_simd_select(LT_SIMD_C), LT_OK);
-        ret = lt_sad_search(&img, t, 64, n, cx, cy, search, &ref);
-        for (size_t s = 0; s < NSETS; s++) {
-            if (!lt_simd_available(simd_sets[s]))
+        for (size_t s = 0; s <= NSETS; s++) {
+            /* First C, the reference, then every set. */
+            lt_simd set = s == 0 ? LT_SIMD_C : simd_sets[s - 1];
+            lt_match *out = s == 0 ? &ref : &m;
+            int r;
+
+            if (!lt_simd_available(set))
                 continue;
-            assert_int_equal(lt_simd_select(simd_sets[s]), LT_OK);
-            assert_int_equal(lt_sad_search(&img, t, 64, n, cx, cy, search,
-                                           &m), ret);
+            assert_int_equal(lt_simd_select(set), LT_OK);
+            r = rect ? lt_sad_search_rect(&img, t, ts, tw, th, cx, cy, sw, sh,
+                                          out)
+                     : lt_sad_search(&img, t, ts, tw, cx, cy, sw, out);
+            if (s == 0) {
+                ret = r;
+                continue;
+            }
+            assert_int_equal(r, ret);
             if (ret < 0)
                 continue;
             assert_int_equal(m.x, ref.x);
@@ -470,60 +479,18 @@ test_search_agrees(void **state)
     lt_page_end_free(f, (size_t)W * H);
 }
 
-/* Rectangular searches with rectangular windows, centres anywhere: the
- * same match with every set. */
+static void
+test_search_agrees(void **state)
+{
+    (void)state;
+    searches_agree(5000, false);
+}
+
 static void
 test_search_rect_agrees(void **state)
 {
-    enum { W = 211, H = 97 };
-    uint8_t *f = lt_page_end_alloc((size_t)W * H);
-    uint8_t *t = malloc(96 * 64);
-    lt_image img;
-    lt_rng rng;
-
     (void)state;
-    assert_non_null(t);
-    lt_rng_seed(&rng, 8000);
-    lt_image_init(&img, f, W, W, H, LT_FORMAT_GRAY8);
-    for (int i = 0; i < 120; i++) {
-        int tw = lt_rng_range(&rng, 1, 96), th = lt_rng_range(&rng, 1, 64);
-        int cx = lt_rng_range(&rng, -20, W + 20);
-        int cy = lt_rng_range(&rng, -20, H + 20);
-        int sw = lt_rng_range(&rng, 0, 130), sh = lt_rng_range(&rng, 0, 70);
-        lt_match ref, m;
-        int ret;
-
-        if (i % 10 == 0) {
-            memset(f, i, (size_t)W * H);
-            memset(t, i + (i % 20 ? 0 : 3), 96 * 64);
-        } else if (i % 10 == 1) {
-            lt_rng_fill(&rng, f, (size_t)W * H);
-            lt_rng_fill(&rng, t, 96 * 64);
-        } else if (i % 10 == 2) {
-            for (int p = 0; p < W * H; p++)
-                f[p] = (uint8_t)(lt_rng_u32(&rng) & 1);
-            for (int p = 0; p < 96 * 64; p++)
-                t[p] = (uint8_t)(lt_rng_u32(&rng) & 1);
-        }
-        assert_int_equal(lt_simd_select(LT_SIMD_C), LT_OK);
-        ret = lt_sad_search_rect(&img, t, 96, tw, th, cx, cy, sw, sh, &ref);
-        for (size_t s = 0; s < NSETS; s++) {
-            if (!lt_simd_available(simd_sets[s]))
-                continue;
-            assert_int_equal(lt_simd_select(simd_sets[s]), LT_OK);
-            assert_int_equal(lt_sad_search_rect(&img, t, 96, tw, th, cx, cy,
-                                                sw, sh, &m), ret);
-            if (ret < 0)
-                continue;
-            assert_int_equal(m.x, ref.x);
-            assert_int_equal(m.y, ref.y);
-            assert_int_equal(m.sad, ref.sad);
-            assert_int_equal(m.candidates, ref.candidates);
-        }
-    }
-    lt_simd_select(LT_SIMD_AUTO);
-    free(t);
-    lt_page_end_free(f, (size_t)W * H);
+    searches_agree(8000, true);
 }
 
 int

@@ -457,21 +457,26 @@ test_tie_rule(void **state)
     free(s.frame);
 }
 
-/* Windows at and past every border of frames whose first byte follows and
- * whose last byte precedes an inaccessible page: every kernel set must read
- * only the frame and agree with the plain search. */
+/* Templates of the given shapes against windows at and past every border
+ * of frames whose first byte follows and whose last byte precedes an
+ * inaccessible page: every kernel set must read only the frame and agree
+ * with the plain search.  Square shapes go through lt_sad_search with
+ * square windows from searches[0..3]; if rect, every shape goes through
+ * lt_sad_search_rect with window sides drawn apart from searches[0..4]. */
+typedef struct {
+    int tw, th;
+} shape;
+
 static void
-test_clipping(void **state)
+clipping(const shape *shapes, size_t nshapes, bool rect, uint64_t seed)
 {
     static const struct {
         int w, h;
     } sizes[] = { { 64, 64 }, { 67, 41 }, { 200, 23 } };
-    static const int ns[] = { 1, 5, 16, 17, 32 };
-    static const int searches[] = { 0, 9, 40, 300 };
+    static const int searches[] = { 0, 9, 40, 300, 3 };
     lt_rng rng;
 
-    (void)state;
-    lt_rng_seed(&rng, 8);
+    lt_rng_seed(&rng, seed);
     for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
         int w = sizes[si].w, h = sizes[si].h;
         uint8_t *f = lt_page_end_alloc((size_t)w * h);
@@ -479,23 +484,25 @@ test_clipping(void **state)
 
         lt_rng_fill(&rng, f, (size_t)w * h);
         lt_image_init(&img, f, w, w, h, LT_FORMAT_GRAY8);
-        for (size_t ni = 0; ni < sizeof ns / sizeof ns[0]; ni++) {
-            int n = ns[ni];
+        for (size_t ni = 0; ni < nshapes; ni++) {
+            int tw = shapes[ni].tw, th = shapes[ni].th;
             uint8_t *t;
-            const int xs[] = { -30, 0, n / 2, w / 2, w - 1 - n / 2, w - 1,
+            const int xs[] = { -30, 0, tw / 2, w / 2, w - 1 - tw / 2, w - 1,
                                w + 30 };
-            const int ys[] = { -30, 0, n / 2, h / 2, h - 1 - n / 2, h - 1,
+            const int ys[] = { -30, 0, th / 2, h / 2, h - 1 - th / 2, h - 1,
                                h + 30 };
 
-            if (n > h)
+            if (th > h || tw > w)
                 continue;
-            t = lt_page_end_alloc((size_t)n * n);
-            lt_rng_fill(&rng, t, (size_t)n * n);
+            t = lt_page_end_alloc((size_t)tw * th);
+            lt_rng_fill(&rng, t, (size_t)tw * th);
             for (size_t xi = 0; xi < 7; xi++) {
                 for (size_t yi = 0; yi < 7; yi++) {
-                    int search = searches[(xi + yi + ni) % 4];
-                    lt_match ref = ref_search(f, w, w, h, t, n, n, xs[xi],
-                                              ys[yi], search);
+                    int sw = rect ? searches[(xi + yi + ni) % 5]
+                                  : searches[(xi + yi + ni) % 4];
+                    int sh = rect ? searches[(xi + 2 * yi + 3 * ni) % 5] : sw;
+                    lt_match ref = ref_search_rect(f, w, w, h, t, tw, tw, th,
+                                                   xs[xi], ys[yi], sw, sh);
 
                     for (size_t k = 0; k < NSETS; k++) {
                         lt_match m;
@@ -504,8 +511,11 @@ test_clipping(void **state)
                         if (!lt_simd_available(all_sets[k]))
                             continue;
                         lt_simd_select(all_sets[k]);
-                        ret = lt_sad_search(&img, t, n, n, xs[xi], ys[yi],
-                                            search, &m);
+                        ret = rect ? lt_sad_search_rect(&img, t, tw, tw, th,
+                                                        xs[xi], ys[yi], sw,
+                                                        sh, &m)
+                                   : lt_sad_search(&img, t, tw, tw, xs[xi],
+                                                   ys[yi], sw, &m);
                         if (ref.candidates == 0) {
                             assert_int_equal(ret, LT_ERROR_RANGE);
                             continue;
@@ -515,11 +525,21 @@ test_clipping(void **state)
                     }
                 }
             }
-            lt_page_end_free(t, (size_t)n * n);
+            lt_page_end_free(t, (size_t)tw * th);
         }
         lt_page_end_free(f, (size_t)w * h);
     }
     lt_simd_select(LT_SIMD_AUTO);
+}
+
+static void
+test_clipping(void **state)
+{
+    static const shape squares[] = { { 1, 1 }, { 5, 5 }, { 16, 16 },
+                                     { 17, 17 }, { 32, 32 } };
+
+    (void)state;
+    clipping(squares, sizeof squares / sizeof squares[0], false, 8);
 }
 
 /* A frame with padded rows (stride > width): the padding is never part of a
@@ -836,74 +856,17 @@ test_rect_tie_rule(void **state)
     lt_simd_select(LT_SIMD_AUTO);
 }
 
-/* Rectangular windows at and past every border of frames that start and
- * end next to inaccessible pages, with templates wider than high and
- * higher than wide: every set reads only the frame and agrees with the
- * plain search. */
+/* Rectangular windows and templates wider than high and higher than
+ * wide, at and past every border. */
 static void
 test_rect_clipping(void **state)
 {
-    static const struct {
-        int w, h;
-    } sizes[] = { { 64, 64 }, { 67, 41 }, { 200, 23 } };
-    static const struct {
-        int tw, th;
-    } shapes[] = { { 1, 5 }, { 5, 1 }, { 24, 12 }, { 12, 20 }, { 17, 9 },
-                   { 40, 20 }, { 33, 3 } };
-    static const int searches[] = { 0, 9, 40, 300, 3 };
-    lt_rng rng;
+    static const shape rects[] = { { 1, 5 }, { 5, 1 }, { 24, 12 },
+                                   { 12, 20 }, { 17, 9 }, { 40, 20 },
+                                   { 33, 3 } };
 
     (void)state;
-    lt_rng_seed(&rng, 12);
-    for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
-        int w = sizes[si].w, h = sizes[si].h;
-        uint8_t *f = lt_page_end_alloc((size_t)w * h);
-        lt_image img;
-
-        lt_rng_fill(&rng, f, (size_t)w * h);
-        lt_image_init(&img, f, w, w, h, LT_FORMAT_GRAY8);
-        for (size_t ni = 0; ni < sizeof shapes / sizeof shapes[0]; ni++) {
-            int tw = shapes[ni].tw, th = shapes[ni].th;
-            uint8_t *t;
-            const int xs[] = { -30, 0, tw / 2, w / 2, w - 1 - tw / 2, w - 1,
-                               w + 30 };
-            const int ys[] = { -30, 0, th / 2, h / 2, h - 1 - th / 2, h - 1,
-                               h + 30 };
-
-            if (th > h || tw > w)
-                continue;
-            t = lt_page_end_alloc((size_t)tw * th);
-            lt_rng_fill(&rng, t, (size_t)tw * th);
-            for (size_t xi = 0; xi < 7; xi++) {
-                for (size_t yi = 0; yi < 7; yi++) {
-                    int sw = searches[(xi + yi + ni) % 5];
-                    int sh = searches[(xi + 2 * yi + 3 * ni) % 5];
-                    lt_match ref = ref_search_rect(f, w, w, h, t, tw, tw, th,
-                                                   xs[xi], ys[yi], sw, sh);
-
-                    for (size_t k = 0; k < NSETS; k++) {
-                        lt_match m;
-                        int ret;
-
-                        if (!lt_simd_available(all_sets[k]))
-                            continue;
-                        lt_simd_select(all_sets[k]);
-                        ret = lt_sad_search_rect(&img, t, tw, tw, th, xs[xi],
-                                                 ys[yi], sw, sh, &m);
-                        if (ref.candidates == 0) {
-                            assert_int_equal(ret, LT_ERROR_RANGE);
-                            continue;
-                        }
-                        assert_int_equal(ret, LT_OK);
-                        assert_match_equal(&m, &ref);
-                    }
-                }
-            }
-            lt_page_end_free(t, (size_t)tw * th);
-        }
-        lt_page_end_free(f, (size_t)w * h);
-    }
-    lt_simd_select(LT_SIMD_AUTO);
+    clipping(rects, sizeof rects / sizeof rects[0], true, 12);
 }
 
 int
