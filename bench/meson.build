@@ -79,6 +79,13 @@ if gst_found and get_option('bench').allowed()
 endif
 # --- end of bench-peers ----------------------------------------------------
 
+# The detections that reach a point of a pipeline, per frame, for the peer
+# multi-target tracker (bench/mot-peers.sh): C with GStreamer.
+if gst_found and get_option('bench').allowed()
+  executable('mot-detections', 'mot-detections.c',
+    dependencies : [gst_dep, gstvideo_dep])
+endif
+
 # The paper's figure 13 (bench/fig13.c): vehicles in view, estimated by
 # vehicleextract ! templatetrack mode=auto against the truth, and the two
 # elements' time per frame; bench/plot.py draws the PNGs.

@@ -68,18 +68,6 @@ track() {
         stats-location="$stats" ! fakesink
 }
 
-# column CSV-LINE NAME...: evaluate --csv's columns by name.
-columns() {
-    line=$1
-    shift
-    { "$evaluate" --csv-header; echo "$line"; } |
-        awk -F, -v want="$*" '
-            NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-            { n = split(want, w, " ")
-              for (k = 1; k <= n; k++)
-                  printf "%s%s", $c[w[k]], k < n ? " " : "\n" }'
-}
-
 echo "## Search modes and expiry (bench/search-modes.sh)"
 echo
 echo "### Figure 7's seeds and the limits, both search modes"
@@ -122,9 +110,9 @@ for size in 640x480 1280x720; do
         t=$out/$name-$mode.txt
         track "$name" "$w" "$h" "$t" "$out/$name-$mode.csv" \
             templatetrack mode=manual targets="$target" search-mode="$mode"
-        set -- $(columns "$("$evaluate" --truth "$out/$name-truth.txt" \
-                                --tracks "$t" --target 1 --track 1 --csv)" \
-                         precision20 success_auc)
+        set -- $(lt_columns "$evaluate" "$("$evaluate" --truth \
+                     "$out/$name-truth.txt" --tracks "$t" --target 1 \
+                     --track 1 --csv)" precision20 success_auc)
         printf '| %s | %s | %.3f | %.3f | %s |\n' "$name" "$mode" "$1" "$2" \
             "$(lt_first_miss "$out/$name-target.txt" "$t")"
     done
@@ -145,10 +133,10 @@ for palette in mixed saturated; do
             track "$name" 640 480 "$t.txt" "$t.csv" \
                 vehicleextract min-width=16 min-height=16 ! templatetrack \
                 mode=auto search-mode="$mode" expiry="$expiry"
-            set -- $(columns "$("$evaluate" --truth "$out/$name-truth.txt" \
-                                    --tracks "$t.txt" --stats "$t.csv" \
-                                    --csv)" \
-                             count_accuracy mota idf1 misses fp switches)
+            set -- $(lt_columns "$evaluate" "$("$evaluate" --truth \
+                         "$out/$name-truth.txt" --tracks "$t.txt" --stats \
+                         "$t.csv" --csv)" \
+                     count_accuracy mota idf1 misses fp switches)
             printf '| %s | %s | %s | %.3f | %.3f | %.3f | %s | %s | %s |\n' \
                 "$palette" "$mode" "$expiry" "$1" "$2" "$3" "$4" "$5" "$6"
         done

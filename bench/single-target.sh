@@ -1,6 +1,7 @@
 # Shell functions for the single-target evaluations and the bench scripts
 # (sourced, POSIX sh):
-# bench/real-footage.sh, bench/peers.sh and bench/search-modes.sh.
+# bench/real-footage.sh, bench/peers.sh, bench/search-modes.sh and
+# bench/mot-peers.sh.
 #
 # lt_data_dir REPO
 #   Where the shared data is: $LT_DATA if set, else ../shared/data next to
@@ -23,6 +24,10 @@
 #   how to build it and returning 1 if one is missing; then points
 #   GStreamer at BUILD's plugin with a registry in OUT (made if needed),
 #   exported.  WHO names the script in messages.
+#
+# lt_columns EVALUATE CSV-LINE NAME...
+#   The named columns of one line of EVALUATE --csv (bench/evaluate), found
+#   in its --csv-header, space-separated.
 #
 # lt_first_miss TRUTH TRACKS [FROM]
 #   The last frame before the first one, from frame FROM on (default 1), in
@@ -78,6 +83,17 @@ lt_bench_setup() {
 
 lt_first_centre() {
     awk -F, 'NR == 1 { printf "%d,%d", $1 + $3 / 2, $2 + $4 / 2 }' "$1"
+}
+
+lt_columns() {
+    lt_eval=$1 lt_line=$2
+    shift 2
+    { "$lt_eval" --csv-header; echo "$lt_line"; } |
+        awk -F, -v want="$*" '
+            NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+            { n = split(want, w, " ")
+              for (k = 1; k <= n; k++)
+                  printf "%s%s", $c[w[k]], k < n ? " " : "\n" }'
 }
 
 lt_first_miss() {
