@@ -6,33 +6,10 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "lt-private.h"
 #include "template-private.h"
+#include "tracker-private.h"
 
-typedef struct {
-    bool active;
-    int expiry;         /* lt_tracker_set_expiry(); 0 = never */
-    uint64_t recent;    /* E of LT_SEARCH_PREDICTIVE, set by the first
-                         * update */
-    lt_track track;
-    lt_template tmpl;   /* acc and pixels point into the tracker's pools */
-} slot;
-
-struct lt_tracker {
-    lt_tracker_config cfg;   /* sizes resolved */
-    int32_t a_q16;
-    slot *slots;
-    int *order;              /* active slot indices, oldest first */
-    int count;
-    int next_id;
-    int64_t frame;
-    uint16_t *acc_pool;
-    uint8_t *pix_pool;
-    uint8_t *grey;           /* width x height: luma of RGB frames, converted
-                              * only where the searches and templates read */
-    lt_end_callback end_cb;
-    void *end_data;
-};
+typedef lt_slot slot;
 
 void
 lt_tracker_config_init(lt_tracker_config *cfg, int width, int height)
@@ -47,6 +24,12 @@ lt_tracker_config_init(lt_tracker_config *cfg, int width, int height)
     cfg->capacity = 64;
     cfg->max_score = 0;
     cfg->search_mode = LT_SEARCH_FULL;
+    cfg->first_id = 1;
+    cfg->confirm_hits = 3;
+    cfg->confirm_frames = 5;
+    cfg->max_coast = 30;
+    cfg->high_confidence = 0.5;
+    cfg->low_confidence = 0.1;
 }
 
 static int
@@ -88,6 +71,23 @@ check_config(const lt_tracker_config *cfg, lt_tracker_config *res)
         cfg->search_mode != LT_SEARCH_PREDICTIVE)
         return lt_fail(LT_ERROR_RANGE, "%s: search mode %d is unknown", fn,
                        (int)cfg->search_mode);
+    if (cfg->first_id < 1 || cfg->first_id >= INT_MAX)
+        return lt_fail(LT_ERROR_RANGE, "%s: first_id %d is outside 1..%d", fn,
+                       cfg->first_id, INT_MAX - 1);
+    if (cfg->confirm_hits < 1 || cfg->confirm_frames < cfg->confirm_hits ||
+        cfg->confirm_frames > 1000)
+        return lt_fail(LT_ERROR_RANGE, "%s: confirmation %d of %d frames is "
+                       "not 1 <= k <= m <= 1000", fn, cfg->confirm_hits,
+                       cfg->confirm_frames);
+    if (cfg->max_coast < 0 || cfg->max_coast > 1000000)
+        return lt_fail(LT_ERROR_RANGE, "%s: max_coast %d is outside "
+                       "0..1000000", fn, cfg->max_coast);
+    if (!(cfg->low_confidence >= 0.0 &&
+          cfg->low_confidence <= cfg->high_confidence &&
+          cfg->high_confidence <= 1.0))
+        return lt_fail(LT_ERROR_RANGE, "%s: confidences %g and %g are not "
+                       "0 <= low <= high <= 1", fn, cfg->low_confidence,
+                       cfg->high_confidence);
     return LT_OK;
 }
 
@@ -111,15 +111,25 @@ lt_tracker_new(const lt_tracker_config *cfg, lt_tracker **out)
         return lt_fail(LT_ERROR_NO_MEMORY, "lt_tracker_new: out of memory");
     tr->cfg = res;
     tr->a_q16 = lt_alpha_q16(res.alpha);
-    tr->next_id = 1;
+    atomic_init(&tr->next_id, res.first_id);
     nn = (size_t)res.template_size * (size_t)res.template_size;
     tr->slots = calloc((size_t)res.capacity, sizeof *tr->slots);
     tr->order = calloc((size_t)res.capacity, sizeof *tr->order);
     tr->acc_pool = calloc((size_t)res.capacity * nn, sizeof *tr->acc_pool);
     tr->pix_pool = calloc((size_t)res.capacity * nn, 1);
     tr->grey = calloc((size_t)res.width, (size_t)res.height);
+    tr->cost = calloc((size_t)res.capacity * (size_t)res.capacity,
+                      sizeof *tr->cost);
+    tr->match = calloc((size_t)res.capacity, sizeof *tr->match);
+    tr->det_index = calloc((size_t)res.capacity, sizeof *tr->det_index);
+    tr->dets = calloc((size_t)res.capacity, sizeof *tr->dets);
+    tr->det_used = calloc((size_t)res.capacity, sizeof *tr->det_used);
+    tr->row_k = calloc((size_t)res.capacity, sizeof *tr->row_k);
+    tr->target_det = calloc((size_t)res.capacity, sizeof *tr->target_det);
     if (!tr->slots || !tr->order || !tr->acc_pool || !tr->pix_pool ||
-        !tr->grey) {
+        !tr->grey || !tr->cost || !tr->match || !tr->det_index ||
+        !tr->dets || !tr->det_used || !tr->row_k || !tr->target_det ||
+        lt_assigner_new(res.capacity, &tr->assigner) < 0) {
         lt_tracker_free(tr);
         return lt_fail(LT_ERROR_NO_MEMORY, "lt_tracker_new: out of memory for "
                        "%d targets", res.capacity);
@@ -143,6 +153,14 @@ lt_tracker_free(lt_tracker *tr)
     free(tr->acc_pool);
     free(tr->pix_pool);
     free(tr->grey);
+    free(tr->cost);
+    free(tr->match);
+    free(tr->det_index);
+    free(tr->dets);
+    free(tr->det_used);
+    free(tr->row_k);
+    free(tr->target_det);
+    lt_assigner_free(tr->assigner);
     free(tr);
 }
 
@@ -207,8 +225,9 @@ lt_tracker_set_end_callback(lt_tracker *tr, lt_end_callback cb,
     return LT_OK;
 }
 
-static int
-check_frame(const char *fn, const lt_tracker *tr, const lt_image *frame)
+int
+lt_tracker_check_frame(const char *fn, const lt_tracker *tr,
+                       const lt_image *frame)
 {
     int ret;
 
@@ -234,9 +253,9 @@ check_frame(const char *fn, const lt_tracker *tr, const lt_image *frame)
  * template reads its frame inside such a rectangle only, and a pixel's
  * luma does not depend on which rectangle converted it, so tracking an
  * RGB frame gives exactly what tracking its lt_image_to_gray() would. */
-static const lt_image *
-luma(lt_tracker *tr, const lt_image *frame, lt_image *view, int64_t x0,
-     int64_t y0, int64_t x1, int64_t y1)
+const lt_image *
+lt_tracker_luma(lt_tracker *tr, const lt_image *frame, lt_image *view,
+                int64_t x0, int64_t y0, int64_t x1, int64_t y1)
 {
     if (frame->format == LT_FORMAT_GRAY8)
         return frame;
@@ -252,38 +271,68 @@ luma(lt_tracker *tr, const lt_image *frame, lt_image *view, int64_t x0,
     return view;
 }
 
-int
-lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y)
+/* The template centre nearest c that keeps an n-wide template in a
+ * frame of the given side. */
+static int
+inwards(int c, int n, int side)
 {
-    int ret, n, tx, ty, s;
+    if (c < n / 2)
+        return n / 2;
+    if (c - n / 2 > side - n)
+        return side - n + n / 2;
+    return c;
+}
+
+void
+lt_tracker_cut(lt_tracker *tr, const lt_image *frame, lt_slot *sl, int x,
+               int y)
+{
+    int n = tr->cfg.template_size;
+    int cx = inwards(x, n, frame->width), cy = inwards(y, n, frame->height);
+    int tx = cx - n / 2, ty = cy - n / 2;
     lt_image view;
     const lt_image *grey;
-    slot *sl;
 
-    ret = check_frame(__func__, tr, frame);
-    if (ret < 0)
-        return ret;
-    n = tr->cfg.template_size;
-    /* Checked before the subtraction, which x = INT_MIN would overflow. */
-    if (x < n / 2 || y < n / 2 || x - n / 2 > frame->width - n ||
-        y - n / 2 > frame->height - n)
-        return lt_fail(LT_ERROR_RANGE, "lt_tracker_add: a %dx%d template "
-                       "centred on (%d,%d) does not fit in the %dx%d frame",
-                       n, n, x, y, frame->width, frame->height);
-    tx = x - n / 2;
-    ty = y - n / 2;
-    if (tr->count >= tr->cfg.capacity)
-        return lt_fail(LT_ERROR_FULL, "lt_tracker_add: all %d target slots "
-                       "are in use", tr->cfg.capacity);
-    if (tr->next_id == INT_MAX)
-        return lt_fail(LT_ERROR_FULL, "lt_tracker_add: target ids are "
-                       "exhausted");
+    grey = lt_tracker_luma(tr, frame, &view, tx, ty, tx + n - 1, ty + n - 1);
+    lt_template_set_patch(&sl->tmpl,
+                          grey->data + (ptrdiff_t)ty * grey->stride + tx,
+                          grey->stride);
+    sl->ox = x - cx;
+    sl->oy = y - cy;
+    sl->recent = 0;
+}
+
+void
+lt_tracker_refresh(const lt_tracker *tr, lt_slot *sl)
+{
+    lt_track *t = &sl->track;
+    double s = 1.0 - t->score / 32.0, c;
+
+    if (lt_box_clip(&sl->box, tr->cfg.width, tr->cfg.height, &t->box) == 0) {
+        /* Nothing of the box is in view: the centre's pixel stands in. */
+        t->box.x = t->x;
+        t->box.y = t->y;
+        t->box.w = t->box.h = 1;
+    }
+    c = sl->det_conf *
+        (1.0 - (double)t->coast / ((double)tr->cfg.max_coast + 1.0));
+    s = s < 0 ? 0 : s;
+    c = c < 0 ? 0 : c;
+    t->confidence = s * c;
+}
+
+int
+lt_tracker_start(lt_tracker *tr, const lt_image *frame, int x, int y, int id,
+                 const lt_box *box, bool designated)
+{
+    int n = tr->cfg.template_size, s;
+    slot *sl;
 
     for (s = 0; tr->slots[s].active; s++)
         ;
     sl = &tr->slots[s];
     sl->active = true;
-    sl->track.id = tr->next_id++;
+    sl->track.id = id;
     sl->track.x = x;
     sl->track.y = y;
     sl->track.vx = 0;
@@ -294,19 +343,138 @@ lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y)
     sl->track.frames = 0;
     sl->track.unconfirmed = 0;
     sl->track.candidates = 0;
+    sl->track.state = designated ? LT_TRACK_CONFIRMED : LT_TRACK_TENTATIVE;
+    sl->track.designated = designated;
+    sl->track.hits = designated ? 0 : 1;
+    sl->track.coast = 0;
+    sl->track.user = NULL;
     sl->expiry = 0;
-    sl->recent = 0;
-    grey = luma(tr, frame, &view, tx, ty, tx + n - 1, ty + n - 1);
-    lt_template_set_patch(&sl->tmpl,
-                          grey->data + (ptrdiff_t)ty * grey->stride + tx,
-                          grey->stride);
+    sl->fvx = sl->fvy = sl->fvx0 = sl->fvy0 = 0;
+    sl->px = x;
+    sl->py = y;
+    sl->det_conf = 1.0;
+    sl->age = designated ? 0 : 1;
+    if (!designated && sl->track.hits >= tr->cfg.confirm_hits)
+        sl->track.state = LT_TRACK_CONFIRMED;
+    if (box) {
+        sl->box = *box;
+    } else {
+        sl->box.x = x - n / 2;
+        sl->box.y = y - n / 2;
+        sl->box.w = sl->box.h = n;
+    }
+    lt_tracker_cut(tr, frame, sl, x, y);
+    lt_tracker_refresh(tr, sl);
     tr->order[tr->count++] = s;
-    return sl->track.id;
+    return id;
 }
 
-/* Ends the target at position k of the order, telling the callback. */
-static void
-end_at(lt_tracker *tr, int k, lt_end_reason reason)
+/* A new id, or LT_ERROR_FULL. */
+static int
+take_id(lt_tracker *tr, const char *fn)
+{
+    int id = atomic_load(&tr->next_id);
+
+    do {
+        if (id >= INT_MAX)
+            return lt_fail(LT_ERROR_FULL, "%s: target ids are exhausted", fn);
+    } while (!atomic_compare_exchange_weak(&tr->next_id, &id, id + 1));
+    return id;
+}
+
+int
+lt_tracker_reserve_id(lt_tracker *tr)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_reserve_id: tracker is "
+                       "NULL");
+    return take_id(tr, "lt_tracker_reserve_id");
+}
+
+int
+lt_tracker_next_id(const lt_tracker *tr)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_next_id: tracker is NULL");
+    return atomic_load(&((lt_tracker *)tr)->next_id);
+}
+
+int
+lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y)
+{
+    int ret, n, id;
+
+    ret = lt_tracker_check_frame(__func__, tr, frame);
+    if (ret < 0)
+        return ret;
+    n = tr->cfg.template_size;
+    /* Checked before the subtraction, which x = INT_MIN would overflow. */
+    if (x < n / 2 || y < n / 2 || x - n / 2 > frame->width - n ||
+        y - n / 2 > frame->height - n)
+        return lt_fail(LT_ERROR_RANGE, "lt_tracker_add: a %dx%d template "
+                       "centred on (%d,%d) does not fit in the %dx%d frame",
+                       n, n, x, y, frame->width, frame->height);
+    if (tr->count >= tr->cfg.capacity)
+        return lt_fail(LT_ERROR_FULL, "lt_tracker_add: all %d target slots "
+                       "are in use", tr->cfg.capacity);
+    id = take_id(tr, "lt_tracker_add");
+    if (id < 0)
+        return id;
+    return lt_tracker_start(tr, frame, x, y, id, NULL, true);
+}
+
+static int find(const lt_tracker *tr, int id);
+
+int
+lt_tracker_add_target(lt_tracker *tr, const lt_image *frame, int x, int y,
+                      int id, const lt_box *box)
+{
+    static const char fn[] = "lt_tracker_add_target";
+    lt_box clipped;
+    int ret;
+
+    ret = lt_tracker_check_frame(fn, tr, frame);
+    if (ret < 0)
+        return ret;
+    if (x < 0 || y < 0 || x >= frame->width || y >= frame->height)
+        return lt_fail(LT_ERROR_RANGE, "%s: (%d,%d) is outside the %dx%d "
+                       "frame", fn, x, y, frame->width, frame->height);
+    if (box && lt_box_clip(box, frame->width, frame->height, &clipped) != 1)
+        return lt_fail(LT_ERROR_RANGE, "%s: box %gx%g at (%g,%g) is not in "
+                       "the frame", fn, box->w, box->h, box->x, box->y);
+    if (id != 0 && (id < tr->cfg.first_id ||
+                    id >= atomic_load(&tr->next_id) || find(tr, id) >= 0))
+        return lt_fail(LT_ERROR_RANGE, "%s: id %d was not reserved, or is "
+                       "in use", fn, id);
+    if (tr->count >= tr->cfg.capacity)
+        return lt_fail(LT_ERROR_FULL, "%s: all %d target slots are in use",
+                       fn, tr->cfg.capacity);
+    if (id == 0) {
+        id = take_id(tr, fn);
+        if (id < 0)
+            return id;
+    }
+    return lt_tracker_start(tr, frame, x, y, id, box ? &clipped : NULL,
+                            true);
+}
+
+int
+lt_tracker_set_user(lt_tracker *tr, int id, void *user)
+{
+    int k;
+
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_set_user: tracker is NULL");
+    k = find(tr, id);
+    if (k < 0)
+        return lt_fail(LT_ERROR_NOT_FOUND, "lt_tracker_set_user: no target "
+                       "has id %d", id);
+    tr->slots[tr->order[k]].track.user = user;
+    return LT_OK;
+}
+
+void
+lt_tracker_end_at(lt_tracker *tr, int k, lt_end_reason reason)
 {
     slot *sl = &tr->slots[tr->order[k]];
 
@@ -370,6 +538,8 @@ lt_end_reason_name(lt_end_reason reason)
         [LT_END_LEFT_VIEW] = "left the view",
         [LT_END_LOST] = "lost",
         [LT_END_UNCONFIRMED] = "unconfirmed",
+        [LT_END_TENTATIVE] = "not confirmed",
+        [LT_END_UNDETECTED] = "not detected",
     };
 
     if ((unsigned)reason >= sizeof names / sizeof names[0])
@@ -388,7 +558,7 @@ lt_tracker_remove(lt_tracker *tr, int id)
     if (k < 0)
         return lt_fail(LT_ERROR_NOT_FOUND, "lt_tracker_remove: no target has "
                        "id %d", id);
-    end_at(tr, k, LT_END_REMOVED);
+    lt_tracker_end_at(tr, k, LT_END_REMOVED);
     return LT_OK;
 }
 
@@ -401,7 +571,7 @@ lt_tracker_clear(lt_tracker *tr)
         return lt_fail(LT_ERROR_NULL, "lt_tracker_clear: tracker is NULL");
     n = tr->count;
     while (tr->count > 0)
-        end_at(tr, tr->count - 1, LT_END_REMOVED);
+        lt_tracker_end_at(tr, tr->count - 1, LT_END_REMOVED);
     return n;
 }
 
@@ -439,17 +609,19 @@ usual(const slot *sl, uint32_t sad, int n)
     return (uint64_t)sad * 8 <= 2 * sl->recent + 16 * (uint64_t)n * n;
 }
 
-/* LT_SEARCH_PREDICTIVE's small search (see lt-tracker.h), its patches
+/* LT_SEARCH_PREDICTIVE's small search (see lt-tracker.h) around the
+ * template centre (tcx, tcy) moved by the last displacement, its patches
  * added to *candidates.  true, with *grey and *m set, if its match is
  * kept. */
 static bool
-predicted(lt_tracker *tr, const lt_image *frame, const slot *sl, bool whole,
-          lt_image *view, const lt_image **grey, lt_match *m, int *candidates)
+predicted(lt_tracker *tr, const lt_image *frame, const slot *sl, int tcx,
+          int tcy, bool whole, lt_image *view, const lt_image **grey,
+          lt_match *m, int *candidates)
 {
     int n = tr->cfg.template_size, half = n / 2;
     int rs = tr->cfg.search_size / 8 < 4 ? 4 : tr->cfg.search_size / 8;
-    int64_t cx = (int64_t)sl->track.x + sl->track.vx;
-    int64_t cy = (int64_t)sl->track.y + sl->track.vy;
+    int64_t cx = (int64_t)tcx + sl->track.vx;
+    int64_t cy = (int64_t)tcy + sl->track.vy;
     const lt_image *g;
 
     /* No patch of the small window inside the frame: a full search. */
@@ -457,8 +629,9 @@ predicted(lt_tracker *tr, const lt_image *frame, const slot *sl, bool whole,
         cx - half - rs > frame->width - n || cy - half - rs > frame->height - n)
         return false;
     g = whole ? view
-              : luma(tr, frame, view, cx - half - rs, cy - half - rs,
-                     cx - half + rs + n - 1, cy - half + rs + n - 1);
+              : lt_tracker_luma(tr, frame, view, cx - half - rs,
+                                cy - half - rs, cx - half + rs + n - 1,
+                                cy - half + rs + n - 1);
     if (lt_sad_search(g, sl->tmpl.pixels, n, n, (int)cx, (int)cy, 2 * rs,
                       m) < 0)
         return false;
@@ -470,6 +643,80 @@ predicted(lt_tracker *tr, const lt_image *frame, const slot *sl, bool whole,
     return true;
 }
 
+/* The search of a window that crosses the frame's edge (see Edges in
+ * lt-tracker.h): template centres (cx + dx, cy + dy), |dx|, |dy| <= r,
+ * where at least ceil(n / 2) of the template's columns and rows are in the
+ * frame, compared over that overlap only; the least mean absolute
+ * difference wins (compared exactly, as sad_a * count_b < sad_b *
+ * count_a), ties to the offset nearest the centre, then the smaller dy,
+ * then the smaller dx.  m->sad is the winner's SAD scaled to n * n pixels
+ * (rounded down).  The one place that compares a template partly outside
+ * the frame; false if no position has enough overlap. */
+static bool
+search_clipped(const lt_image *g, const uint8_t *tmpl, int n, int cx, int cy,
+               int r, lt_match *m)
+{
+    int need = (n + 1) / 2, candidates = 0;
+    uint64_t best_sad = 0, best_count = 0;
+    int64_t best_d2 = 0;
+    int bdx = 0, bdy = 0;
+    bool found = false;
+
+    for (int dy = -r; dy <= r; dy++) {
+        int64_t ty = (int64_t)cy + dy - n / 2;
+        int64_t y0 = ty < 0 ? -ty : 0;
+        int64_t y1 = ty + n > g->height ? g->height - ty : n;
+
+        if (y1 - y0 < need)
+            continue;
+        for (int dx = -r; dx <= r; dx++) {
+            int64_t tx = (int64_t)cx + dx - n / 2;
+            int64_t x0 = tx < 0 ? -tx : 0;
+            int64_t x1 = tx + n > g->width ? g->width - tx : n;
+            uint64_t sad = 0, count;
+            int64_t d2;
+
+            if (x1 - x0 < need)
+                continue;
+            for (int64_t j = y0; j < y1; j++) {
+                const uint8_t *f = g->data + (ty + j) * g->stride + tx;
+                const uint8_t *t = tmpl + j * n;
+
+                for (int64_t i = x0; i < x1; i++)
+                    sad += (uint64_t)abs((int)f[i] - (int)t[i]);
+            }
+            count = (uint64_t)((x1 - x0) * (y1 - y0));
+            candidates++;
+            d2 = (int64_t)dx * dx + (int64_t)dy * dy;
+            if (!found || sad * best_count < best_sad * count ||
+                (sad * best_count == best_sad * count && d2 < best_d2)) {
+                found = true;
+                best_sad = sad;
+                best_count = count;
+                best_d2 = d2;
+                bdx = dx;
+                bdy = dy;
+            }
+        }
+    }
+    if (!found)
+        return false;
+    m->dx = bdx;
+    m->dy = bdy;
+    m->x = cx + bdx;
+    m->y = cy + bdy;
+    m->sad = (uint32_t)(best_sad * (uint64_t)n * (uint64_t)n / best_count);
+    m->candidates = candidates;
+    return true;
+}
+
+/* Rounds a velocity to whole pixels, halves away from zero. */
+static int
+round_v(double v)
+{
+    return (int)lround(v);
+}
+
 int
 lt_tracker_update(lt_tracker *tr, const lt_image *frame)
 {
@@ -477,7 +724,7 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
     bool whole = false;
     lt_image view;
 
-    ret = check_frame(__func__, tr, frame);
+    ret = lt_tracker_check_frame(__func__, tr, frame);
     if (ret < 0)
         return ret;
     n = tr->cfg.template_size;
@@ -488,44 +735,90 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
     if (frame->format != LT_FORMAT_GRAY8 &&
         (int64_t)tr->count * (2 * r + n) * (2 * r + n) >=
             (int64_t)frame->width * frame->height) {
-        luma(tr, frame, &view, 0, 0, frame->width - 1, frame->height - 1);
+        lt_tracker_luma(tr, frame, &view, 0, 0, frame->width - 1,
+                        frame->height - 1);
         whole = true;
     }
 
     for (k = 0; k < tr->count;) {
         slot *sl = &tr->slots[tr->order[k]];
-        int64_t wx = (int64_t)sl->track.x - half - r;
-        int64_t wy = (int64_t)sl->track.y - half - r;
+        /* The template's centre, and where the search is centred: there,
+         * or where its velocity predicts while it coasts. */
+        int tcx = sl->track.x - sl->ox, tcy = sl->track.y - sl->oy;
+        int scx = tcx, scy = tcy;
+        int64_t wx, wy;
         const lt_image *grey = NULL;
         lt_match m;
         int tx, ty, dx, dy, candidates = 0;
+        bool inside, moved = true;
 
         /* Expired before it is searched: its last state is what ends. */
         if (sl->expiry > 0 && sl->track.unconfirmed >= sl->expiry) {
-            end_at(tr, k, LT_END_UNCONFIRMED);
+            lt_tracker_end_at(tr, k, LT_END_UNCONFIRMED);
             continue;
         }
-        /* From its second update on (E is set by the first). */
-        if (tr->cfg.search_mode == LT_SEARCH_PREDICTIVE && sl->track.frames > 0)
-            predicted(tr, frame, sl, whole, &view, &grey, &m, &candidates);
-        if (!grey) {
-            /* The window, and so the matched patch, lies in this
-             * rectangle. */
-            grey = whole ? &view
-                         : luma(tr, frame, &view, wx, wy, wx + 2 * r + n - 1,
-                                wy + 2 * r + n - 1);
-            ret = lt_sad_search(grey, sl->tmpl.pixels, n, n, sl->track.x,
-                                sl->track.y, tr->cfg.search_size, &m);
-            if (ret < 0)
-                return ret; /* cannot happen for a target that was inside */
-            candidates += m.candidates;
+        if (sl->track.coast > 0) {
+            scx += round_v(sl->fvx);
+            scy += round_v(sl->fvy);
         }
-        dx = m.x - sl->track.x;
-        dy = m.y - sl->track.y;
-        sl->track.x = m.x;
-        sl->track.y = m.y;
+        wx = (int64_t)scx - half - r;
+        wy = (int64_t)scy - half - r;
+        inside = wx >= 0 && wy >= 0 && wx + 2 * r + n <= frame->width &&
+                 wy + 2 * r + n <= frame->height;
+        sl->px = sl->track.x;
+        sl->py = sl->track.y;
+        sl->fvx0 = sl->fvx;
+        sl->fvy0 = sl->fvy;
+        /* The window, and so the matched patch, lies in this rectangle. */
+        if (!inside)
+            grey = whole ? &view
+                         : lt_tracker_luma(tr, frame, &view, wx, wy,
+                                           wx + 2 * r + n - 1,
+                                           wy + 2 * r + n - 1);
+        if (!inside) {
+            moved = search_clipped(grey, sl->tmpl.pixels, n, scx, scy, r, &m);
+            if (moved)
+                candidates = m.candidates;
+        } else {
+            /* From its second update on (E is set by the first). */
+            if (tr->cfg.search_mode == LT_SEARCH_PREDICTIVE &&
+                sl->track.frames > 0 && sl->track.coast == 0)
+                predicted(tr, frame, sl, tcx, tcy, whole, &view, &grey, &m,
+                          &candidates);
+            if (!grey) {
+                grey = whole ? &view
+                             : lt_tracker_luma(tr, frame, &view, wx, wy,
+                                               wx + 2 * r + n - 1,
+                                               wy + 2 * r + n - 1);
+                ret = lt_sad_search(grey, sl->tmpl.pixels, n, n, scx, scy,
+                                    tr->cfg.search_size, &m);
+                if (ret < 0)
+                    return ret; /* cannot happen: the window is inside */
+                candidates += m.candidates;
+            }
+        }
+        if (!moved) {
+            /* Too little of the template left in view: its velocity
+             * carries it. */
+            m.x = tcx + round_v(sl->fvx);
+            m.y = tcy + round_v(sl->fvy);
+            m.sad = sl->track.sad;
+        }
+        dx = m.x - tcx;
+        dy = m.y - tcy;
+        sl->track.x = m.x + sl->ox;
+        sl->track.y = m.y + sl->oy;
         sl->track.vx = dx;
         sl->track.vy = dy;
+        sl->box.x += dx;
+        sl->box.y += dy;
+        if (sl->track.frames == 0) {
+            sl->fvx = dx;
+            sl->fvy = dy;
+        } else {
+            sl->fvx = 0.5 * sl->fvx + 0.5 * dx;
+            sl->fvy = 0.5 * sl->fvy + 0.5 * dy;
+        }
         sl->track.sad = m.sad;
         sl->track.candidates = candidates;
         /* E follows the usual matches only: an occluded or lost target's
@@ -537,25 +830,32 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         sl->track.score = (double)m.sad / ((double)n * n);
         sl->track.frames++;
         sl->track.unconfirmed++;
-        tx = m.x - n / 2;
-        ty = m.y - n / 2;
-        /* A match against the edge is where a target that left the view
-         * stops, since the window is clipped to the frame; one more step
-         * at its speed tells a target on its way out before its template
-         * is cut and the search latches onto the ground instead. */
-        if (tx <= 0 || ty <= 0 || tx >= frame->width - n ||
-            ty >= frame->height - n || tx + dx < 0 || ty + dy < 0 ||
-            tx + dx > frame->width - n || ty + dy > frame->height - n) {
-            end_at(tr, k, LT_END_LEFT_VIEW);
+        /* Followed while its centre is in the frame, and ended when its
+         * velocity takes it out by the next frame: at the edge the search
+         * cannot tell a target leaving from the ground it leaves behind. */
+        if (sl->track.x < 0 || sl->track.y < 0 ||
+            sl->track.x >= frame->width || sl->track.y >= frame->height ||
+            (int64_t)sl->track.x + round_v(sl->fvx) < 0 ||
+            (int64_t)sl->track.y + round_v(sl->fvy) < 0 ||
+            (int64_t)sl->track.x + round_v(sl->fvx) >= frame->width ||
+            (int64_t)sl->track.y + round_v(sl->fvy) >= frame->height) {
+            lt_tracker_end_at(tr, k, LT_END_LEFT_VIEW);
             continue;
         }
         if (tr->cfg.max_score > 0 && sl->track.score > tr->cfg.max_score) {
-            end_at(tr, k, LT_END_LOST);
+            lt_tracker_end_at(tr, k, LT_END_LOST);
             continue;
         }
-        lt_template_blend_patch(&sl->tmpl,
-                                grey->data + (ptrdiff_t)ty * grey->stride + tx,
-                                grey->stride, tr->a_q16);
+        tx = m.x - n / 2;
+        ty = m.y - n / 2;
+        /* Only a patch wholly in view is blended in. */
+        if (moved && tx >= 0 && ty >= 0 && tx <= frame->width - n &&
+            ty <= frame->height - n)
+            lt_template_blend_patch(&sl->tmpl,
+                                    grey->data + (ptrdiff_t)ty * grey->stride +
+                                        tx,
+                                    grey->stride, tr->a_q16);
+        lt_tracker_refresh(tr, sl);
         k++;
     }
     tr->frame++;

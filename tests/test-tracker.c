@@ -325,8 +325,11 @@ on_end(const lt_track *t, lt_end_reason reason, void *data)
     e->x = t->x;
 }
 
-/* A patch driving west out of the view is abandoned when its match reaches
- * the edge; its slot takes a new target with a new id. */
+/* A patch driving west out of the view is followed while its centre is in
+ * the frame, its template compared where it overlaps the frame once the
+ * window crosses the edge, and abandoned when its velocity would take its
+ * centre out; its slot takes a new target with a new id.  (Before issue
+ * 11 it was dropped as soon as its template touched the edge, at x = 10.) */
 static void
 test_leaves_view(void **state)
 {
@@ -347,13 +350,13 @@ test_leaves_view(void **state)
         draw(s, xs, ys, 1, 2, (uint64_t)k);
         lt_tracker_update(tr, &s->img);
     }
-    /* At k = 15 the target is at x = 10 moving 6 a frame: one more step
-     * puts its template's left edge at 10 - 6 - 8 = -4, outside. */
-    assert_int_equal(k - 1, 15);
+    /* At k = 16 the target is at x = 4 moving 6 a frame: one more step
+     * puts its centre at -2, outside. */
+    assert_int_equal(k - 1, 16);
     assert_int_equal(e.calls, 1);
     assert_int_equal(e.id, 1);
     assert_int_equal(e.reason, LT_END_LEFT_VIEW);
-    assert_int_equal(e.x, 10);
+    assert_int_equal(e.x, 4);
     assert_int_equal(lt_tracker_count(tr), 0);
     id = lt_tracker_add(tr, &s->img, 300, 300);
     assert_int_equal(id, 2);
@@ -442,7 +445,9 @@ test_expiry(void **state)
     assert_int_equal(t.frames, 14);
     assert_string_equal(lt_end_reason_name(LT_END_UNCONFIRMED), "unconfirmed");
     assert_string_equal(lt_end_reason_name(LT_END_LEFT_VIEW), "left the view");
-    assert_null(lt_end_reason_name((lt_end_reason)4));
+    assert_string_equal(lt_end_reason_name(LT_END_TENTATIVE), "not confirmed");
+    assert_string_equal(lt_end_reason_name(LT_END_UNDETECTED), "not detected");
+    assert_null(lt_end_reason_name((lt_end_reason)6));
     assert_null(lt_end_reason_name((lt_end_reason)-1));
     lt_tracker_free(tr);
 }

@@ -6,6 +6,7 @@
 #include <libtrack/lt-common.h>
 #include <libtrack/lt-simd.h>
 #include <libtrack/lt-sad.h>
+#include <libtrack/lt-assign.h>
 #include <libtrack/lt-tracker.h>
 #include <libtrack/lt-extract.h>
 #include <libtrack/lt-pantilt.h>

@@ -8,18 +8,35 @@
  * The template is stored in 8.8 fixed point, so that a small a (0.005 moves
  * a template by 1/256 of a grey level per frame and per level of difference)
  * still changes it; matching uses its rounding to 8 bits.
- * A target is leaving the view, and is abandoned with its slot reused, when
- * its best match touches the frame's edge (the search, clipped to the frame,
- * cannot follow it further) or when its template, moved once more by the
- * displacement of the last frame, would no longer lie wholly in the frame.
- * Ids count up from 1 and are never reused by one tracker.  All memory is
- * allocated by lt_tracker_new(): the templates and one frame-sized grey
- * buffer.
+ *
+ * Edges.  A target is followed while its centre is inside the frame.  A
+ * template is always cut wholly inside the frame (moved inwards when the
+ * point it is cut around is nearer an edge than n / 2: the target's centre
+ * then keeps its offset from the template's); while the search window
+ * lies wholly inside the frame it is lt_sad_search()'s, and otherwise the
+ * template is compared only where it overlaps the frame, on every
+ * position at which at least ceil(n / 2) of its columns and of its rows
+ * are inside, by the mean absolute difference of the overlap (the
+ * smallest wins; ties as lt_sad_search() breaks them).  Nothing outside
+ * the frame is read.  A target whose search finds no such position moves
+ * by its velocity; it leaves the view, and ends, when its centre is
+ * outside the frame.
+ *
+ * Vehicles.  Each target has a box, the vehicle's (lt_track.box): the
+ * template's square for a point given by a person, the detection's for a
+ * target a detector started, moved with the target and pulled to the
+ * detections lt_tracker_associate() assigns to it (see there).
+ *
+ * Ids count up from cfg.first_id (1 by default) and are never reused by
+ * one tracker; a tracker made anew for a stream can go on from the last
+ * one's lt_tracker_next_id().  All memory is allocated by lt_tracker_new():
+ * the templates and one frame-sized grey buffer.
  */
 #ifndef LIBTRACK_LT_TRACKER_H
 #define LIBTRACK_LT_TRACKER_H
 
 #include <libtrack/lt-common.h>
+#include <libtrack/lt-assign.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -83,17 +100,37 @@ typedef struct {
     double max_score;    /* abandon a target whose mean absolute difference
                           * per pixel exceeds this (0 = never, 0..255) */
     lt_search_mode search_mode;
+    int first_id;        /* the first target's id, 1..INT_MAX - 1 */
+    /* Tracking by detection (lt_tracker_associate()): */
+    int confirm_hits;    /* k: a target a detector started is confirmed */
+    int confirm_frames;  /* once detected in k of its first m frames with
+                          * detections (1 <= k <= m <= 1000) */
+    int max_coast;       /* a confirmed target that no detection matched
+                          * for more than this many frames with detections
+                          * ends (0..1000000) */
+    double high_confidence; /* detections at or above: first pass, may
+                             * start targets */
+    double low_confidence;  /* at or above (and below high): second pass
+                             * only; below: ignored (0 <= low <= high <= 1) */
 } lt_tracker_config;
 
 /* Defaults for a width x height frame: the sizes above, a = 0.025, capacity
- * 64, max_score 0, LT_SEARCH_FULL. */
+ * 64, max_score 0, LT_SEARCH_FULL, first id 1, confirmation 3 of 5,
+ * max_coast 30, confidences 0.5 and 0.1. */
 LT_API void lt_tracker_config_init(lt_tracker_config *cfg, int width,
                                    int height);
+
+/* Where a target is in its life. */
+typedef enum {
+    LT_TRACK_TENTATIVE = 0, /* started by a detection, not yet confirmed */
+    LT_TRACK_CONFIRMED      /* confirmed, or designated */
+} lt_track_state;
 
 /* One target's state, as reported after an update. */
 typedef struct {
     int id;              /* >= 1, unique within the tracker's life */
-    int x, y;            /* template centre in frame pixels */
+    int x, y;            /* the target's centre in frame pixels (the
+                          * template's, plus its offset at an edge) */
     int vx, vy;          /* displacement over the last update, pixels */
     uint32_t sad;        /* SAD of the last match (0 when just added) */
     double score;        /* sad / (n * n): mean absolute difference, 0..255 */
@@ -102,6 +139,20 @@ typedef struct {
     int64_t unconfirmed; /* updates since the last lt_tracker_confirm() (or
                           * since it was added) */
     int candidates;      /* patches compared by the last update */
+    lt_box box;          /* the vehicle's box, clipped to the frame */
+    double confidence;   /* 0..1, higher is better: s * c, with
+                          * s = max(0, 1 - score / 32) (a template matching
+                          * within 32 grey levels a pixel on average) and
+                          * c = d * (1 - coast / (max_coast + 1)), d the
+                          * confidence of the last detection associated
+                          * with it (1 if none ever was) */
+    int state;           /* lt_track_state */
+    int designated;      /* 1 if added by lt_tracker_add*(): never ended
+                          * for want of detections, not replaced by one */
+    int hits;            /* detections associated with it so far */
+    int coast;           /* frames with detections since the last one
+                          * associated with it (0: matched in the last) */
+    void *user;          /* lt_tracker_set_user(); NULL at first */
 } lt_track;
 
 /* Why a target ended. */
@@ -109,12 +160,16 @@ typedef enum {
     LT_END_REMOVED = 0,  /* lt_tracker_remove() or lt_tracker_clear() */
     LT_END_LEFT_VIEW,    /* it touched the frame's edge or was heading out */
     LT_END_LOST,         /* its score exceeded max_score */
-    LT_END_UNCONFIRMED   /* no lt_tracker_confirm() for longer than its
+    LT_END_UNCONFIRMED,  /* no lt_tracker_confirm() for longer than its
                           * expiry (lt_tracker_set_expiry()) */
+    LT_END_TENTATIVE,    /* a tentative target not detected k times in its
+                          * first m frames with detections */
+    LT_END_UNDETECTED    /* a confirmed target no detection matched for
+                          * more than max_coast frames with detections */
 } lt_end_reason;
 
-/* "removed", "left the view", "lost", "unconfirmed"; NULL for a value that is
- * not an lt_end_reason. */
+/* "removed", "left the view", "lost", "unconfirmed", "not confirmed",
+ * "not detected"; NULL for a value that is not an lt_end_reason. */
 LT_API const char *lt_end_reason_name(lt_end_reason reason);
 
 typedef struct lt_tracker lt_tracker;
@@ -143,6 +198,91 @@ LT_API int lt_tracker_set_search_mode(lt_tracker *tr, lt_search_mode mode);
  * LT_ERROR_RANGE (the template would not fit in the frame there),
  * LT_ERROR_MISMATCH (frame size), ... */
 LT_API int lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y);
+
+/* A designated target as lt_tracker_add() adds it, but at any point (x, y)
+ * inside the frame: a template that would cross an edge is cut moved
+ * inwards (see Edges above).  id is 0 for the next id, or one that
+ * lt_tracker_reserve_id() gave and no target has yet.  box, if not NULL,
+ * is the vehicle's box (clipped to the frame; it must overlap it), else
+ * the template's square centred on (x, y).  Returns the id, or
+ * LT_ERROR_RANGE (point outside the frame, id not reserved or in use, box
+ * not in the frame), LT_ERROR_FULL, ... */
+LT_API int lt_tracker_add_target(lt_tracker *tr, const lt_image *frame,
+                                 int x, int y, int id, const lt_box *box);
+
+/* Takes the next id for a target to be added later with
+ * lt_tracker_add_target().  The one function of a tracker that may be
+ * called from another thread while the tracker is in use.  Returns the id,
+ * or LT_ERROR_NULL, LT_ERROR_FULL (ids exhausted). */
+LT_API int lt_tracker_reserve_id(lt_tracker *tr);
+
+/* The id the next new target (or reservation) will get. */
+LT_API int lt_tracker_next_id(const lt_tracker *tr);
+
+/* Attaches a pointer of the caller's to target id (lt_track.user); the
+ * tracker never reads it.  0 or LT_ERROR_NOT_FOUND. */
+LT_API int lt_tracker_set_user(lt_tracker *tr, int id, void *user);
+
+/* A detection, in frame pixels. */
+typedef struct {
+    lt_box box;          /* its box: finite, w and h > 0, at most 4 times
+                          * the frame on a side, within a frame's size of
+                          * it; clipped to the frame when used */
+    double confidence;   /* 0..1 (a detector without one: 1) */
+} lt_detection;
+
+/* 0 if d can be used in a width x height frame, else LT_ERROR_RANGE with
+ * lt_last_error() saying why (NaN, negative or huge box, a box outside
+ * the frame, a confidence outside 0..1), or LT_ERROR_NULL. */
+LT_API int lt_detection_check(const lt_detection *d, int width, int height);
+
+/* What lt_tracker_associate() did. */
+typedef struct {
+    int ignored;         /* detections lt_detection_check() refused */
+    int dropped;         /* beyond capacity, or below low_confidence */
+    int matched;         /* assigned in the first pass */
+    int matched_low;     /* assigned in the second pass */
+    int started;         /* tentative targets started */
+    int ended;           /* targets ended */
+} lt_assoc_stats;
+
+/* Associates the detections of frame (the one of the last
+ * lt_tracker_update(), same format) with the targets, as SORT and ByteTrack
+ * do.  Call it on every frame that has detections (a frame without any,
+ * a detector skipping frames, is only lt_tracker_update()'d):
+ *  1. detections lt_detection_check() refuses are ignored; boxes are
+ *     clipped to the frame; of the rest, at most capacity are kept, the
+ *     most confident (ties: the first given), and those below
+ *     low_confidence are dropped;
+ *  2. cost of target t and detection d: 1 - IoU(t.box, d.box) + e / R, e
+ *     the distance between the boxes' centres, R = search_size / 2; minus
+ *     0.5 when t is designated and its centre lies inside d's box, so that
+ *     a detection on a designated target goes to it;
+ *  3. first pass: the targets and the detections at or above
+ *     high_confidence, assigned one to one by lt_assigner with gate 1.5
+ *     (and e <= R); second pass: the targets left and the other
+ *     detections, gate 1.0;
+ *  4. a matched target is pulled to its detection: its centre becomes the
+ *     box's centre (rounded down), its box that centre with the mean of
+ *     the old and the detection's sizes, and, when the match is good (first
+ *     pass and IoU >= 0.3), its template is cut anew there; hits + 1, coast
+ *     0, and a tentative target detected k times within its first m frames
+ *     with detections is confirmed;
+ *  5. a first-pass detection left over whose box is not already someone's
+ *     (IoU > 0.3 with a target's box, or either centre inside the other's
+ *     box) starts a tentative target at its centre, with its box (a
+ *     vehicle entering is taken while partly in view);
+ *  6. every other target coasts: coast + 1; a tentative one that can no
+ *     longer reach k detections in its first m frames ends
+ *     (LT_END_TENTATIVE), a confirmed one coasting more than max_coast
+ *     frames ends (LT_END_UNDETECTED), a designated one never does.
+ * A coasting target is searched for around the place its velocity
+ * predicts.  st, if not NULL, is filled in.  Returns the number of active
+ * targets, or LT_ERROR_NULL, LT_ERROR_MISMATCH, ... (dets may be NULL when
+ * n is 0). */
+LT_API int lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
+                                const lt_detection *dets, int n,
+                                lt_assoc_stats *st);
 
 /* Targets found by a detector (vehicle extraction) rather than designated by
  * a person can be made to expire: once target id has an expiry of frames > 0,
@@ -176,7 +316,8 @@ LT_API int lt_tracker_set_end_callback(lt_tracker *tr, lt_end_callback cb,
                                        void *user_data);
 LT_API int lt_tracker_update(lt_tracker *tr, const lt_image *frame);
 
-/* Active targets, in the order they were added (oldest first). */
+/* Active targets, in the order they were added (oldest first), tentative
+ * ones included (lt_track.state tells them). */
 LT_API int lt_tracker_count(const lt_tracker *tr);
 LT_API int lt_tracker_get(const lt_tracker *tr, int index, lt_track *out);
 /* The state of target id, or LT_ERROR_NOT_FOUND. */

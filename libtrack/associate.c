@@ -1,0 +1,299 @@
+/* libtrack: tracking by detection, lt_tracker_associate() (see
+ * lt-tracker.h for the rule): detections checked, clipped and ranked,
+ * assigned to the targets in two passes with lt_assigner, matched targets
+ * pulled to their detections, new tentative targets, confirmation k of m,
+ * and the end of targets that go undetected. */
+#include <math.h>
+
+#include "tracker-private.h"
+
+/* A box this many times the frame on a side, or as far from it, is not a
+ * detection but garbage. */
+#define HUGE_FACTOR 4.0
+
+int
+lt_detection_check(const lt_detection *d, int width, int height)
+{
+    static const char fn[] = "lt_detection_check";
+    const lt_box *b;
+
+    if (!d)
+        return lt_fail(LT_ERROR_NULL, "%s: detection is NULL", fn);
+    b = &d->box;
+    if (!isfinite(b->x) || !isfinite(b->y) || !isfinite(b->w) ||
+        !isfinite(b->h))
+        return lt_fail(LT_ERROR_RANGE, "%s: box (%g,%g) %gx%g is not finite",
+                       fn, b->x, b->y, b->w, b->h);
+    if (!(b->w > 0) || !(b->h > 0))
+        return lt_fail(LT_ERROR_RANGE, "%s: box %gx%g is empty or negative",
+                       fn, b->w, b->h);
+    if (b->w > HUGE_FACTOR * width || b->h > HUGE_FACTOR * height ||
+        fabs(b->x) > HUGE_FACTOR * width || fabs(b->y) > HUGE_FACTOR * height)
+        return lt_fail(LT_ERROR_RANGE, "%s: box (%g,%g) %gx%g is huge for a "
+                       "%dx%d frame", fn, b->x, b->y, b->w, b->h, width,
+                       height);
+    if (b->x + b->w <= 0 || b->y + b->h <= 0 || b->x >= width ||
+        b->y >= height)
+        return lt_fail(LT_ERROR_RANGE, "%s: box (%g,%g) %gx%g is outside the "
+                       "%dx%d frame", fn, b->x, b->y, b->w, b->h, width,
+                       height);
+    if (!(d->confidence >= 0.0 && d->confidence <= 1.0))
+        return lt_fail(LT_ERROR_RANGE, "%s: confidence %g is outside 0..1",
+                       fn, d->confidence);
+    return LT_OK;
+}
+
+static double
+centre_x(const lt_box *b)
+{
+    return b->x + b->w / 2;
+}
+
+static double
+centre_y(const lt_box *b)
+{
+    return b->y + b->h / 2;
+}
+
+static bool
+point_in(const lt_box *b, double x, double y)
+{
+    return x >= b->x && x < b->x + b->w && y >= b->y && y < b->y + b->h;
+}
+
+/* Step 2's cost of target sl and detection d; HUGE_VAL beyond the
+ * distance gate. */
+static double
+pair_cost(const lt_tracker *tr, const lt_slot *sl, const lt_detection *d)
+{
+    double r = tr->cfg.search_size / 2 > 0 ? tr->cfg.search_size / 2 : 1;
+    double ex = centre_x(&sl->box) - centre_x(&d->box);
+    double ey = centre_y(&sl->box) - centre_y(&d->box);
+    double e = sqrt(ex * ex + ey * ey), c;
+
+    if (e > r)
+        return HUGE_VAL;
+    c = 1.0 - lt_box_iou(&sl->box, &d->box) + e / r;
+    if (sl->track.designated && point_in(&d->box, sl->track.x, sl->track.y))
+        c -= 0.5;
+    return c;
+}
+
+/* One pass: the targets not yet matched against the kept detections
+ * [from, to) not yet used, gate g.  Sets target_det[k] and det_used for
+ * the pairs made, and returns how many. */
+static int
+pass(lt_tracker *tr, int from, int to, double gate)
+{
+    int rows = 0, cols = to - from, pairs;
+
+    if (cols <= 0)
+        return 0;
+    for (int k = 0; k < tr->count; k++) {
+        const lt_slot *sl = &tr->slots[tr->order[k]];
+
+        if (tr->target_det[k] >= 0)
+            continue;
+        for (int j = 0; j < cols; j++)
+            tr->cost[(size_t)rows * cols + j] =
+                tr->det_used[from + j] ? HUGE_VAL
+                                       : pair_cost(tr, sl, &tr->dets[from + j]);
+        tr->row_k[rows++] = k;
+    }
+    if (rows == 0)
+        return 0;
+    pairs = lt_assigner_solve(tr->assigner, tr->cost, rows, cols, gate,
+                              tr->match);
+    if (pairs <= 0)
+        return 0;
+    for (int i = 0; i < rows; i++) {
+        if (tr->match[i] < 0)
+            continue;
+        tr->target_det[tr->row_k[i]] = from + tr->match[i];
+        tr->det_used[from + tr->match[i]] = true;
+    }
+    return pairs;
+}
+
+/* Step 4: target sl pulled to detection d; good: its template is cut
+ * anew. */
+static void
+pull(lt_tracker *tr, const lt_image *frame, lt_slot *sl,
+     const lt_detection *d, bool good)
+{
+    const lt_tracker_config *c = &tr->cfg;
+    int x = (int)floor(centre_x(&d->box)), y = (int)floor(centre_y(&d->box));
+    double w = 0.5 * (sl->box.w + d->box.w), h = 0.5 * (sl->box.h + d->box.h);
+
+    x = x < 0 ? 0 : x >= frame->width ? frame->width - 1 : x;
+    y = y < 0 ? 0 : y >= frame->height ? frame->height - 1 : y;
+    /* The displacement over the frame is the detection's, not the
+     * search's. */
+    sl->fvx = 0.5 * sl->fvx0 + 0.5 * (x - sl->px);
+    sl->fvy = 0.5 * sl->fvy0 + 0.5 * (y - sl->py);
+    if (sl->track.frames == 0) {
+        sl->fvx = x - sl->px;
+        sl->fvy = y - sl->py;
+    }
+    if (good) {
+        lt_tracker_cut(tr, frame, sl, x, y);
+    } else {
+        sl->ox += x - sl->track.x;
+        sl->oy += y - sl->track.y;
+    }
+    sl->track.x = x;
+    sl->track.y = y;
+    sl->box.w = w;
+    sl->box.h = h;
+    sl->box.x = centre_x(&d->box) - w / 2;
+    sl->box.y = centre_y(&d->box) - h / 2;
+    sl->det_conf = d->confidence;
+    sl->track.hits++;
+    sl->track.coast = 0;
+    if (sl->track.state == LT_TRACK_TENTATIVE &&
+        sl->track.hits >= c->confirm_hits && sl->age <= c->confirm_frames)
+        sl->track.state = LT_TRACK_CONFIRMED;
+}
+
+/* Step 5: whether detection d's box is already some target's. */
+static bool
+taken(const lt_tracker *tr, const lt_detection *d)
+{
+    for (int k = 0; k < tr->count; k++) {
+        const lt_slot *sl = &tr->slots[tr->order[k]];
+
+        if (lt_box_iou(&sl->box, &d->box) > 0.3 ||
+            point_in(&d->box, sl->track.x, sl->track.y) ||
+            point_in(&sl->box, centre_x(&d->box), centre_y(&d->box)))
+            return true;
+    }
+    return false;
+}
+
+int
+lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
+                     const lt_detection *dets, int n, lt_assoc_stats *st)
+{
+    static const char fn[] = "lt_tracker_associate";
+    lt_assoc_stats s = { 0, 0, 0, 0, 0, 0 };
+    const lt_tracker_config *c;
+    int ret, kept = 0, high, count0;
+
+    ret = lt_tracker_check_frame(fn, tr, frame);
+    if (ret < 0)
+        return ret;
+    if (n < 0)
+        return lt_fail(LT_ERROR_SIZE, "%s: n %d is negative", fn, n);
+    if (n > 0 && !dets)
+        return lt_fail(LT_ERROR_NULL, "%s: dets is NULL with n %d", fn, n);
+    c = &tr->cfg;
+
+    /* 1. Checked, clipped, the most confident capacity kept in order of
+     * confidence (insertion into a bounded list: stable). */
+    for (int i = 0; i < n; i++) {
+        double conf = dets[i].confidence;
+        int at;
+
+        if (lt_detection_check(&dets[i], frame->width, frame->height) < 0) {
+            s.ignored++;
+            continue;
+        }
+        if (conf < c->low_confidence) {
+            s.dropped++;
+            continue;
+        }
+        for (at = kept; at > 0 && dets[tr->det_index[at - 1]].confidence <
+                                      conf; at--)
+            ;
+        if (at >= c->capacity) {
+            s.dropped++;
+            continue;
+        }
+        if (kept == c->capacity) {
+            s.dropped++;
+            kept--;
+        }
+        for (int j = kept; j > at; j--)
+            tr->det_index[j] = tr->det_index[j - 1];
+        tr->det_index[at] = i;
+        kept++;
+    }
+    high = 0;
+    for (int j = 0; j < kept; j++) {
+        tr->dets[j] = dets[tr->det_index[j]];
+        lt_box_clip(&tr->dets[j].box, frame->width, frame->height,
+                    &tr->dets[j].box);
+        tr->det_used[j] = false;
+        if (tr->dets[j].confidence >= c->high_confidence)
+            high = j + 1;
+    }
+
+    /* 2, 3. Two passes. */
+    for (int k = 0; k < tr->count; k++)
+        tr->target_det[k] = -1;
+    s.matched = pass(tr, 0, high, 1.5);
+    s.matched_low = pass(tr, high, kept, 1.0);
+
+    /* 4. Pulled; 6. the others coast.  In order, before any target is
+     * added or ended, so that target_det[k] still goes with k. */
+    for (int k = 0; k < tr->count; k++) {
+        lt_slot *sl = &tr->slots[tr->order[k]];
+        int j = tr->target_det[k];
+
+        sl->age++;
+        if (j >= 0) {
+            const lt_detection *d = &tr->dets[j];
+
+            pull(tr, frame, sl, d,
+                 j < high && lt_box_iou(&sl->box, &d->box) >= 0.3);
+        } else {
+            sl->track.coast++;
+        }
+    }
+    count0 = tr->count;
+    for (int k = 0; k < tr->count;) {
+        lt_slot *sl = &tr->slots[tr->order[k]];
+        const lt_track *t = &sl->track;
+
+        if (t->state == LT_TRACK_TENTATIVE &&
+            t->hits + (c->confirm_frames - sl->age) < c->confirm_hits) {
+            lt_tracker_end_at(tr, k, LT_END_TENTATIVE);
+            continue;
+        }
+        if (!t->designated && t->state == LT_TRACK_CONFIRMED &&
+            t->coast > c->max_coast) {
+            lt_tracker_end_at(tr, k, LT_END_UNDETECTED);
+            continue;
+        }
+        lt_tracker_refresh(tr, sl);
+        k++;
+    }
+    s.ended = count0 - tr->count;
+
+    /* 5. New tentative targets, most confident first. */
+    for (int j = 0; j < high; j++) {
+        const lt_detection *d = &tr->dets[j];
+        int x, y, id;
+
+        if (tr->det_used[j] || taken(tr, d))
+            continue;
+        if (tr->count >= c->capacity) {
+            s.dropped++;
+            continue;
+        }
+        x = (int)floor(centre_x(&d->box));
+        y = (int)floor(centre_y(&d->box));
+        x = x >= frame->width ? frame->width - 1 : x;
+        y = y >= frame->height ? frame->height - 1 : y;
+        id = lt_tracker_reserve_id(tr);
+        if (id < 0)
+            break;
+        lt_tracker_start(tr, frame, x, y, id, &d->box, false);
+        tr->slots[tr->order[tr->count - 1]].det_conf = d->confidence;
+        lt_tracker_refresh(tr, &tr->slots[tr->order[tr->count - 1]]);
+        s.started++;
+    }
+    if (st)
+        *st = s;
+    return tr->count;
+}

@@ -1,0 +1,79 @@
+/* libtrack: the tracker's state, shared by tracker.c (templates, the SAD
+ * update, the target list) and associate.c (tracking by detection).  Not
+ * installed. */
+#ifndef LIBTRACK_TRACKER_PRIVATE_H
+#define LIBTRACK_TRACKER_PRIVATE_H
+
+#include <stdatomic.h>
+#include <stdint.h>
+
+#include "lt-private.h"
+
+typedef struct {
+    bool active;
+    int expiry;         /* lt_tracker_set_expiry(); 0 = never */
+    uint64_t recent;    /* E of LT_SEARCH_PREDICTIVE, set by the first
+                         * update */
+    lt_track track;     /* as reported; box clipped */
+    lt_template tmpl;   /* acc and pixels point into the tracker's pools */
+    int ox, oy;         /* track centre minus template centre */
+    double fvx, fvy;    /* smoothed velocity, pixels a frame */
+    double fvx0, fvy0;  /* before the last update */
+    int px, py;         /* centre before the last update */
+    lt_box box;         /* the vehicle's box, not clipped */
+    double det_conf;    /* d of lt_track.confidence */
+    int age;            /* frames with detections since it started */
+} lt_slot;
+
+struct lt_tracker {
+    lt_tracker_config cfg;   /* sizes resolved */
+    int32_t a_q16;
+    lt_slot *slots;
+    int *order;              /* active slot indices, oldest first */
+    int count;
+    atomic_int next_id;
+    int64_t frame;
+    uint16_t *acc_pool;
+    uint8_t *pix_pool;
+    uint8_t *grey;           /* width x height: luma of RGB frames, converted
+                              * only where the searches and templates read */
+    lt_end_callback end_cb;
+    void *end_data;
+    /* Association's scratch, allocated with the tracker. */
+    lt_assigner *assigner;
+    double *cost;            /* capacity x capacity */
+    int *match;              /* capacity: a pass's row -> column */
+    int *row_k;              /* capacity: a pass's row -> order index */
+    int *target_det;         /* capacity: order index -> kept detection */
+    int *det_index;          /* capacity: kept detections, most confident
+                              * first */
+    lt_detection *dets;      /* capacity: their clipped copies */
+    bool *det_used;          /* capacity: kept detection assigned */
+};
+
+/* Checks a frame given to a tracker function. */
+int lt_tracker_check_frame(const char *fn, const lt_tracker *tr,
+                           const lt_image *frame);
+
+/* The luma of frame inside a rectangle (see tracker.c). */
+const lt_image *lt_tracker_luma(lt_tracker *tr, const lt_image *frame,
+                                lt_image *view, int64_t x0, int64_t y0,
+                                int64_t x1, int64_t y1);
+
+/* Starts a target centred on (x, y), inside the frame, with the given id
+ * (> 0) and box (NULL: the template's square).  Returns the id. */
+int lt_tracker_start(lt_tracker *tr, const lt_image *frame, int x, int y,
+                     int id, const lt_box *box, bool designated);
+
+/* Cuts slot s's template around centre (x, y) (moved inwards at an edge)
+ * and sets the offsets. */
+void lt_tracker_cut(lt_tracker *tr, const lt_image *frame, lt_slot *s, int x,
+                    int y);
+
+/* Ends the target at position k of the order, telling the callback. */
+void lt_tracker_end_at(lt_tracker *tr, int k, lt_end_reason reason);
+
+/* Recomputes the reported box and confidence of a slot. */
+void lt_tracker_refresh(const lt_tracker *tr, lt_slot *s);
+
+#endif /* LIBTRACK_TRACKER_PRIVATE_H */
