@@ -24,6 +24,7 @@ typedef struct {
     int id;
     lt_side origin;
     int first_x, first_y, last_x, last_y;
+    bool last_near;             /* the last position was near an edge */
     int64_t first_frame;
     double first_time;
 } open_track;
@@ -55,7 +56,7 @@ struct lt_traffic {
     double time, first_time;
     int width, height;          /* size of the last frame */
     int in_view;
-    int64_t total, completed;
+    int64_t total, completed, unknown;
     int64_t od[LT_SIDE_COUNT][LT_SIDE_COUNT];
 };
 
@@ -67,6 +68,8 @@ static const char *const side_names[LT_SIDE_COUNT] = {
 const char *
 lt_traffic_side_name(lt_side side)
 {
+    if (side == LT_SIDE_UNKNOWN)
+        return "unknown";
     if ((int)side < 0 || (int)side >= LT_SIDE_COUNT)
         return NULL;
     return side_names[side];
@@ -87,6 +90,26 @@ nearest_side(int width, int height, int x, int y)
         if (d[s] < d[best])
             best = s;
     return (lt_side)best;
+}
+
+/* Whether track t is within the edge margin of the frame's edge. */
+static bool
+near_edge(const lt_traffic *tr, int width, int height, const lt_track *t)
+{
+    double m = tr->cfg.edge_margin, x0 = t->x, y0 = t->y, x1, y1;
+
+    if (m < 0)
+        return true;
+    x1 = x0 + 1;
+    y1 = y0 + 1;
+    if (t->box.w > 0 && t->box.h > 0 && isfinite(t->box.x + t->box.y +
+                                                   t->box.w + t->box.h)) {
+        x0 = t->box.x;
+        y0 = t->box.y;
+        x1 = t->box.x + t->box.w;
+        y1 = t->box.y + t->box.h;
+    }
+    return y0 <= m || width - x1 <= m || height - y1 <= m || x0 <= m;
 }
 
 static int
@@ -120,6 +143,7 @@ lt_traffic_config_init(lt_traffic_config *cfg)
     cfg->flow_window = LT_DEFAULT_FLOW_WINDOW;
     cfg->flow_capacity = 8192;
     cfg->id_memory = 1024;
+    cfg->edge_margin = -1;
 }
 
 static void
@@ -133,7 +157,7 @@ clear_state(lt_traffic *tr)
     tr->time = tr->first_time = 0.0;
     tr->width = tr->height = 0;
     tr->in_view = 0;
-    tr->total = tr->completed = 0;
+    tr->total = tr->completed = tr->unknown = 0;
     memset(tr->od, 0, sizeof tr->od);
 }
 
@@ -175,6 +199,9 @@ lt_traffic_new(const lt_traffic_config *cfg, lt_traffic **out)
     if (cfg->id_memory < 0 || cfg->id_memory > MAX_RING)
         return lt_fail(LT_ERROR_RANGE, "lt_traffic_new: id_memory %d is "
                        "outside 0..%d", cfg->id_memory, MAX_RING);
+    if (cfg->edge_margin < -1 || cfg->edge_margin > 65536)
+        return lt_fail(LT_ERROR_RANGE, "lt_traffic_new: edge_margin %d is "
+                       "outside -1..65536", cfg->edge_margin);
 
     tr = calloc(1, sizeof *tr);
     if (!tr)
@@ -352,8 +379,9 @@ end_path(const lt_traffic *tr, const open_track *o, lt_traffic_path *p)
 {
     p->id = o->id;
     p->origin = o->origin;
-    p->destination = nearest_side(tr->width, tr->height, o->last_x,
-                                  o->last_y);
+    p->destination = o->last_near ? nearest_side(tr->width, tr->height,
+                                                 o->last_x, o->last_y)
+                                  : LT_SIDE_UNKNOWN;
     p->first_x = o->first_x;
     p->first_y = o->first_y;
     p->last_x = o->last_x;
@@ -370,7 +398,11 @@ static void
 commit_ended(lt_traffic *tr, int n, double now)
 {
     for (int i = 0; i < n; i++) {
-        tr->od[tr->ended[i].origin][tr->ended[i].destination]++;
+        if (tr->ended[i].origin == LT_SIDE_UNKNOWN ||
+            tr->ended[i].destination == LT_SIDE_UNKNOWN)
+            tr->unknown++;
+        else
+            tr->od[tr->ended[i].origin][tr->ended[i].destination]++;
         remember_id(tr, tr->ended[i].id);
     }
     tr->completed += n;
@@ -470,7 +502,9 @@ lt_traffic_update(lt_traffic *tr, int64_t frame, double timestamp, int width,
                 *o = tr->open[i++];
             } else {
                 o->id = t->id;
-                o->origin = nearest_side(width, height, t->x, t->y);
+                o->origin = near_edge(tr, width, height, t)
+                                ? nearest_side(width, height, t->x, t->y)
+                                : LT_SIDE_UNKNOWN;
                 o->first_x = t->x;
                 o->first_y = t->y;
                 o->first_frame = frame;
@@ -480,6 +514,7 @@ lt_traffic_update(lt_traffic *tr, int64_t frame, double timestamp, int width,
             }
             o->last_x = t->x;
             o->last_y = t->y;
+            o->last_near = near_edge(tr, width, height, t);
             j++;
         }
     }
@@ -558,6 +593,7 @@ lt_traffic_get_stats(const lt_traffic *tr, lt_traffic_stats *out)
     out->in_view = tr->in_view;
     out->total = tr->total;
     out->completed = tr->completed;
+    out->unknown = tr->unknown;
     out->flow_count = tr->flow_sum;
     span = tr->time - tr->first_time;
     if (span > tr->cfg.flow_window)

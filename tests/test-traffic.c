@@ -116,7 +116,8 @@ test_sides(void **state)
     assert_string_equal(lt_traffic_side_name(LT_SIDE_SOUTH), "south");
     assert_string_equal(lt_traffic_side_name(LT_SIDE_WEST), "west");
     assert_null(lt_traffic_side_name(LT_SIDE_COUNT));
-    assert_null(lt_traffic_side_name((lt_side)-1));
+    assert_string_equal(lt_traffic_side_name(LT_SIDE_UNKNOWN), "unknown");
+    assert_null(lt_traffic_side_name((lt_side)-2));
 
     for (int s = 0; s < 4; s++)
         assert_int_equal(lt_traffic_nearest_side(FW, FH, side_x[s],
@@ -248,6 +249,74 @@ test_od_table(void **state)
     assert_int_equal(log.paths[19].destination, S);
     assert_int_equal(log.paths[19].last_y, 79);
     lt_traffic_free(tr);
+}
+
+/* With an edge margin of 5: a track whose box was within 5 px of an edge
+ * when it started (ended) entered (left) by the nearest side, one that
+ * started or ended farther inside has an unknown origin or destination and
+ * is counted in unknown, never in the table.  A box overrides the point:
+ * a track whose point is mid-image but whose box reaches the edge is near
+ * it. */
+static void
+test_unknown_paths(void **state)
+{
+    lt_traffic_config cfg;
+    lt_traffic *tr;
+    lt_track list[4];
+    lt_traffic_stats st;
+    path_log log = { .n = 0 };
+
+    (void)state;
+    lt_traffic_config_init(&cfg);
+    assert_int_equal(cfg.edge_margin, -1);
+    cfg.edge_margin = 5;
+    assert_int_equal(lt_traffic_new(&cfg, &tr), LT_OK);
+    lt_traffic_set_end_callback(tr, log_path, &log);
+    /* 1: west edge (x = 5) to the east edge (x = 94): a trip W -> E.
+     * 2: from mid-image (50, 40) to the north edge: unknown origin.
+     * 3: from the south edge (y = 74) to mid-image: unknown destination.
+     * 4: its point at (20, 40) but its box from x = 3: near the west
+     *    edge; it ends with its box (60..70, 30..50) mid-image. */
+    list[0] = track_at(1, 5, 40);
+    list[1] = track_at(2, 50, 40);
+    list[2] = track_at(3, 50, 74);
+    list[3] = track_at(4, 20, 40);
+    list[3].box.x = 3;
+    list[3].box.y = 30;
+    list[3].box.w = 34;
+    list[3].box.h = 20;
+    assert_int_equal(lt_traffic_update(tr, 1, 0.0, FW, FH, list, 4), 0);
+    list[0] = track_at(1, 94, 40);
+    list[1] = track_at(2, 50, 5);
+    list[2] = track_at(3, 50, 40);
+    list[3].x = 65;
+    list[3].box.x = 60;
+    list[3].box.w = 10;
+    assert_int_equal(lt_traffic_update(tr, 2, 0.1, FW, FH, list, 4), 0);
+    assert_int_equal(lt_traffic_update(tr, 3, 0.2, FW, FH, NULL, 0), 4);
+    st = stats_of(tr);
+    assert_int_equal(st.completed, 4);
+    assert_int_equal(st.unknown, 3);
+    for (int o = 0; o < 4; o++)
+        for (int d = 0; d < 4; d++)
+            assert_int_equal(st.od[o][d], o == W && d == E ? 1 : 0);
+    assert_int_equal(st.flow_count, 4);
+    assert_int_equal(log.n, 4);
+    assert_int_equal(log.paths[0].origin, W);
+    assert_int_equal(log.paths[0].destination, E);
+    assert_int_equal(log.paths[1].origin, LT_SIDE_UNKNOWN);
+    assert_int_equal(log.paths[1].destination, N);
+    assert_int_equal(log.paths[2].origin, S);
+    assert_int_equal(log.paths[2].destination, LT_SIDE_UNKNOWN);
+    assert_int_equal(log.paths[3].origin, W);
+    assert_int_equal(log.paths[3].destination, LT_SIDE_UNKNOWN);
+    lt_traffic_free(tr);
+
+    cfg.edge_margin = -2;
+    assert_int_equal(lt_traffic_new(&cfg, &tr), LT_ERROR_RANGE);
+    assert_error_names("edge_margin");
+    cfg.edge_margin = 65537;
+    assert_int_equal(lt_traffic_new(&cfg, &tr), LT_ERROR_RANGE);
 }
 
 static void
@@ -902,6 +971,7 @@ main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sides),
         cmocka_unit_test(test_od_table),
+        cmocka_unit_test(test_unknown_paths),
         cmocka_unit_test(test_in_view_and_total),
         cmocka_unit_test(test_flow),
         cmocka_unit_test(test_flow_capacity),

@@ -14,7 +14,15 @@
  * frame whose list does not (or at lt_traffic_flush(), for the end of a
  * stream).  Its origin is the side nearest its first position, its
  * destination the side nearest its last position (the last frame it was
- * in).
+ * in).  With an edge margin m >= 0 (lt_traffic_config.edge_margin), a
+ * track entered or left through a side only if it was then near it: its
+ * box (lt_track.box, or its point when the box is empty) at most m pixels
+ * from that edge of the frame (distances of the box to the edges: top y,
+ * width - (x + w), height - (y + h), left x); otherwise its origin or
+ * destination is LT_SIDE_UNKNOWN: a track that started or ended inside
+ * the image (a vehicle found or lost mid-image) is counted as a vehicle
+ * with an unknown path (lt_traffic_stats.unknown), never as a trip of the
+ * table.
  *
  * Nearest side, for a point (x, y) of a width x height frame, pixel
  * distances to the four borders' pixel rows and columns: north (top) y,
@@ -61,6 +69,7 @@ extern "C" {
 
 /* Sides of the image. */
 typedef enum {
+    LT_SIDE_UNKNOWN = -1, /* not near any side (see the edge margin) */
     LT_SIDE_NORTH = 0,  /* top */
     LT_SIDE_EAST,       /* right */
     LT_SIDE_SOUTH,      /* bottom */
@@ -68,7 +77,7 @@ typedef enum {
     LT_SIDE_COUNT
 } lt_side;
 
-/* "north", "east", "south", "west"; NULL for a bad value. */
+/* "north", "east", "south", "west", "unknown"; NULL for a bad value. */
 LT_API const char *lt_traffic_side_name(lt_side side);
 
 /* The side nearest (x, y) in a width x height frame (1..65536 on a side,
@@ -84,11 +93,13 @@ typedef struct {
                             per such frame (all tracks ending together
                             share it) */
     int id_memory;       /* ended ids remembered, 0..16777216 */
+    int edge_margin;     /* m above, pixels, 0..65536; -1 = any distance:
+                          * every track has a side */
 } lt_traffic_config;
 
 /* Defaults: capacity 64 (the tracker's), a 60 s window, flow_capacity
  * 8192 (a 60 s window at 120 frames a second with tracks ending in every
- * frame), id_memory 1024. */
+ * frame), id_memory 1024, edge_margin -1. */
 LT_API void lt_traffic_config_init(lt_traffic_config *cfg);
 
 /* The measures after the last update. */
@@ -98,11 +109,14 @@ typedef struct {
     double time;             /* its timestamp, seconds (0 before any) */
     int in_view;             /* tracks in the last list (0 after a flush) */
     int64_t total;           /* distinct ids seen */
-    int64_t completed;       /* tracks ended: the sum of od */
+    int64_t completed;       /* tracks ended: the sum of od, plus unknown */
+    int64_t unknown;         /* tracks ended whose origin or destination
+                              * is unknown */
     int64_t flow_count;      /* tracks that ended in the window */
     double flow_span;        /* seconds the window covers so far */
     double flow_per_minute;  /* flow_count * 60 / flow_span, or 0 */
-    int64_t od[LT_SIDE_COUNT][LT_SIDE_COUNT]; /* [origin][destination] */
+    int64_t od[LT_SIDE_COUNT][LT_SIDE_COUNT]; /* [origin][destination],
+                                               * both known */
 } lt_traffic_stats;
 
 /* A track that ended. */
