@@ -44,7 +44,8 @@
 # TRACKER tracks-location=... stats-location=... ! fakesink, run by
 # bench/mot-detections, which writes the detections passing ltdets; the
 # peer reads those.  Matching for MOTA and IDF1: centre distance <= 20 px
-# (evaluate's default); HOTA by IoU.  Count accuracy: templatetrack's from
+# (evaluate's default); HOTA by IoU, and checked against TrackEval's on
+# every row (bench/hota-trackeval.py, in the same venv).  Count accuracy: templatetrack's from
 # its stats (in_view), ByteTrack's from its boxes per frame.  Both
 # trackers' boxes are scored as they write them: templatetrack's is its
 # template, ByteTrack's the detection's.
@@ -76,6 +77,7 @@ rc=0
 pin=$(sed -n 's/^supervision==//p' "$here/requirements-peers.txt")
 peer_ok=1
 if ! "$venv/bin/python" -c "import supervision, sys
+import trackeval
 sys.exit(supervision.__version__ != '$pin')" 2>/dev/null; then
     echo "mot-peers: installing supervision $pin into $venv (pip)" >&2
     if ! { python3 -m venv "$venv" &&
@@ -91,12 +93,32 @@ fi
 # row SEQ NAME TRUTH FORMAT TRACKS [STATS]: one line of the table (its
 # variables are r_*: sh has no locals).
 row() {
-    r_seq=$1 r_name=$2
+    r_seq=$1 r_name=$2 r_truth=$3 r_fmt=$4 r_tracks=$5
     r_stats=${6:-}
-    set -- --truth "$3" --truth-format "$4" --tracks "$5" --frames "$frames" \
-        --csv
+    set -- --truth "$r_truth" --truth-format "$r_fmt" --tracks "$r_tracks" \
+        --frames "$frames" --csv
     [ -z "$r_stats" ] || set -- "$@" --stats "$r_stats"
     r_line=$("$evaluate" "$@") || { rc=1; return 0; }
+    # TrackEval's HOTA of the same files, against evaluate's.
+    if [ "$peer_ok" -eq 1 ]; then
+        r_ours=$(lt_columns "$evaluate" "$r_line" hota deta assa loca)
+        if r_te=$("$venv/bin/python" "$here/hota-trackeval.py" "$r_truth" \
+                  "$r_fmt" "$r_tracks" "$frames" 2>"$out/trackeval.log"); then
+            if echo "$r_ours $r_te" | awk '{ for (i = 1; i <= 4; i++)
+                    if ((d = $i - $(i + 4)) > 1e-6 || d < -1e-6) exit 1 }'
+            then
+                te_agree=$((te_agree + 1))
+            else
+                echo "mot-peers: $r_seq, $r_name: HOTA DetA AssA LocA" \
+                     "$r_ours here, $r_te by TrackEval" >&2
+                te_differ=$((te_differ + 1))
+                rc=1
+            fi
+        else
+            echo "mot-peers: TrackEval failed, see $out/trackeval.log" >&2
+            rc=1
+        fi
+    fi
     set -- $(lt_columns "$evaluate" "$r_line" mota idf1 hota deta assa \
                  switches count_accuracy misses fp gt_ids hyp_ids)
     printf '| %s | %s | %.3f | %.3f | %.3f | %.3f | %.3f | %s | %.3f |' \
@@ -146,6 +168,8 @@ echo "| sequence | tracker | MOTA | IDF1 | HOTA | DetA | AssA |" \
      "truth ids | track ids |"
 echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 : >"$out/detectors.txt"
+te_agree=0
+te_differ=0
 
 for palette in saturated mixed; do
     name=traffic-$palette
@@ -209,6 +233,12 @@ aerial-cars-dev/MOS83.png"
     done
 fi
 echo
+if [ "$peer_ok" -eq 1 ]; then
+    echo "HOTA, DetA, AssA and LocA checked against TrackEval's" \
+         "(bench/hota-trackeval.py): $te_agree rows agree to 1e-6," \
+         "$te_differ differ."
+    echo
+fi
 echo "Detectors and detections per sequence (frames, boxes), from" \
      "$out/detectors.txt:"
 echo
