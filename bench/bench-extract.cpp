@@ -14,7 +14,7 @@
 #include <libtrack/libtrack.h>
 
 extern "C" {
-#include "extract/extract-private.h"
+#include "kernels.h"
 }
 #include "bench-common.h"
 
@@ -279,7 +279,7 @@ main()
         stage_job sj;
         size_t plane;
 
-        sj.fn = lt_satmask_best(lt_simd_active());
+        sj.fn = lt_kernels_active()->satmask_row;
         lt_image_init(&sj.img, frame.data, (int)frame.step[0], sz.w, sz.h,
                       LT_FORMAT_BGR);
         sj.q = lt_saturation_q(0.2);

@@ -15,7 +15,7 @@
 
 extern "C" {
 #include "bench-common.h"
-#include "sad/sad-private.h"
+#include "kernels.h"
 }
 
 namespace {
@@ -339,7 +339,7 @@ main(void)
             if (!lt_simd_available(s))
                 continue;
             lt_simd_select(s);
-            mj.k = lt_sad_map_kernel(s);
+            mj.k = lt_kernels_of(s)->sad_map;
             t_search = bench_time(run_search, &sj, min_s);
             t_map = bench_time(run_map, &mj, min_s);
             /* Every set finds the C kernels' match, at (5, -3). */

@@ -1,6 +1,8 @@
 /* libtrack: which SIMD kernel sets this build and CPU have, and which one is
  * in use.  The choice is made once, on first use, from LIBTRACK_SIMD or the
- * CPU's features; modules read it when they set up (never per pixel). */
+ * CPU's features, and changed only by lt_simd_select(); modules reach the
+ * kernels through kernels.c's table of the set in use (lt_kernels_active()),
+ * read at each search, frame or conversion, never per pixel. */
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -38,7 +38,8 @@ int lt_check_plane(const char *fn, const char *what, const uint8_t *data,
 void lt_rgb_to_gray_rect(const lt_image *src, int x0, int y0, int w, int h,
                          uint8_t *dst, int dst_stride);
 
-/* The kernel set in use, resolved (never LT_SIMD_AUTO). */
+/* The kernel set in use, resolved (never LT_SIMD_AUTO); modules take its
+ * kernels from lt_kernels_active() (kernels.h). */
 lt_simd lt_simd_current(void);
 
 #endif /* LIBTRACK_LT_PRIVATE_H */

@@ -43,6 +43,7 @@ lt_c_args = ['-DLT_BUILDING_LIBTRACK']
 lt_sources = files(
   'common.c',
   'cpu.c',
+  'kernels.c',
   'template.c',
   'tracker.c',
   'assign.c',

@@ -13,6 +13,8 @@ c_tests = {
   'sad' : [files('test-sad.c'), 'unit'],
   # every SIMD SAD kernel against the C reference
   'sad-simd' : [files('test-sad-simd.c'), 'simd'],
+  # the kernel table: every set's entries and fallbacks, the active one
+  'kernels' : [files('test-kernels.c'), 'unit'],
   # template update and the multi-target tracker
   'template' : [files('test-template.c'), 'unit'],
   'tracker' : [files('test-tracker.c'), 'unit'],

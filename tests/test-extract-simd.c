@@ -14,7 +14,7 @@
 
 #include <cmocka.h>
 
-#include "extract/extract-private.h"
+#include "kernels.h"
 #include "lt-test.h"
 
 static const lt_format all_formats[] = LT_TEST_RGB_FORMATS;
@@ -105,11 +105,13 @@ test_kernels_vs_c(void **state)
     (void)state;
     lt_rng_seed(&rng, 20240601);
     for (size_t s = 0; s < N_SETS; s++) {
-        lt_satmask_fn fn = lt_satmask_kernel(simd_sets[s]);
+        const lt_kernels *set = lt_kernels_of(simd_sets[s]);
         const char *name = lt_simd_name(simd_sets[s]);
+        lt_satmask_fn fn;
 
-        if (!fn || !lt_simd_available(simd_sets[s]))
+        if (!set || !lt_simd_available(simd_sets[s]))
             continue;
+        fn = set->satmask_row;
         tested++;
         for (size_t f = 0; f < N_FORMATS; f++) {
             for (int w = 1; w <= 300; w++)
@@ -151,11 +153,11 @@ test_kernels_exhaustive_grid(void **state)
     for (int q = 0; q <= 256; q++) {
         lt_satmask_row_c(src, N * N * N, LT_FORMAT_RGB, q, want);
         for (size_t s = 0; s < N_SETS; s++) {
-            lt_satmask_fn fn = lt_satmask_kernel(simd_sets[s]);
+            const lt_kernels *k = lt_kernels_of(simd_sets[s]);
 
-            if (!fn || !lt_simd_available(simd_sets[s]))
+            if (!k || !lt_simd_available(simd_sets[s]))
                 continue;
-            fn(src, N * N * N, LT_FORMAT_RGB, q, got);
+            k->satmask_row(src, N * N * N, LT_FORMAT_RGB, q, got);
             assert_memory_equal(want, got,
                                 (size_t)lt_bits_words(N * N * N) * 8);
         }
@@ -163,29 +165,6 @@ test_kernels_exhaustive_grid(void **state)
     free(want);
     free(got);
     lt_page_end_free(src, bytes);
-}
-
-static void
-test_best_kernel(void **state)
-{
-    (void)state;
-    assert_ptr_equal(lt_satmask_best(LT_SIMD_C), lt_satmask_row_c);
-    assert_ptr_equal(lt_satmask_kernel(LT_SIMD_C), lt_satmask_row_c);
-    assert_null(lt_satmask_kernel(LT_SIMD_AUTO));
-    assert_null(lt_satmask_kernel(LT_SIMD_COUNT));
-    for (size_t s = 0; s < N_SETS; s++) {
-        lt_satmask_fn fn = lt_satmask_kernel(simd_sets[s]);
-
-        /* A set this build has is its own best. */
-        if (fn)
-            assert_ptr_equal(lt_satmask_best(simd_sets[s]), fn);
-    }
-    if (lt_satmask_kernel(LT_SIMD_SSE2)) {
-        assert_ptr_equal(lt_satmask_best(LT_SIMD_AVX2),
-                         lt_satmask_kernel(LT_SIMD_AVX2)
-                             ? lt_satmask_kernel(LT_SIMD_AVX2)
-                             : lt_satmask_kernel(LT_SIMD_SSE2));
-    }
 }
 
 /* A frame in a buffer that ends at a page boundary, with padded stride. */
@@ -322,7 +301,6 @@ main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_kernels_vs_c),
         cmocka_unit_test(test_kernels_exhaustive_grid),
-        cmocka_unit_test(test_best_kernel),
         cmocka_unit_test(test_chain_per_set),
     };
 

@@ -13,7 +13,7 @@
 
 #include <cmocka.h>
 
-#include "luma/luma-private.h"
+#include "kernels.h"
 #include "lt-test.h"
 
 static const lt_format all_formats[] = LT_TEST_RGB_FORMATS;
@@ -86,10 +86,12 @@ test_kernels_vs_c(void **state)
     lt_rng_seed(&rng, 77);
     for (size_t s = 0; s <= N_SETS; s++) {
         lt_simd set = s < N_SETS ? simd_sets[s] : LT_SIMD_C;
-        lt_luma_fn fn = lt_luma_kernel(set);
+        const lt_kernels *k = lt_kernels_of(set);
+        lt_luma_fn fn;
 
-        if (!fn || !lt_simd_available(set))
+        if (!k || !lt_simd_available(set))
             continue;
+        fn = k->luma_row;
         tested++;
         for (size_t f = 0; f < N_FORMATS; f++) {
             for (int w = 1; w <= 300; w++)
@@ -101,25 +103,6 @@ test_kernels_vs_c(void **state)
     }
     print_message("%d kernel sets tested\n", tested);
     assert_true(tested >= 1);
-}
-
-/* The choice of kernel: AVX-512 runs AVX2's; none is NULL. */
-static void
-test_best_kernel(void **state)
-{
-    (void)state;
-    assert_ptr_equal(lt_luma_kernel(LT_SIMD_C), lt_luma_row_c);
-    assert_null(lt_luma_kernel(LT_SIMD_AUTO));
-    assert_null(lt_luma_kernel(LT_SIMD_AVX512));
-    assert_ptr_equal(lt_luma_best(LT_SIMD_C), lt_luma_row_c);
-    if (lt_luma_kernel(LT_SIMD_AVX2))
-        assert_ptr_equal(lt_luma_best(LT_SIMD_AVX512),
-                         lt_luma_kernel(LT_SIMD_AVX2));
-    if (lt_luma_kernel(LT_SIMD_SSE2))
-        assert_ptr_equal(lt_luma_best(LT_SIMD_SSE2),
-                         lt_luma_kernel(LT_SIMD_SSE2));
-    for (size_t s = 0; s < N_SETS; s++)
-        assert_non_null(lt_luma_best(simd_sets[s]));
 }
 
 /* lt_image_to_gray() of a padded-stride frame, under every set, equals the
@@ -171,7 +154,6 @@ main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_kernels_vs_c),
-        cmocka_unit_test(test_best_kernel),
         cmocka_unit_test(test_to_gray_per_set),
     };
 

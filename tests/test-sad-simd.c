@@ -17,7 +17,7 @@
 
 #include <cmocka.h>
 
-#include "sad/sad-private.h"
+#include "kernels.h"
 #include "lt-test.h"
 
 static const lt_simd simd_sets[] = LT_TEST_SIMD_SETS;
@@ -132,6 +132,15 @@ static const int some_cols[] = { 1, 2, 3, 7, 8, 9, 15, 16, 17, 31, 32, 33,
                                  96, 100, 127, 128, 129, 193 };
 #define NCOLS (sizeof some_cols / sizeof some_cols[0])
 
+/* The SAD kernel of a set, NULL if this build lacks the set. */
+static lt_sad_map_fn
+sad_kernel(lt_simd simd)
+{
+    const lt_kernels *k = lt_kernels_of(simd);
+
+    return k ? k->sad_map : NULL;
+}
+
 static int
 sets_available(void)
 {
@@ -192,7 +201,7 @@ test_every_size(void **state)
     if (!sets_available())
         skip();
     for (size_t s = 0; s < NSETS; s++) {
-        lt_sad_map_fn k = lt_sad_map_kernel(simd_sets[s]);
+        lt_sad_map_fn k = sad_kernel(simd_sets[s]);
 
         if (!lt_simd_available(simd_sets[s]))
             continue;
@@ -214,7 +223,7 @@ test_every_width(void **state)
     if (!sets_available())
         skip();
     for (size_t s = 0; s < NSETS; s++) {
-        lt_sad_map_fn k = lt_sad_map_kernel(simd_sets[s]);
+        lt_sad_map_fn k = sad_kernel(simd_sets[s]);
         lt_rng rng;
 
         if (!lt_simd_available(simd_sets[s]))
@@ -247,7 +256,7 @@ test_saturated(void **state)
     if (!sets_available())
         skip();
     for (size_t s = 0; s < NSETS; s++) {
-        lt_sad_map_fn k = lt_sad_map_kernel(simd_sets[s]);
+        lt_sad_map_fn k = sad_kernel(simd_sets[s]);
         lt_rng rng;
 
         if (!lt_simd_available(simd_sets[s]))
@@ -290,7 +299,7 @@ test_rect_sizes(void **state)
     if (!sets_available())
         skip();
     for (size_t s = 0; s < NSETS; s++) {
-        lt_sad_map_fn k = lt_sad_map_kernel(simd_sets[s]);
+        lt_sad_map_fn k = sad_kernel(simd_sets[s]);
         lt_rng rng;
         long compared;
 
@@ -331,7 +340,7 @@ test_rect_saturated(void **state)
     if (!sets_available())
         skip();
     for (size_t s = 0; s < NSETS; s++) {
-        lt_sad_map_fn k = lt_sad_map_kernel(simd_sets[s]);
+        lt_sad_map_fn k = sad_kernel(simd_sets[s]);
         lt_rng rng;
 
         if (!lt_simd_available(simd_sets[s]))

@@ -50,14 +50,6 @@ void lt_satmask_row_avx512(const uint8_t *src, int width, lt_format fmt,
 void lt_satmask_row_neon(const uint8_t *src, int width, lt_format fmt, int q,
                          uint64_t *bits);
 
-/* The kernel of exactly this set, or NULL if this build lacks it (for the
- * tests and the benchmark). */
-lt_satmask_fn lt_satmask_kernel(lt_simd simd);
-
-/* The fastest kernel this module has that the given active set allows (on
- * x86-64, the best of avx512, avx2, sse2 not above it; else C). */
-lt_satmask_fn lt_satmask_best(lt_simd active);
-
 /* Pixels of the same row that the scalar tail of a kernel handles: from
  * pixel x0 to width - 1, setting bits only (the words were cleared). */
 void lt_satmask_tail(const uint8_t *src, int x0, int width, lt_format fmt,

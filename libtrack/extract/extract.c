@@ -13,13 +13,13 @@
 #include <string.h>
 
 #include "extract-private.h"
+#include "kernels.h"
 
 struct lt_extractor {
     lt_extract_config cfg; /* bounds resolved */
     int q;                 /* threshold in 1/256 */
     int radius;            /* of the single square the closing amounts to */
     int nw;                /* words per bit-plane row */
-    lt_satmask_fn mask_row;
     uint64_t *mask, *dilated, *closed_buf, *scratch;
     const uint64_t *closed; /* closed_buf, or mask if there is no closing */
     uint8_t *sat;           /* the saturation stage */
@@ -146,7 +146,6 @@ lt_extractor_new(const lt_extract_config *cfg, lt_extractor **out)
     radius = (int64_t)res.morph_count * (res.morph_size / 2);
     ex->radius = (int)(radius < (w > h ? w : h) ? radius : (w > h ? w : h));
     ex->nw = lt_bits_words(w);
-    ex->mask_row = lt_satmask_best(lt_simd_current());
     lt_saturation_recip(ex->recip);
 
     plane = (size_t)ex->nw * (size_t)h;
@@ -196,6 +195,7 @@ lt_extract(lt_extractor *ex, const lt_image *frame, int record_stages,
            lt_blob *out, int max_out)
 {
     const lt_extract_config *cfg;
+    const lt_kernels *k;
     int ret, w, h, n, limit, kept = 0;
 
     if (!ex)
@@ -216,14 +216,17 @@ lt_extract(lt_extractor *ex, const lt_image *frame, int record_stages,
         return lt_fail(LT_ERROR_NULL, "lt_extract: out is NULL");
 
     ex->recorded = false;
+    /* The active set's kernels, read each frame: lt_simd_select() reaches
+     * extractors made before it. */
+    k = lt_kernels_active();
     for (int y = 0; y < h; y++)
-        ex->mask_row(frame->data + (size_t)y * frame->stride, w,
-                     frame->format, ex->q, ex->mask + (size_t)y * ex->nw);
+        k->satmask_row(frame->data + (size_t)y * frame->stride, w,
+                       frame->format, ex->q, ex->mask + (size_t)y * ex->nw);
     if (record_stages)
         for (int y = 0; y < h; y++)
-            lt_saturation_row_c(frame->data + (size_t)y * frame->stride, w,
-                                frame->format, ex->recip,
-                                ex->sat + (size_t)y * w);
+            k->saturation_row(frame->data + (size_t)y * frame->stride, w,
+                              frame->format, ex->recip,
+                              ex->sat + (size_t)y * w);
     if (ex->radius > 0) {
         lt_bits_morph(ex->mask, ex->dilated, w, h, ex->radius, false,
                       ex->scratch);
@@ -344,14 +347,15 @@ int
 lt_saturation(const lt_image *src, uint8_t *dst, int dst_stride)
 {
     int ret = check_saturation_args(__func__, src, dst, dst_stride);
+    lt_saturation_fn row = lt_kernels_active()->saturation_row;
     uint32_t recip[LT_SAT_RECIP_SIZE];
 
     if (ret < 0)
         return ret;
     lt_saturation_recip(recip);
     for (int y = 0; y < src->height; y++)
-        lt_saturation_row_c(src->data + (size_t)y * src->stride, src->width,
-                            src->format, recip, dst + (size_t)y * dst_stride);
+        row(src->data + (size_t)y * src->stride, src->width, src->format,
+            recip, dst + (size_t)y * dst_stride);
     return LT_OK;
 }
 
@@ -370,7 +374,7 @@ lt_saturation_mask(const lt_image *src, double threshold, uint8_t *dst,
         return lt_fail(LT_ERROR_RANGE, "lt_saturation_mask: threshold %g is "
                        "outside [0, 1]", threshold);
     q = lt_saturation_q(threshold);
-    fn = lt_satmask_best(lt_simd_current());
+    fn = lt_kernels_active()->satmask_row;
     for (int y = 0; y < src->height; y++) {
         fn(src->data + (size_t)y * src->stride, src->width, src->format, q,
            bits);

@@ -1,11 +1,10 @@
 /* libtrack: the C reference saturation kernels (the definition of the right
- * answer for every SIMD twin), the scalar tail they share, and the kernel
- * table. */
+ * answer for every SIMD twin) and the scalar pieces they share: the
+ * threshold in 1/256 units, the tail, the reciprocals. */
 #include <math.h>
 #include <string.h>
 
 #include "extract-private.h"
-#include "lt-config.h"
 
 int
 lt_saturation_q(double threshold)
@@ -67,41 +66,4 @@ lt_saturation_row_c(const uint8_t *src, int width, lt_format fmt,
         dst[x] = (uint8_t)(((uint64_t)(510 * (sum - 3 * mn) + sum) *
                             recip[sum]) >> 32);
     }
-}
-
-lt_satmask_fn
-lt_satmask_kernel(lt_simd simd)
-{
-    switch (simd) {
-    case LT_SIMD_C: return lt_satmask_row_c;
-#if LT_HAVE_SSE2
-    case LT_SIMD_SSE2: return lt_satmask_row_sse2;
-#endif
-#if LT_HAVE_AVX2
-    case LT_SIMD_AVX2: return lt_satmask_row_avx2;
-#endif
-#if LT_HAVE_AVX512
-    case LT_SIMD_AVX512: return lt_satmask_row_avx512;
-#endif
-#if LT_HAVE_NEON
-    case LT_SIMD_NEON: return lt_satmask_row_neon;
-#endif
-    default: return NULL;
-    }
-}
-
-lt_satmask_fn
-lt_satmask_best(lt_simd active)
-{
-    /* The x86-64 sets are ordered: a CPU that runs one runs those below. */
-    static const lt_simd x86[] = { LT_SIMD_AVX512, LT_SIMD_AVX2,
-                                   LT_SIMD_SSE2 };
-    lt_satmask_fn fn;
-
-    if (active == LT_SIMD_NEON)
-        return (fn = lt_satmask_kernel(LT_SIMD_NEON)) ? fn : lt_satmask_row_c;
-    for (size_t i = 0; i < sizeof x86 / sizeof x86[0]; i++)
-        if (x86[i] <= active && (fn = lt_satmask_kernel(x86[i])))
-            return fn;
-    return lt_satmask_row_c;
 }

@@ -29,13 +29,6 @@ void lt_luma_row_neon(const uint8_t *src, int width, lt_format fmt,
 void lt_luma_tail(const uint8_t *src, int x0, int width, lt_format fmt,
                   uint8_t *dst);
 
-/* The kernel of exactly this set, or NULL if this build has none for it
- * (AVX-512 CPUs run the AVX2 kernel: the work is the loads). */
-lt_luma_fn lt_luma_kernel(lt_simd simd);
-
-/* The fastest kernel the given active set allows. */
-lt_luma_fn lt_luma_best(lt_simd active);
-
 /* The weights of lt_image_to_gray() by byte position in a pixel of fmt
  * (0 for the ignored byte). */
 void lt_luma_weights(lt_format fmt, int w[4]);

@@ -1,7 +1,6 @@
 /* libtrack: the C luma kernel, the reference for its SIMD twins, and the
- * choice of kernel. */
+ * scalar pieces they share (the weights, the tail). */
 #include "luma-private.h"
-#include "lt-config.h"
 
 void
 lt_luma_weights(lt_format fmt, int w[4])
@@ -31,37 +30,4 @@ void
 lt_luma_row_c(const uint8_t *src, int width, lt_format fmt, uint8_t *dst)
 {
     lt_luma_tail(src, 0, width, fmt, dst);
-}
-
-lt_luma_fn
-lt_luma_kernel(lt_simd simd)
-{
-    switch (simd) {
-    case LT_SIMD_C: return lt_luma_row_c;
-#if LT_HAVE_SSE2
-    case LT_SIMD_SSE2: return lt_luma_row_sse2;
-#endif
-#if LT_HAVE_AVX2
-    case LT_SIMD_AVX2: return lt_luma_row_avx2;
-#endif
-#if LT_HAVE_NEON
-    case LT_SIMD_NEON: return lt_luma_row_neon;
-#endif
-    default: return NULL;
-    }
-}
-
-lt_luma_fn
-lt_luma_best(lt_simd active)
-{
-    lt_luma_fn fn = NULL;
-
-    if (active == LT_SIMD_AVX512 || active == LT_SIMD_AVX2)
-        fn = lt_luma_kernel(LT_SIMD_AVX2);
-    if (!fn && (active == LT_SIMD_AVX512 || active == LT_SIMD_AVX2 ||
-                active == LT_SIMD_SSE2))
-        fn = lt_luma_kernel(LT_SIMD_SSE2);
-    if (active == LT_SIMD_NEON)
-        fn = lt_luma_kernel(LT_SIMD_NEON);
-    return fn ? fn : lt_luma_row_c;
 }

@@ -1,7 +1,7 @@
-# Luma of RGB-family rows: the C reference and the choice of kernel in
+# Luma of RGB-family rows: lt_image_to_gray and the C reference in
 # libtrack, one static library per SIMD kernel set (AVX-512 CPUs run the
-# AVX2 kernel).
-lt_sources += files('luma_c.c')
+# AVX2 kernel: see kernels.c).
+lt_sources += files('luma.c', 'luma_c.c')
 foreach set, flags : simd_args
   if set != 'avx512'
     lt_simd_libs += static_library('luma-' + set, 'luma_' + set + '.c',

@@ -53,8 +53,4 @@ void lt_sad_map_neon(const uint8_t *src, ptrdiff_t src_stride,
                      int th, int cols, int rows, uint32_t *map,
                      ptrdiff_t map_stride);
 
-/* The kernel of a set, or NULL if this build lacks it (tests and benchmarks
- * call kernels by set; the search uses the current set's). */
-lt_sad_map_fn lt_sad_map_kernel(lt_simd simd);
-
 #endif /* LIBTRACK_SAD_PRIVATE_H */

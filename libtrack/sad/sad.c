@@ -5,8 +5,7 @@
  * tw = th = n. */
 #include <string.h>
 
-#include "sad-private.h"
-#include "lt-config.h"
+#include "kernels.h"
 
 /* Candidates of one block: a 16 KiB map on the stack. */
 #define BLOCK_CANDIDATES 4096
@@ -14,27 +13,6 @@
 /* Block rows are a multiple of this when there are more: the kernels do
  * four candidate rows at a time. */
 #define BLOCK_ROW_STEP 4
-
-lt_sad_map_fn
-lt_sad_map_kernel(lt_simd simd)
-{
-    switch (simd) {
-    case LT_SIMD_C: return lt_sad_map_c;
-#if LT_HAVE_SSE2
-    case LT_SIMD_SSE2: return lt_sad_map_sse2;
-#endif
-#if LT_HAVE_AVX2
-    case LT_SIMD_AVX2: return lt_sad_map_avx2;
-#endif
-#if LT_HAVE_AVX512
-    case LT_SIMD_AVX512: return lt_sad_map_avx512;
-#endif
-#if LT_HAVE_NEON
-    case LT_SIMD_NEON: return lt_sad_map_neon;
-#endif
-    default: return NULL;
-    }
-}
 
 int
 lt_default_search_size(int width, int height)
@@ -138,7 +116,7 @@ map_rect(const char *fn, bool square, const lt_image *frame,
         return lt_fail(LT_ERROR_RANGE, "%s: patches from (%d,%d) over %dx%d "
                        "positions leave the %dx%d frame", fn, x0, y0, cols,
                        rows, frame->width, frame->height);
-    lt_sad_map_kernel(lt_simd_current())(
+    lt_kernels_active()->sad_map(
         frame->data + (ptrdiff_t)y0 * frame->stride + x0, frame->stride, tmpl,
         tmpl_stride, tw, th, cols, rows, map, map_stride);
     return LT_OK;
@@ -276,7 +254,7 @@ search_rect(const char *fn, bool square, const lt_image *frame,
         y_hi = (int)yh;
     }
 
-    kernel = lt_sad_map_kernel(lt_simd_current());
+    kernel = lt_kernels_active()->sad_map;
     /* Start worse than any candidate: maximal SAD at an impossible offset. */
     best.sad = UINT32_MAX;
     best.dx = best.dy = 1 << 20;
