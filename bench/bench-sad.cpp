@@ -66,10 +66,13 @@ texture(uint8_t *dst, int w, int h, uint64_t seed)
     }
 }
 
+/* A search for an n x n template (lt_sad_search), or with rect a tw x th
+ * one (lt_sad_search_rect, tw = n), over a square window. */
 struct search_job {
     lt_image frame;
     const uint8_t *tmpl;
-    int n, cx, cy, search;
+    int n, th, cx, cy, search;
+    bool rect;
     lt_match m;
 };
 
@@ -78,14 +81,18 @@ run_search(void *arg)
 {
     search_job *j = static_cast<search_job *>(arg);
 
-    lt_sad_search(&j->frame, j->tmpl, j->n, j->n, j->cx, j->cy, j->search,
-                  &j->m);
+    if (j->rect)
+        lt_sad_search_rect(&j->frame, j->tmpl, j->n, j->n, j->th, j->cx,
+                           j->cy, j->search, j->search, &j->m);
+    else
+        lt_sad_search(&j->frame, j->tmpl, j->n, j->n, j->cx, j->cy,
+                      j->search, &j->m);
 }
 
 struct map_job {
     lt_sad_map_fn k;
     const uint8_t *src, *tmpl;
-    int stride, n, side;
+    int stride, n, th, side;
     uint32_t *map;
 };
 
@@ -94,7 +101,7 @@ run_map(void *arg)
 {
     map_job *j = static_cast<map_job *>(arg);
 
-    j->k(j->src, j->stride, j->tmpl, j->n, j->n, j->n, j->side, j->side,
+    j->k(j->src, j->stride, j->tmpl, j->n, j->n, j->th, j->side, j->side,
          j->map, j->side);
 }
 
@@ -112,6 +119,40 @@ run_cv(void *arg)
 
     cv::matchTemplate(j->window, j->tmpl, j->result, cv::TM_SQDIFF);
     cv::minMaxLoc(j->result, &lo, &hi, &j->loc, &hi_loc);
+}
+
+/* A textured previous frame and the frame searched: the target moved by
+ * (+5, -3) since the template was cut from the previous frame, and the
+ * sensor's noise is new, -4..+4 grey levels a pixel, so that the match is
+ * not exact. */
+void
+make_frames(int w, int h, std::vector<uint8_t> &prev,
+            std::vector<uint8_t> &frame)
+{
+    uint32_t z = 12345;
+
+    prev.resize((size_t)w * h);
+    frame.resize((size_t)w * h);
+    texture(prev.data(), w, h, (uint64_t)w);
+    for (size_t i = 0; i < frame.size(); i++) {
+        int v;
+
+        z = z * 1103515245u + 12345u;
+        v = prev[i] + (int)((z >> 16) % 9) - 4;
+        frame[i] = (uint8_t)(v < 0 ? 0 : v > 255 ? 255 : v);
+    }
+}
+
+/* The tw x th template of centre (cx + 5, cy - 3) in prev. */
+void
+cut_template(const std::vector<uint8_t> &prev, int w, int cx, int cy, int tw,
+             int th, std::vector<uint8_t> &tmpl)
+{
+    tmpl.resize((size_t)tw * th);
+    for (int y = 0; y < th; y++)
+        for (int x = 0; x < tw; x++)
+            tmpl[(size_t)y * tw + x] =
+                prev[(size_t)(cy - th / 2 - 3 + y) * w + cx - tw / 2 + 5 + x];
 }
 
 #if defined(__x86_64__)
@@ -230,6 +271,121 @@ kernel_peak(lt_simd s)
     return 0;
 }
 
+/* Everything one benchmarked search needs: the frames, the template, the
+ * jobs for lt_sad_search (or, with rect, lt_sad_search_rect), for the
+ * kernel alone and for OpenCV over the same window around the centre. */
+struct search_case {
+    std::vector<uint8_t> frame, prev, tmpl;
+    std::vector<uint32_t> map;
+    search_job sj;
+    map_job mj;
+    cv_job cj;
+    int side;
+    double bytes;
+};
+
+void
+search_case_init(search_case &c, int w, int h, int tw, int th, int search,
+                 bool rect)
+{
+    int r = search / 2, cx = w / 2, cy = h / 2;
+    int x0 = cx - tw / 2 - r, y0 = cy - th / 2 - r;
+
+    c.side = 2 * r + 1;
+    c.bytes = (double)tw * th * c.side * c.side;
+    c.map.resize((size_t)c.side * c.side);
+    make_frames(w, h, c.prev, c.frame);
+    cut_template(c.prev, w, cx, cy, tw, th, c.tmpl);
+    lt_image_init(&c.sj.frame, c.frame.data(), w, w, h, LT_FORMAT_GRAY8);
+    c.sj.tmpl = c.tmpl.data();
+    c.sj.n = tw;
+    c.sj.th = th;
+    c.sj.rect = rect;
+    c.sj.cx = cx;
+    c.sj.cy = cy;
+    c.sj.search = search;
+    c.cj.window = cv::Mat(h, w, CV_8UC1, c.frame.data())(
+        cv::Rect(x0, y0, c.side + tw - 1, c.side + th - 1));
+    c.cj.tmpl = cv::Mat(th, tw, CV_8UC1, c.tmpl.data());
+    c.mj.src = c.frame.data() + (size_t)y0 * w + x0;
+    c.mj.tmpl = c.tmpl.data();
+    c.mj.stride = w;
+    c.mj.n = tw;
+    c.mj.th = th;
+    c.mj.side = c.side;
+    c.mj.map = c.map.data();
+}
+
+/* Times the search and the kernel alone with set s.  Every set must find
+ * the C kernels' match, at (5, -3): c_sad is set by the C run.  Returns
+ * false, with a message, if it does not. */
+bool
+search_case_time(search_case &c, lt_simd s, double min_s, uint32_t &c_sad,
+                 double &t_search, double &t_map)
+{
+    const lt_match &m = c.sj.m;
+
+    lt_simd_select(s);
+    c.mj.k = lt_kernels_of(s)->sad_map;
+    t_search = bench_time(run_search, &c.sj, min_s);
+    t_map = bench_time(run_map, &c.mj, min_s);
+    if (s == LT_SIMD_C)
+        c_sad = m.sad;
+    if (m.dx != 5 || m.dy != -3 || m.sad != c_sad ||
+        m.candidates != c.side * c.side) {
+        std::fprintf(stderr, "bench-sad: %s %dx%d found (%d,%d) sad %u, not "
+                     "(5,-3) sad %u\n", lt_simd_name(s), c.sj.n, c.sj.th, m.dx,
+                     m.dy, m.sad, c_sad);
+        return false;
+    }
+    return true;
+}
+
+/* Rectangular templates of vehicle shapes (a car seen from above is about
+ * twice as long as wide) at 1280x720 with its default window, N_search =
+ * 128 on both axes: lt_sad_search_rect with each set, its kernel alone,
+ * and cv::matchTemplate (TM_SQDIFF) plus minMaxLoc on the same window.
+ * Returns 1 if a set misses the planted offset or disagrees with C. */
+int
+rect_rows(double tsc, double min_s)
+{
+    const int w = 1280, h = 720, shapes[][2] = { { 24, 12 }, { 40, 20 },
+                                                 { 64, 32 } };
+    int search = lt_default_search_size(w, h);
+
+    std::printf("\n### Rectangular templates (vehicle shapes), %dx%d, "
+                "search window %dx%d\n\n", w, h, search, search);
+    std::printf("| template | candidates | kernel set | search us | map only "
+                "us | bytes/TSC cycle | matchTemplate / search |\n"
+                "|---|---:|---|---:|---:|---:|---:|\n");
+    for (const auto &shape : shapes) {
+        int tw = shape[0], th = shape[1];
+        uint32_t c_sad = 0;
+        search_case c;
+        double t_cv;
+
+        search_case_init(c, w, h, tw, th, search, true);
+        t_cv = bench_time(run_cv, &c.cj, min_s);
+        for (lt_simd s : all_sets) {
+            double t_search, t_map;
+
+            if (!lt_simd_available(s))
+                continue;
+            if (!search_case_time(c, s, min_s, c_sad, t_search, t_map))
+                return 1;
+            std::printf("| %dx%d | %d | %s | %.1f | %.1f | %.1f | %.1fx |\n",
+                        tw, th, c.side * c.side, lt_simd_name(s),
+                        t_search * 1e6, t_map * 1e6,
+                        c.bytes / (t_search * tsc), t_cv / t_search);
+        }
+        std::printf("| %dx%d | %d | cv::matchTemplate, 1 thread | %.1f | | "
+                    "%.1f | 1.0x |\n", tw, th, c.side * c.side, t_cv * 1e6,
+                    c.bytes / (t_cv * tsc));
+    }
+    lt_simd_select(LT_SIMD_AUTO);
+    return 0;
+}
+
 } // namespace
 
 int
@@ -279,79 +435,25 @@ main(void)
         int w = size[0], h = size[1];
         int n = lt_default_template_size(w, h);
         int search = lt_default_search_size(w, h);
-        int r = search / 2, side = 2 * r + 1, half = n / 2;
-        int cx = w / 2, cy = h / 2;
-        std::vector<uint8_t> frame((size_t)w * h), prev((size_t)w * h);
-        std::vector<uint32_t> map((size_t)side * side);
-        std::vector<uint8_t> tmpl((size_t)n * n);
-        search_job sj;
-        map_job mj;
-        cv_job cj;
+        int side = 2 * (search / 2) + 1;
+        uint32_t c_sad = 0;
+        search_case c;
         double t_cv, t_cv_default, bytes;
 
-        /* The target moved by (+5, -3) since the template was cut from the
-         * previous frame, and the sensor's noise is new: -4..+4 grey
-         * levels a pixel, so that the match is not exact. */
-        texture(prev.data(), w, h, (uint64_t)w);
-        {
-            uint32_t z = 12345;
-
-            for (size_t i = 0; i < frame.size(); i++) {
-                int v;
-
-                z = z * 1103515245u + 12345u;
-                v = prev[i] + (int)((z >> 16) % 9) - 4;
-                frame[i] = (uint8_t)(v < 0 ? 0 : v > 255 ? 255 : v);
-            }
-        }
-        for (int y = 0; y < n; y++)
-            for (int x = 0; x < n; x++)
-                tmpl[(size_t)y * n + x] =
-                    prev[(size_t)(cy - half - 3 + y) * w + cx - half + 5 + x];
-        lt_image_init(&sj.frame, frame.data(), w, w, h, LT_FORMAT_GRAY8);
-        sj.tmpl = tmpl.data();
-        sj.n = n;
-        sj.cx = cx;
-        sj.cy = cy;
-        sj.search = search;
-
-        cj.window = cv::Mat(h, w, CV_8UC1, frame.data())(
-            cv::Rect(cx - half - r, cy - half - r, side + n - 1,
-                     side + n - 1));
-        cj.tmpl = cv::Mat(n, n, CV_8UC1, tmpl.data());
-        t_cv = bench_time(run_cv, &cj, min_s);
+        search_case_init(c, w, h, n, n, search, false);
+        bytes = c.bytes;
+        t_cv = bench_time(run_cv, &c.cj, min_s);
         cv::setNumThreads(default_threads);
-        t_cv_default = bench_time(run_cv, &cj, min_s);
+        t_cv_default = bench_time(run_cv, &c.cj, min_s);
         cv::setNumThreads(1);
-
-        mj.src = frame.data() + (size_t)(cy - half - r) * w + cx - half - r;
-        mj.tmpl = tmpl.data();
-        mj.stride = w;
-        mj.n = n;
-        mj.side = side;
-        mj.map = map.data();
-        bytes = (double)n * n * side * side;
-        uint32_t c_sad = 0;
 
         for (lt_simd s : all_sets) {
             double t_search, t_map;
 
             if (!lt_simd_available(s))
                 continue;
-            lt_simd_select(s);
-            mj.k = lt_kernels_of(s)->sad_map;
-            t_search = bench_time(run_search, &sj, min_s);
-            t_map = bench_time(run_map, &mj, min_s);
-            /* Every set finds the C kernels' match, at (5, -3). */
-            if (s == LT_SIMD_C)
-                c_sad = sj.m.sad;
-            if (sj.m.dx != 5 || sj.m.dy != -3 || sj.m.sad != c_sad ||
-                sj.m.candidates != side * side) {
-                std::fprintf(stderr, "bench-sad: %s found (%d,%d) sad %u, "
-                             "not (5,-3) sad %u\n", lt_simd_name(s), sj.m.dx,
-                             sj.m.dy, sj.m.sad, c_sad);
+            if (!search_case_time(c, s, min_s, c_sad, t_search, t_map))
                 return 1;
-            }
             std::printf("| %dx%d | %d | %d | %d | %s | %.1f | %.1f | %.1f | ",
                         w, h, n, search, side * side, lt_simd_name(s),
                         t_search * 1e6, t_map * 1e6, bytes / (t_search * tsc));
@@ -391,5 +493,10 @@ main(void)
                 "The last column is the single-threaded matchTemplate time "
                 "over the search time; on the default-threads row, over "
                 "matchTemplate's own time with those threads.\n");
+    if (rect_rows(tsc, min_s))
+        return 1;
+    std::printf("\nsearch: lt_sad_search_rect, the template cut and the "
+                "frame searched as above; bytes compared = tw x th x "
+                "candidates.\n");
     return 0;
 }
