@@ -29,10 +29,11 @@ evaluate_exe = executable('evaluate', 'evaluate.c',
 hover_lib = static_library('lt-hover', 'hover-geom.c', dependencies : m_dep)
 hover_png_dep = dependency('libpng', required : false)
 hover_jpeg_dep = dependency('libjpeg', required : false)
+hover_cli = []
 if hover_png_dep.found() and hover_jpeg_dep.found()
-  executable('hover', 'hover.c',
+  hover_cli = [executable('hover', 'hover.c',
     link_with : hover_lib,
-    dependencies : [hover_png_dep, hover_jpeg_dep, m_dep])
+    dependencies : [hover_png_dep, hover_jpeg_dep, m_dep])]
 endif
 
 # The paper's experiments (figure 7's alpha sweep, the camera-motion and

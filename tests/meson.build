@@ -57,11 +57,15 @@ test('eval', executable('test-eval', 'test-eval.c',
     dependencies : [cmocka_dep, m_dep]),
   suite : 'unit')
 
-# bench/hover's geometry (bench/hover-geom.c).
+# bench/hover's geometry (bench/hover-geom.c), and its CLI on a photograph
+# that the test draws (a PNG: libpng), when it is built and can run here.
 test('hover', executable('test-hover', 'test-hover.c',
     include_directories : synth_inc,
+    c_args : hover_cli.length() > 0 ? ['-DTEST_HOVER_CLI'] : [],
     link_with : hover_lib,
-    dependencies : [cmocka_dep, m_dep]),
+    dependencies : [cmocka_dep, m_dep] +
+      (hover_cli.length() > 0 ? [hover_png_dep] : [])),
+  args : meson.is_cross_build() ? [] : hover_cli,
   suite : 'unit')
 
 # The Maestro's USB backend through the real libusb, against Maestros that

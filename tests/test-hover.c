@@ -9,8 +9,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <cmocka.h>
+
+#ifdef TEST_HOVER_CLI
+#include <png.h>
+#endif
 
 #include "hover-geom.h"
 
@@ -241,8 +246,169 @@ test_forbidden(void **state)
     assert_false(hover_name_forbidden("DJI_0013-0036.jpg"));
 }
 
+static const char *hover_path;
+
+#ifdef TEST_HOVER_CLI
+/* In frame f of a W x H RGB clip of a grey-100 ground with white on it:
+ * the bounds of the pixels whiter than 192 (red), and the centroid of the
+ * whiteness (red - 100) / 155. */
+static void
+white_of(const char *video, int w, int h, int f, int *x0, int *y0, int *x1,
+         int *y1, double *cx, double *cy)
+{
+    FILE *v = fopen(video, "rb");
+    uint8_t *px = malloc((size_t)w * h * 3);
+    double mass = 0, sx = 0, sy = 0;
+
+    assert_non_null(v);
+    assert_non_null(px);
+    assert_int_equal(fseek(v, (long)(f - 1) * w * h * 3, SEEK_SET), 0);
+    assert_int_equal(fread(px, 1, (size_t)w * h * 3, v), (size_t)w * h * 3);
+    fclose(v);
+    *x0 = *y0 = 1 << 30;
+    *x1 = *y1 = -1;
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            int r = px[((size_t)y * w + x) * 3];
+
+            if (r > 100) {
+                mass += (r - 100) / 155.0;
+                sx += x * (r - 100) / 155.0;
+                sy += y * (r - 100) / 155.0;
+            }
+            if (r > 192) {
+                *x0 = x < *x0 ? x : *x0;
+                *y0 = y < *y0 ? y : *y0;
+                *x1 = x > *x1 ? x : *x1;
+                *y1 = y > *y1 ? y : *y1;
+            }
+        }
+    free(px);
+    assert_true(mass > 0);
+    *cx = sx / mass;
+    *cy = sy / mass;
+}
+#endif
+
+static void
+test_cli(void **state)
+{
+#ifdef TEST_HOVER_CLI
+    /* An 800x600 grey photograph with one white 40 x 20 rectangle, pixels
+     * 380..419 x 280..299, labelled 0 0.5 0.48333 0.05 0.03333; the view
+     * 96x64 over 3 frames without drift, at cover 0.3 (about 2.4 source px
+     * a view px: the photograph is box-shrunk by 2 first).  On the first
+     * and last frame (0 and 1.5 degrees) the white's centroid in the clip
+     * is the truth box's centre within 0.1 px and the white pixels' bounds
+     * are the box's within a pixel: the rendering and the labels agree,
+     * shrinking included.  Also: the clip's size, and a
+     * refused name. */
+    char dir[] = "/tmp/test-hover-XXXXXX", img[300], lab[300], vid[300];
+    char tru[300], cmd[2048], line[256];
+    uint8_t *src = malloc(800 * 600 * 3);
+    png_image p;
+    FILE *f;
+    int frames_seen = 0;
+
+    (void)state;
+    if (hover_path == NULL) {
+        free(src);
+        fprintf(stderr, "test_cli: no hover path given (cross build): "
+                "skipped\n");
+        skip();
+    }
+    assert_non_null(src);
+    assert_non_null(mkdtemp(dir));
+    for (int y = 0; y < 600; y++)
+        for (int x = 0; x < 800; x++) {
+            uint8_t g = x >= 380 && x < 420 && y >= 280 && y < 300 ? 255 :
+                100;
+
+            src[((size_t)y * 800 + x) * 3] = g;
+            src[((size_t)y * 800 + x) * 3 + 1] = g;
+            src[((size_t)y * 800 + x) * 3 + 2] = g;
+        }
+    snprintf(img, sizeof img, "%s/photo.png", dir);
+    snprintf(lab, sizeof lab, "%s/photo.txt", dir);
+    snprintf(vid, sizeof vid, "%s/clip.rgb", dir);
+    snprintf(tru, sizeof tru, "%s/truth.txt", dir);
+    memset(&p, 0, sizeof(p));
+    p.version = PNG_IMAGE_VERSION;
+    p.width = 800;
+    p.height = 600;
+    p.format = PNG_FORMAT_RGB;
+    assert_true(png_image_write_to_file(&p, img, 0, src, 0, NULL));
+    free(src);
+    f = fopen(lab, "w");
+    assert_non_null(f);
+    fprintf(f, "0 0.5 %.9f 0.05 %.9f\n", 290.0 / 600, 20.0 / 600);
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "'%s' --image '%s' --video '%s' --truth '%s' "
+             "--width 96 --height 64 --frames 3 --cover 0.3 --drift 0 "
+             "> '%s/log'", hover_path, img, vid, tru, dir);
+    assert_int_equal(system(cmd), 0);
+    snprintf(cmd, sizeof cmd, "%s/log", dir);
+    f = fopen(cmd, "r");
+    assert_non_null(f);
+    assert_non_null(fgets(line, sizeof line, f));
+    fclose(f);
+    remove(cmd);
+    assert_non_null(strstr(line, "(shrunk by 2 first)"));
+    f = fopen(vid, "rb");
+    assert_non_null(f);
+    assert_int_equal(fseek(f, 0, SEEK_END), 0);
+    assert_int_equal(ftell(f), 3L * 96 * 64 * 3);
+    fclose(f);
+    f = fopen(tru, "r");
+    assert_non_null(f);
+    while (fgets(line, sizeof line, f) != NULL) {
+        int fr, id, cls, x0, y0, x1, y1;
+        double l, t, w, h, conf, vis, cx, cy;
+
+        assert_int_equal(sscanf(line, "%d,%d,%lf,%lf,%lf,%lf,%lf,%d,%lf", &fr,
+                                &id, &l, &t, &w, &h, &conf, &cls, &vis), 9);
+        assert_int_equal(fr, frames_seen + 1);
+        assert_int_equal(id, 1);
+        assert_int_equal(cls, 1);
+        assert_true(vis == 1);
+        assert_true(w > 14 && w < 20 && h > 7 && h < 11);
+        frames_seen++;
+        if (fr == 2)
+            continue;
+        white_of(vid, 96, 64, fr, &x0, &y0, &x1, &y1, &cx, &cy);
+        /* The white's centroid is the box's centre within 0.1 px (a
+         * half-pixel slip in the shrinking would move it 0.25 px). */
+        assert_true(fabs(cx - (l + w / 2)) < 0.1);
+        assert_true(fabs(cy - (t + h / 2)) < 0.1);
+        /* Pixel centres inside the box: ceil(l - 0.5) .. floor(l + w -
+         * 0.5), give or take the bilinear edge. */
+        assert_true(fabs(x0 - (l + 0.5)) <= 1);
+        assert_true(fabs(x1 - (l + w - 0.5)) <= 1);
+        assert_true(fabs(y0 - (t + 0.5)) <= 1);
+        assert_true(fabs(y1 - (t + h - 0.5)) <= 1);
+    }
+    fclose(f);
+    assert_int_equal(frames_seen, 3);
+    /* A name kept for independent evaluation is refused (exit 2). */
+    snprintf(cmd, sizeof cmd, "'%s' --image '%s/MOS160.png' --video '%s' "
+             "--truth '%s' 2> /dev/null", hover_path, dir, vid, tru);
+    assert_int_equal(system(cmd), 2 << 8);
+    remove(img);
+    remove(lab);
+    remove(vid);
+    remove(tru);
+    assert_int_equal(rmdir(dir), 0);
+#else
+    (void)state;
+    (void)hover_path;
+    fprintf(stderr, "test_cli: bench/hover not built (no libpng/libjpeg): "
+            "skipped\n");
+    skip();
+#endif
+}
+
 int
-main(void)
+main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_box_scaled),
@@ -252,7 +418,15 @@ main(void)
         cmocka_unit_test(test_motion_bounds),
         cmocka_unit_test(test_labels),
         cmocka_unit_test(test_forbidden),
+        cmocka_unit_test(test_cli),
     };
 
+    /* Without the CLI's path (not built, or a cross build's, which cannot
+     * run here), test_cli is skipped. */
+    if (argc > 2) {
+        fprintf(stderr, "usage: %s [PATH-TO-HOVER]\n", argv[0]);
+        return 2;
+    }
+    hover_path = argc == 2 ? argv[1] : NULL;
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
