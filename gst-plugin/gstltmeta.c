@@ -51,21 +51,23 @@ gst_lt_add_vehicle_meta (GstBuffer * buffer, const lt_blob * blob, gint index)
 
 GstVideoRegionOfInterestMeta *
 gst_lt_add_track_meta (GstBuffer * buffer, gint id, gint x, gint y,
-    gint size, gdouble score)
+    gint left, gint top, gint width, gint height, gdouble score,
+    gdouble confidence)
 {
   GstVideoRegionOfInterestMeta *meta;
 
-  /* libtrack keeps a template wholly inside the frame, so the box never
-   * has negative coordinates; MAX only guards the unsigned fields. */
+  /* libtrack clips a track's box to the frame, so it never has negative
+   * coordinates; MAX only guards the unsigned fields. */
   meta = gst_buffer_add_video_region_of_interest_meta (buffer,
-      GST_LT_ROI_TRACK, MAX (x - size / 2, 0), MAX (y - size / 2, 0),
-      size, size);
+      GST_LT_ROI_TRACK, MAX (left, 0), MAX (top, 0), MAX (width, 1),
+      MAX (height, 1));
   meta->id = id;
   meta->parent_id = -1;
   gst_video_region_of_interest_meta_add_param (meta,
       gst_structure_new (GST_LT_TRACK_PARAMS,
           "id", G_TYPE_INT, id, "x", G_TYPE_INT, x, "y", G_TYPE_INT, y,
-          "score", G_TYPE_DOUBLE, score, NULL));
+          "score", G_TYPE_DOUBLE, score,
+          "confidence", G_TYPE_DOUBLE, confidence, NULL));
   return meta;
 }
 

@@ -7,11 +7,13 @@
  *     meta->id its index in the frame, one parameter structure
  *     "libtrack/vehicle" with cx, cy (G_TYPE_DOUBLE, centre of gravity in
  *     frame pixels) and area (G_TYPE_INT, pixels);
- *   - roi_type "track" (templatetrack): the template's box centred on the
- *     tracked position, meta->id the track id, one parameter structure
- *     "libtrack/track" with id (G_TYPE_INT), x, y (G_TYPE_INT, the tracked
- *     centre) and score (G_TYPE_DOUBLE, mean absolute difference per pixel
- *     of the last match, 0..255, lower is better).
+ *   - roi_type "track" (templatetrack): the tracked vehicle's box,
+ *     meta->id the track id, one parameter structure "libtrack/track"
+ *     with id (G_TYPE_INT), x, y (G_TYPE_INT, the tracked centre), score
+ *     (G_TYPE_DOUBLE, mean absolute difference per pixel of the last
+ *     match, 0..255, lower is better) and confidence (G_TYPE_DOUBLE,
+ *     lt_track.confidence, 0..1, higher is better).  A detector may add a
+ *     "confidence" (G_TYPE_DOUBLE, 0..1) to a vehicle's parameters.
  * Also the mapping of GStreamer's video formats to libtrack's.
  */
 #ifndef GST_LT_META_H
@@ -44,10 +46,11 @@ void gst_lt_image_from_frame (lt_image * img, const GstVideoFrame * frame,
 GstVideoRegionOfInterestMeta *gst_lt_add_vehicle_meta (GstBuffer * buffer,
     const lt_blob * blob, gint index);
 
-/* The box is the size x size template centred on (x, y) as libtrack places
- * it: its top-left pixel at (x - size / 2, y - size / 2). */
+/* A track's meta: its centre (x, y), its box in whole pixels, its score
+ * and confidence. */
 GstVideoRegionOfInterestMeta *gst_lt_add_track_meta (GstBuffer * buffer,
-    gint id, gint x, gint y, gint size, gdouble score);
+    gint id, gint x, gint y, gint left, gint top, gint width, gint height,
+    gdouble score, gdouble confidence);
 
 gboolean gst_lt_meta_is (const GstVideoRegionOfInterestMeta * meta,
     const gchar * roi_type);

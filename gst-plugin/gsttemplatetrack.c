@@ -133,6 +133,9 @@ GST_DEBUG_CATEGORY_STATIC (gst_template_track_debug);
 /* One second at 30 fps: longer than a car takes to pass under a tree's
  * crown at traffic speed, far shorter than a stale track would stay. */
 #define DEFAULT_EXPIRY 30
+#define DEFAULT_CONFIRM_HITS 3
+#define DEFAULT_CONFIRM_FRAMES 5
+#define DEFAULT_SPARSE_DETECTIONS FALSE
 
 #define MAX_TEMPLATE_SIZE 255
 #define MAX_SEARCH_SIZE 65536
@@ -156,7 +159,11 @@ enum
   PROP_STATS_LOCATION,
   PROP_POST_MESSAGES,
   PROP_EXPIRY,
-  PROP_SEARCH_MODE
+  PROP_SEARCH_MODE,
+  PROP_MAX_COAST,
+  PROP_CONFIRM_HITS,
+  PROP_CONFIRM_FRAMES,
+  PROP_SPARSE_DETECTIONS
 };
 
 enum
@@ -186,14 +193,14 @@ typedef struct
   gint x, y;
 } TargetOp;
 
-/* The element's side of a libtrack target: its public id and its trail. */
+/* The element's side of a libtrack target, its user data (lt_track.user):
+ * the trail drawn behind it.  Allocated when the element first sees the
+ * target, freed when the tracker ends it. */
 typedef struct
 {
-  gint tracker_id;              /* lt_tracker's id */
-  gint id;                      /* the id the element reports */
   gint trail_len, trail_head;
   gint trail_x[TRAIL_LENGTH], trail_y[TRAIL_LENGTH];
-} TrackEntry;
+} TrackTrail;
 
 struct _GstTemplateTrack
 {
@@ -212,14 +219,18 @@ struct _GstTemplateTrack
   gchar *tracks_location;
   gchar *stats_location;
   gboolean post_messages;
-  guint expiry;
+  guint expiry;                 /* max-coast; "expiry" is its old name */
+  guint confirm_hits, confirm_frames;
+  gboolean sparse_detections;
   GstTemplateTrackSearch search_mode;
 
   /* Shared with application and sink threads, under the object lock. */
   GArray *pending;              /* TargetOp, applied on the next frame */
   GArray *active;               /* gint ids of the tracks of the last frame */
   gint width, height;           /* negotiated frame size, 0 before caps */
-  gint next_id;                 /* atomic; ids are never reused */
+  gint next_id;                 /* while there is no tracker: the first id
+                                 * of the next one (ids go on across
+                                 * trackers) */
 
   /* Streaming state: the streaming thread, and start / stop / set_info,
    * which GstBaseTransform serialises with it. */
@@ -227,11 +238,9 @@ struct _GstTemplateTrack
   lt_tracker *tracker;
   lt_traffic *traffic;
   gint capacity;                /* max-targets when started */
-  /* One per active target, in the tracker's order (oldest first, which is
-   * increasing tracker id), so entries[i] goes with lt_tracker_get (i). */
-  TrackEntry *entries;
-  gint n_entries;
-  lt_track *tracks;             /* this frame's, with the element's ids */
+  lt_track *tracks;             /* this frame's confirmed tracks */
+  GArray *dets;                 /* lt_detection: this frame's vehicles */
+  guint tracker_max_coast;
   lt_format format;             /* of the frames: GRAY8 for YUV's luma */
   gint n, search;               /* template and search size in force */
   gint fps_n, fps_d;
@@ -306,6 +315,10 @@ gst_template_track_init (GstTemplateTrack * self)
   self->alpha = DEFAULT_ALPHA;
   self->max_score = DEFAULT_MAX_SCORE;
   self->expiry = DEFAULT_EXPIRY;
+  self->confirm_hits = DEFAULT_CONFIRM_HITS;
+  self->confirm_frames = DEFAULT_CONFIRM_FRAMES;
+  self->sparse_detections = DEFAULT_SPARSE_DETECTIONS;
+  self->dets = g_array_new (FALSE, FALSE, sizeof (lt_detection));
   self->search_mode = DEFAULT_SEARCH;
   self->template_size = DEFAULT_TEMPLATE_SIZE;
   self->search_size = DEFAULT_SEARCH_SIZE;
@@ -338,7 +351,17 @@ gst_template_track_set_property (GObject * object, guint prop_id,
       self->alpha = g_value_get_double (value);
       break;
     case PROP_EXPIRY:
+    case PROP_MAX_COAST:
       self->expiry = g_value_get_uint (value);
+      break;
+    case PROP_CONFIRM_HITS:
+      self->confirm_hits = g_value_get_uint (value);
+      break;
+    case PROP_CONFIRM_FRAMES:
+      self->confirm_frames = g_value_get_uint (value);
+      break;
+    case PROP_SPARSE_DETECTIONS:
+      self->sparse_detections = g_value_get_boolean (value);
       break;
     case PROP_SEARCH_MODE:
       self->search_mode = g_value_get_enum (value);
@@ -396,7 +419,17 @@ gst_template_track_get_property (GObject * object, guint prop_id,
       g_value_set_double (value, self->alpha);
       break;
     case PROP_EXPIRY:
+    case PROP_MAX_COAST:
       g_value_set_uint (value, self->expiry);
+      break;
+    case PROP_CONFIRM_HITS:
+      g_value_set_uint (value, self->confirm_hits);
+      break;
+    case PROP_CONFIRM_FRAMES:
+      g_value_set_uint (value, self->confirm_frames);
+      break;
+    case PROP_SPARSE_DETECTIONS:
+      g_value_set_boolean (value, self->sparse_detections);
       break;
     case PROP_SEARCH_MODE:
       g_value_set_enum (value, self->search_mode);
@@ -448,6 +481,18 @@ queue_op (GstTemplateTrack * self, OpKind kind, gint id, gint x, gint y)
   g_array_append_val (self->pending, op);
 }
 
+/* A new id for a target asked for now and added on the next frame: the
+ * tracker's, or before there is one, the element's counter, which the
+ * next tracker starts after.  Called with the object lock held, under
+ * which the tracker is made and freed. */
+static gint
+reserve_id (GstTemplateTrack * self)
+{
+  if (self->tracker)
+    return lt_tracker_reserve_id (self->tracker);
+  return self->next_id < G_MAXINT ? self->next_id++ : -1;
+}
+
 /* Called with the object lock held. */
 static gboolean
 point_in_frame (GstTemplateTrack * self, gint x, gint y)
@@ -476,7 +521,13 @@ gst_template_track_add_target (GstTemplateTrack * self, gint x, gint y)
         "frame", x, y);
     return -1;
   }
-  id = g_atomic_int_add (&self->next_id, 1);
+  id = reserve_id (self);
+  if (id < 0) {
+    GST_OBJECT_UNLOCK (self);
+    GST_WARNING_OBJECT (self, "add-target (%d, %d) refused: ids exhausted",
+        x, y);
+    return -1;
+  }
   queue_op (self, OP_ADD, id, x, y);
   GST_OBJECT_UNLOCK (self);
   GST_DEBUG_OBJECT (self, "target %d at (%d, %d) queued", id, x, y);
@@ -539,9 +590,10 @@ gst_template_track_src_event (GstBaseTransform * trans, GstEvent * event)
     GST_OBJECT_LOCK (self);
     if (button == 1 && self->mode != GST_TEMPLATE_TRACK_MODE_AUTO &&
         point_in_frame (self, x, y)) {
-      gint id = g_atomic_int_add (&self->next_id, 1);
+      gint id = reserve_id (self);
 
-      queue_op (self, OP_ADD, id, x, y);
+      if (id > 0)
+        queue_op (self, OP_ADD, id, x, y);
       GST_DEBUG_OBJECT (self, "click: target %d at (%d, %d) queued", id, x,
           y);
     } else if (button == 3) {
@@ -556,66 +608,26 @@ gst_template_track_src_event (GstBaseTransform * trans, GstEvent * event)
 
 /* ---- the tracker's side ---- */
 
-/* The index of the entry of a tracker id (binary search), or -1. */
-static gint
-entry_index (GstTemplateTrack * self, gint tracker_id)
-{
-  gint lo = 0, hi = self->n_entries - 1;
-
-  while (lo <= hi) {
-    gint mid = lo + (hi - lo) / 2;
-    gint t = self->entries[mid].tracker_id;
-
-    if (t == tracker_id)
-      return mid;
-    if (t < tracker_id)
-      lo = mid + 1;
-    else
-      hi = mid - 1;
-  }
-  return -1;
-}
-
 static void
 on_track_end (const lt_track * track, lt_end_reason reason, void *user_data)
 {
   GstTemplateTrack *self = user_data;
-  gint k = entry_index (self, track->id);
 
-  if (k < 0)
-    return;
-  GST_DEBUG_OBJECT (self, "track %d ended at (%d, %d): %s",
-      self->entries[k].id, track->x, track->y, lt_end_reason_name (reason));
-  /* The tracker closes the gap in its list the same way. */
-  memmove (&self->entries[k], &self->entries[k + 1],
-      sizeof *self->entries * (self->n_entries - k - 1));
-  self->n_entries--;
+  GST_DEBUG_OBJECT (self, "track %d ended at (%d, %d): %s", track->id,
+      track->x, track->y, lt_end_reason_name (reason));
+  g_free (track->user);
 }
 
-/* Adds a target at (x, y) of img with the given id (0: the next one).
- * Returns the id, or a negative lt_error. */
+/* Adds a designated target at (x, y) of img with the given id (0: the
+ * next one).  Returns the id, or a negative lt_error. */
 static gint
 add_target (GstTemplateTrack * self, const lt_image * img, gint x, gint y,
     gint id)
 {
-  TrackEntry *e;
-  gint tid;
-
-  tid = lt_tracker_add (self->tracker, img, x, y);
-  if (tid < 0)
-    return tid;
-  /* The new target is the tracker's newest, with its largest id: it goes
-   * last, and there is room since the entries are as many as its slots. */
-  g_assert (self->n_entries < self->capacity);
-  e = &self->entries[self->n_entries++];
-  e->tracker_id = tid;
-  e->id = id > 0 ? id : g_atomic_int_add (&self->next_id, 1);
-  e->trail_len = 1;
-  e->trail_head = 0;
-  e->trail_x[0] = x;
-  e->trail_y[0] = y;
-  GST_DEBUG_OBJECT (self, "track %d added at (%d, %d)", e->id, x, y);
-  return e->id;
+  id = lt_tracker_add_target (self->tracker, img, x, y, id, NULL);
+  if (id > 0)
+    GST_DEBUG_OBJECT (self, "track %d added at (%d, %d)", id, x, y);
+  return id;
 }
 
 static void
@@ -657,18 +669,14 @@ apply_ops (GstTemplateTrack * self, const lt_image * img)
 
   for (i = 0; i < self->ops->len; i++) {
     const TargetOp *op = &g_array_index (self->ops, TargetOp, i);
-    gint k, tid;
+    gint tid;
 
     switch (op->kind) {
       case OP_ADD:
         add_manual_target (self, img, op->x, op->y, op->id);
         break;
       case OP_REMOVE:
-        for (k = 0; k < self->n_entries; k++)
-          if (self->entries[k].id == op->id) {
-            lt_tracker_remove (self->tracker, self->entries[k].tracker_id);
-            break;
-          }
+        lt_tracker_remove (self->tracker, op->id);
         break;
       case OP_REMOVE_NEAREST:
         tid = lt_tracker_find_nearest (self->tracker, op->x, op->y, -1);
@@ -683,61 +691,92 @@ apply_ops (GstTemplateTrack * self, const lt_image * img)
   g_array_set_size (self->ops, 0);
 }
 
-/* Upstream "vehicle" metas confirm the tracks that follow them
- * (lt_targets_confirm_vehicle) and become targets, with an expiry, by
- * libtrack's rule (lt_targets_check_vehicle: wholly in view, far enough
- * from the edges, not tracked already). */
-static void
-add_targets_from_vehicles (GstTemplateTrack * self, const lt_image * img,
-    GstBuffer * buffer, guint expiry)
+/* This frame's upstream "vehicle" metas as detections; FALSE if it has
+ * none.  A detector's own confidence, a "confidence" double in the
+ * libtrack/vehicle parameters, is used when given (vehicleextract's
+ * detections have none: 1). */
+static gboolean
+collect_vehicles (GstTemplateTrack * self, GstBuffer * buffer)
 {
   gpointer state = NULL;
   GstMeta *meta;
 
+  g_array_set_size (self->dets, 0);
   while ((meta = gst_buffer_iterate_meta_filtered (buffer, &state,
               GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE))) {
     GstVideoRegionOfInterestMeta *roi = (GstVideoRegionOfInterestMeta *) meta;
-    lt_vehicle v;
-    gint area, x, y, verdict, id;
+    GstStructure *s;
+    lt_detection d;
 
     if (!gst_lt_meta_is (roi, GST_LT_ROI_VEHICLE))
       continue;
-    v.x = roi->x;
-    v.y = roi->y;
-    v.w = roi->w;
-    v.h = roi->h;
-    gst_lt_vehicle_meta_get (roi, &v.cx, &v.cy, &area);
-    lt_targets_confirm_vehicle (self->tracker, &v);
-    verdict = lt_targets_check_vehicle (self->tracker, &v, &x, &y);
-    if (verdict != LT_VEHICLE_NEW) {
-      GST_LOG_OBJECT (self, "vehicle %ux%u at (%u, %u) skipped: %s", roi->w,
-          roi->h, roi->x, roi->y, verdict < 0 ? lt_last_error () :
-          lt_vehicle_verdict_name (verdict));
+    d.box.x = roi->x;
+    d.box.y = roi->y;
+    d.box.w = roi->w;
+    d.box.h = roi->h;
+    d.confidence = 1.0;
+    s = gst_video_region_of_interest_meta_get_param (roi,
+        GST_LT_VEHICLE_PARAMS);
+    if (s)
+      gst_structure_get_double (s, "confidence", &d.confidence);
+    if (lt_detection_check (&d, self->width, self->height) < 0) {
+      GST_DEBUG_OBJECT (self, "vehicle %ux%u at (%u, %u) ignored: %s",
+          roi->w, roi->h, roi->x, roi->y, lt_last_error ());
       continue;
     }
-    id = add_target (self, img, x, y, 0);
-    if (id == LT_ERROR_FULL) {
-      GST_DEBUG_OBJECT (self, "all %d targets in use", self->capacity);
-      break;
-    }
-    /* The new target is the newest entry. */
-    if (id > 0)
-      lt_tracker_set_expiry (self->tracker,
-          self->entries[self->n_entries - 1].tracker_id,
-          (gint) MIN (expiry, G_MAXINT));
+    g_array_append_val (self->dets, d);
   }
+  return self->dets->len > 0;
+}
+
+/* Tracking by detection (lt_tracker_associate): the vehicles assigned to
+ * the tracks, new tentative tracks, tracks no longer detected ended. */
+static void
+associate_vehicles (GstTemplateTrack * self, const lt_image * img)
+{
+  lt_assoc_stats st;
+
+  if (lt_tracker_associate (self->tracker, img,
+          (const lt_detection *) (gpointer) self->dets->data,
+          (gint) self->dets->len, &st) < 0) {
+    GST_WARNING_OBJECT (self, "lt_tracker_associate: %s", lt_last_error ());
+    return;
+  }
+  GST_LOG_OBJECT (self, "%u vehicles: %d matched, %d on the second pass, "
+      "%d started, %d ended, %d dropped", self->dets->len, st.matched,
+      st.matched_low, st.started, st.ended, st.dropped);
 }
 
 /* ---- output ---- */
 
 static void
-push_trail (TrackEntry * e, gint x, gint y)
+push_trail (TrackTrail * e, gint x, gint y)
 {
+  if (e->trail_len == 0) {
+    e->trail_len = 1;
+    e->trail_x[0] = x;
+    e->trail_y[0] = y;
+    return;
+  }
   e->trail_head = (e->trail_head + 1) % TRAIL_LENGTH;
   e->trail_x[e->trail_head] = x;
   e->trail_y[e->trail_head] = y;
   if (e->trail_len < TRAIL_LENGTH)
     e->trail_len++;
+}
+
+/* A track's box in whole pixels: its edges rounded to the nearest pixel
+ * boundary (halves up), at least one pixel on a side. */
+static void
+box_pixels (const lt_box * b, gint * left, gint * top, gint * w, gint * h)
+{
+  gint x1 = (gint) floor (b->x + b->w + 0.5), y1 = (gint) floor (b->y + b->h +
+      0.5);
+
+  *left = (gint) floor (b->x + 0.5);
+  *top = (gint) floor (b->y + 0.5);
+  *w = MAX (x1 - *left, 1);
+  *h = MAX (y1 - *top, 1);
 }
 
 static void
@@ -750,14 +789,16 @@ draw_tracks (GstTemplateTrack * self, GstVideoFrame * frame, gint count)
   gint side = MIN (GST_VIDEO_FRAME_WIDTH (frame),
       GST_VIDEO_FRAME_HEIGHT (frame));
   gint thick = MAX (1, side / 240), scale = MAX (1, side / 160);
-  gint n = self->n, i, k;
+  gint i, k;
 
   for (i = 0; i < count; i++) {
     const lt_track *t = &self->tracks[i];
-    const TrackEntry *e = &self->entries[i];
+    const TrackTrail *e = t->user;
     const guint8 *rgb = palette[t->id % G_N_ELEMENTS (palette)];
-    gint left = t->x - n / 2, top = t->y - n / 2, ty;
+    gint left, top, w, h, ty;
     GstLtPaint paint;
+
+    box_pixels (&t->box, &left, &top, &w, &h);
 
     gst_lt_paint_init (&paint, frame, rgb[0], rgb[1], rgb[2]);
     for (k = 1; k < e->trail_len; k++) {
@@ -767,11 +808,11 @@ draw_tracks (GstTemplateTrack * self, GstVideoFrame * frame, gint count)
       gst_lt_draw_line (frame, &paint, e->trail_x[a], e->trail_y[a],
           e->trail_x[b], e->trail_y[b], MAX (1, thick / 2));
     }
-    gst_lt_draw_box (frame, &paint, left, top, n, n, thick);
+    gst_lt_draw_box (frame, &paint, left, top, w, h, thick);
     /* The id above the box, or below it at the top of the frame. */
     ty = top - thick - GST_LT_DIGIT_HEIGHT * scale;
     if (ty < 0)
-      ty = top + n + thick;
+      ty = top + h + thick;
     gst_lt_draw_number (frame, &paint, left, ty, scale, (guint) t->id);
   }
 }
@@ -783,13 +824,14 @@ write_tracks_file (GstTemplateTrack * self, gint count)
 
   for (i = 0; i < count; i++) {
     const lt_track *t = &self->tracks[i];
-    gchar score[G_ASCII_DTOSTR_BUF_SIZE];
+    gchar conf[G_ASCII_DTOSTR_BUF_SIZE];
+    gint left, top, w, h;
 
+    box_pixels (&t->box, &left, &top, &w, &h);
     /* g_ascii_formatd: a '.' whatever the locale. */
-    g_ascii_formatd (score, sizeof score, "%.3f", t->score);
+    g_ascii_formatd (conf, sizeof conf, "%.3f", t->confidence);
     fprintf (self->tracks_file, "%" G_GUINT64_FORMAT ",%d,%d,%d,%d,%d,%s,"
-        "-1,-1,-1\n", self->frame_count, t->id, t->x - self->n / 2,
-        t->y - self->n / 2, self->n, self->n, score);
+        "-1,-1,-1\n", self->frame_count, t->id, left, top, w, h, conf);
   }
 }
 
@@ -803,7 +845,7 @@ write_stats_header (FILE * f)
   for (o = 0; o < LT_SIDE_COUNT; o++)
     for (d = 0; d < LT_SIDE_COUNT; d++)
       fprintf (f, ",od_%c_%c", sides[o], sides[d]);
-  fputc ('\n', f);
+  fputs (",unknown\n", f);
 }
 
 static void
@@ -823,7 +865,7 @@ write_stats_row (GstTemplateTrack * self, GstClockTime pts,
   for (o = 0; o < LT_SIDE_COUNT; o++)
     for (d = 0; d < LT_SIDE_COUNT; d++)
       fprintf (self->stats_file, ",%" G_GINT64_FORMAT, st->od[o][d]);
-  fputc ('\n', self->stats_file);
+  fprintf (self->stats_file, ",%" G_GINT64_FORMAT "\n", st->unknown);
 }
 
 static void
@@ -839,11 +881,16 @@ post_tracks (GstTemplateTrack * self, GstClockTime pts, gint count,
   for (i = 0; i < count; i++) {
     const lt_track *t = &self->tracks[i];
     GValue v = G_VALUE_INIT;
+    gint left, top, w, h;
 
+    box_pixels (&t->box, &left, &top, &w, &h);
     g_value_init (&v, GST_TYPE_STRUCTURE);
     g_value_take_boxed (&v, gst_structure_new ("track",
             "id", G_TYPE_INT, t->id, "x", G_TYPE_INT, t->x,
-            "y", G_TYPE_INT, t->y, "score", G_TYPE_DOUBLE, t->score, NULL));
+            "y", G_TYPE_INT, t->y, "score", G_TYPE_DOUBLE, t->score,
+            "confidence", G_TYPE_DOUBLE, t->confidence,
+            "left", G_TYPE_INT, left, "top", G_TYPE_INT, top,
+            "width", G_TYPE_INT, w, "height", G_TYPE_INT, h, NULL));
     gst_value_array_append_and_take_value (&list, &v);
   }
   s = gst_structure_new ("templatetrack",
@@ -910,14 +957,16 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   gchar *targets = NULL;
   lt_traffic_stats st;
   lt_image img;
-  guint expiry;
+  guint max_coast;
+  gboolean sparse;
   GArray *swap;
-  gint count, i, ret;
+  gint count, all, i, ret;
 
   GST_OBJECT_LOCK (self);
   alpha = self->alpha;
   max_score = self->max_score;
-  expiry = self->expiry;
+  max_coast = MIN (self->expiry, 1000000);
+  sparse = self->sparse_detections;
   search = self->search_mode;
   mode = self->mode;
   draw = self->draw;
@@ -950,6 +999,10 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
     lt_tracker_set_max_score (self->tracker, max_score);
     self->tracker_max_score = max_score;
   }
+  if (max_coast != self->tracker_max_coast) {
+    lt_tracker_set_max_coast (self->tracker, (gint) max_coast);
+    self->tracker_max_coast = max_coast;
+  }
 
   /* Existing tracks move into this frame first, so that new targets are
    * checked against where the tracks are now. */
@@ -959,13 +1012,6 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
     GST_ELEMENT_ERROR (self, STREAM, FAILED, (NULL),
         ("lt_tracker_update: %s", lt_last_error ()));
     return GST_FLOW_ERROR;
-  }
-  count = lt_tracker_count (self->tracker);
-  for (i = 0; i < count; i++) {
-    lt_track t;
-
-    lt_tracker_get (self->tracker, i, &t);
-    push_trail (&self->entries[i], t.x, t.y);
   }
   self->frame_count++;
 
@@ -977,17 +1023,30 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
     g_free (targets);
   }
   apply_ops (self, &img);
-  if (mode != GST_TEMPLATE_TRACK_MODE_MANUAL)
-    add_targets_from_vehicles (self, &img, buffer, expiry);
+  /* Every frame carries the detector's verdict (vehicleextract's), or,
+   * with sparse-detections, only those with vehicles do. */
+  if (mode != GST_TEMPLATE_TRACK_MODE_MANUAL &&
+      (collect_vehicles (self, buffer) || !sparse))
+    associate_vehicles (self, &img);
 
-  count = lt_tracker_count (self->tracker);
-  g_assert (count == self->n_entries);
-  for (i = 0; i < count; i++) {
-    lt_track *t = &self->tracks[i];
+  /* Only confirmed tracks are reported, drawn and counted. */
+  all = lt_tracker_count (self->tracker);
+  for (i = 0, count = 0; i < all; i++) {
+    lt_track *t = &self->tracks[count];
+    gint left, top, w, h;
 
     lt_tracker_get (self->tracker, i, t);
-    t->id = self->entries[i].id;
-    gst_lt_add_track_meta (buffer, t->id, t->x, t->y, self->n, t->score);
+    if (t->state != LT_TRACK_CONFIRMED)
+      continue;
+    if (!t->user) {
+      t->user = g_new0 (TrackTrail, 1);
+      lt_tracker_set_user (self->tracker, t->id, t->user);
+    }
+    push_trail (t->user, t->x, t->y);
+    box_pixels (&t->box, &left, &top, &w, &h);
+    gst_lt_add_track_meta (buffer, t->id, t->x, t->y, left, top, w, h,
+        t->score, t->confidence);
+    count++;
   }
 
   if (lt_traffic_update (self->traffic, (int64_t) self->frame_count,
@@ -1022,6 +1081,7 @@ static gboolean
 make_tracker (GstTemplateTrack * self, gint width, gint height)
 {
   lt_tracker_config cfg;
+  lt_tracker *tr;
 
   lt_tracker_config_init (&cfg, width, height);
   GST_OBJECT_LOCK (self);
@@ -1031,16 +1091,24 @@ make_tracker (GstTemplateTrack * self, gint width, gint height)
   cfg.max_score = self->max_score;
   cfg.search_mode = self->search_mode == GST_TEMPLATE_TRACK_SEARCH_PREDICTIVE ?
       LT_SEARCH_PREDICTIVE : LT_SEARCH_FULL;
-  GST_OBJECT_UNLOCK (self);
+  cfg.max_coast = (gint) MIN (self->expiry, 1000000);
+  cfg.confirm_hits = (gint) MIN (self->confirm_hits, 1000);
+  cfg.confirm_frames = (gint) MIN (self->confirm_frames, 1000);
   cfg.capacity = self->capacity;
-
-  if (lt_tracker_new (&cfg, &self->tracker) < 0) {
+  /* Ids go on from the last tracker's, and from those handed out
+   * before this one existed. */
+  cfg.first_id = self->next_id;
+  if (lt_tracker_new (&cfg, &tr) < 0) {
+    GST_OBJECT_UNLOCK (self);
     GST_ELEMENT_ERROR (self, LIBRARY, SETTINGS,
         ("Could not set up tracking for %dx%d video: %s. Check the "
-            "template-size, search-size and alpha properties.", width,
-            height, lt_last_error ()), (NULL));
+            "template-size, search-size, alpha, confirm-hits and "
+            "confirm-frames properties.", width, height, lt_last_error ()),
+        (NULL));
     return FALSE;
   }
+  self->tracker = tr;
+  GST_OBJECT_UNLOCK (self);
   lt_tracker_set_end_callback (self->tracker, on_track_end, self);
   lt_tracker_get_config (self->tracker, &cfg);
   self->n = cfg.template_size;
@@ -1049,17 +1117,28 @@ make_tracker (GstTemplateTrack * self, gint width, gint height)
   self->tracker_max_score = cfg.max_score;
   self->tracker_search = cfg.search_mode == LT_SEARCH_PREDICTIVE ?
       GST_TEMPLATE_TRACK_SEARCH_PREDICTIVE : GST_TEMPLATE_TRACK_SEARCH_FULL;
+  self->tracker_max_coast = (guint) cfg.max_coast;
   GST_DEBUG_OBJECT (self, "tracker for %dx%d: template %d, search %d, "
       "%d targets", width, height, self->n, self->search, cfg.capacity);
   return TRUE;
 }
 
+/* Ends every track (their user data freed by the end callback) and frees
+ * the tracker, keeping where its ids had got to. */
 static void
 free_tracker (GstTemplateTrack * self)
 {
-  lt_tracker_free (self->tracker);
+  lt_tracker *tr;
+
+  if (!self->tracker)
+    return;
+  lt_tracker_clear (self->tracker);
+  GST_OBJECT_LOCK (self);
+  tr = self->tracker;
+  self->next_id = lt_tracker_next_id (tr);
   self->tracker = NULL;
-  self->n_entries = 0;
+  GST_OBJECT_UNLOCK (self);
+  lt_tracker_free (tr);
 }
 
 static gboolean
@@ -1094,6 +1173,10 @@ gst_template_track_set_info (GstVideoFilter * filter, GstCaps * incaps,
   }
   if (!self->tracker && !make_tracker (self, width, height))
     return FALSE;
+  /* A vehicle that left between two frames was at most a frame's motion,
+   * search / 2, from the edge it left by; a track found or lost farther
+   * inside has no known side. */
+  lt_traffic_set_edge_margin (self->traffic, MIN (self->search / 2, 65536));
 
   self->fps_n = GST_VIDEO_INFO_FPS_N (in_info);
   self->fps_d = GST_VIDEO_INFO_FPS_D (in_info);
@@ -1146,7 +1229,6 @@ gst_template_track_stop (GstBaseTransform * trans)
   free_tracker (self);
   lt_traffic_free (self->traffic);
   self->traffic = NULL;
-  g_clear_pointer (&self->entries, g_free);
   g_clear_pointer (&self->tracks, g_free);
   self->capacity = 0;
 
@@ -1186,7 +1268,6 @@ gst_template_track_start (GstBaseTransform * trans)
         ("lt_traffic_new: %s", lt_last_error ()));
     goto fail;
   }
-  self->entries = g_new0 (TrackEntry, self->capacity);
   self->tracks = g_new0 (lt_track, self->capacity);
   self->frame_count = 0;
   self->last_time = 0;
@@ -1217,7 +1298,7 @@ gst_template_track_finalize (GObject * object)
 {
   GstTemplateTrack *self = GST_TEMPLATE_TRACK (object);
 
-  lt_tracker_free (self->tracker);
+  free_tracker (self);
   lt_traffic_free (self->traffic);
   if (self->tracks_file)
     fclose (self->tracks_file);
@@ -1225,8 +1306,8 @@ gst_template_track_finalize (GObject * object)
     fclose (self->stats_file);
   g_free (self->tracks_path);
   g_free (self->stats_path);
-  g_free (self->entries);
   g_free (self->tracks);
+  g_array_unref (self->dets);
   g_free (self->targets);
   g_free (self->tracks_location);
   g_free (self->stats_location);
@@ -1256,9 +1337,35 @@ gst_template_track_class_init (GstTemplateTrackClass * klass)
           rw | GST_PARAM_MUTABLE_PLAYING | GST_PARAM_CONTROLLABLE));
   g_object_class_install_property (gobject_class, PROP_EXPIRY,
       g_param_spec_uint ("expiry", "Expiry",
-          "Frames a target taken from a vehicle may go without a vehicle "
-          "detection confirming it before it ends (0 = never); read when "
-          "the target is added", 0, G_MAXINT, DEFAULT_EXPIRY,
+          "The old name of max-coast: setting either sets both",
+          0, G_MAXINT, DEFAULT_EXPIRY, rw | GST_PARAM_MUTABLE_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_MAX_COAST,
+      g_param_spec_uint ("max-coast", "Maximum coast",
+          "Frames with detections a confirmed track that no detection "
+          "matches may coast on the template search and its velocity "
+          "before it ends (0 = it ends on the first such frame); "
+          "designated targets never end this way (above 1000000: "
+          "1000000)", 0, G_MAXINT, DEFAULT_EXPIRY,
+          rw | GST_PARAM_MUTABLE_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_CONFIRM_HITS,
+      g_param_spec_uint ("confirm-hits", "Confirmation hits",
+          "k: a track started by a detection is reported, drawn and "
+          "counted once detected in k of its first confirm-frames frames "
+          "with detections; read when the frame size is negotiated",
+          1, 1000, DEFAULT_CONFIRM_HITS, rw | GST_PARAM_MUTABLE_READY));
+  g_object_class_install_property (gobject_class, PROP_CONFIRM_FRAMES,
+      g_param_spec_uint ("confirm-frames", "Confirmation frames",
+          "m: see confirm-hits (at least confirm-hits); a tentative track "
+          "that can no longer be confirmed ends; read when the frame size "
+          "is negotiated", 1, 1000, DEFAULT_CONFIRM_FRAMES,
+          rw | GST_PARAM_MUTABLE_READY));
+  g_object_class_install_property (gobject_class, PROP_SPARSE_DETECTIONS,
+      g_param_spec_boolean ("sparse-detections", "Sparse detections",
+          "FALSE: every frame carries the detector's verdict (as from "
+          "vehicleextract), so a frame without vehicles makes the tracks "
+          "coast; TRUE: a frame without any \"vehicle\" meta was not "
+          "looked at (a detector running every few frames) and is only "
+          "tracked by the template search", DEFAULT_SPARSE_DETECTIONS,
           rw | GST_PARAM_MUTABLE_PLAYING));
   g_object_class_install_property (gobject_class, PROP_MAX_SCORE,
       g_param_spec_double ("max-score", "Maximum score",

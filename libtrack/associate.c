@@ -246,7 +246,9 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
 
             pull(tr, frame, sl, d,
                  j < high && lt_box_iou(&sl->box, &d->box) >= 0.3);
-        } else {
+        } else if (sl->track.hits > 0 || !sl->track.designated) {
+            /* A designated target no detection has ever matched is the
+             * person's, tracked by its template alone. */
             sl->track.coast++;
         }
     }
@@ -265,6 +267,11 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
             lt_tracker_end_at(tr, k, LT_END_UNDETECTED);
             continue;
         }
+        /* Undetected and on its way out. */
+        if (t->coast > 0 && lt_tracker_heading_out(tr, sl)) {
+            lt_tracker_end_at(tr, k, LT_END_LEFT_VIEW);
+            continue;
+        }
         lt_tracker_refresh(tr, sl);
         k++;
     }
@@ -273,6 +280,7 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
     /* 5. New tentative targets, most confident first. */
     for (int j = 0; j < high; j++) {
         const lt_detection *d = &tr->dets[j];
+        lt_slot *sl;
         int x, y, id;
 
         if (tr->det_used[j] || taken(tr, d))
@@ -289,10 +297,16 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
         if (id < 0)
             break;
         lt_tracker_start(tr, frame, x, y, id, &d->box, false);
-        tr->slots[tr->order[tr->count - 1]].det_conf = d->confidence;
-        lt_tracker_refresh(tr, &tr->slots[tr->order[tr->count - 1]]);
+        sl = &tr->slots[tr->order[tr->count - 1]];
+        sl->det_conf = d->confidence;
+        /* The vehicles of the first frame with detections were there
+         * before the stream began: nothing to confirm them against. */
+        if (tr->associated == 0)
+            sl->track.state = LT_TRACK_CONFIRMED;
+        lt_tracker_refresh(tr, sl);
         s.started++;
     }
+    tr->associated++;
     if (st)
         *st = s;
     return tr->count;

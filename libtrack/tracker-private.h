@@ -37,6 +37,7 @@ struct lt_tracker {
     uint8_t *pix_pool;
     uint8_t *grey;           /* width x height: luma of RGB frames, converted
                               * only where the searches and templates read */
+    int64_t associated;      /* lt_tracker_associate() calls */
     lt_end_callback end_cb;
     void *end_data;
     /* Association's scratch, allocated with the tracker. */
@@ -72,6 +73,10 @@ void lt_tracker_cut(lt_tracker *tr, const lt_image *frame, lt_slot *s, int x,
 
 /* Ends the target at position k of the order, telling the callback. */
 void lt_tracker_end_at(lt_tracker *tr, int k, lt_end_reason reason);
+
+/* Whether a target's velocity takes its centre out of the frame by the
+ * next frame. */
+bool lt_tracker_heading_out(const lt_tracker *tr, const lt_slot *sl);
 
 /* Recomputes the reported box and confidence of a slot. */
 void lt_tracker_refresh(const lt_tracker *tr, lt_slot *s);

@@ -214,6 +214,19 @@ lt_tracker_set_search_mode(lt_tracker *tr, lt_search_mode mode)
 }
 
 int
+lt_tracker_set_max_coast(lt_tracker *tr, int max_coast)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_set_max_coast: tracker is "
+                       "NULL");
+    if (max_coast < 0 || max_coast > 1000000)
+        return lt_fail(LT_ERROR_RANGE, "lt_tracker_set_max_coast: %d is "
+                       "outside 0..1000000", max_coast);
+    tr->cfg.max_coast = max_coast;
+    return LT_OK;
+}
+
+int
 lt_tracker_set_end_callback(lt_tracker *tr, lt_end_callback cb,
                             void *user_data)
 {
@@ -442,8 +455,8 @@ lt_tracker_add_target(lt_tracker *tr, const lt_image *frame, int x, int y,
     if (box && lt_box_clip(box, frame->width, frame->height, &clipped) != 1)
         return lt_fail(LT_ERROR_RANGE, "%s: box %gx%g at (%g,%g) is not in "
                        "the frame", fn, box->w, box->h, box->x, box->y);
-    if (id != 0 && (id < tr->cfg.first_id ||
-                    id >= atomic_load(&tr->next_id) || find(tr, id) >= 0))
+    if (id != 0 && (id < 1 || id >= atomic_load(&tr->next_id) ||
+                    find(tr, id) >= 0))
         return lt_fail(LT_ERROR_RANGE, "%s: id %d was not reserved, or is "
                        "in use", fn, id);
     if (tr->count >= tr->cfg.capacity)
@@ -717,6 +730,15 @@ round_v(double v)
     return (int)lround(v);
 }
 
+bool
+lt_tracker_heading_out(const lt_tracker *tr, const lt_slot *sl)
+{
+    int64_t nx = (int64_t)sl->track.x + round_v(sl->fvx);
+    int64_t ny = (int64_t)sl->track.y + round_v(sl->fvy);
+
+    return nx < 0 || ny < 0 || nx >= tr->cfg.width || ny >= tr->cfg.height;
+}
+
 int
 lt_tracker_update(lt_tracker *tr, const lt_image *frame)
 {
@@ -751,15 +773,22 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         lt_match m;
         int tx, ty, dx, dy, candidates = 0;
         bool inside, moved = true;
+        bool detected = sl->track.hits > 0 && sl->track.coast == 0;
 
         /* Expired before it is searched: its last state is what ends. */
         if (sl->expiry > 0 && sl->track.unconfirmed >= sl->expiry) {
             lt_tracker_end_at(tr, k, LT_END_UNCONFIRMED);
             continue;
         }
+        /* Coasting (the detector lost it: an occlusion, a tree), it is
+         * looked for in half the window at the place its velocity
+         * predicts, so that the search does not jump to a look-alike. */
         if (sl->track.coast > 0) {
             scx += round_v(sl->fvx);
             scy += round_v(sl->fvy);
+            r = tr->cfg.search_size / 4;
+        } else {
+            r = tr->cfg.search_size / 2;
         }
         wx = (int64_t)scx - half - r;
         wy = (int64_t)scy - half - r;
@@ -791,7 +820,9 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
                                                wx + 2 * r + n - 1,
                                                wy + 2 * r + n - 1);
                 ret = lt_sad_search(grey, sl->tmpl.pixels, n, n, scx, scy,
-                                    tr->cfg.search_size, &m);
+                                    sl->track.coast > 0 ? 2 * r
+                                                        : tr->cfg.search_size,
+                                    &m);
                 if (ret < 0)
                     return ret; /* cannot happen: the window is inside */
                 candidates += m.candidates;
@@ -830,15 +861,29 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         sl->track.score = (double)m.sad / ((double)n * n);
         sl->track.frames++;
         sl->track.unconfirmed++;
+        /* A target the detector saw last time stays in the frame: at the
+         * edge the search is least sure, and the next detection says. */
+        if (detected) {
+            int cx = sl->track.x < 0 ? 0
+                     : sl->track.x >= frame->width ? frame->width - 1
+                                                   : sl->track.x;
+            int cy = sl->track.y < 0 ? 0
+                     : sl->track.y >= frame->height ? frame->height - 1
+                                                    : sl->track.y;
+
+            sl->ox += cx - sl->track.x;
+            sl->oy += cy - sl->track.y;
+            sl->track.x = cx;
+            sl->track.y = cy;
+        }
         /* Followed while its centre is in the frame, and ended when its
          * velocity takes it out by the next frame: at the edge the search
-         * cannot tell a target leaving from the ground it leaves behind. */
+         * cannot tell a target leaving from the ground it leaves behind.
+         * A target the detector saw in its last frame with detections is
+         * left to lt_tracker_associate() to judge. */
         if (sl->track.x < 0 || sl->track.y < 0 ||
             sl->track.x >= frame->width || sl->track.y >= frame->height ||
-            (int64_t)sl->track.x + round_v(sl->fvx) < 0 ||
-            (int64_t)sl->track.y + round_v(sl->fvy) < 0 ||
-            (int64_t)sl->track.x + round_v(sl->fvx) >= frame->width ||
-            (int64_t)sl->track.y + round_v(sl->fvy) >= frame->height) {
+            (!detected && lt_tracker_heading_out(tr, sl))) {
             lt_tracker_end_at(tr, k, LT_END_LEFT_VIEW);
             continue;
         }

@@ -240,6 +240,19 @@ lt_traffic_get_config(const lt_traffic *tr, lt_traffic_config *cfg)
 }
 
 int
+lt_traffic_set_edge_margin(lt_traffic *tr, int margin)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_set_edge_margin: tr is "
+                       "NULL");
+    if (margin < -1 || margin > 65536)
+        return lt_fail(LT_ERROR_RANGE, "lt_traffic_set_edge_margin: %d is "
+                       "outside -1..65536", margin);
+    tr->cfg.edge_margin = margin;
+    return LT_OK;
+}
+
+int
 lt_traffic_set_end_callback(lt_traffic *tr, lt_traffic_end_callback cb,
                             void *user_data)
 {

@@ -180,11 +180,11 @@ LT_API void lt_tracker_free(lt_tracker *tr);
 /* The settings in force (sizes resolved from 0 to their defaults). */
 LT_API int lt_tracker_get_config(const lt_tracker *tr, lt_tracker_config *cfg);
 
-/* Changes alpha, max_score or the search mode while running (other fields
- * are ignored). */
+/* Change alpha, max_score, the search mode or max_coast while running. */
 LT_API int lt_tracker_set_alpha(lt_tracker *tr, double alpha);
 LT_API int lt_tracker_set_max_score(lt_tracker *tr, double max_score);
 LT_API int lt_tracker_set_search_mode(lt_tracker *tr, lt_search_mode mode);
+LT_API int lt_tracker_set_max_coast(lt_tracker *tr, int max_coast);
 
 /* Frames given to lt_tracker_add() and lt_tracker_update() are the
  * tracker's size, GRAY8 (a grey image or a luma plane) or any RGB-family
@@ -202,7 +202,9 @@ LT_API int lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y);
 /* A designated target as lt_tracker_add() adds it, but at any point (x, y)
  * inside the frame: a template that would cross an edge is cut moved
  * inwards (see Edges above).  id is 0 for the next id, or one that
- * lt_tracker_reserve_id() gave and no target has yet.  box, if not NULL,
+ * lt_tracker_reserve_id() gave (or any id below lt_tracker_next_id() that
+ * no active target has: a caller handing out ids before this tracker
+ * existed, with first_id past them).  box, if not NULL,
  * is the vehicle's box (clipped to the frame; it must overlap it), else
  * the template's square centred on (x, y).  Returns the id, or
  * LT_ERROR_RANGE (point outside the frame, id not reserved or in use, box
@@ -271,11 +273,19 @@ typedef struct {
  *  5. a first-pass detection left over whose box is not already someone's
  *     (IoU > 0.3 with a target's box, or either centre inside the other's
  *     box) starts a tentative target at its centre, with its box (a
- *     vehicle entering is taken while partly in view);
- *  6. every other target coasts: coast + 1; a tentative one that can no
+ *     vehicle entering is taken while partly in view); on the tracker's
+ *     first call, as ByteTrack does on a stream's first frame, it is
+ *     confirmed at once (those vehicles were there before the stream);
+ *  6. every other target coasts (except a designated one that no
+ *     detection has matched yet: it is tracked by its template alone, as
+ *     without detections): coast + 1; a tentative one that can no
  *     longer reach k detections in its first m frames ends
  *     (LT_END_TENTATIVE), a confirmed one coasting more than max_coast
- *     frames ends (LT_END_UNDETECTED), a designated one never does.
+ *     frames ends (LT_END_UNDETECTED), a designated one never does; a
+ *     coasting target whose velocity takes its centre out of the frame by
+ *     the next frame ends (LT_END_LEFT_VIEW).  (lt_tracker_update() ends
+ *     a target for that only if it was not detected in the last frame
+ *     with detections.)
  * A coasting target is searched for around the place its velocity
  * predicts.  st, if not NULL, is filled in.  Returns the number of active
  * targets, or LT_ERROR_NULL, LT_ERROR_MISMATCH, ... (dets may be NULL when

@@ -137,6 +137,10 @@ LT_API void lt_traffic_free(lt_traffic *tr);
 
 LT_API int lt_traffic_get_config(const lt_traffic *tr, lt_traffic_config *cfg);
 
+/* Changes the edge margin (-1..65536) for the tracks that start or end
+ * from the next update on: 0, or LT_ERROR_NULL / LT_ERROR_RANGE. */
+LT_API int lt_traffic_set_edge_margin(lt_traffic *tr, int margin);
+
 /* Called for each track that ends, after the update (or flush) that ended
  * it is complete, in increasing id order; the callback may read the stats
  * but must not update or flush tr.  cb NULL removes it. */
