@@ -74,6 +74,33 @@ assert_track (GstBuffer * buf, guint index, gint id, gint x, gint y, gint n,
   assert_true (vs == score);
 }
 
+/* A track with the box of a vehicle: its meta's box, centre and
+ * confidence. */
+static void
+assert_track_box (GstBuffer * buf, guint index, gint id, gint x, gint y,
+    gint bx, gint by, gint bw, gint bh, gdouble confidence)
+{
+  GstVideoRegionOfInterestMeta *roi = gt_roi (buf, "track", index);
+  GstStructure *s;
+  gint vx, vy;
+  gdouble vc;
+
+  assert_non_null (roi);
+  assert_int_equal (roi->id, id);
+  assert_int_equal (roi->x, bx);
+  assert_int_equal (roi->y, by);
+  assert_int_equal (roi->w, bw);
+  assert_int_equal (roi->h, bh);
+  s = gst_video_region_of_interest_meta_get_param (roi, "libtrack/track");
+  assert_non_null (s);
+  assert_true (gst_structure_get_int (s, "x", &vx));
+  assert_true (gst_structure_get_int (s, "y", &vy));
+  assert_true (gst_structure_get_double (s, "confidence", &vc));
+  assert_int_equal (vx, x);
+  assert_int_equal (vy, y);
+  assert_true (fabs (vc - confidence) < 1e-9);
+}
+
 static void
 run_expect_tracks (GstHarness * h, GstBuffer * in, guint count)
 {
@@ -101,6 +128,18 @@ remove_target (GstElement * e, gint id)
   return ok;
 }
 
+/* The confidence of the index-th track meta. */
+static gdouble
+conf_of (GstBuffer * buf, guint index)
+{
+  GstVideoRegionOfInterestMeta *roi = gt_roi (buf, "track", index);
+  gdouble c = -1;
+
+  gst_structure_get_double (gst_video_region_of_interest_meta_get_param (roi,
+          "libtrack/track"), "confidence", &c);
+  return c;
+}
+
 /* ---- properties ---- */
 
 static void
@@ -125,7 +164,7 @@ test_property_docs_and_defaults (void **state)
     assert_true (strlen (g_param_spec_get_nick (specs[i])) > 2);
   }
   g_free (specs);
-  assert_int_equal (own, 13);
+  assert_int_equal (own, 17);
   /* Every frame is analysed, late or not. */
   g_object_get (e, "qos", &qos, NULL);
   assert_false (qos);
@@ -136,6 +175,22 @@ test_property_docs_and_defaults (void **state)
       "tracks-location", &tl, "stats-location", &sl, "post-messages", &post,
       "expiry", &expiry, "search-mode", &search, NULL);
   assert_int_equal (expiry, 30);
+  {
+    guint coast, hits, frames;
+    gboolean sparse;
+
+    g_object_get (e, "max-coast", &coast, "confirm-hits", &hits,
+        "confirm-frames", &frames, "sparse-detections", &sparse, NULL);
+    assert_int_equal (coast, 30);
+    assert_int_equal (hits, 3);
+    assert_int_equal (frames, 5);
+    assert_false (sparse);
+    /* expiry is max-coast's old name. */
+    g_object_set (e, "expiry", 7, NULL);
+    g_object_get (e, "max-coast", &coast, NULL);
+    assert_int_equal (coast, 7);
+    g_object_set (e, "expiry", 30, NULL);
+  }
   assert_int_equal (search, 0);  /* full */
   assert_true (alpha == LT_DEFAULT_ALPHA);
   assert_true (alpha == 0.025);
@@ -383,14 +438,18 @@ test_signals (void **state)
   assert_track (out, 0, 3, 20, 40, 16, 0.0);
   gst_buffer_unref (out);
 
-  /* A template that does not fit there: a warning, no track. */
+  /* Near the corner: taken, its template cut inside the frame and its box
+   * (the template's square centred there) clipped to it (before issue 11:
+   * refused with a warning). */
   id = add_target (e, 2, 2);
   assert_int_equal (id, 4);
-  run_expect_tracks (h, scene (fmt, 96, 64, 0, 30, 20, 24), 1);
-  assert_int_equal (gt_count_messages (bus, GST_MESSAGE_WARNING, &text), 1);
-  assert_non_null (strstr (text, "Could not add a target at (2, 2)"));
+  out = gt_run (h, scene (fmt, 96, 64, 0, 30, 20, 24));
+  assert_int_equal (gt_roi_count (out, "track"), 2);
+  assert_track_box (out, 1, 4, 2, 2, 0, 0, 10, 10, 1.0);
+  gst_buffer_unref (out);
+  assert_int_equal (gt_count_messages (bus, GST_MESSAGE_WARNING, &text), 0);
   g_free (text);
-  assert_false (remove_target (e, 4));
+  assert_true (remove_target (e, 4));
 
   g_signal_emit_by_name (e, "clear-targets");
   run_expect_tracks (h, scene (fmt, 96, 64, 0, 30, 20, 24), 0);
@@ -466,8 +525,13 @@ test_auto_targets (void **state)
 
     assert_int_equal (gt_roi_count (out, "vehicle"), 2);       /* kept */
     assert_int_equal (gt_roi_count (out, "track"), 2);
-    assert_track (out, 0, 1, 52 + 4 * k, 40 + 2 * k, 16, 0.0);
-    assert_track (out, 1, 2, 122 - 2 * k, 90 + k, 16, 0.0);
+    /* The vehicle's box; confidence 1 (vehicleextract's detections have
+     * none) times the match's 1 - score / 32. */
+    assert_track_box (out, 0, 1, 52 + 4 * k, 40 + 2 * k, 40 + 4 * k,
+        30 + 2 * k, 24, 20, conf_of (out, 0));
+    assert_track_box (out, 1, 2, 122 - 2 * k, 90 + k, 110 - 2 * k, 80 + k,
+        24, 20, conf_of (out, 1));
+    assert_true (conf_of (out, 0) > 0.5 && conf_of (out, 0) <= 1.0);
     gst_buffer_unref (out);
     msg = gt_pop_element (bus, "templatetrack");
     assert_non_null (msg);
@@ -495,15 +559,21 @@ test_auto_targets_entering (void **state)
   (void) state;
   gst_harness_set_src_caps_str (h, "video/x-raw,format=RGB,width=160,"
       "height=120,framerate=25/1");
-  /* Touching the edge: partly out of view, not taken. */
-  run_expect_tracks (h, road (1, at_edge), 0);
-  /* In view, but its template (centre 16) would start at x = 8, less than
-   * search / 2 + 1 = 9 from the edge: not yet. */
-  run_expect_tracks (h, road (1, near), 0);
-  /* Centre (19.5 -> 20): template from x = 12, taken. */
+  /* Touching the edge: taken as soon as it is seen (the first frame's
+   * vehicles are confirmed at once), at its box's centre (12, 60), and
+   * followed as it comes in (before issue 11 it was taken only once its
+   * template was search / 2 + 1 from the edge, at x = 8). */
+  out = gt_run (h, road (1, at_edge));
+  assert_int_equal (gt_roi_count (out, "track"), 1);
+  assert_track_box (out, 0, 1, 12, 60, 0, 50, 24, 20, conf_of (out, 0));
+  gst_buffer_unref (out);
+  out = gt_run (h, road (1, near));
+  assert_int_equal (gt_roi_count (out, "track"), 1);
+  assert_track_box (out, 0, 1, 16, 60, 4, 50, 24, 20, conf_of (out, 0));
+  gst_buffer_unref (out);
   out = gt_run (h, road (1, inside));
   assert_int_equal (gt_roi_count (out, "track"), 1);
-  assert_track (out, 0, 1, 20, 60, 16, 0.0);
+  assert_track_box (out, 0, 1, 20, 60, 8, 50, 24, 20, conf_of (out, 0));
   gst_buffer_unref (out);
 
   /* Mode manual ignores the vehicles. */
@@ -523,7 +593,7 @@ test_auto_targets_entering (void **state)
 
     out = gt_run (h, road (2, two));
     assert_int_equal (gt_roi_count (out, "track"), 1);
-    assert_track (out, 0, 1, 52, 40, 16, 0.0);
+    assert_track_box (out, 0, 1, 52, 40, 40, 30, 24, 20, 1.0);
     gst_buffer_unref (out);
   }
   gst_harness_teardown (h);
@@ -562,16 +632,18 @@ test_auto_targets_foreign_metas (void **state)
 
   out = gt_run (h, in);
   assert_int_equal (gt_roi_count (out, "track"), 2);
-  assert_track (out, 0, 1, 52, 40, 16, 0.0);
-  assert_track (out, 1, 2, 110, 70, 16, 0.0);
+  assert_track_box (out, 0, 1, 52, 40, 40, 30, 24, 20, 1.0);
+  assert_track_box (out, 1, 2, 110, 70, 100, 60, 20, 20, 1.0);
   assert_int_equal (gt_roi_count (out, "vehicle"), 6);
   assert_int_equal (gt_roi_count (out, "person"), 1);
   gst_buffer_unref (out);
   gst_harness_teardown (h);
 }
 
-/* A target taken from a vehicle ends once `expiry` frames pass with no
- * vehicle over it; one designated by a signal stays; expiry=0 keeps both. */
+/* A target taken from a vehicle coasts through max-coast frames with no
+ * vehicle matching it and ends on the next; one designated by a signal
+ * stays.  (Before issue 11, expiry=0 kept both; max-coast 0 now ends the
+ * vehicle's track on its first frame without a detection.) */
 static void
 test_auto_targets_expiry (void **state)
 {
@@ -594,13 +666,16 @@ test_auto_targets_expiry (void **state)
         gst_buffer_add_video_region_of_interest_meta (in, "vehicle", 40, 30,
             24, 20);
       out = gt_run (h, in);
-      /* Unconfirmed on frames 3, 4 and 5, it ends on frame 6. */
-      if (expiry[r] == 3 && k >= 6)
+      /* Coasting on frames 3, 4 and 5, it ends on frame 6 (on frame 3
+       * with max-coast 0); its confidence falls by 1 / (max-coast + 1) a
+       * frame. */
+      if (k >= 3 + (gint) expiry[r])
         want = 1;
       assert_int_equal (gt_roi_count (out, "track"), want);
       assert_track (out, 0, 1, 110, 70, 16, 0.0);
       if (want == 2)
-        assert_track (out, 1, 2, 52, 40, 16, 0.0);
+        assert_track_box (out, 1, 2, 52, 40, 40, 30, 24, 20,
+            k < 3 ? 1.0 : 1.0 - (k - 2) / (expiry[r] + 1.0));
       gst_buffer_unref (out);
     }
     gst_harness_teardown (h);
@@ -708,30 +783,34 @@ test_messages (void **state)
 static void
 test_files (void **state)
 {
+  /* The score column is the confidence, 1 for exact matches (it was the
+   * mean absolute difference, 0, before issue 11). */
   static const gchar *const tracks_want[] = {
-    "1,1,34,24,16,16,0.000,-1,-1,-1",
-    "1,2,62,8,16,16,0.000,-1,-1,-1",
-    "2,1,37,26,16,16,0.000,-1,-1,-1",
-    "2,2,62,8,16,16,0.000,-1,-1,-1",
-    "3,1,40,28,16,16,0.000,-1,-1,-1",
-    "3,2,62,8,16,16,0.000,-1,-1,-1",
-    "4,2,62,8,16,16,0.000,-1,-1,-1",
-    "5,2,62,8,16,16,0.000,-1,-1,-1",
+    "1,1,34,24,16,16,1.000,-1,-1,-1",
+    "1,2,62,8,16,16,1.000,-1,-1,-1",
+    "2,1,37,26,16,16,1.000,-1,-1,-1",
+    "2,2,62,8,16,16,1.000,-1,-1,-1",
+    "3,1,40,28,16,16,1.000,-1,-1,-1",
+    "3,2,62,8,16,16,1.000,-1,-1,-1",
+    "4,2,62,8,16,16,1.000,-1,-1,-1",
+    "5,2,62,8,16,16,1.000,-1,-1,-1",
     NULL
   };
-  /* Track 1 enters at (42, 32), nearest the south side of 96x64 (31 rows
-   * below it), and was last at (48, 36), south too (27): od_S_S.  It ended
+  /* Track 1 starts at (42, 32), its box 16 rows from the nearest (south)
+   * edge of 96x64, farther than search / 2 = 4: it was not seen entering,
+   * and, removed at (48, 36), it is a vehicle with an unknown path
+   * (before issue 11: a trip S -> S).  It ended
    * at 0.08 s, so at 0.12 s the flow is 1 * 60 / 0.12 = 500 a minute.
    * Frame 5 has no timestamp: 4 frames at 25/s, 0.16 s, 375 a minute. */
   static const gchar *const stats_want[] = {
     "frame,pts,in_view,total,flow_per_minute,od_N_N,od_N_E,od_N_S,od_N_W,"
         "od_E_N,od_E_E,od_E_S,od_E_W,od_S_N,od_S_E,od_S_S,od_S_W,od_W_N,"
-        "od_W_E,od_W_S,od_W_W",
-    "1,0.000000000,2,2,0.000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0",
-    "2,0.040000000,2,2,0.000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0",
-    "3,0.080000000,2,2,0.000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0",
-    "4,0.120000000,1,2,500.000,0,0,0,0,0,0,0,0,0,0,1,0,0,0,0,0",
-    "5,,1,2,375.000,0,0,0,0,0,0,0,0,0,0,1,0,0,0,0,0",
+        "od_W_E,od_W_S,od_W_W,unknown",
+    "1,0.000000000,2,2,0.000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0",
+    "2,0.040000000,2,2,0.000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0",
+    "3,0.080000000,2,2,0.000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0",
+    "4,0.120000000,1,2,500.000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1",
+    "5,,1,2,375.000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1",
     NULL
   };
   GstVideoFormat fmt = GST_VIDEO_FORMAT_GRAY8;
@@ -778,7 +857,7 @@ test_files (void **state)
   gst_harness_teardown (h);
   lines = gt_read_lines (tracks);
   assert_int_equal (g_strv_length (lines), 1);
-  assert_string_equal (lines[0], "1,1,34,24,16,16,0.000,-1,-1,-1");
+  assert_string_equal (lines[0], "1,1,34,24,16,16,1.000,-1,-1,-1");
   g_strfreev (lines);
 
   g_free (tracks);
@@ -800,33 +879,39 @@ test_leaving_view (void **state)
   (void) state;
   h = gt_harness_new ("templatetrack", fmt, 96, 64, "targets", "62,32", "tracks-location",
       tracks, "stats-location", stats, NULL);
-  /* 4 pixels a frame to the right: at x = 86 (template from 78) one more
-   * step would take the 16-pixel template past the edge (80 is the last
-   * place it fits), so frame 7 has no track. */
-  for (k = 0; k < 8; k++) {
+  /* 4 pixels a frame to the right, followed while its centre is in view
+   * (the template compared where it overlaps the frame once past the
+   * edge): at x = 94 one more step would take its centre out, so frame
+   * 9 has no track.  (Before issue 11 it was dropped when its template
+   * met the edge, from frame 7.) */
+  for (k = 0; k < 10; k++) {
     GstBuffer *buf = scene (fmt, 96, 64, 0, 50 + 4 * k, 20, 24);
 
     GST_BUFFER_PTS (buf) = k * GST_SECOND / 2;
-    run_expect_tracks (h, buf, k < 6 ? 1 : 0);
+    run_expect_tracks (h, buf, k < 8 ? 1 : 0);
   }
   gst_harness_teardown (h);
 
   lines = gt_read_lines (tracks);
-  assert_int_equal (g_strv_length (lines), 6);
-  assert_string_equal (lines[0], "1,1,54,24,16,16,0.000,-1,-1,-1");
-  assert_string_equal (lines[5], "6,1,74,24,16,16,0.000,-1,-1,-1");
+  assert_int_equal (g_strv_length (lines), 8);
+  assert_string_equal (lines[0], "1,1,54,24,16,16,1.000,-1,-1,-1");
+  assert_string_equal (lines[6], "7,1,78,24,16,16,1.000,-1,-1,-1");
+  /* Its box clipped to the frame; the overlap matches exactly. */
+  assert_string_equal (lines[7], "8,1,82,24,14,16,1.000,-1,-1,-1");
   g_strfreev (lines);
-  /* From (62, 32), nearest the south side (31 rows), to (82, 32), nearest
-   * the east one (13 columns): od_S_E.  Ended at 2.5 s; at 3.5 s the flow
-   * is 60 / 3.5 = 17.143 a minute. */
+  /* From (62, 32), its box 24 rows from the nearest edge, farther than
+   * search / 2 = 4 (designated mid-image, not seen entering), to the east
+   * edge: a vehicle with an unknown origin, not a trip (before issue 11:
+   * od_S_E).  Ended at 3.5 s; at 4.5 s the flow is 60 / 4.5 = 13.333 a
+   * minute. */
   lines = gt_read_lines (stats);
-  assert_int_equal (g_strv_length (lines), 9);
-  assert_string_equal (lines[6], "6,2.500000000,1,1,0.000,"
-      "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0");
-  assert_string_equal (lines[7], "7,3.000000000,0,1,20.000,"
-      "0,0,0,0,0,0,0,0,0,1,0,0,0,0,0,0");
-  assert_string_equal (lines[8], "8,3.500000000,0,1,17.143,"
-      "0,0,0,0,0,0,0,0,0,1,0,0,0,0,0,0");
+  assert_int_equal (g_strv_length (lines), 11);
+  assert_string_equal (lines[8], "8,3.500000000,1,1,0.000,"
+      "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0");
+  assert_string_equal (lines[9], "9,4.000000000,0,1,15.000,"
+      "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1");
+  assert_string_equal (lines[10], "10,4.500000000,0,1,13.333,"
+      "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1");
   g_strfreev (lines);
   g_free (tracks);
   g_free (stats);
@@ -1029,9 +1114,11 @@ test_renegotiate (void **state)
   assert_int_equal (add_target (h->element, 65, 5), -1);
   assert_int_equal (add_target (h->element, 40, 30), 3);
   out = gt_run (h, scene (GST_VIDEO_FORMAT_BGRA, 65, 47, 0, 30, 20, 24));
-  /* (64, 5): no room for the template: refused with a warning. */
-  assert_int_equal (gt_roi_count (out, "track"), 1);
-  assert_track (out, 0, 3, 40, 30, 16, 0.0);
+  /* (64, 5): its template cut inside the frame, its box clipped (before
+   * issue 11: refused with a warning). */
+  assert_int_equal (gt_roi_count (out, "track"), 2);
+  assert_track_box (out, 0, 2, 64, 5, 56, 0, 9, 13, 1.0);
+  assert_track (out, 1, 3, 40, 30, 16, 0.0);
   gst_buffer_unref (out);
   gst_harness_teardown (h);
 }
