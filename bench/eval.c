@@ -10,26 +10,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bench-err.h"
+
 #define MAX_FIELDS 32
 /* NaN as a double (NAN is a float). */
 #define DNAN ((double)NAN)
 #define DINF ((double)INFINITY)
-
-static void
-set_err(char *err, size_t errlen, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-static void
-set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-
-    if (err == NULL || errlen == 0)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 void
 eval_seq_init(eval_seq *s)

@@ -8,23 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bench-err.h"
+
 #define PI 3.14159265358979323846
-
-static void
-set_err(char *err, size_t errlen, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-static void
-set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-
-    if (err == NULL || errlen == 0)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 void
 hover_to_source(const hover_pose *p, double u, double v, double *x,
