@@ -235,11 +235,11 @@ test_track_sizes (void **state)
     gint x, y;                  /* the target */
     gint kept;                  /* tracks on the second frame */
   } cases[] = {
-    /* The template fills the frame: reported on the frame it is cut
-     * from, then it touches the edge, which is leaving the view. */
-    {1, 1, 0, 0, 0, 0, 0, 0},
-    {7, 5, 0, 0, 0, 3, 2, 0},
-    {3, 1000, 0, 0, 0, 1, 500, 0},
+    /* The template fills the frame: followed while its centre is in view
+     * (before issue 11, touching the edge ended it on the second frame). */
+    {1, 1, 0, 0, 0, 0, 0, 1},
+    {7, 5, 0, 0, 0, 3, 2, 1},
+    {3, 1000, 0, 0, 0, 1, 500, 1},
     /* Room around a smaller template: followed. */
     {7, 5, 0, 3, 2, 3, 2, 1},
     {3, 1000, 0, 1, 2, 1, 500, 1},
@@ -287,8 +287,9 @@ test_track_sizes (void **state)
 }
 
 /* Where no template fits: a template larger than the frame is refused at
- * negotiation with an error; a target too near the edge for its template
- * is refused with a warning and the frames go on. */
+ * negotiation with an error; a target nearer the edge than half its
+ * template is taken with its template cut inside the frame (before issue
+ * 11: refused with a warning). */
 static void
 test_track_no_fit (void **state)
 {
@@ -312,10 +313,9 @@ test_track_no_fit (void **state)
       "targets", "1,1;18,11;36,22", NULL);
   bus = gt_bus (hs->element);
   out = gt_run (hs, textured_frame (GST_VIDEO_FORMAT_NV12, 37, 23, 0));
-  assert_int_equal (gt_roi_count (out, "track"), 1);
+  assert_int_equal (gt_roi_count (out, "track"), 3);
   gst_buffer_unref (out);
-  assert_int_equal (gt_count_messages (bus, GST_MESSAGE_WARNING, &text), 2);
-  assert_contains (text, "Could not add a target at (1, 1)");
+  assert_int_equal (gt_count_messages (bus, GST_MESSAGE_WARNING, &text), 0);
   g_free (text);
   gst_object_unref (bus);
   gst_harness_teardown (hs);
@@ -400,6 +400,10 @@ add_bad_vehicles (GstBuffer * buf)
   add_vehicle (buf, 0, 20, 10, 10, 5, 25);
 }
 
+/* Of add_bad_vehicles' metas, those partly in view: clipped to the frame
+ * and tracked (before issue 11 none was taken), the others ignored. */
+#define PARTLY_IN_VIEW 3
+
 static void
 test_auto_bad_boxes (void **state)
 {
@@ -414,7 +418,7 @@ test_auto_bad_boxes (void **state)
     in = textured_frame (GST_VIDEO_FORMAT_GRAY8, 96, 64, 0);
     add_bad_vehicles (in);
     out = gt_run (hs, in);
-    assert_int_equal (gt_roi_count (out, "track"), 0);
+    assert_int_equal (gt_roi_count (out, "track"), PARTLY_IN_VIEW);
     /* Upstream metas are kept. */
     assert_int_equal (gt_roi_count (out, "vehicle"), 10);
     gst_buffer_unref (out);
@@ -888,23 +892,27 @@ test_renegotiate_size (void **state)
   /* The file goes on across the sizes: frames 1, 3, 5 and 7. */
   lines = gt_read_lines (path);
   assert_int_equal (g_strv_length (lines), 5);
-  assert_string_equal (lines[0], "1,1,72,52,16,16,0.000,-1,-1,-1");
-  assert_string_equal (lines[1], "1,2,32,22,16,16,0.000,-1,-1,-1");
-  assert_string_equal (lines[2], "3,3,10,3,16,16,0.000,-1,-1,-1");
-  assert_string_equal (lines[3], "5,4,292,192,16,16,0.000,-1,-1,-1");
-  assert_string_equal (lines[4], "7,5,592,442,16,16,0.000,-1,-1,-1");
+  assert_string_equal (lines[0], "1,1,72,52,16,16,1.000,-1,-1,-1");
+  assert_string_equal (lines[1], "1,2,32,22,16,16,1.000,-1,-1,-1");
+  assert_string_equal (lines[2], "3,3,10,3,16,16,1.000,-1,-1,-1");
+  assert_string_equal (lines[3], "5,4,292,192,16,16,1.000,-1,-1,-1");
+  assert_string_equal (lines[4], "7,5,592,442,16,16,1.000,-1,-1,-1");
   g_strfreev (lines);
   /* A row for every frame; the tracks reset are counted as ended (the
-   * flow and origin-destination counts close them), 4 of the 5. */
+   * flow and origin-destination counts close them), 4 of the 5.  Since
+   * issue 11 a track that starts or ends farther than search / 2 from
+   * every edge has an unknown path (the last column): only the one at
+   * (300, 200) of 320x240, its box 12 columns from the east edge, is a
+   * trip, E -> E. */
   {
     static const gchar *const want[] = {
-      "1,,2,2,0.000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0",
-      "2,,0,2,3000.000,1,0,0,0,0,0,0,0,0,0,1,0,0,0,0,0",
-      "3,,1,3,1500.000,1,0,0,0,0,0,0,0,0,0,1,0,0,0,0,0",
-      "4,,0,3,1500.000,2,0,0,0,0,0,0,0,0,0,1,0,0,0,0,0",
-      "5,,1,4,1125.000,2,0,0,0,0,0,0,0,0,0,1,0,0,0,0,0",
-      "6,,0,4,1200.000,2,0,0,0,0,1,0,0,0,0,1,0,0,0,0,0",
-      "7,,1,5,1000.000,2,0,0,0,0,1,0,0,0,0,1,0,0,0,0,0",
+      "1,,2,2,0.000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0",
+      "2,,0,2,3000.000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,2",
+      "3,,1,3,1500.000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,2",
+      "4,,0,3,1500.000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,3",
+      "5,,1,4,1125.000,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,3",
+      "6,,0,4,1200.000,0,0,0,0,0,1,0,0,0,0,0,0,0,0,0,0,3",
+      "7,,1,5,1000.000,0,0,0,0,0,1,0,0,0,0,0,0,0,0,0,0,3",
     };
 
     lines = gt_read_lines (stats);
