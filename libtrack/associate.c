@@ -71,11 +71,12 @@ pair_cost(const lt_tracker *tr, const lt_slot *sl, const lt_detection *d)
     double ey = centre_y(&sl->box) - centre_y(&d->box);
     double e = sqrt(ex * ex + ey * ey), c;
 
+    /* A designated target inside the box: below any other target. */
+    if (sl->track.designated && point_in(&d->box, sl->track.x, sl->track.y))
+        return e / r - 2.0;
     if (e > r)
         return HUGE_VAL;
     c = 1.0 - lt_box_iou(&sl->box, &d->box) + e / r;
-    if (sl->track.designated && point_in(&d->box, sl->track.x, sl->track.y))
-        c -= 0.5;
     return c;
 }
 

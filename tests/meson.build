@@ -18,6 +18,9 @@ c_tests = {
   # template update and the multi-target tracker
   'template' : [files('test-template.c'), 'unit'],
   'tracker' : [files('test-tracker.c'), 'unit'],
+  # boxes and the gated assignment; tracking by detection
+  'assign' : [files('test-assign.c'), 'unit'],
+  'associate' : [files('test-associate.c'), 'unit'],
   # extraction: saturation, mask, morphology, labelling, size filter
   'extract' : [files('test-extract.c'), 'unit'],
   'extract-simd' : [files('test-extract-simd.c'), 'simd'],

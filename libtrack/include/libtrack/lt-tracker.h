@@ -257,13 +257,13 @@ typedef struct {
  *     most confident (ties: the first given), and those below
  *     low_confidence are dropped;
  *  2. cost of target t and detection d: 1 - IoU(t.box, d.box) + e / R, e
- *     the distance between the boxes' centres, R = search_size / 2; minus
- *     0.5 when t is designated and its centre lies inside d's box, so that
- *     a detection on a designated target goes to it;
+ *     the distance between the boxes' centres, R = search_size / 2, or
+ *     beyond the gate if e > R; but e / R - 2 (below any other target's)
+ *     when t is designated and its centre lies inside d's box, so that a
+ *     detection on a designated target goes to it;
  *  3. first pass: the targets and the detections at or above
- *     high_confidence, assigned one to one by lt_assigner with gate 1.5
- *     (and e <= R); second pass: the targets left and the other
- *     detections, gate 1.0;
+ *     high_confidence, assigned one to one by lt_assigner with gate 1.5;
+ *     second pass: the targets left and the other detections, gate 1.0;
  *  4. a matched target is pulled to its detection: its centre becomes the
  *     box's centre (rounded down), its box that centre with the mean of
  *     the old and the detection's sizes, and, when the match is good (first

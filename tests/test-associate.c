@@ -1,0 +1,509 @@
+/* Tests of tracking by detection (lt_tracker_associate): hand-made
+ * assignments, confirmation k of m, coasting and its end after max_coast,
+ * vehicles entering and leaving at the edges with the side recorded by the
+ * traffic measures (and an unknown one for a track lost mid-image), ids
+ * that never restart, designated targets' priority, and bad detections. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include <libtrack/libtrack.h>
+
+#include "synth.h"
+
+#define W 160
+#define H 120
+#define PW 24
+#define PH 16
+
+typedef struct {
+    uint8_t ground[W * H], frame[W * H];
+    uint8_t patch[3][PW * PH];
+    lt_image img;
+} scene;
+
+typedef struct {
+    int calls, id;
+    lt_end_reason reason;
+} ended;
+
+static int
+setup(void **state)
+{
+    scene *s = calloc(1, sizeof *s);
+
+    synth_texture(s->ground, W, W, H, 10, 60, 160, 8, 7);
+    for (int i = 0; i < 3; i++)
+        synth_texture(s->patch[i], PW, PW, PH, 4, 10, 245, 12, 50 + i);
+    lt_image_init(&s->img, s->frame, W, W, H, LT_FORMAT_GRAY8);
+    *state = s;
+    return 0;
+}
+
+static int
+teardown(void **state)
+{
+    free(*state);
+    return 0;
+}
+
+/* The frame with patch i's top-left corner at (xs[i], ys[i]). */
+static void
+draw(scene *s, const int *xs, const int *ys, int n)
+{
+    memcpy(s->frame, s->ground, sizeof s->frame);
+    for (int i = 0; i < n; i++)
+        synth_paste(s->frame, W, W, H, s->patch[i], PW, PW, PH, xs[i], ys[i]);
+}
+
+static lt_detection
+det(double x, double y, double w, double h, double conf)
+{
+    lt_detection d;
+
+    d.box.x = x;
+    d.box.y = y;
+    d.box.w = w;
+    d.box.h = h;
+    d.confidence = conf;
+    return d;
+}
+
+static void
+on_end(const lt_track *t, lt_end_reason reason, void *data)
+{
+    ended *e = data;
+
+    e->calls++;
+    e->id = t->id;
+    e->reason = reason;
+}
+
+static lt_tracker *
+new_tracker(int first_id, int max_coast, int capacity)
+{
+    lt_tracker_config cfg;
+    lt_tracker *tr = NULL;
+
+    lt_tracker_config_init(&cfg, W, H);
+    assert_int_equal(cfg.first_id, 1);
+    assert_int_equal(cfg.confirm_hits, 3);
+    assert_int_equal(cfg.confirm_frames, 5);
+    assert_int_equal(cfg.max_coast, 30);
+    cfg.search_size = 32;
+    cfg.first_id = first_id;
+    cfg.max_coast = max_coast;
+    cfg.capacity = capacity;
+    assert_int_equal(lt_tracker_new(&cfg, &tr), LT_OK);
+    return tr;
+}
+
+static lt_track
+get(const lt_tracker *tr, int id)
+{
+    lt_track t;
+
+    assert_int_equal(lt_tracker_lookup(tr, id, &t), LT_OK);
+    return t;
+}
+
+static void
+assert_box(const lt_track *t, double x, double y, double w, double h)
+{
+    assert_true(fabs(t->box.x - x) < 1e-9);
+    assert_true(fabs(t->box.y - y) < 1e-9);
+    assert_true(fabs(t->box.w - w) < 1e-9);
+    assert_true(fabs(t->box.h - h) < 1e-9);
+}
+
+/* Two vehicles; the first frame's detections are confirmed at once; on
+ * the next frame they move and come in the other order: each keeps its
+ * id, is pulled to its own detection (centre the box's, rounded down; size
+ * the mean of the old and the new) and matched in the first pass. */
+static void
+test_assignment(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 30, 8);
+    int xs[2] = { 30, 100 }, ys[2] = { 40, 70 };
+    lt_detection d[2];
+    lt_assoc_stats st;
+    lt_track a, b;
+
+    draw(s, xs, ys, 2);
+    assert_int_equal(lt_tracker_update(tr, &s->img), 0);
+    d[0] = det(30, 40, 24, 16, 1.0);
+    d[1] = det(100, 70, 24, 16, 1.0);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, d, 2, &st), 2);
+    assert_int_equal(st.started, 2);
+    assert_int_equal(st.matched, 0);
+    a = get(tr, 1);
+    b = get(tr, 2);
+    assert_int_equal(a.state, LT_TRACK_CONFIRMED);
+    assert_int_equal(a.x, 42);
+    assert_int_equal(a.y, 48);
+    assert_box(&a, 30, 40, 24, 16);
+    assert_int_equal(b.x, 112);
+    assert_int_equal(b.y, 78);
+    assert_true(a.confidence == 1.0);
+    assert_int_equal(a.designated, 0);
+
+    xs[0] += 4;
+    ys[0] += 2;
+    xs[1] -= 3;
+    ys[1] += 1;
+    draw(s, xs, ys, 2);
+    assert_int_equal(lt_tracker_update(tr, &s->img), 2);
+    /* The search followed exactly. */
+    a = get(tr, 1);
+    assert_int_equal(a.x, 46);
+    assert_int_equal(a.y, 50);
+    /* Detections in the other order, the second one wider. */
+    d[0] = det(97, 71, 28, 16, 0.9);
+    d[1] = det(34, 42, 24, 16, 1.0);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, d, 2, &st), 2);
+    assert_int_equal(st.matched, 2);
+    assert_int_equal(st.started, 0);
+    a = get(tr, 1);
+    b = get(tr, 2);
+    assert_int_equal(a.x, 46);
+    assert_int_equal(a.y, 50);
+    assert_box(&a, 34, 42, 24, 16);
+    /* Centre (111, 79); size (24 + 28) / 2 = 26. */
+    assert_int_equal(b.x, 111);
+    assert_int_equal(b.y, 79);
+    assert_box(&b, 111 - 13, 79 - 8, 26, 16);
+    assert_int_equal(b.hits, 2);
+    assert_int_equal(b.coast, 0);
+    /* The detector's confidence times a perfect match's 1. */
+    assert_true(fabs(b.confidence - 0.9) < 1e-12);
+    lt_tracker_free(tr);
+}
+
+/* After the first frame, a new detection is tentative; detected on 3 of
+ * its first 5 frames with detections it is confirmed on the third; one
+ * detected once and then missed ends as soon as it can no longer make 3
+ * of 5 (on its fourth frame). */
+static void
+test_confirmation(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 30, 8);
+    int xs[2] = { 30, 100 }, ys[2] = { 40, 70 };
+    ended e = { 0, 0, LT_END_REMOVED };
+    lt_detection d[2];
+    int k;
+
+    lt_tracker_set_end_callback(tr, on_end, &e);
+    draw(s, xs, ys, 0);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, NULL, 0, NULL), 0);
+    draw(s, xs, ys, 2);
+    d[0] = det(30, 40, 24, 16, 1.0);
+    d[1] = det(100, 70, 24, 16, 1.0);
+    for (k = 0; k < 6; k++) {
+        lt_track a;
+
+        lt_tracker_update(tr, &s->img);
+        /* The second vehicle is detected on the first frame only. */
+        lt_tracker_associate(tr, &s->img, d, k == 0 ? 2 : 1, NULL);
+        a = get(tr, 1);
+        assert_int_equal(a.hits, k + 1);
+        assert_int_equal(a.state, k >= 2 ? LT_TRACK_CONFIRMED
+                                         : LT_TRACK_TENTATIVE);
+        if (k < 3) {
+            assert_int_equal(lt_tracker_count(tr), 2);
+            assert_int_equal(e.calls, 0);
+        } else {
+            assert_int_equal(lt_tracker_count(tr), 1);
+            assert_int_equal(e.calls, 1);
+            assert_int_equal(e.id, 2);
+            assert_int_equal(e.reason, LT_END_TENTATIVE);
+        }
+    }
+    lt_tracker_free(tr);
+}
+
+/* A confirmed track no detection matches coasts: coast counts the frames
+ * with detections (here empty ones), its confidence falls as
+ * 1 - coast / (max_coast + 1), a frame that is only updated (no
+ * lt_tracker_associate) does not count, and it ends on the frame that
+ * makes coast exceed max_coast.  A designated target beside it never
+ * does. */
+static void
+test_coasting(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 2, 8);
+    int xs[2] = { 30, 100 }, ys[2] = { 40, 70 };
+    ended e = { 0, 0, LT_END_REMOVED };
+    lt_detection d = det(30, 40, 24, 16, 1.0);
+    lt_track t;
+    int id;
+
+    lt_tracker_set_end_callback(tr, on_end, &e);
+    draw(s, xs, ys, 2);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, &d, 1, NULL), 1);
+    id = lt_tracker_add_target(tr, &s->img, 112, 78, 0, NULL);
+    assert_int_equal(id, 2);
+    for (int k = 1; k <= 2; k++) {
+        lt_tracker_update(tr, &s->img);
+        assert_int_equal(lt_tracker_associate(tr, &s->img, NULL, 0, NULL), 2);
+        t = get(tr, 1);
+        assert_int_equal(t.coast, k);
+        assert_true(fabs(t.confidence - (1.0 - k / 3.0)) < 1e-12);
+        /* Not moved: the search at the (still) predicted place. */
+        assert_int_equal(t.x, 42);
+        assert_int_equal(t.y, 48);
+        lt_tracker_update(tr, &s->img);
+        assert_int_equal(get(tr, 1).coast, k);
+    }
+    assert_int_equal(e.calls, 0);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, NULL, 0, NULL), 1);
+    assert_int_equal(e.calls, 1);
+    assert_int_equal(e.id, 1);
+    assert_int_equal(e.reason, LT_END_UNDETECTED);
+    for (int k = 0; k < 10; k++) {
+        lt_tracker_update(tr, &s->img);
+        assert_int_equal(lt_tracker_associate(tr, &s->img, NULL, 0, NULL), 1);
+    }
+    t = get(tr, 2);
+    assert_int_equal(t.designated, 1);
+    assert_int_equal(t.coast, 0);
+    assert_true(t.confidence == 1.0);
+    lt_tracker_free(tr);
+}
+
+/* A vehicle entering by the west edge is taken as soon as its box (clipped
+ * to the frame) is detected, followed across, and leaves by the east edge;
+ * lt_traffic with an edge margin records the trip W -> E.  A second
+ * vehicle, lost mid-image (no more detections, max_coast 1), ends inside
+ * and is counted with an unknown destination. */
+static void
+test_edges_and_counts(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 1, 8);
+    lt_traffic_config tc;
+    lt_traffic *traffic;
+    lt_traffic_stats st;
+    lt_track list[8];
+    int xs[2] = { -12, 70 }, ys[2] = { 40, 80 }, frame;
+    ended e = { 0, 0, LT_END_REMOVED };
+
+    lt_traffic_config_init(&tc);
+    tc.edge_margin = 16;
+    assert_int_equal(lt_traffic_new(&tc, &traffic), LT_OK);
+    lt_tracker_set_end_callback(tr, on_end, &e);
+    for (frame = 1; frame <= 40; frame++) {
+        lt_detection d[2];
+        int n = 0, count, c = 0;
+
+        draw(s, xs, ys, 2);
+        lt_tracker_update(tr, &s->img);
+        if (xs[0] < W) {
+            double x0 = xs[0] < 0 ? 0 : xs[0];
+            double x1 = xs[0] + PW > W ? W : xs[0] + PW;
+
+            d[n++] = det(x0, ys[0], x1 - x0, PH, 1.0);
+        }
+        if (frame <= 5)
+            d[n++] = det(xs[1], ys[1], PW, PH, 1.0);
+        lt_tracker_associate(tr, &s->img, d, n, NULL);
+        if (frame == 1) {
+            lt_track t = get(tr, 1);
+
+            /* Half in view: its visible box, centre (6, 48). */
+            assert_int_equal(t.state, LT_TRACK_CONFIRMED);
+            assert_int_equal(t.x, 6);
+            assert_box(&t, 0, 40, 12, 16);
+        }
+        count = lt_tracker_count(tr);
+        for (int i = 0; i < count; i++) {
+            lt_tracker_get(tr, i, &list[c]);
+            if (list[c].state == LT_TRACK_CONFIRMED)
+                c++;
+        }
+        assert_true(lt_traffic_update(traffic, frame, frame / 30.0, W, H,
+                                      list, c) >= 0);
+        if (frame < 18)
+            assert_int_equal(lt_tracker_lookup(tr, 1, &list[7]), LT_OK);
+        xs[0] += 9;
+    }
+    /* Gone by the east edge, its centre never outside the frame while
+     * tracked. */
+    assert_int_equal(lt_tracker_lookup(tr, 1, &list[0]), LT_ERROR_NOT_FOUND);
+    assert_int_equal(lt_tracker_count(tr), 0);
+    lt_traffic_get_stats(traffic, &st);
+    assert_int_equal(st.total, 2);
+    assert_int_equal(st.completed, 2);
+    assert_int_equal(st.od[LT_SIDE_WEST][LT_SIDE_EAST], 1);
+    assert_int_equal(st.unknown, 1);
+    lt_traffic_free(traffic);
+    lt_tracker_free(tr);
+}
+
+/* Ids come from first_id and go on from one tracker to the next; ids can
+ * be reserved and used later; an id that was not reserved, or is in use,
+ * is refused. */
+static void
+test_ids(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 30, 8), *next;
+    int xs[1] = { 30 }, ys[1] = { 40 }, r;
+
+    draw(s, xs, ys, 1);
+    assert_int_equal(lt_tracker_add_target(tr, &s->img, 42, 48, 0, NULL), 1);
+    assert_int_equal(lt_tracker_reserve_id(tr), 2);
+    assert_int_equal(lt_tracker_add(tr, &s->img, 80, 60), 3);
+    assert_int_equal(lt_tracker_add_target(tr, &s->img, 10, 10, 2, NULL), 2);
+    assert_int_equal(lt_tracker_add_target(tr, &s->img, 10, 10, 2, NULL),
+                     LT_ERROR_RANGE);
+    assert_int_equal(lt_tracker_add_target(tr, &s->img, 10, 10, 4, NULL),
+                     LT_ERROR_RANGE);
+    assert_int_equal(lt_tracker_next_id(tr), 4);
+    next = new_tracker(lt_tracker_next_id(tr), 30, 8);
+    lt_tracker_free(tr);
+    r = lt_tracker_reserve_id(next);
+    assert_int_equal(r, 4);
+    lt_tracker_update(next, &s->img);
+    {
+        lt_detection d = det(100, 70, 24, 16, 1.0);
+
+        lt_tracker_associate(next, &s->img, &d, 1, NULL);
+    }
+    assert_int_equal(get(next, 5).designated, 0);
+    assert_int_equal(lt_tracker_add_target(next, &s->img, 42, 48, r, NULL), 4);
+    assert_int_equal(lt_tracker_set_user(next, 4, &r), LT_OK);
+    assert_ptr_equal(get(next, 4).user, &r);
+    assert_int_equal(lt_tracker_set_user(next, 9, &r), LT_ERROR_NOT_FOUND);
+    lt_tracker_free(next);
+}
+
+/* A detection on a designated target goes to it (no new track), pulling
+ * it to the vehicle's box, even when a detection track stands nearer; a
+ * designated target is never replaced. */
+static void
+test_designated_priority(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 30, 8);
+    int xs[1] = { 30 }, ys[1] = { 40 };
+    lt_detection d = det(30, 40, 24, 16, 1.0);
+    lt_assoc_stats st;
+    lt_track t;
+
+    draw(s, xs, ys, 1);
+    lt_tracker_update(tr, &s->img);
+    /* Clicked off the vehicle's centre, at (36, 44). */
+    assert_int_equal(lt_tracker_add_target(tr, &s->img, 36, 44, 0, NULL), 1);
+    for (int k = 0; k < 3; k++) {
+        assert_int_equal(lt_tracker_associate(tr, &s->img, &d, 1, &st), 1);
+        assert_int_equal(st.matched, 1);
+        assert_int_equal(st.started, 0);
+        lt_tracker_update(tr, &s->img);
+    }
+    t = get(tr, 1);
+    assert_int_equal(t.designated, 1);
+    assert_int_equal(t.x, 42);
+    assert_int_equal(t.y, 48);
+    assert_int_equal(t.hits, 3);
+    lt_tracker_free(tr);
+
+    /* A detection track and a designated one on the same vehicle: the
+     * detection goes to the designated one, whose centre it holds. */
+    tr = new_tracker(1, 30, 8);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, &d, 1, NULL), 1);
+    assert_int_equal(lt_tracker_add_target(tr, &s->img, 33, 44, 0, NULL), 2);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, &d, 1, &st), 2);
+    assert_int_equal(get(tr, 2).hits, 1);
+    assert_int_equal(get(tr, 1).coast, 1);
+    lt_tracker_free(tr);
+}
+
+/* Bad detections are ignored, counted; more than the capacity keeps the
+ * most confident; low-confidence ones only match in the second pass and
+ * start nothing; a box larger than the frame is clipped. */
+static void
+test_bad_detections(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 30, 2);
+    lt_detection d[8];
+    lt_assoc_stats st;
+    int xs[1] = { 30 }, ys[1] = { 40 };
+
+    draw(s, xs, ys, 1);
+    lt_tracker_update(tr, &s->img);
+    d[0] = det((double)NAN, 10, 10, 10, 1.0);
+    d[1] = det(10, 10, -5, 10, 1.0);
+    d[2] = det(10, 10, 1e9, 10, 1.0);
+    d[3] = det(10, 10, 10, 10, (double)NAN);
+    d[4] = det(20, 20, 10, 10, 0.2);
+    d[5] = det(100, 70, 24, 16, 0.9);
+    d[6] = det(60, 10, 20, 20, 0.6);
+    d[7] = det(500, 10, 20, 20, 1.0);
+    assert_int_equal(lt_detection_check(&d[0], W, H), LT_ERROR_RANGE);
+    assert_int_equal(lt_detection_check(&d[5], W, H), LT_OK);
+    assert_int_equal(lt_detection_check(NULL, W, H), LT_ERROR_NULL);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, d, 8, &st), 2);
+    assert_int_equal(st.ignored, 5);
+    assert_int_equal(st.dropped, 1);
+    assert_int_equal(st.started, 2);
+    assert_int_equal(get(tr, 1).x, 112);
+    assert_int_equal(get(tr, 2).x, 70);
+    lt_tracker_free(tr);
+
+    tr = new_tracker(1, 30, 4);
+    lt_tracker_update(tr, &s->img);
+    /* Larger than the frame, not huge (at most 4 times it): clipped. */
+    d[0] = det(-10, -10, 300, 200, 1.0);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, d, 1, &st), 1);
+    {
+        lt_track t = get(tr, 1);
+
+        assert_box(&t, 0, 0, W, H);
+        assert_int_equal(t.x, W / 2);
+        assert_int_equal(t.y, H / 2);
+    }
+    /* A low-confidence detection does not start a track. */
+    d[0] = det(10, 10, 20, 20, 0.3);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, d, 1, &st), 1);
+    assert_int_equal(st.started, 0);
+    assert_int_equal(lt_tracker_associate(NULL, &s->img, d, 1, &st),
+                     LT_ERROR_NULL);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, NULL, 1, &st),
+                     LT_ERROR_NULL);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, d, -1, &st),
+                     LT_ERROR_SIZE);
+    lt_tracker_free(tr);
+}
+
+int
+main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_assignment, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_confirmation, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_coasting, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_edges_and_counts, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(test_ids, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_designated_priority, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(test_bad_detections, setup, teardown),
+    };
+
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
