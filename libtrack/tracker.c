@@ -828,12 +828,16 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
                 candidates += m.candidates;
             }
         }
-        if (!moved) {
-            /* Too little of the template left in view: its velocity
-             * carries it. */
+        /* Too little of the template left in view, or, coasting, no
+         * match as good as its usual ones (what hides it, or the ground
+         * it left): its velocity carries it. */
+        if (!moved || (sl->track.coast > 0 && !usual(sl, m.sad, n))) {
+            if (moved)
+                sl->track.sad = m.sad;
             m.x = tcx + round_v(sl->fvx);
             m.y = tcy + round_v(sl->fvy);
             m.sad = sl->track.sad;
+            moved = false;
         }
         dx = m.x - tcx;
         dy = m.y - tcy;
@@ -843,10 +847,14 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         sl->track.vy = dy;
         sl->box.x += dx;
         sl->box.y += dy;
+        /* A target detections follow takes its velocity from them
+         * (lt_tracker_associate()); coasting, it keeps it (a
+         * constant-velocity prediction): the search may be held back by
+         * what hides it or by the edge it is leaving through. */
         if (sl->track.frames == 0) {
             sl->fvx = dx;
             sl->fvy = dy;
-        } else {
+        } else if (sl->track.hits == 0) {
             sl->fvx = 0.5 * sl->fvx + 0.5 * dx;
             sl->fvy = 0.5 * sl->fvy + 0.5 * dy;
         }

@@ -917,6 +917,76 @@ test_leaving_view (void **state)
   g_free (stats);
 }
 
+/* Tracking by detection through the element: a vehicle, seen by a
+ * detector with confidence 0.8, drives from half out of view at the west
+ * edge across the 96x64 frame and out by the east edge, 3 pixels a frame.
+ * It is taken on the first frame (its visible box), its box follows the
+ * detections, the confidence column is 0.8 times the match's
+ * 1 - score / 32, and the stats count one trip W -> E. */
+static void
+test_vehicle_files (void **state)
+{
+  GstVideoFormat fmt = GST_VIDEO_FORMAT_GRAY8;
+  gchar *tracks = gt_path ("tracks-vehicle.txt");
+  gchar *stats = gt_path ("stats-vehicle.csv");
+  GstHarness *h;
+  gchar **lines;
+  gint k, n;
+
+  (void) state;
+  h = gt_harness_new ("templatetrack", fmt, 96, 64, "mode", 1,
+      "tracks-location", tracks, "stats-location", stats, NULL);
+  for (k = 0; k < 40; k++) {
+    gint px = -12 + 3 * k, x0 = MAX (px, 0), x1 = MIN (px + 24, 96);
+    GstBuffer *buf = scene (fmt, 96, 64, 0, px, 20, 24);
+
+    GST_BUFFER_PTS (buf) = k * GST_SECOND / 10;
+    if (x1 > x0) {
+      GstVideoRegionOfInterestMeta *roi =
+          gst_buffer_add_video_region_of_interest_meta (buf, "vehicle", x0,
+          20, x1 - x0, 24);
+
+      gst_video_region_of_interest_meta_add_param (roi,
+          gst_structure_new ("libtrack/vehicle", "confidence", G_TYPE_DOUBLE,
+              0.8, NULL));
+    }
+    gst_buffer_unref (gt_run (h, buf));
+  }
+  gst_harness_teardown (h);
+
+  lines = gt_read_lines (tracks);
+  n = g_strv_length (lines);
+  /* Frame 1: its visible box, 12 wide.  Its box is the detection's
+   * centre with the mean of the old and the new widths, so it lags a
+   * growing (then shrinking) box by half the change; the match of a
+   * template cut from a vehicle half in view is poor for a frame or two
+   * (0.275 = 0.8 x 0.344), then exact (0.800). */
+  assert_string_equal (lines[0], "1,1,0,20,12,24,0.800,-1,-1,-1");
+  assert_string_equal (lines[1], "2,1,1,20,13,24,0.275,-1,-1,-1");
+  assert_string_equal (lines[4], "5,1,1,20,22,24,0.800,-1,-1,-1");
+  assert_string_equal (lines[10], "11,1,18,20,24,24,0.800,-1,-1,-1");
+  /* Frame 36: 3 columns left in view; frame 37 no detection, coasting on
+   * its velocity, which takes its centre out by frame 38: it ends. */
+  assert_string_equal (lines[35], "36,1,92,20,4,24,0.104,-1,-1,-1");
+  for (k = 0; k < n; k++) {
+    gchar *prefix = g_strdup_printf ("%d,1,", k + 1);
+
+    assert_true (g_str_has_prefix (lines[k], prefix));
+    g_free (prefix);
+  }
+  assert_int_equal (n, 37);
+  g_strfreev (lines);
+  /* One trip W -> E, ended at 3.6 s: at 3.9 s, 60 / 3.9 = 15.385 a
+   * minute; no unknown path. */
+  lines = gt_read_lines (stats);
+  assert_int_equal (g_strv_length (lines), 41);
+  assert_string_equal (lines[40], "40,3.900000000,0,1,15.385,"
+      "0,0,0,0,0,0,0,0,0,0,0,0,0,1,0,0,0");
+  g_strfreev (lines);
+  g_free (tracks);
+  g_free (stats);
+}
+
 static void
 test_unwritable_files (void **state)
 {
@@ -1209,6 +1279,7 @@ main (void)
     cmocka_unit_test (test_messages),
     cmocka_unit_test (test_files),
     cmocka_unit_test (test_leaving_view),
+    cmocka_unit_test (test_vehicle_files),
     cmocka_unit_test (test_unwritable_files),
     cmocka_unit_test (test_malformed_targets),
     cmocka_unit_test (test_draw),
