@@ -24,8 +24,8 @@ static void end_cb(const lt_traffic_path *p, void *user)
     FZ_CHECK(p->id >= 1, "path id %d", p->id);
     FZ_CHECK(p->id > st->last_id, "ids not increasing: %d after %d", p->id,
              st->last_id);
-    FZ_CHECK(p->origin >= LT_SIDE_NORTH && p->origin < LT_SIDE_COUNT &&
-                 p->destination >= LT_SIDE_NORTH &&
+    FZ_CHECK(p->origin >= LT_SIDE_UNKNOWN && p->origin < LT_SIDE_COUNT &&
+                 p->destination >= LT_SIDE_UNKNOWN &&
                  p->destination < LT_SIDE_COUNT,
              "sides %d %d", (int)p->origin, (int)p->destination);
     FZ_CHECK(p->first_frame <= p->last_frame && p->first_time <= p->last_time,
@@ -45,8 +45,9 @@ static void check_stats(const lt_traffic_stats *s)
                      (long long)s->od[i][j]);
             sum += s->od[i][j];
         }
-    FZ_CHECK(sum == s->completed, "od sums to %lld, completed %lld",
-             (long long)sum, (long long)s->completed);
+    FZ_CHECK(s->unknown >= 0 && sum + s->unknown == s->completed,
+             "od sums to %lld, unknown %lld, completed %lld",
+             (long long)sum, (long long)s->unknown, (long long)s->completed);
     FZ_CHECK(s->flow_count >= 0 && s->flow_count <= s->completed,
              "flow_count %lld of %lld", (long long)s->flow_count,
              (long long)s->completed);
@@ -75,6 +76,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         cfg.flow_window = fz_double(&r, 0, 10);
         cfg.flow_capacity = fz_int(&r, 1, 16);
         cfg.id_memory = fz_int(&r, 0, 16);
+        cfg.edge_margin = fz_int(&r, -1, 40);
         /* Valid but large settings only cost memory; keep them small. */
         if (cfg.capacity > 4096)
             cfg.capacity %= 4096;

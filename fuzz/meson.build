@@ -15,7 +15,7 @@ if not cc.links(fuzz_probe, args : fuzz_args, name : 'libFuzzer')
   error('clang cannot link -fsanitize=fuzzer: install libclang-rt-14-dev')
 endif
 
-foreach name : ['sad', 'extract', 'servo', 'pantilt', 'traffic', 'targets']
+foreach name : ['sad', 'extract', 'servo', 'pantilt', 'traffic', 'targets', 'assoc']
   exe = executable('fuzz-' + name, 'fuzz-' + name + '.c',
     c_args : fuzz_args,
     link_args : fuzz_args,
