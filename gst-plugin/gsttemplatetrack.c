@@ -12,8 +12,7 @@
  * with every patch of an N_search x N_search window around its last
  * position, the best match becomes its position, and the template follows
  * slow changes of appearance, T(k+1) = alpha Match(k) + (1 - alpha) T(k).
- * A target whose template reaches the frame's edge has left the view and is
- * dropped.  Matching runs on the luma plane of GRAY8, I420 and NV12 frames
+ * A target is followed while its centre is in the frame.  Matching runs on the luma plane of GRAY8, I420 and NV12 frames
  * (a camera's native format needs no conversion) and on the luma of packed
  * RGB frames, which libtrack converts only inside the windows it searches.
  *
@@ -35,37 +34,53 @@
  * Clicks and signals may come from any thread: they are queued and applied
  * by the streaming thread at the start of the next frame, where the
  * template is cut from that frame, so the new track is reported at exactly
- * the requested point on that frame.  A target whose template does not fit
- * in the frame at that point is refused with a warning on the bus.
+ * the requested point on that frame.  Any point inside the frame is taken:
+ * near an edge the template is cut inside the frame and the track keeps
+ * its offset from it.
  *
- * Targets come from a program (mode auto or both): every "vehicle"
- * #GstVideoRegionOfInterestMeta of an upstream vehicleextract becomes a
- * target at its centre of gravity, but never a second track for a vehicle
- * already tracked: a vehicle is skipped when an active track's centre lies
- * inside its bounding box or within template-size pixels of its centre.  A
- * vehicle is taken only once it is wholly in view (its box touches no edge)
- * and its template lies at least search-size / 2 + 1 pixels inside every
- * edge, so that a vehicle on its way out, which the tracker has just
- * dropped, is not taken again under a new id.  Each vehicle also confirms
- * the tracks that follow it by the same test, and a target that came from
- * a vehicle ends once #GstTemplateTrack:expiry frames pass with no vehicle
- * confirming it: a template that slid off its vehicle onto the road, where
- * vehicleextract sees nothing, does not stay counted as a vehicle.  Targets
- * from clicks, signals and the targets property never expire.
+ * Targets come from a detector (mode auto or both), tracking by detection
+ * as SORT and ByteTrack do (libtrack's lt_tracker_associate): on every
+ * frame, the "vehicle" #GstVideoRegionOfInterestMeta of an upstream
+ * vehicleextract (or any detector; a "confidence" double in the
+ * libtrack/vehicle parameters is used when present, else 1) are assigned
+ * one to one to the tracks (Hungarian method, by box overlap and centre
+ * distance, gated; a second pass for detections of confidence below 0.5),
+ * a matched track is pulled to its vehicle's box and its template cut anew
+ * there, and a vehicle no track takes starts a tentative track, even while
+ * partly in view at an edge.  A tentative track is reported, drawn and
+ * counted once confirmed: detected on #GstTemplateTrack:confirm-hits of its
+ * first #GstTemplateTrack:confirm-frames frames (the first frame's vehicles
+ * are confirmed at once).  A track no vehicle matches coasts on the
+ * template search and its velocity for up to #GstTemplateTrack:max-coast
+ * frames, then ends.  With #GstTemplateTrack:sparse-detections, a frame
+ * without any vehicle meta is only searched (a detector that runs every
+ * few frames).  Designated targets (clicks, signals, the targets property)
+ * never end for want of detections, and a detection on one goes to it.
  *
- * Ids count up from 1 and are never reused by one element, across runs
- * and renegotiations.  A change of frame size (caps renegotiation) resets
- * the tracks: the tracker is made anew for the new size (tracked positions
- * mean nothing in it) and the traffic measures close the old tracks.
+ * A track is followed while its centre is in the frame: the search window
+ * is clipped at the edge and the template compared where it overlaps the
+ * frame.  Ids count up from 1, are the tracker's, and never restart within
+ * a stream, across runs and renegotiations.  A change of frame size (caps
+ * renegotiation) resets the tracks: the tracker is made anew for the new
+ * size (tracked positions mean nothing in it), its ids going on, and the
+ * traffic measures close the old tracks.
  *
  * Output, in place on each buffer: one #GstVideoRegionOfInterestMeta of type
- * "track" per active track, its box the template centred on the tracked
- * position, its id the track's, with a "libtrack/track" parameter
- * structure (id, x, y: int; score: double, mean absolute difference per
- * pixel, 0..255, lower is better).  Upstream "vehicle" metas are kept, so
- * that later elements see both the detections and the tracks.  With
- * #GstTemplateTrack:draw, the boxes, ids and a short trail are drawn into
- * the picture.
+ * "track" per confirmed track, its box the vehicle's (the detections', or
+ * for a designated target the template's square until a detection matches
+ * it), clipped to the frame, its id the track's, with a "libtrack/track"
+ * parameter structure (id, x, y: int, the centre; score: double, mean
+ * absolute difference per pixel of the last match, 0..255, lower is
+ * better; confidence: double, 0..1, higher is better, see below).
+ * Upstream "vehicle" metas are kept, so that later elements see both the
+ * detections and the tracks.  With #GstTemplateTrack:draw, the boxes, ids
+ * and a short trail are drawn into the picture.
+ *
+ * The confidence of a track is s * c: s = max(0, 1 - score / 32) (the
+ * template matches within 32 grey levels a pixel on average) and c = d *
+ * (1 - coast / (max-coast + 1)), d the confidence of the last detection
+ * matched to it (1 if none ever was), coast the frames with detections
+ * since then.
  *
  * With #GstTemplateTrack:post-messages, an element message named
  * "templatetrack" is posted for every frame with these fields:
@@ -77,19 +92,24 @@
  *   tracks so far; `flow` (gdouble): tracks ended per minute over the last
  *   60 s (libtrack's traffic measures);
  * * `tracks` (GstValueArray of GstStructure "track", oldest first): id, x,
- *   y (gint, template centre), score (gdouble).
+ *   y (gint, centre), score, confidence (gdouble), left, top, width,
+ *   height (gint, the box).
  *
  * #GstTemplateTrack:tracks-location writes a MOTChallenge text file, one
- * line per active track per frame, `frame,id,left,top,width,height,score,-1,-1,-1`:
- * frame counted from 1, the box the template centred on the position, in
- * 0-based pixel coordinates, the score as above.
+ * line per confirmed track per frame,
+ * `frame,id,left,top,width,height,confidence,-1,-1,-1`: frame counted from
+ * 1, the box in whole 0-based pixels (its edges rounded to the nearest
+ * pixel boundary), the confidence as above.
  *
  * #GstTemplateTrack:stats-location writes a CSV file, one row per frame,
- * `frame,pts,in_view,total,flow_per_minute,od_N_N,od_N_E,...,od_W_W`: pts in
- * seconds (empty if unknown), then the origin-destination counts of the
- * tracks that have ended, od_O_D counting those that entered by side O and
- * left by side D (N top, E right, S bottom, W left).  Tracks still in view
- * at the end of the stream are not in the table.
+ * `frame,pts,in_view,total,flow_per_minute,od_N_N,od_N_E,...,od_W_W,unknown`:
+ * pts in seconds (empty if unknown), then the origin-destination counts of
+ * the tracks that have ended, od_O_D counting those that entered by side O
+ * and left by side D (N top, E right, S bottom, W left), and unknown those
+ * that started or ended farther than search-size / 2 from every edge (a
+ * vehicle found or lost inside the image: counted as a vehicle, never as a
+ * trip).  Tracks still in view at the end of the stream are not in the
+ * table.
  *
  * Both files are opened when the element starts (an unwritable path is an
  * error then), flushed at end of stream, and closed when it stops.

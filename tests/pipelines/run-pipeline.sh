@@ -121,8 +121,11 @@ run_rtp() {
   ok "$st" rtp-ground.sh "$d/ground.log"
   check_nonempty "$d/tracks.txt" "$d/received.grey"
   check_tracks "$d/tracks.txt" >/dev/null
-  # On board, the ball is tracked until it nears the bottom edge.
-  check_follows_ball "$d/tracks.txt" 1 1 25 0 1 320 240 ||
+  # On board, the ball is tracked until it nears the bottom edge, within
+  # 2 px: since issue 11 the designated track takes the box vehicleextract
+  # detects on it (its centre within a pixel of the ball's, plus the
+  # rounding of the box to whole pixels), where it was the template's.
+  check_follows_ball "$d/tracks.txt" 1 1 25 0 2 320 240 ||
     fail "on board, track 1 lost the ball"
   n=$(($(file_size "$d/received.grey") / (320 * 240)))
   [ "$n" -eq 60 ] || fail "the ground side received $n frames, expected 60"
