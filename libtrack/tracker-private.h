@@ -50,6 +50,9 @@ struct lt_tracker {
                               * first */
     lt_detection *dets;      /* capacity: their clipped copies */
     bool *det_used;          /* capacity: kept detection assigned */
+    uint32_t *map;           /* SADs of an edge search's patches wholly
+                              * in the frame: min(window, frame) on each
+                              * axis */
 };
 
 /* Checks a frame given to a tracker function. */

@@ -125,10 +125,20 @@ lt_tracker_new(const lt_tracker_config *cfg, lt_tracker **out)
     tr->dets = calloc((size_t)res.capacity, sizeof *tr->dets);
     tr->det_used = calloc((size_t)res.capacity, sizeof *tr->det_used);
     tr->row_k = calloc((size_t)res.capacity, sizeof *tr->row_k);
+    {
+        /* An edge search's wholly-inside patches: at most the window's
+         * and the frame's side on each axis. */
+        size_t side = (size_t)res.search_size / 2 * 2 + 1;
+        size_t mw = side < (size_t)res.width ? side : (size_t)res.width;
+        size_t mh = side < (size_t)res.height ? side : (size_t)res.height;
+
+        tr->map = calloc(mw * mh, sizeof *tr->map);
+    }
     tr->target_det = calloc((size_t)res.capacity, sizeof *tr->target_det);
     if (!tr->slots || !tr->order || !tr->acc_pool || !tr->pix_pool ||
         !tr->grey || !tr->cost || !tr->match || !tr->det_index ||
         !tr->dets || !tr->det_used || !tr->row_k || !tr->target_det ||
+        !tr->map ||
         lt_assigner_new(res.capacity, &tr->assigner) < 0) {
         lt_tracker_free(tr);
         return lt_fail(LT_ERROR_NO_MEMORY, "lt_tracker_new: out of memory for "
@@ -159,6 +169,7 @@ lt_tracker_free(lt_tracker *tr)
     free(tr->dets);
     free(tr->det_used);
     free(tr->row_k);
+    free(tr->map);
     free(tr->target_det);
     lt_assigner_free(tr->assigner);
     free(tr);
@@ -667,13 +678,30 @@ predicted(lt_tracker *tr, const lt_image *frame, const slot *sl, int tcx,
  * the frame; false if no position has enough overlap. */
 static bool
 search_clipped(const lt_image *g, const uint8_t *tmpl, int n, int cx, int cy,
-               int r, lt_match *m)
+               int r, uint32_t *map, lt_match *m)
 {
     int need = (n + 1) / 2, candidates = 0;
     uint64_t best_sad = 0, best_count = 0;
     int64_t best_d2 = 0;
     int bdx = 0, bdy = 0;
     bool found = false;
+    /* The offsets whose patch is wholly in the frame go to lt_sad_map()
+     * (the SIMD kernels), all at once; the others are compared here. */
+    int64_t fx0 = (int64_t)n / 2 - cx, fx1 = (int64_t)g->width - n + n / 2 - cx;
+    int64_t fy0 = (int64_t)n / 2 - cy, fy1 = (int64_t)g->height - n + n / 2 - cy;
+    int stride;
+
+    fx0 = fx0 < -r ? -r : fx0;
+    fy0 = fy0 < -r ? -r : fy0;
+    fx1 = fx1 > r ? r : fx1;
+    fy1 = fy1 > r ? r : fy1;
+    /* At most the window's and the frame's width: what map holds. */
+    stride = fx1 >= fx0 ? (int)(fx1 - fx0 + 1) : 1;
+    if (fx0 <= fx1 && fy0 <= fy1 &&
+        lt_sad_map(g, tmpl, n, n, (int)(cx + fx0 - n / 2),
+                   (int)(cy + fy0 - n / 2), (int)(fx1 - fx0 + 1),
+                   (int)(fy1 - fy0 + 1), map, stride) < 0)
+        fx0 = fx1 + 1; /* cannot happen: those patches are inside */
 
     for (int dy = -r; dy <= r; dy++) {
         int64_t ty = (int64_t)cy + dy - n / 2;
@@ -691,12 +719,16 @@ search_clipped(const lt_image *g, const uint8_t *tmpl, int n, int cx, int cy,
 
             if (x1 - x0 < need)
                 continue;
-            for (int64_t j = y0; j < y1; j++) {
-                const uint8_t *f = g->data + (ty + j) * g->stride + tx;
-                const uint8_t *t = tmpl + j * n;
+            if (dx >= fx0 && dx <= fx1 && dy >= fy0 && dy <= fy1) {
+                sad = map[(dy - fy0) * stride + (dx - fx0)];
+            } else {
+                for (int64_t j = y0; j < y1; j++) {
+                    const uint8_t *f = g->data + (ty + j) * g->stride + tx;
+                    const uint8_t *t = tmpl + j * n;
 
-                for (int64_t i = x0; i < x1; i++)
-                    sad += (uint64_t)abs((int)f[i] - (int)t[i]);
+                    for (int64_t i = x0; i < x1; i++)
+                        sad += (uint64_t)abs((int)f[i] - (int)t[i]);
+                }
             }
             count = (uint64_t)((x1 - x0) * (y1 - y0));
             candidates++;
@@ -805,7 +837,8 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
                                            wx + 2 * r + n - 1,
                                            wy + 2 * r + n - 1);
         if (!inside) {
-            moved = search_clipped(grey, sl->tmpl.pixels, n, scx, scy, r, &m);
+            moved = search_clipped(grey, sl->tmpl.pixels, n, scx, scy, r,
+                                   tr->map, &m);
             if (moved)
                 candidates = m.candidates;
         } else {
