@@ -1,8 +1,9 @@
 #!/bin/sh
 # What templatetrack's two choices beyond the paper change, measured on
 # bench/scenegen's clips (deterministic, seed 1): the search mode (full,
-# the paper's, against predictive) and the expiry of targets taken from
-# vehicles (0, the paper's "never", against the default 30 frames).
+# the paper's, against predictive) and the expiry (max-coast) of targets
+# taken from vehicles (5 against the default 30 frames; before issue 11, 0
+# meant never, now it ends a track on its first frame without a match).
 # Prints Markdown tables.
 #
 #   bench/search-modes.sh [BUILD_DIR [OUT_DIR]]
@@ -128,7 +129,7 @@ for palette in mixed saturated; do
     name=traffic-$palette
     clip "$name" 640 480 --scenario traffic --palette "$palette"
     for mode in full predictive; do
-        for expiry in 0 30; do
+        for expiry in 5 30; do
             t=$out/$name-$mode-$expiry
             track "$name" 640 480 "$t.txt" "$t.csv" \
                 vehicleextract min-width=16 min-height=16 ! templatetrack \
