@@ -52,9 +52,10 @@
  * first #GstTemplateTrack:confirm-frames frames (the first frame's vehicles
  * are confirmed at once).  A track no vehicle matches coasts on the
  * template search and its velocity for up to #GstTemplateTrack:max-coast
- * frames, then ends.  With #GstTemplateTrack:sparse-detections, a frame
- * without any vehicle meta is only searched (a detector that runs every
- * few frames).  Designated targets (clicks, signals, the targets property)
+ * frames with detections, then ends.  A frame without any vehicle meta is
+ * only searched (a detector that runs every few frames), unless
+ * #GstTemplateTrack:sparse-detections is FALSE: then it counts as a frame
+ * in which the detector saw nothing.  Designated targets (clicks, signals, the targets property)
  * never end for want of detections, and a detection on one goes to it.
  *
  * A track is followed while its centre is in the frame: the search window
@@ -155,7 +156,7 @@ GST_DEBUG_CATEGORY_STATIC (gst_template_track_debug);
 #define DEFAULT_EXPIRY 30
 #define DEFAULT_CONFIRM_HITS 3
 #define DEFAULT_CONFIRM_FRAMES 5
-#define DEFAULT_SPARSE_DETECTIONS FALSE
+#define DEFAULT_SPARSE_DETECTIONS TRUE
 
 #define MAX_TEMPLATE_SIZE 255
 #define MAX_SEARCH_SIZE 65536
@@ -1043,8 +1044,8 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
     g_free (targets);
   }
   apply_ops (self, &img);
-  /* Every frame carries the detector's verdict (vehicleextract's), or,
-   * with sparse-detections, only those with vehicles do. */
+  /* Only frames with vehicles carry the detector's verdict, unless
+   * sparse-detections is off (vehicleextract's every frame). */
   if (mode != GST_TEMPLATE_TRACK_MODE_MANUAL &&
       (collect_vehicles (self, buffer) || !sparse))
     associate_vehicles (self, &img);
@@ -1381,11 +1382,11 @@ gst_template_track_class_init (GstTemplateTrackClass * klass)
           rw | GST_PARAM_MUTABLE_READY));
   g_object_class_install_property (gobject_class, PROP_SPARSE_DETECTIONS,
       g_param_spec_boolean ("sparse-detections", "Sparse detections",
-          "FALSE: every frame carries the detector's verdict (as from "
-          "vehicleextract), so a frame without vehicles makes the tracks "
-          "coast; TRUE: a frame without any \"vehicle\" meta was not "
-          "looked at (a detector running every few frames) and is only "
-          "tracked by the template search", DEFAULT_SPARSE_DETECTIONS,
+          "TRUE: a frame without any \"vehicle\" meta was not looked "
+          "at (a detector running every few frames) and is only tracked by "
+          "the template search; FALSE: every frame carries the detector's "
+          "verdict (as from vehicleextract), so a frame without vehicles "
+          "makes the tracks coast", DEFAULT_SPARSE_DETECTIONS,
           rw | GST_PARAM_MUTABLE_PLAYING));
   g_object_class_install_property (gobject_class, PROP_MAX_SCORE,
       g_param_spec_double ("max-score", "Maximum score",

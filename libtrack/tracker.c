@@ -861,10 +861,10 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
                 candidates += m.candidates;
             }
         }
-        /* Too little of the template left in view, or, coasting, no
-         * match as good as its usual ones (what hides it, or the ground
-         * it left): its velocity carries it. */
-        if (!moved || (sl->track.coast > 0 && !usual(sl, m.sad, n))) {
+        /* Too little of the template left in view, or, for a target
+         * detections follow, no match as good as its usual ones (what
+         * hides it, or the ground it left): its velocity carries it. */
+        if (!moved || (sl->track.hits > 0 && !usual(sl, m.sad, n))) {
             if (moved)
                 sl->track.sad = m.sad;
             m.x = tcx + round_v(sl->fvx);
@@ -919,12 +919,12 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         }
         /* Followed while its centre is in the frame, and ended when its
          * velocity takes it out by the next frame: at the edge the search
-         * cannot tell a target leaving from the ground it leaves behind.
-         * A target the detector saw in its last frame with detections is
-         * left to lt_tracker_associate() to judge. */
+         * cannot tell a target leaving from the ground it leaves behind
+         * (a target detections follow has their velocity, not the
+         * search's). */
         if (sl->track.x < 0 || sl->track.y < 0 ||
             sl->track.x >= frame->width || sl->track.y >= frame->height ||
-            (!detected && lt_tracker_heading_out(tr, sl))) {
+            lt_tracker_heading_out(tr, sl)) {
             lt_tracker_end_at(tr, k, LT_END_LEFT_VIEW);
             continue;
         }

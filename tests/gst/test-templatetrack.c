@@ -184,7 +184,7 @@ test_property_docs_and_defaults (void **state)
     assert_int_equal (coast, 30);
     assert_int_equal (hits, 3);
     assert_int_equal (frames, 5);
-    assert_false (sparse);
+    assert_true (sparse);
     /* expiry is max-coast's old name. */
     g_object_set (e, "expiry", 7, NULL);
     g_object_get (e, "max-coast", &coast, NULL);
@@ -655,7 +655,9 @@ test_auto_targets_expiry (void **state)
     GstHarness *h = gt_harness_new ("templatetrack", fmt, 160, 120, NULL);
     gint k;
 
-    g_object_set (h->element, "expiry", expiry[r], NULL);
+    /* Every frame is a detector's verdict, empty ones too. */
+    g_object_set (h->element, "expiry", expiry[r], "sparse-detections",
+        FALSE, NULL);
     assert_int_equal (add_target (h->element, 110, 70), 1);
     for (k = 0; k < 12; k++) {
       GstBuffer *in = scene (fmt, 160, 120, 0, 0, 0, 0), *out;
@@ -965,19 +967,20 @@ test_vehicle_files (void **state)
   assert_string_equal (lines[1], "2,1,1,20,13,24,0.275,-1,-1,-1");
   assert_string_equal (lines[4], "5,1,1,20,22,24,0.800,-1,-1,-1");
   assert_string_equal (lines[10], "11,1,18,20,24,24,0.800,-1,-1,-1");
-  /* Frame 36: 3 columns left in view; frame 37 no detection, coasting on
-   * its velocity, which takes its centre out by frame 38: it ends. */
-  assert_string_equal (lines[35], "36,1,92,20,4,24,0.104,-1,-1,-1");
+  /* Frame 35: 6 columns left in view, the template matching nothing
+   * there as well as usual: it moves at the detections' velocity, which
+   * would take its centre out by the next frame: it ends. */
+  assert_string_equal (lines[34], "35,1,89,20,7,24,0.000,-1,-1,-1");
   for (k = 0; k < n; k++) {
     gchar *prefix = g_strdup_printf ("%d,1,", k + 1);
 
     assert_true (g_str_has_prefix (lines[k], prefix));
     g_free (prefix);
   }
-  assert_int_equal (n, 37);
+  assert_int_equal (n, 35);
   g_strfreev (lines);
-  /* One trip W -> E, ended at 3.6 s: at 3.9 s, 60 / 3.9 = 15.385 a
-   * minute; no unknown path. */
+  /* One trip W -> E: at 3.9 s, 60 / 3.9 = 15.385 a minute; no unknown
+   * path. */
   lines = gt_read_lines (stats);
   assert_int_equal (g_strv_length (lines), 41);
   assert_string_equal (lines[40], "40,3.900000000,0,1,15.385,"

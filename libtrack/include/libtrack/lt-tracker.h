@@ -283,9 +283,9 @@ typedef struct {
  *     (LT_END_TENTATIVE), a confirmed one coasting more than max_coast
  *     frames ends (LT_END_UNDETECTED), a designated one never does; a
  *     coasting target whose velocity takes its centre out of the frame by
- *     the next frame ends (LT_END_LEFT_VIEW).  (lt_tracker_update() ends
- *     a target for that only if it was not detected in the last frame
- *     with detections.)
+ *     the next frame ends (LT_END_LEFT_VIEW), as lt_tracker_update()
+ *     ends one (a target detections follow moves at their velocity, not
+ *     the search's, and is kept in the frame by the search until then).
  * A coasting target is searched for around the place its velocity
  * predicts.  st, if not NULL, is filled in.  Returns the number of active
  * targets, or LT_ERROR_NULL, LT_ERROR_MISMATCH, ... (dets may be NULL when
