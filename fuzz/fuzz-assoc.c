@@ -4,7 +4,7 @@
  * and without detections, on a small random frame; and lt_assigner on
  * random matrices.  Nothing may crash or read outside the frame (ASan);
  * the tracker must stay consistent: at most capacity targets, distinct
- * ids increasing in order, centres inside the frame, boxes clipped to it
+ * ids below the next one, centres inside the frame, boxes clipped to it
  * and confidences in 0..1; the assignment one to one and under the
  * gate. */
 #include <libtrack/libtrack.h>
@@ -25,8 +25,16 @@ static void check_tracker(const lt_tracker *tr, int w, int h, int capacity)
         lt_track t;
 
         FZ_CHECK(lt_tracker_get(tr, i, &t) == 0, "get %d", i);
-        FZ_CHECK(t.id > last, "id %d after %d", t.id, last);
-        last = t.id;
+        /* Oldest first, which is not increasing id order: a designated
+         * target may come with an id reserved before others were given. */
+        FZ_CHECK(t.id >= 1, "id %d", t.id);
+        for (int j = 0; j < i; j++) {
+            lt_track u;
+
+            lt_tracker_get(tr, j, &u);
+            FZ_CHECK(u.id != t.id, "id %d twice", t.id);
+        }
+        last = t.id > last ? t.id : last;
         FZ_CHECK(t.x >= 0 && t.x < w && t.y >= 0 && t.y < h,
                  "track %d at (%d,%d) outside %dx%d", t.id, t.x, t.y, w, h);
         FZ_CHECK(t.box.x >= 0 && t.box.y >= 0 && t.box.w > 0 &&
