@@ -137,7 +137,7 @@ pull(lt_tracker *tr, const lt_image *frame, lt_slot *sl,
         sl->fvy = y - sl->py;
     }
     if (good) {
-        lt_tracker_cut(tr, frame, sl, x, y);
+        lt_tracker_cut(tr, frame, sl, x, y, &d->box);
     } else {
         sl->ox += x - sl->track.x;
         sl->oy += y - sl->track.y;

@@ -14,6 +14,13 @@ int32_t lt_alpha_q16(double a);
 void lt_template_set_patch(lt_template *t, const uint8_t *src,
                            ptrdiff_t stride);
 
+/* The same for a tw x th template (rows tw apart) at acc and pixels. */
+void lt_template_set_rect(uint16_t *acc, uint8_t *pixels, int tw, int th,
+                          const uint8_t *src, ptrdiff_t stride);
+void lt_template_blend_rect(uint16_t *acc, uint8_t *pixels, int tw, int th,
+                            const uint8_t *src, ptrdiff_t stride,
+                            int32_t a_q16);
+
 /* T += round(a * (patch - T)) in 8.8 fixed point, halves away from zero. */
 void lt_template_blend_patch(lt_template *t, const uint8_t *src,
                              ptrdiff_t stride, int32_t a_q16);

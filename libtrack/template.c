@@ -64,32 +64,29 @@ check_patch(const char *fn, const lt_template *t, const lt_image *frame, int x,
 }
 
 void
-lt_template_set_patch(lt_template *t, const uint8_t *src, ptrdiff_t stride)
+lt_template_set_rect(uint16_t *acc, uint8_t *pixels, int tw, int th,
+                     const uint8_t *src, ptrdiff_t stride)
 {
-    int n = t->size;
-
-    for (int y = 0; y < n; y++) {
+    for (int y = 0; y < th; y++) {
         const uint8_t *s = src + y * stride;
 
-        for (int x = 0; x < n; x++) {
-            t->pixels[y * n + x] = s[x];
-            t->acc[y * n + x] = (uint16_t)(s[x] << 8);
+        for (int x = 0; x < tw; x++) {
+            pixels[y * tw + x] = s[x];
+            acc[y * tw + x] = (uint16_t)(s[x] << 8);
         }
     }
 }
 
 void
-lt_template_blend_patch(lt_template *t, const uint8_t *src, ptrdiff_t stride,
-                        int32_t a_q16)
+lt_template_blend_rect(uint16_t *acc0, uint8_t *pixels, int tw, int th,
+                       const uint8_t *src, ptrdiff_t stride, int32_t a_q16)
 {
-    int n = t->size;
-
-    for (int y = 0; y < n; y++) {
+    for (int y = 0; y < th; y++) {
         const uint8_t *s = src + y * stride;
-        uint16_t *acc = t->acc + y * n;
-        uint8_t *pix = t->pixels + y * n;
+        uint16_t *acc = acc0 + y * tw;
+        uint8_t *pix = pixels + y * tw;
 
-        for (int x = 0; x < n; x++) {
+        for (int x = 0; x < tw; x++) {
             /* |d| <= 65535 * 65536 < 2^32: needs 64 bits. */
             int64_t d = (int64_t)a_q16 * ((int32_t)(s[x] << 8) - acc[x]);
             int32_t step = d >= 0 ? (int32_t)((d + 32768) >> 16)
@@ -101,6 +98,20 @@ lt_template_blend_patch(lt_template *t, const uint8_t *src, ptrdiff_t stride,
             pix[x] = (uint8_t)((v + 128) >> 8);
         }
     }
+}
+
+void
+lt_template_set_patch(lt_template *t, const uint8_t *src, ptrdiff_t stride)
+{
+    lt_template_set_rect(t->acc, t->pixels, t->size, t->size, src, stride);
+}
+
+void
+lt_template_blend_patch(lt_template *t, const uint8_t *src, ptrdiff_t stride,
+                        int32_t a_q16)
+{
+    lt_template_blend_rect(t->acc, t->pixels, t->size, t->size, src, stride,
+                           a_q16);
 }
 
 int32_t

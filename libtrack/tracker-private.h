@@ -16,6 +16,9 @@ typedef struct {
                          * update */
     lt_track track;     /* as reported; box clipped */
     lt_template tmpl;   /* acc and pixels point into the tracker's pools */
+    int tw, th;         /* the template's size: N_t x N_t, or from the
+                         * vehicle's box (lt_sad_template_size(), at most
+                         * max_side) once cut from a detection */
     int ox, oy;         /* track centre minus template centre */
     double fvx, fvy;    /* smoothed velocity, pixels a frame */
     double fvx0, fvy0;  /* before the last update */
@@ -28,6 +31,7 @@ typedef struct {
 struct lt_tracker {
     lt_tracker_config cfg;   /* sizes resolved */
     int32_t a_q16;
+    int max_side;            /* a template's largest side */
     lt_slot *slots;
     int *order;              /* active slot indices, oldest first */
     int count;
@@ -70,9 +74,9 @@ int lt_tracker_start(lt_tracker *tr, const lt_image *frame, int x, int y,
                      int id, const lt_box *box, bool designated);
 
 /* Cuts slot s's template around centre (x, y) (moved inwards at an edge)
- * and sets the offsets. */
+ * and sets the offsets; box, if not NULL, sizes it (else N_t square). */
 void lt_tracker_cut(lt_tracker *tr, const lt_image *frame, lt_slot *s, int x,
-                    int y);
+                    int y, const lt_box *box);
 
 /* Ends the target at position k of the order, telling the callback. */
 void lt_tracker_end_at(lt_tracker *tr, int k, lt_end_reason reason);

@@ -112,7 +112,15 @@ lt_tracker_new(const lt_tracker_config *cfg, lt_tracker **out)
     tr->cfg = res;
     tr->a_q16 = lt_alpha_q16(res.alpha);
     atomic_init(&tr->next_id, res.first_id);
-    nn = (size_t)res.template_size * (size_t)res.template_size;
+    /* Templates cut from a vehicle's box: up to 4 N_t a side (the
+     * vehicles of lt_default_template_size()'s note span up to about
+     * 2.5 N_t), LT_SAD_TEMPLATE_MAX and the frame. */
+    tr->max_side = 4 * res.template_size;
+    tr->max_side = tr->max_side > LT_SAD_TEMPLATE_MAX ? LT_SAD_TEMPLATE_MAX
+                                                     : tr->max_side;
+    tr->max_side = tr->max_side < res.template_size ? res.template_size
+                                                    : tr->max_side;
+    nn = (size_t)tr->max_side * (size_t)tr->max_side;
     tr->slots = calloc((size_t)res.capacity, sizeof *tr->slots);
     tr->order = calloc((size_t)res.capacity, sizeof *tr->order);
     tr->acc_pool = calloc((size_t)res.capacity * nn, sizeof *tr->acc_pool);
@@ -309,18 +317,32 @@ inwards(int c, int n, int side)
 
 void
 lt_tracker_cut(lt_tracker *tr, const lt_image *frame, lt_slot *sl, int x,
-               int y)
+               int y, const lt_box *box)
 {
-    int n = tr->cfg.template_size;
-    int cx = inwards(x, n, frame->width), cy = inwards(y, n, frame->height);
-    int tx = cx - n / 2, ty = cy - n / 2;
+    int tw = tr->cfg.template_size, th = tw, cx, cy, tx, ty;
     lt_image view;
     const lt_image *grey;
 
-    grey = lt_tracker_luma(tr, frame, &view, tx, ty, tx + n - 1, ty + n - 1);
-    lt_template_set_patch(&sl->tmpl,
-                          grey->data + (ptrdiff_t)ty * grey->stride + tx,
-                          grey->stride);
+    if (box) {
+        int bw = (int)floor(box->w + 0.5), bh = (int)floor(box->h + 0.5);
+
+        if (lt_sad_template_size(bw < 1 ? 1 : bw, bh < 1 ? 1 : bh,
+                                 frame->width, frame->height, &tw, &th) < 0)
+            tw = th = tr->cfg.template_size;
+        tw = tw > tr->max_side ? tr->max_side : tw;
+        th = th > tr->max_side ? tr->max_side : th;
+    }
+    sl->tw = tw;
+    sl->th = th;
+    cx = inwards(x, tw, frame->width);
+    cy = inwards(y, th, frame->height);
+    tx = cx - tw / 2;
+    ty = cy - th / 2;
+    grey = lt_tracker_luma(tr, frame, &view, tx, ty, tx + tw - 1,
+                           ty + th - 1);
+    lt_template_set_rect(sl->tmpl.acc, sl->tmpl.pixels, tw, th,
+                         grey->data + (ptrdiff_t)ty * grey->stride + tx,
+                         grey->stride);
     sl->ox = x - cx;
     sl->oy = y - cy;
     sl->recent = 0;
@@ -387,7 +409,7 @@ lt_tracker_start(lt_tracker *tr, const lt_image *frame, int x, int y, int id,
         sl->box.y = y - n / 2;
         sl->box.w = sl->box.h = n;
     }
-    lt_tracker_cut(tr, frame, sl, x, y);
+    lt_tracker_cut(tr, frame, sl, x, y, designated ? NULL : box);
     lt_tracker_refresh(tr, sl);
     tr->order[tr->count++] = s;
     return id;
@@ -628,9 +650,10 @@ lt_tracker_find_nearest(const lt_tracker *tr, int x, int y, int max_dist)
 
 /* A match as good as the target's recent ones (lt-tracker.h). */
 static bool
-usual(const slot *sl, uint32_t sad, int n)
+usual(const slot *sl, uint32_t sad)
 {
-    return (uint64_t)sad * 8 <= 2 * sl->recent + 16 * (uint64_t)n * n;
+    return (uint64_t)sad * 8 <= 2 * sl->recent +
+                                    16 * (uint64_t)sl->tw * (uint64_t)sl->th;
 }
 
 /* LT_SEARCH_PREDICTIVE's small search (see lt-tracker.h) around the
@@ -642,26 +665,25 @@ predicted(lt_tracker *tr, const lt_image *frame, const slot *sl, int tcx,
           int tcy, bool whole, lt_image *view, const lt_image **grey,
           lt_match *m, int *candidates)
 {
-    int n = tr->cfg.template_size, half = n / 2;
+    int tw = sl->tw, th = sl->th, hw = tw / 2, hh = th / 2;
     int rs = tr->cfg.search_size / 8 < 4 ? 4 : tr->cfg.search_size / 8;
     int64_t cx = (int64_t)tcx + sl->track.vx;
     int64_t cy = (int64_t)tcy + sl->track.vy;
     const lt_image *g;
 
     /* No patch of the small window inside the frame: a full search. */
-    if (cx - half + rs < 0 || cy - half + rs < 0 ||
-        cx - half - rs > frame->width - n || cy - half - rs > frame->height - n)
+    if (cx - hw + rs < 0 || cy - hh + rs < 0 ||
+        cx - hw - rs > frame->width - tw || cy - hh - rs > frame->height - th)
         return false;
     g = whole ? view
-              : lt_tracker_luma(tr, frame, view, cx - half - rs,
-                                cy - half - rs, cx - half + rs + n - 1,
-                                cy - half + rs + n - 1);
-    if (lt_sad_search(g, sl->tmpl.pixels, n, n, (int)cx, (int)cy, 2 * rs,
-                      m) < 0)
+              : lt_tracker_luma(tr, frame, view, cx - hw - rs, cy - hh - rs,
+                                cx - hw + rs + tw - 1, cy - hh + rs + th - 1);
+    if (lt_sad_search_rect(g, sl->tmpl.pixels, tw, tw, th, (int)cx, (int)cy,
+                           2 * rs, 2 * rs, m) < 0)
         return false;
     *candidates += m->candidates;
     if (m->dx <= -rs || m->dx >= rs || m->dy <= -rs || m->dy >= rs ||
-        !usual(sl, m->sad, n))
+        !usual(sl, m->sad))
         return false;
     *grey = g;
     return true;
@@ -677,18 +699,20 @@ predicted(lt_tracker *tr, const lt_image *frame, const slot *sl, int tcx,
  * (rounded down).  The one place that compares a template partly outside
  * the frame; false if no position has enough overlap. */
 static bool
-search_clipped(const lt_image *g, const uint8_t *tmpl, int n, int cx, int cy,
-               int r, uint32_t *map, lt_match *m)
+search_clipped(const lt_image *g, const uint8_t *tmpl, int tw, int th, int cx,
+               int cy, int r, uint32_t *map, lt_match *m)
 {
-    int need = (n + 1) / 2, candidates = 0;
+    int need_w = (tw + 1) / 2, need_h = (th + 1) / 2, candidates = 0;
     uint64_t best_sad = 0, best_count = 0;
     int64_t best_d2 = 0;
     int bdx = 0, bdy = 0;
     bool found = false;
     /* The offsets whose patch is wholly in the frame go to lt_sad_map()
      * (the SIMD kernels), all at once; the others are compared here. */
-    int64_t fx0 = (int64_t)n / 2 - cx, fx1 = (int64_t)g->width - n + n / 2 - cx;
-    int64_t fy0 = (int64_t)n / 2 - cy, fy1 = (int64_t)g->height - n + n / 2 - cy;
+    int64_t fx0 = (int64_t)tw / 2 - cx;
+    int64_t fx1 = (int64_t)g->width - tw + tw / 2 - cx;
+    int64_t fy0 = (int64_t)th / 2 - cy;
+    int64_t fy1 = (int64_t)g->height - th + th / 2 - cy;
     int stride;
 
     fx0 = fx0 < -r ? -r : fx0;
@@ -698,33 +722,33 @@ search_clipped(const lt_image *g, const uint8_t *tmpl, int n, int cx, int cy,
     /* At most the window's and the frame's width: what map holds. */
     stride = fx1 >= fx0 ? (int)(fx1 - fx0 + 1) : 1;
     if (fx0 <= fx1 && fy0 <= fy1 &&
-        lt_sad_map(g, tmpl, n, n, (int)(cx + fx0 - n / 2),
-                   (int)(cy + fy0 - n / 2), (int)(fx1 - fx0 + 1),
+        lt_sad_map_rect(g, tmpl, tw, tw, th, (int)(cx + fx0 - tw / 2),
+                   (int)(cy + fy0 - th / 2), (int)(fx1 - fx0 + 1),
                    (int)(fy1 - fy0 + 1), map, stride) < 0)
         fx0 = fx1 + 1; /* cannot happen: those patches are inside */
 
     for (int dy = -r; dy <= r; dy++) {
-        int64_t ty = (int64_t)cy + dy - n / 2;
+        int64_t ty = (int64_t)cy + dy - th / 2;
         int64_t y0 = ty < 0 ? -ty : 0;
-        int64_t y1 = ty + n > g->height ? g->height - ty : n;
+        int64_t y1 = ty + th > g->height ? g->height - ty : th;
 
-        if (y1 - y0 < need)
+        if (y1 - y0 < need_h)
             continue;
         for (int dx = -r; dx <= r; dx++) {
-            int64_t tx = (int64_t)cx + dx - n / 2;
+            int64_t tx = (int64_t)cx + dx - tw / 2;
             int64_t x0 = tx < 0 ? -tx : 0;
-            int64_t x1 = tx + n > g->width ? g->width - tx : n;
+            int64_t x1 = tx + tw > g->width ? g->width - tx : tw;
             uint64_t sad = 0, count;
             int64_t d2;
 
-            if (x1 - x0 < need)
+            if (x1 - x0 < need_w)
                 continue;
             if (dx >= fx0 && dx <= fx1 && dy >= fy0 && dy <= fy1) {
                 sad = map[(dy - fy0) * stride + (dx - fx0)];
             } else {
                 for (int64_t j = y0; j < y1; j++) {
                     const uint8_t *f = g->data + (ty + j) * g->stride + tx;
-                    const uint8_t *t = tmpl + j * n;
+                    const uint8_t *t = tmpl + j * tw;
 
                     for (int64_t i = x0; i < x1; i++)
                         sad += (uint64_t)abs((int)f[i] - (int)t[i]);
@@ -750,7 +774,7 @@ search_clipped(const lt_image *g, const uint8_t *tmpl, int n, int cx, int cy,
     m->dy = bdy;
     m->x = cx + bdx;
     m->y = cy + bdy;
-    m->sad = (uint32_t)(best_sad * (uint64_t)n * (uint64_t)n / best_count);
+    m->sad = (uint32_t)(best_sad * (uint64_t)tw * (uint64_t)th / best_count);
     m->candidates = candidates;
     return true;
 }
@@ -774,7 +798,7 @@ lt_tracker_heading_out(const lt_tracker *tr, const lt_slot *sl)
 int
 lt_tracker_update(lt_tracker *tr, const lt_image *frame)
 {
-    int ret, n, k, r, half;
+    int ret, n, k, r;
     bool whole = false;
     lt_image view;
 
@@ -783,7 +807,6 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         return ret;
     n = tr->cfg.template_size;
     r = tr->cfg.search_size / 2;
-    half = n / 2;
     /* An RGB frame is converted window by window, unless the windows
      * together cover at least the frame: then once, whole. */
     if (frame->format != LT_FORMAT_GRAY8 &&
@@ -803,7 +826,7 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         int64_t wx, wy;
         const lt_image *grey = NULL;
         lt_match m;
-        int tx, ty, dx, dy, candidates = 0;
+        int tx, ty, dx, dy, candidates = 0, tw = sl->tw, th = sl->th;
         bool inside, moved = true;
         bool detected = sl->track.hits > 0 && sl->track.coast == 0;
 
@@ -812,20 +835,30 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
             lt_tracker_end_at(tr, k, LT_END_UNCONFIRMED);
             continue;
         }
-        /* Coasting (the detector lost it: an occlusion, a tree), it is
-         * looked for in half the window at the place its velocity
-         * predicts, so that the search does not jump to a look-alike. */
-        if (sl->track.coast > 0) {
+        /* A target detections follow (they correct it, and their
+         * velocity predicts it) is looked for at the place its velocity
+         * predicts, in half the window while it coasts (the detector lost
+         * it: an occlusion, a tree; the search must not jump to a
+         * look-alike), in a quarter while it is detected: its template,
+         * the vehicle's size, then costs less than the paper's square in
+         * the full window. */
+        if (sl->track.hits > 0) {
             scx += round_v(sl->fvx);
             scy += round_v(sl->fvy);
-            r = tr->cfg.search_size / 4;
+            /* A quarter of the window while the detector still sees it. */
+            r = sl->track.coast > 0 ? tr->cfg.search_size / 4
+                                    : tr->cfg.search_size / 8;
+            /* At least 4 (as the predictive search's), at most the
+             * paper's. */
+            r = r < 4 ? 4 : r;
+            r = r > tr->cfg.search_size / 2 ? tr->cfg.search_size / 2 : r;
         } else {
             r = tr->cfg.search_size / 2;
         }
-        wx = (int64_t)scx - half - r;
-        wy = (int64_t)scy - half - r;
-        inside = wx >= 0 && wy >= 0 && wx + 2 * r + n <= frame->width &&
-                 wy + 2 * r + n <= frame->height;
+        wx = (int64_t)scx - tw / 2 - r;
+        wy = (int64_t)scy - th / 2 - r;
+        inside = wx >= 0 && wy >= 0 && wx + 2 * r + tw <= frame->width &&
+                 wy + 2 * r + th <= frame->height;
         sl->px = sl->track.x;
         sl->py = sl->track.y;
         sl->fvx0 = sl->fvx;
@@ -834,28 +867,28 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         if (!inside)
             grey = whole ? &view
                          : lt_tracker_luma(tr, frame, &view, wx, wy,
-                                           wx + 2 * r + n - 1,
-                                           wy + 2 * r + n - 1);
+                                           wx + 2 * r + tw - 1,
+                                           wy + 2 * r + th - 1);
         if (!inside) {
-            moved = search_clipped(grey, sl->tmpl.pixels, n, scx, scy, r,
-                                   tr->map, &m);
+            moved = search_clipped(grey, sl->tmpl.pixels, tw, th, scx, scy,
+                                   r, tr->map, &m);
             if (moved)
                 candidates = m.candidates;
         } else {
             /* From its second update on (E is set by the first). */
             if (tr->cfg.search_mode == LT_SEARCH_PREDICTIVE &&
-                sl->track.frames > 0 && sl->track.coast == 0)
+                sl->track.frames > 0 && sl->track.hits == 0)
                 predicted(tr, frame, sl, tcx, tcy, whole, &view, &grey, &m,
                           &candidates);
             if (!grey) {
+                int sw = sl->track.hits > 0 ? 2 * r : tr->cfg.search_size;
+
                 grey = whole ? &view
                              : lt_tracker_luma(tr, frame, &view, wx, wy,
-                                               wx + 2 * r + n - 1,
-                                               wy + 2 * r + n - 1);
-                ret = lt_sad_search(grey, sl->tmpl.pixels, n, n, scx, scy,
-                                    sl->track.coast > 0 ? 2 * r
-                                                        : tr->cfg.search_size,
-                                    &m);
+                                               wx + 2 * r + tw - 1,
+                                               wy + 2 * r + th - 1);
+                ret = lt_sad_search_rect(grey, sl->tmpl.pixels, tw, tw, th,
+                                         scx, scy, sw, sw, &m);
                 if (ret < 0)
                     return ret; /* cannot happen: the window is inside */
                 candidates += m.candidates;
@@ -864,7 +897,7 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         /* Too little of the template left in view, or, for a target
          * detections follow, no match as good as its usual ones (what
          * hides it, or the ground it left): its velocity carries it. */
-        if (!moved || (sl->track.hits > 0 && !usual(sl, m.sad, n))) {
+        if (!moved || (sl->track.hits > 0 && !usual(sl, m.sad))) {
             if (moved)
                 sl->track.sad = m.sad;
             m.x = tcx + round_v(sl->fvx);
@@ -897,9 +930,9 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
          * worse ones must not widen what counts as good. */
         if (sl->track.frames == 0)
             sl->recent = 8 * (uint64_t)m.sad;
-        else if (usual(sl, m.sad, n))
+        else if (usual(sl, m.sad))
             sl->recent = sl->recent - sl->recent / 8 + m.sad;
-        sl->track.score = (double)m.sad / ((double)n * n);
+        sl->track.score = (double)m.sad / ((double)tw * th);
         sl->track.frames++;
         sl->track.unconfirmed++;
         /* A target the detector saw last time stays in the frame: at the
@@ -932,15 +965,15 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
             lt_tracker_end_at(tr, k, LT_END_LOST);
             continue;
         }
-        tx = m.x - n / 2;
-        ty = m.y - n / 2;
+        tx = m.x - tw / 2;
+        ty = m.y - th / 2;
         /* Only a patch wholly in view is blended in. */
-        if (moved && tx >= 0 && ty >= 0 && tx <= frame->width - n &&
-            ty <= frame->height - n)
-            lt_template_blend_patch(&sl->tmpl,
-                                    grey->data + (ptrdiff_t)ty * grey->stride +
-                                        tx,
-                                    grey->stride, tr->a_q16);
+        if (moved && tx >= 0 && ty >= 0 && tx <= frame->width - tw &&
+            ty <= frame->height - th)
+            lt_template_blend_rect(sl->tmpl.acc, sl->tmpl.pixels, tw, th,
+                                   grey->data + (ptrdiff_t)ty * grey->stride +
+                                       tx,
+                                   grey->stride, tr->a_q16);
         lt_tracker_refresh(tr, sl);
         k++;
     }

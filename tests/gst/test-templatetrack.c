@@ -960,17 +960,19 @@ test_vehicle_files (void **state)
   n = g_strv_length (lines);
   /* Frame 1: its visible box, 12 wide.  Its box is the detection's
    * centre with the mean of the old and the new widths, so it lags a
-   * growing (then shrinking) box by half the change; the match of a
-   * template cut from a vehicle half in view is poor for a frame or two
-   * (0.275 = 0.8 x 0.344), then exact (0.800). */
+   * growing (then shrinking) box by half the change.  Its template is cut
+   * to the visible box (12 x 24 on frame 1), so the match is exact
+   * (0.800) but on frames 3 and 4, where the template cut on the frame
+   * before, offset inwards at the edge, meets the vehicle's next columns
+   * (0.666 and 0.590 = 0.8 x 0.74). */
   assert_string_equal (lines[0], "1,1,0,20,12,24,0.800,-1,-1,-1");
-  assert_string_equal (lines[1], "2,1,1,20,13,24,0.275,-1,-1,-1");
+  assert_string_equal (lines[1], "2,1,1,20,13,24,0.800,-1,-1,-1");
+  assert_string_equal (lines[3], "4,1,1,20,19,24,0.590,-1,-1,-1");
   assert_string_equal (lines[4], "5,1,1,20,22,24,0.800,-1,-1,-1");
   assert_string_equal (lines[10], "11,1,18,20,24,24,0.800,-1,-1,-1");
-  /* Frame 35: 6 columns left in view, the template matching nothing
-   * there as well as usual: it moves at the detections' velocity, which
-   * would take its centre out by the next frame: it ends. */
-  assert_string_equal (lines[34], "35,1,89,20,7,24,0.000,-1,-1,-1");
+  /* Frame 35: 7 columns left in view; the detections' velocity would
+   * take its centre out by the next frame: it ends. */
+  assert_string_equal (lines[34], "35,1,89,20,7,24,0.800,-1,-1,-1");
   for (k = 0; k < n; k++) {
     gchar *prefix = g_strdup_printf ("%d,1,", k + 1);
 
