@@ -1,9 +1,14 @@
 /* libtrack: template update and the multi-target tracker.
  *
  * Each target holds an n x n template cut from the frame where it was
- * designated.  Every frame, lt_tracker_update() searches each target's
- * window with lt_sad_search(), moves the target to the best match and
- * blends the matched patch into its template:
+ * designated, or, for one a detection started or re-cut (see
+ * lt_tracker_associate()), a tw x th one sized to the vehicle's box by
+ * lt_sad_template_size() (at most 4 n and 128 a side).  Every frame,
+ * lt_tracker_update() searches each target's window with
+ * lt_sad_search_rect() (for a target detections follow: at the place their
+ * velocity predicts, a quarter of the window wide while detected, half
+ * while coasting, at least 9 positions), moves the target to the best
+ * match and blends the matched patch into its template:
  *     T(k+1) = a * Match(k) + (1 - a) * T(k).
  * The template is stored in 8.8 fixed point, so that a small a (0.005 moves
  * a template by 1/256 of a grey level per frame and per level of difference)
