@@ -16,7 +16,7 @@ if not cc.links(fuzz_probe, args : fuzz_args, name : 'libFuzzer')
 endif
 
 foreach name : ['sad', 'extract', 'servo', 'pantilt', 'traffic', 'targets',
-    'detect']
+    'detect', 'assoc']
   exe = executable('fuzz-' + name, 'fuzz-' + name + '.c',
     c_args : fuzz_args,
     link_args : fuzz_args,

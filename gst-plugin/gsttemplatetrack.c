@@ -12,8 +12,7 @@
  * with every patch of an N_search x N_search window around its last
  * position, the best match becomes its position, and the template follows
  * slow changes of appearance, T(k+1) = alpha Match(k) + (1 - alpha) T(k).
- * A target whose template reaches the frame's edge has left the view and is
- * dropped.  Matching runs on the luma plane of GRAY8, I420 and NV12 frames
+ * A target is followed while its centre is in the frame.  Matching runs on the luma plane of GRAY8, I420 and NV12 frames
  * (a camera's native format needs no conversion) and on the luma of packed
  * RGB frames, which libtrack converts only inside the windows it searches.
  *
@@ -35,42 +34,59 @@
  * Clicks and signals may come from any thread: they are queued and applied
  * by the streaming thread at the start of the next frame, where the
  * template is cut from that frame, so the new track is reported at exactly
- * the requested point on that frame.  A target whose template does not fit
- * in the frame at that point is refused with a warning on the bus.
+ * the requested point on that frame.  Any point inside the frame is taken:
+ * near an edge the template is cut inside the frame and the track keeps
+ * its offset from it.
  *
- * Targets come from a program (mode auto or both): every "vehicle"
- * #GstVideoRegionOfInterestMeta of an upstream vehicleextract becomes a
- * target at its centre of gravity, but never a second track for a vehicle
- * already tracked: a vehicle is skipped when an active track's centre lies
- * inside its bounding box or within template-size pixels of its centre.  A
- * vehicle is taken only once it is wholly in view (its box touches no edge)
- * and its template lies at least search-size / 2 + 1 pixels inside every
- * edge, so that a vehicle on its way out, which the tracker has just
- * dropped, is not taken again under a new id.  Each vehicle also confirms
- * the tracks that follow it by the same test, and a target that came from
- * a vehicle ends once #GstTemplateTrack:expiry frames pass with no vehicle
- * confirming it: a template that slid off its vehicle onto the road, where
- * vehicleextract sees nothing, does not stay counted as a vehicle.  Targets
- * from clicks, signals and the targets property never expire.
+ * Targets come from a detector (mode auto or both), tracking by detection
+ * as SORT and ByteTrack do (libtrack's lt_tracker_associate): on every
+ * frame, the "vehicle" #GstVideoRegionOfInterestMeta of an upstream
+ * vehicleextract (or any detector; a "confidence" double in the
+ * libtrack/vehicle parameters is used when present, else 1) are assigned
+ * one to one to the tracks (Hungarian method, by box overlap and centre
+ * distance, gated; a second pass for detections of confidence below 0.5),
+ * a matched track is pulled to its vehicle's box and its template cut anew
+ * there, and a vehicle no track takes starts a tentative track, even while
+ * partly in view at an edge.  A tentative track is reported, drawn and
+ * counted once confirmed: detected on #GstTemplateTrack:confirm-hits of its
+ * first #GstTemplateTrack:confirm-frames frames (the first frame's vehicles
+ * are confirmed at once).  A track no vehicle matches coasts on the
+ * template search and its velocity for up to #GstTemplateTrack:max-coast
+ * frames with detections, then ends.  A frame without any vehicle meta is
+ * only searched (a detector that runs every few frames), unless
+ * #GstTemplateTrack:sparse-detections is FALSE: then it counts as a frame
+ * in which the detector saw nothing.  Designated targets (clicks, signals, the targets property)
+ * never end for want of detections, and a detection on one goes to it.
  *
  * #GstTemplateTrack:roi ("x,y x,y x,y;..." polygons in frame pixels)
  * restricts the vehicles taken: a "vehicle" meta whose centre lies outside
  * every polygon neither becomes a target nor confirms one.  A malformed
  * polygon is skipped with a warning naming it.
  *
- * Ids count up from 1 and are never reused by one element, across runs
- * and renegotiations.  A change of frame size (caps renegotiation) resets
- * the tracks: the tracker is made anew for the new size (tracked positions
- * mean nothing in it) and the traffic measures close the old tracks.
+ * A track is followed while its centre is in the frame: the search window
+ * is clipped at the edge and the template compared where it overlaps the
+ * frame.  Ids count up from 1, are the tracker's, and never restart within
+ * a stream, across runs and renegotiations.  A change of frame size (caps
+ * renegotiation) resets the tracks: the tracker is made anew for the new
+ * size (tracked positions mean nothing in it), its ids going on, and the
+ * traffic measures close the old tracks.
  *
  * Output, in place on each buffer: one #GstVideoRegionOfInterestMeta of type
- * "track" per active track, its box the template centred on the tracked
- * position, its id the track's, with a "libtrack/track" parameter
- * structure (id, x, y: int; score: double, mean absolute difference per
- * pixel, 0..255, lower is better).  Upstream "vehicle" metas are kept, so
- * that later elements see both the detections and the tracks.  With
- * #GstTemplateTrack:draw, the boxes, ids and a short trail are drawn into
- * the picture.
+ * "track" per confirmed track, its box the vehicle's (the detections', or
+ * for a designated target the template's square until a detection matches
+ * it), clipped to the frame, its id the track's, with a "libtrack/track"
+ * parameter structure (id, x, y: int, the centre; score: double, mean
+ * absolute difference per pixel of the last match, 0..255, lower is
+ * better; confidence: double, 0..1, higher is better, see below).
+ * Upstream "vehicle" metas are kept, so that later elements see both the
+ * detections and the tracks.  With #GstTemplateTrack:draw, the boxes, ids
+ * and a short trail are drawn into the picture.
+ *
+ * The confidence of a track is s * c: s = max(0, 1 - score / 32) (the
+ * template matches within 32 grey levels a pixel on average) and c = d *
+ * (1 - coast / (max-coast + 1)), d the confidence of the last detection
+ * matched to it (1 if none ever was), coast the frames with detections
+ * since then.
  *
  * With #GstTemplateTrack:post-messages, an element message named
  * "templatetrack" is posted for every frame with these fields:
@@ -82,19 +98,24 @@
  *   tracks so far; `flow` (gdouble): tracks ended per minute over the last
  *   60 s (libtrack's traffic measures);
  * * `tracks` (GstValueArray of GstStructure "track", oldest first): id, x,
- *   y (gint, template centre), score (gdouble).
+ *   y (gint, centre), score, confidence (gdouble), left, top, width,
+ *   height (gint, the box).
  *
  * #GstTemplateTrack:tracks-location writes a MOTChallenge text file, one
- * line per active track per frame, `frame,id,left,top,width,height,score,-1,-1,-1`:
- * frame counted from 1, the box the template centred on the position, in
- * 0-based pixel coordinates, the score as above.
+ * line per confirmed track per frame,
+ * `frame,id,left,top,width,height,confidence,-1,-1,-1`: frame counted from
+ * 1, the box in whole 0-based pixels (its edges rounded to the nearest
+ * pixel boundary), the confidence as above.
  *
  * #GstTemplateTrack:stats-location writes a CSV file, one row per frame,
- * `frame,pts,in_view,total,flow_per_minute,od_N_N,od_N_E,...,od_W_W`: pts in
- * seconds (empty if unknown), then the origin-destination counts of the
- * tracks that have ended, od_O_D counting those that entered by side O and
- * left by side D (N top, E right, S bottom, W left).  Tracks still in view
- * at the end of the stream are not in the table.
+ * `frame,pts,in_view,total,flow_per_minute,od_N_N,od_N_E,...,od_W_W,unknown`:
+ * pts in seconds (empty if unknown), then the origin-destination counts of
+ * the tracks that have ended, od_O_D counting those that entered by side O
+ * and left by side D (N top, E right, S bottom, W left), and unknown those
+ * that started or ended farther than search-size / 2 from every edge (a
+ * vehicle found or lost inside the image: counted as a vehicle, never as a
+ * trip).  Tracks still in view at the end of the stream are not in the
+ * table.
  *
  * Both files are opened when the element starts (an unwritable path is an
  * error then), flushed at end of stream, and closed when it stops.  A
@@ -143,6 +164,9 @@ GST_DEBUG_CATEGORY_STATIC (gst_template_track_debug);
 /* One second at 30 fps: longer than a car takes to pass under a tree's
  * crown at traffic speed, far shorter than a stale track would stay. */
 #define DEFAULT_EXPIRY 30
+#define DEFAULT_CONFIRM_HITS 3
+#define DEFAULT_CONFIRM_FRAMES 5
+#define DEFAULT_SPARSE_DETECTIONS TRUE
 
 #define MAX_TEMPLATE_SIZE 255
 #define MAX_SEARCH_SIZE 65536
@@ -167,7 +191,11 @@ enum
   PROP_POST_MESSAGES,
   PROP_EXPIRY,
   PROP_SEARCH_MODE,
-  PROP_ROI
+  PROP_ROI,
+  PROP_MAX_COAST,
+  PROP_CONFIRM_HITS,
+  PROP_CONFIRM_FRAMES,
+  PROP_SPARSE_DETECTIONS
 };
 
 enum
@@ -197,14 +225,14 @@ typedef struct
   gint x, y;
 } TargetOp;
 
-/* The element's side of a libtrack target: its public id and its trail. */
+/* The element's side of a libtrack target, its user data (lt_track.user):
+ * the trail drawn behind it.  Allocated when the element first sees the
+ * target, freed when the tracker ends it. */
 typedef struct
 {
-  gint tracker_id;              /* lt_tracker's id */
-  gint id;                      /* the id the element reports */
   gint trail_len, trail_head;
   gint trail_x[TRAIL_LENGTH], trail_y[TRAIL_LENGTH];
-} TrackEntry;
+} TrackTrail;
 
 struct _GstTemplateTrack
 {
@@ -223,7 +251,9 @@ struct _GstTemplateTrack
   gchar *tracks_location;
   gchar *stats_location;
   gboolean post_messages;
-  guint expiry;
+  guint expiry;                 /* max-coast; "expiry" is its old name */
+  guint confirm_hits, confirm_frames;
+  gboolean sparse_detections;
   GstTemplateTrackSearch search_mode;
   gchar *roi_text;
   gboolean roi_changed;         /* parsed by the streaming thread */
@@ -232,7 +262,9 @@ struct _GstTemplateTrack
   GArray *pending;              /* TargetOp, applied on the next frame */
   GArray *active;               /* gint ids of the tracks of the last frame */
   gint width, height;           /* negotiated frame size, 0 before caps */
-  gint next_id;                 /* atomic; ids are never reused */
+  gint next_id;                 /* while there is no tracker: the first id
+                                 * of the next one (ids go on across
+                                 * trackers) */
 
   /* Streaming state: the streaming thread, and start / stop / set_info,
    * which GstBaseTransform serialises with it. */
@@ -240,11 +272,9 @@ struct _GstTemplateTrack
   lt_tracker *tracker;
   lt_traffic *traffic;
   gint capacity;                /* max-targets when started */
-  /* One per active target, in the tracker's order (oldest first, which is
-   * increasing tracker id), so entries[i] goes with lt_tracker_get (i). */
-  TrackEntry *entries;
-  gint n_entries;
-  lt_track *tracks;             /* this frame's, with the element's ids */
+  lt_track *tracks;             /* this frame's confirmed tracks */
+  GArray *dets;                 /* lt_detection: this frame's vehicles */
+  guint tracker_max_coast;
   lt_format format;             /* of the frames: GRAY8 for YUV's luma */
   gint n, search;               /* template and search size in force */
   gint fps_n, fps_d;
@@ -319,6 +349,10 @@ gst_template_track_init (GstTemplateTrack * self)
   self->alpha = DEFAULT_ALPHA;
   self->max_score = DEFAULT_MAX_SCORE;
   self->expiry = DEFAULT_EXPIRY;
+  self->confirm_hits = DEFAULT_CONFIRM_HITS;
+  self->confirm_frames = DEFAULT_CONFIRM_FRAMES;
+  self->sparse_detections = DEFAULT_SPARSE_DETECTIONS;
+  self->dets = g_array_new (FALSE, FALSE, sizeof (lt_detection));
   self->search_mode = DEFAULT_SEARCH;
   self->template_size = DEFAULT_TEMPLATE_SIZE;
   self->search_size = DEFAULT_SEARCH_SIZE;
@@ -351,7 +385,17 @@ gst_template_track_set_property (GObject * object, guint prop_id,
       self->alpha = g_value_get_double (value);
       break;
     case PROP_EXPIRY:
+    case PROP_MAX_COAST:
       self->expiry = g_value_get_uint (value);
+      break;
+    case PROP_CONFIRM_HITS:
+      self->confirm_hits = g_value_get_uint (value);
+      break;
+    case PROP_CONFIRM_FRAMES:
+      self->confirm_frames = g_value_get_uint (value);
+      break;
+    case PROP_SPARSE_DETECTIONS:
+      self->sparse_detections = g_value_get_boolean (value);
       break;
     case PROP_SEARCH_MODE:
       self->search_mode = g_value_get_enum (value);
@@ -414,7 +458,17 @@ gst_template_track_get_property (GObject * object, guint prop_id,
       g_value_set_double (value, self->alpha);
       break;
     case PROP_EXPIRY:
+    case PROP_MAX_COAST:
       g_value_set_uint (value, self->expiry);
+      break;
+    case PROP_CONFIRM_HITS:
+      g_value_set_uint (value, self->confirm_hits);
+      break;
+    case PROP_CONFIRM_FRAMES:
+      g_value_set_uint (value, self->confirm_frames);
+      break;
+    case PROP_SPARSE_DETECTIONS:
+      g_value_set_boolean (value, self->sparse_detections);
       break;
     case PROP_SEARCH_MODE:
       g_value_set_enum (value, self->search_mode);
@@ -469,6 +523,18 @@ queue_op (GstTemplateTrack * self, OpKind kind, gint id, gint x, gint y)
   g_array_append_val (self->pending, op);
 }
 
+/* A new id for a target asked for now and added on the next frame: the
+ * tracker's, or before there is one, the element's counter, which the
+ * next tracker starts after.  Called with the object lock held, under
+ * which the tracker is made and freed. */
+static gint
+reserve_id (GstTemplateTrack * self)
+{
+  if (self->tracker)
+    return lt_tracker_reserve_id (self->tracker);
+  return self->next_id < G_MAXINT ? self->next_id++ : -1;
+}
+
 /* Called with the object lock held. */
 static gboolean
 point_in_frame (GstTemplateTrack * self, gint x, gint y)
@@ -497,7 +563,13 @@ gst_template_track_add_target (GstTemplateTrack * self, gint x, gint y)
         "frame", x, y);
     return -1;
   }
-  id = g_atomic_int_add (&self->next_id, 1);
+  id = reserve_id (self);
+  if (id < 0) {
+    GST_OBJECT_UNLOCK (self);
+    GST_WARNING_OBJECT (self, "add-target (%d, %d) refused: ids exhausted",
+        x, y);
+    return -1;
+  }
   queue_op (self, OP_ADD, id, x, y);
   GST_OBJECT_UNLOCK (self);
   GST_DEBUG_OBJECT (self, "target %d at (%d, %d) queued", id, x, y);
@@ -560,9 +632,10 @@ gst_template_track_src_event (GstBaseTransform * trans, GstEvent * event)
     GST_OBJECT_LOCK (self);
     if (button == 1 && self->mode != GST_TEMPLATE_TRACK_MODE_AUTO &&
         point_in_frame (self, x, y)) {
-      gint id = g_atomic_int_add (&self->next_id, 1);
+      gint id = reserve_id (self);
 
-      queue_op (self, OP_ADD, id, x, y);
+      if (id > 0)
+        queue_op (self, OP_ADD, id, x, y);
       GST_DEBUG_OBJECT (self, "click: target %d at (%d, %d) queued", id, x,
           y);
     } else if (button == 3) {
@@ -577,66 +650,26 @@ gst_template_track_src_event (GstBaseTransform * trans, GstEvent * event)
 
 /* ---- the tracker's side ---- */
 
-/* The index of the entry of a tracker id (binary search), or -1. */
-static gint
-entry_index (GstTemplateTrack * self, gint tracker_id)
-{
-  gint lo = 0, hi = self->n_entries - 1;
-
-  while (lo <= hi) {
-    gint mid = lo + (hi - lo) / 2;
-    gint t = self->entries[mid].tracker_id;
-
-    if (t == tracker_id)
-      return mid;
-    if (t < tracker_id)
-      lo = mid + 1;
-    else
-      hi = mid - 1;
-  }
-  return -1;
-}
-
 static void
 on_track_end (const lt_track * track, lt_end_reason reason, void *user_data)
 {
   GstTemplateTrack *self = user_data;
-  gint k = entry_index (self, track->id);
 
-  if (k < 0)
-    return;
-  GST_DEBUG_OBJECT (self, "track %d ended at (%d, %d): %s",
-      self->entries[k].id, track->x, track->y, lt_end_reason_name (reason));
-  /* The tracker closes the gap in its list the same way. */
-  memmove (&self->entries[k], &self->entries[k + 1],
-      sizeof *self->entries * (self->n_entries - k - 1));
-  self->n_entries--;
+  GST_DEBUG_OBJECT (self, "track %d ended at (%d, %d): %s", track->id,
+      track->x, track->y, lt_end_reason_name (reason));
+  g_free (track->user);
 }
 
-/* Adds a target at (x, y) of img with the given id (0: the next one).
- * Returns the id, or a negative lt_error. */
+/* Adds a designated target at (x, y) of img with the given id (0: the
+ * next one).  Returns the id, or a negative lt_error. */
 static gint
 add_target (GstTemplateTrack * self, const lt_image * img, gint x, gint y,
     gint id)
 {
-  TrackEntry *e;
-  gint tid;
-
-  tid = lt_tracker_add (self->tracker, img, x, y);
-  if (tid < 0)
-    return tid;
-  /* The new target is the tracker's newest, with its largest id: it goes
-   * last, and there is room since the entries are as many as its slots. */
-  g_assert (self->n_entries < self->capacity);
-  e = &self->entries[self->n_entries++];
-  e->tracker_id = tid;
-  e->id = id > 0 ? id : g_atomic_int_add (&self->next_id, 1);
-  e->trail_len = 1;
-  e->trail_head = 0;
-  e->trail_x[0] = x;
-  e->trail_y[0] = y;
-  GST_DEBUG_OBJECT (self, "track %d added at (%d, %d)", e->id, x, y);
-  return e->id;
+  id = lt_tracker_add_target (self->tracker, img, x, y, id, NULL);
+  if (id > 0)
+    GST_DEBUG_OBJECT (self, "track %d added at (%d, %d)", id, x, y);
+  return id;
 }
 
 static void
@@ -678,18 +711,14 @@ apply_ops (GstTemplateTrack * self, const lt_image * img)
 
   for (i = 0; i < self->ops->len; i++) {
     const TargetOp *op = &g_array_index (self->ops, TargetOp, i);
-    gint k, tid;
+    gint tid;
 
     switch (op->kind) {
       case OP_ADD:
         add_manual_target (self, img, op->x, op->y, op->id);
         break;
       case OP_REMOVE:
-        for (k = 0; k < self->n_entries; k++)
-          if (self->entries[k].id == op->id) {
-            lt_tracker_remove (self->tracker, self->entries[k].tracker_id);
-            break;
-          }
+        lt_tracker_remove (self->tracker, op->id);
         break;
       case OP_REMOVE_NEAREST:
         tid = lt_tracker_find_nearest (self->tracker, op->x, op->y, -1);
@@ -704,64 +733,101 @@ apply_ops (GstTemplateTrack * self, const lt_image * img)
   g_array_set_size (self->ops, 0);
 }
 
-/* Upstream "vehicle" metas confirm the tracks that follow them
- * (lt_targets_confirm_vehicle) and become targets, with an expiry, by
- * libtrack's rule (lt_targets_check_vehicle: wholly in view, far enough
- * from the edges, not tracked already). */
-static void
-add_targets_from_vehicles (GstTemplateTrack * self, const lt_image * img,
-    GstBuffer * buffer, guint expiry)
+/* This frame's upstream "vehicle" metas as detections; FALSE if it has
+ * none.  A detector's own confidence, a "confidence" double in the
+ * libtrack/vehicle parameters, is used when given (vehicleextract's
+ * detections have none: 1). */
+static gboolean
+collect_vehicles (GstTemplateTrack * self, GstBuffer * buffer)
 {
   gpointer state = NULL;
   GstMeta *meta;
 
+  g_array_set_size (self->dets, 0);
   while ((meta = gst_buffer_iterate_meta_filtered (buffer, &state,
               GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE))) {
     GstVideoRegionOfInterestMeta *roi = (GstVideoRegionOfInterestMeta *) meta;
-    lt_vehicle v;
-    gint area, x, y, verdict, id;
+    GstStructure *s;
+    lt_detection d;
 
     if (!gst_lt_meta_is (roi, GST_LT_ROI_VEHICLE))
       continue;
-    v.x = roi->x;
-    v.y = roi->y;
-    v.w = roi->w;
-    v.h = roi->h;
-    gst_lt_vehicle_meta_get (roi, &v.cx, &v.cy, &area);
     /* Outside the regions of interest: not a vehicle of ours. */
-    if (self->roi && lt_roi_contains (self->roi, v.cx, v.cy) != 1)
-      continue;
-    lt_targets_confirm_vehicle (self->tracker, &v);
-    verdict = lt_targets_check_vehicle (self->tracker, &v, &x, &y);
-    if (verdict != LT_VEHICLE_NEW) {
-      GST_LOG_OBJECT (self, "vehicle %ux%u at (%u, %u) skipped: %s", roi->w,
-          roi->h, roi->x, roi->y, verdict < 0 ? lt_last_error () :
-          lt_vehicle_verdict_name (verdict));
+    if (self->roi) {
+      gdouble cx, cy;
+      gint area;
+
+      gst_lt_vehicle_meta_get (roi, &cx, &cy, &area);
+      if (lt_roi_contains (self->roi, cx, cy) != 1)
+        continue;
+    }
+    d.box.x = roi->x;
+    d.box.y = roi->y;
+    d.box.w = roi->w;
+    d.box.h = roi->h;
+    d.confidence = 1.0;
+    s = gst_video_region_of_interest_meta_get_param (roi,
+        GST_LT_VEHICLE_PARAMS);
+    if (s)
+      gst_structure_get_double (s, "confidence", &d.confidence);
+    if (lt_detection_check (&d, self->width, self->height) < 0) {
+      GST_DEBUG_OBJECT (self, "vehicle %ux%u at (%u, %u) ignored: %s",
+          roi->w, roi->h, roi->x, roi->y, lt_last_error ());
       continue;
     }
-    id = add_target (self, img, x, y, 0);
-    if (id == LT_ERROR_FULL) {
-      GST_DEBUG_OBJECT (self, "all %d targets in use", self->capacity);
-      break;
-    }
-    /* The new target is the newest entry. */
-    if (id > 0)
-      lt_tracker_set_expiry (self->tracker,
-          self->entries[self->n_entries - 1].tracker_id,
-          (gint) MIN (expiry, G_MAXINT));
+    g_array_append_val (self->dets, d);
   }
+  return self->dets->len > 0;
+}
+
+/* Tracking by detection (lt_tracker_associate): the vehicles assigned to
+ * the tracks, new tentative tracks, tracks no longer detected ended. */
+static void
+associate_vehicles (GstTemplateTrack * self, const lt_image * img)
+{
+  lt_assoc_stats st;
+
+  if (lt_tracker_associate (self->tracker, img,
+          (const lt_detection *) (gpointer) self->dets->data,
+          (gint) self->dets->len, &st) < 0) {
+    GST_WARNING_OBJECT (self, "lt_tracker_associate: %s", lt_last_error ());
+    return;
+  }
+  GST_LOG_OBJECT (self, "%u vehicles: %d matched, %d on the second pass, "
+      "%d started, %d ended, %d dropped", self->dets->len, st.matched,
+      st.matched_low, st.started, st.ended, st.dropped);
 }
 
 /* ---- output ---- */
 
 static void
-push_trail (TrackEntry * e, gint x, gint y)
+push_trail (TrackTrail * e, gint x, gint y)
 {
+  if (e->trail_len == 0) {
+    e->trail_len = 1;
+    e->trail_x[0] = x;
+    e->trail_y[0] = y;
+    return;
+  }
   e->trail_head = (e->trail_head + 1) % TRAIL_LENGTH;
   e->trail_x[e->trail_head] = x;
   e->trail_y[e->trail_head] = y;
   if (e->trail_len < TRAIL_LENGTH)
     e->trail_len++;
+}
+
+/* A track's box in whole pixels: its edges rounded to the nearest pixel
+ * boundary (halves up), at least one pixel on a side. */
+static void
+box_pixels (const lt_box * b, gint * left, gint * top, gint * w, gint * h)
+{
+  gint x1 = (gint) floor (b->x + b->w + 0.5), y1 = (gint) floor (b->y + b->h +
+      0.5);
+
+  *left = (gint) floor (b->x + 0.5);
+  *top = (gint) floor (b->y + 0.5);
+  *w = MAX (x1 - *left, 1);
+  *h = MAX (y1 - *top, 1);
 }
 
 static void
@@ -774,14 +840,16 @@ draw_tracks (GstTemplateTrack * self, GstVideoFrame * frame, gint count)
   gint side = MIN (GST_VIDEO_FRAME_WIDTH (frame),
       GST_VIDEO_FRAME_HEIGHT (frame));
   gint thick = MAX (1, side / 240), scale = MAX (1, side / 160);
-  gint n = self->n, i, k;
+  gint i, k;
 
   for (i = 0; i < count; i++) {
     const lt_track *t = &self->tracks[i];
-    const TrackEntry *e = &self->entries[i];
+    const TrackTrail *e = t->user;
     const guint8 *rgb = palette[t->id % G_N_ELEMENTS (palette)];
-    gint left = t->x - n / 2, top = t->y - n / 2, ty;
+    gint left, top, w, h, ty;
     GstLtPaint paint;
+
+    box_pixels (&t->box, &left, &top, &w, &h);
 
     gst_lt_paint_init (&paint, frame, rgb[0], rgb[1], rgb[2]);
     for (k = 1; k < e->trail_len; k++) {
@@ -791,11 +859,11 @@ draw_tracks (GstTemplateTrack * self, GstVideoFrame * frame, gint count)
       gst_lt_draw_line (frame, &paint, e->trail_x[a], e->trail_y[a],
           e->trail_x[b], e->trail_y[b], MAX (1, thick / 2));
     }
-    gst_lt_draw_box (frame, &paint, left, top, n, n, thick);
+    gst_lt_draw_box (frame, &paint, left, top, w, h, thick);
     /* The id above the box, or below it at the top of the frame. */
     ty = top - thick - GST_LT_DIGIT_HEIGHT * scale;
     if (ty < 0)
-      ty = top + n + thick;
+      ty = top + h + thick;
     gst_lt_draw_number (frame, &paint, left, ty, scale, (guint) t->id);
   }
 }
@@ -807,13 +875,15 @@ write_tracks_file (GstTemplateTrack * self, gint count)
 
   for (i = 0; i < count; i++) {
     const lt_track *t = &self->tracks[i];
-    gchar score[G_ASCII_DTOSTR_BUF_SIZE];
+    gchar conf[G_ASCII_DTOSTR_BUF_SIZE];
+    gint left, top, w, h;
 
+    box_pixels (&t->box, &left, &top, &w, &h);
     /* g_ascii_formatd: a '.' whatever the locale. */
-    g_ascii_formatd (score, sizeof score, "%.3f", t->score);
+    g_ascii_formatd (conf, sizeof conf, "%.3f", t->confidence);
     gst_lt_file_printf (&self->tracks_file, "%" G_GUINT64_FORMAT
-        ",%d,%d,%d,%d,%d,%s,-1,-1,-1\n", self->frame_count, t->id,
-        t->x - self->n / 2, t->y - self->n / 2, self->n, self->n, score);
+        ",%d,%d,%d,%d,%d,%s,-1,-1,-1\n", self->frame_count, t->id, left,
+        top, w, h, conf);
   }
 }
 
@@ -827,7 +897,7 @@ write_stats_header (GstLtFile * f)
   for (o = 0; o < LT_SIDE_COUNT; o++)
     for (d = 0; d < LT_SIDE_COUNT; d++)
       gst_lt_file_printf (f, ",od_%c_%c", sides[o], sides[d]);
-  gst_lt_file_printf (f, "\n");
+  gst_lt_file_printf (f, ",unknown\n");
 }
 
 static void
@@ -849,7 +919,8 @@ write_stats_row (GstTemplateTrack * self, GstClockTime pts,
     for (d = 0; d < LT_SIDE_COUNT; d++)
       gst_lt_file_printf (&self->stats_file, ",%" G_GINT64_FORMAT,
           st->od[o][d]);
-  gst_lt_file_printf (&self->stats_file, "\n");
+  gst_lt_file_printf (&self->stats_file, ",%" G_GINT64_FORMAT "\n",
+      st->unknown);
 }
 
 static void
@@ -865,11 +936,16 @@ post_tracks (GstTemplateTrack * self, GstClockTime pts, gint count,
   for (i = 0; i < count; i++) {
     const lt_track *t = &self->tracks[i];
     GValue v = G_VALUE_INIT;
+    gint left, top, w, h;
 
+    box_pixels (&t->box, &left, &top, &w, &h);
     g_value_init (&v, GST_TYPE_STRUCTURE);
     g_value_take_boxed (&v, gst_structure_new ("track",
             "id", G_TYPE_INT, t->id, "x", G_TYPE_INT, t->x,
-            "y", G_TYPE_INT, t->y, "score", G_TYPE_DOUBLE, t->score, NULL));
+            "y", G_TYPE_INT, t->y, "score", G_TYPE_DOUBLE, t->score,
+            "confidence", G_TYPE_DOUBLE, t->confidence,
+            "left", G_TYPE_INT, left, "top", G_TYPE_INT, top,
+            "width", G_TYPE_INT, w, "height", G_TYPE_INT, h, NULL));
     gst_value_array_append_and_take_value (&list, &v);
   }
   s = gst_structure_new ("templatetrack",
@@ -928,9 +1004,10 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   gchar *targets = NULL;
   lt_traffic_stats st;
   lt_image img;
-  guint expiry;
+  guint max_coast;
+  gboolean sparse;
   GArray *swap;
-  gint count, i, ret;
+  gint count, all, i, ret;
   gchar *roi_text = NULL;
   gboolean roi_changed;
 
@@ -941,7 +1018,8 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   self->roi_changed = FALSE;
   alpha = self->alpha;
   max_score = self->max_score;
-  expiry = self->expiry;
+  max_coast = MIN (self->expiry, 1000000);
+  sparse = self->sparse_detections;
   search = self->search_mode;
   mode = self->mode;
   draw = self->draw;
@@ -974,6 +1052,10 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
     lt_tracker_set_max_score (self->tracker, max_score);
     self->tracker_max_score = max_score;
   }
+  if (max_coast != self->tracker_max_coast) {
+    lt_tracker_set_max_coast (self->tracker, (gint) max_coast);
+    self->tracker_max_coast = max_coast;
+  }
 
   /* Existing tracks move into this frame first, so that new targets are
    * checked against where the tracks are now. */
@@ -984,13 +1066,6 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
     GST_ELEMENT_ERROR (self, STREAM, FAILED, (NULL),
         ("lt_tracker_update: %s", lt_last_error ()));
     return GST_FLOW_ERROR;
-  }
-  count = lt_tracker_count (self->tracker);
-  for (i = 0; i < count; i++) {
-    lt_track t;
-
-    lt_tracker_get (self->tracker, i, &t);
-    push_trail (&self->entries[i], t.x, t.y);
   }
   self->frame_count++;
 
@@ -1009,17 +1084,30 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
       gst_lt_roi_parse (GST_ELEMENT (self), self->roi, roi_text);
     g_free (roi_text);
   }
-  if (mode != GST_TEMPLATE_TRACK_MODE_MANUAL)
-    add_targets_from_vehicles (self, &img, buffer, expiry);
+  /* Only frames with vehicles carry the detector's verdict, unless
+   * sparse-detections is off (vehicleextract's every frame). */
+  if (mode != GST_TEMPLATE_TRACK_MODE_MANUAL &&
+      (collect_vehicles (self, buffer) || !sparse))
+    associate_vehicles (self, &img);
 
-  count = lt_tracker_count (self->tracker);
-  g_assert (count == self->n_entries);
-  for (i = 0; i < count; i++) {
-    lt_track *t = &self->tracks[i];
+  /* Only confirmed tracks are reported, drawn and counted. */
+  all = lt_tracker_count (self->tracker);
+  for (i = 0, count = 0; i < all; i++) {
+    lt_track *t = &self->tracks[count];
+    gint left, top, w, h;
 
     lt_tracker_get (self->tracker, i, t);
-    t->id = self->entries[i].id;
-    gst_lt_add_track_meta (buffer, t->id, t->x, t->y, self->n, t->score);
+    if (t->state != LT_TRACK_CONFIRMED)
+      continue;
+    if (!t->user) {
+      t->user = g_new0 (TrackTrail, 1);
+      lt_tracker_set_user (self->tracker, t->id, t->user);
+    }
+    push_trail (t->user, t->x, t->y);
+    box_pixels (&t->box, &left, &top, &w, &h);
+    gst_lt_add_track_meta (buffer, t->id, t->x, t->y, left, top, w, h,
+        t->score, t->confidence);
+    count++;
   }
 
   if (lt_traffic_update (self->traffic, (int64_t) self->frame_count,
@@ -1054,6 +1142,7 @@ static gboolean
 make_tracker (GstTemplateTrack * self, gint width, gint height)
 {
   lt_tracker_config cfg;
+  lt_tracker *tr;
 
   lt_tracker_config_init (&cfg, width, height);
   GST_OBJECT_LOCK (self);
@@ -1063,16 +1152,24 @@ make_tracker (GstTemplateTrack * self, gint width, gint height)
   cfg.max_score = self->max_score;
   cfg.search_mode = self->search_mode == GST_TEMPLATE_TRACK_SEARCH_PREDICTIVE ?
       LT_SEARCH_PREDICTIVE : LT_SEARCH_FULL;
-  GST_OBJECT_UNLOCK (self);
+  cfg.max_coast = (gint) MIN (self->expiry, 1000000);
+  cfg.confirm_hits = (gint) MIN (self->confirm_hits, 1000);
+  cfg.confirm_frames = (gint) MIN (self->confirm_frames, 1000);
   cfg.capacity = self->capacity;
-
-  if (lt_tracker_new (&cfg, &self->tracker) < 0) {
+  /* Ids go on from the last tracker's, and from those handed out
+   * before this one existed. */
+  cfg.first_id = self->next_id;
+  if (lt_tracker_new (&cfg, &tr) < 0) {
+    GST_OBJECT_UNLOCK (self);
     GST_ELEMENT_ERROR (self, LIBRARY, SETTINGS,
         ("Could not set up tracking for %dx%d video: %s. Check the "
-            "template-size, search-size and alpha properties.", width,
-            height, lt_last_error ()), (NULL));
+            "template-size, search-size, alpha, confirm-hits and "
+            "confirm-frames properties.", width, height, lt_last_error ()),
+        (NULL));
     return FALSE;
   }
+  self->tracker = tr;
+  GST_OBJECT_UNLOCK (self);
   lt_tracker_set_end_callback (self->tracker, on_track_end, self);
   lt_tracker_get_config (self->tracker, &cfg);
   self->n = cfg.template_size;
@@ -1081,17 +1178,28 @@ make_tracker (GstTemplateTrack * self, gint width, gint height)
   self->tracker_max_score = cfg.max_score;
   self->tracker_search = cfg.search_mode == LT_SEARCH_PREDICTIVE ?
       GST_TEMPLATE_TRACK_SEARCH_PREDICTIVE : GST_TEMPLATE_TRACK_SEARCH_FULL;
+  self->tracker_max_coast = (guint) cfg.max_coast;
   GST_DEBUG_OBJECT (self, "tracker for %dx%d: template %d, search %d, "
       "%d targets", width, height, self->n, self->search, cfg.capacity);
   return TRUE;
 }
 
+/* Ends every track (their user data freed by the end callback) and frees
+ * the tracker, keeping where its ids had got to. */
 static void
 free_tracker (GstTemplateTrack * self)
 {
-  lt_tracker_free (self->tracker);
+  lt_tracker *tr;
+
+  if (!self->tracker)
+    return;
+  lt_tracker_clear (self->tracker);
+  GST_OBJECT_LOCK (self);
+  tr = self->tracker;
+  self->next_id = lt_tracker_next_id (tr);
   self->tracker = NULL;
-  self->n_entries = 0;
+  GST_OBJECT_UNLOCK (self);
+  lt_tracker_free (tr);
 }
 
 /* Only frames the template fits in (lt_tracker_frame_limits), so that a
@@ -1145,6 +1253,10 @@ gst_template_track_set_info (GstVideoFilter * filter, GstCaps * incaps,
   }
   if (!self->tracker && !make_tracker (self, width, height))
     return FALSE;
+  /* A vehicle that left between two frames was at most a frame's motion,
+   * search / 2, from the edge it left by; a track found or lost farther
+   * inside has no known side. */
+  lt_traffic_set_edge_margin (self->traffic, MIN (self->search / 2, 65536));
 
   self->fps_n = GST_VIDEO_INFO_FPS_N (in_info);
   self->fps_d = GST_VIDEO_INFO_FPS_D (in_info);
@@ -1173,7 +1285,6 @@ gst_template_track_stop (GstBaseTransform * trans)
   free_tracker (self);
   lt_traffic_free (self->traffic);
   self->traffic = NULL;
-  g_clear_pointer (&self->entries, g_free);
   g_clear_pointer (&self->tracks, g_free);
   self->capacity = 0;
 
@@ -1219,7 +1330,6 @@ gst_template_track_start (GstBaseTransform * trans)
         ("lt_traffic_new: %s", lt_last_error ()));
     goto fail;
   }
-  self->entries = g_new0 (TrackEntry, self->capacity);
   self->tracks = g_new0 (lt_track, self->capacity);
   self->frame_count = 0;
   self->last_time = 0;
@@ -1254,12 +1364,13 @@ gst_template_track_finalize (GObject * object)
 {
   GstTemplateTrack *self = GST_TEMPLATE_TRACK (object);
 
-  lt_tracker_free (self->tracker);
+  free_tracker (self);
   lt_traffic_free (self->traffic);
   gst_lt_file_clear (&self->tracks_file);
   gst_lt_file_clear (&self->stats_file);
   g_free (self->entries);
   g_free (self->tracks);
+  g_array_unref (self->dets);
   g_free (self->targets);
   g_free (self->tracks_location);
   g_free (self->stats_location);
@@ -1291,9 +1402,35 @@ gst_template_track_class_init (GstTemplateTrackClass * klass)
           rw | GST_PARAM_MUTABLE_PLAYING | GST_PARAM_CONTROLLABLE));
   g_object_class_install_property (gobject_class, PROP_EXPIRY,
       g_param_spec_uint ("expiry", "Expiry",
-          "Frames a target taken from a vehicle may go without a vehicle "
-          "detection confirming it before it ends (0 = never); read when "
-          "the target is added", 0, G_MAXINT, DEFAULT_EXPIRY,
+          "The old name of max-coast: setting either sets both",
+          0, G_MAXINT, DEFAULT_EXPIRY, rw | GST_PARAM_MUTABLE_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_MAX_COAST,
+      g_param_spec_uint ("max-coast", "Maximum coast",
+          "Frames with detections a confirmed track that no detection "
+          "matches may coast on the template search and its velocity "
+          "before it ends (0 = it ends on the first such frame); "
+          "designated targets never end this way (above 1000000: "
+          "1000000)", 0, G_MAXINT, DEFAULT_EXPIRY,
+          rw | GST_PARAM_MUTABLE_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_CONFIRM_HITS,
+      g_param_spec_uint ("confirm-hits", "Confirmation hits",
+          "k: a track started by a detection is reported, drawn and "
+          "counted once detected in k of its first confirm-frames frames "
+          "with detections; read when the frame size is negotiated",
+          1, 1000, DEFAULT_CONFIRM_HITS, rw | GST_PARAM_MUTABLE_READY));
+  g_object_class_install_property (gobject_class, PROP_CONFIRM_FRAMES,
+      g_param_spec_uint ("confirm-frames", "Confirmation frames",
+          "m: see confirm-hits (at least confirm-hits); a tentative track "
+          "that can no longer be confirmed ends; read when the frame size "
+          "is negotiated", 1, 1000, DEFAULT_CONFIRM_FRAMES,
+          rw | GST_PARAM_MUTABLE_READY));
+  g_object_class_install_property (gobject_class, PROP_SPARSE_DETECTIONS,
+      g_param_spec_boolean ("sparse-detections", "Sparse detections",
+          "TRUE: a frame without any \"vehicle\" meta was not looked "
+          "at (a detector running every few frames) and is only tracked by "
+          "the template search; FALSE: every frame carries the detector's "
+          "verdict (as from vehicleextract), so a frame without vehicles "
+          "makes the tracks coast", DEFAULT_SPARSE_DETECTIONS,
           rw | GST_PARAM_MUTABLE_PLAYING));
   g_object_class_install_property (gobject_class, PROP_MAX_SCORE,
       g_param_spec_double ("max-score", "Maximum score",

@@ -43,8 +43,11 @@ lt_c_args = ['-DLT_BUILDING_LIBTRACK']
 lt_sources = files(
   'common.c',
   'cpu.c',
+  'kernels.c',
   'template.c',
   'tracker.c',
+  'assign.c',
+  'associate.c',
   'pantilt.c',
   'traffic.c',
   'targets.c',
@@ -61,7 +64,9 @@ subdir('detect')
 lt_public_headers = files(
   'include/libtrack/libtrack.h',
   'include/libtrack/lt-common.h',
+  'include/libtrack/lt-simd.h',
   'include/libtrack/lt-sad.h',
+  'include/libtrack/lt-assign.h',
   'include/libtrack/lt-tracker.h',
   'include/libtrack/lt-extract.h',
   'include/libtrack/lt-pantilt.h',

@@ -6,33 +6,10 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "lt-private.h"
 #include "template-private.h"
+#include "tracker-private.h"
 
-typedef struct {
-    bool active;
-    int expiry;         /* lt_tracker_set_expiry(); 0 = never */
-    uint64_t recent;    /* E of LT_SEARCH_PREDICTIVE, set by the first
-                         * update */
-    lt_track track;
-    lt_template tmpl;   /* acc and pixels point into the tracker's pools */
-} slot;
-
-struct lt_tracker {
-    lt_tracker_config cfg;   /* sizes resolved */
-    int32_t a_q16;
-    slot *slots;
-    int *order;              /* active slot indices, oldest first */
-    int count;
-    int next_id;
-    int64_t frame;
-    uint16_t *acc_pool;
-    uint8_t *pix_pool;
-    uint8_t *grey;           /* width x height: luma of RGB frames, converted
-                              * only where the searches and templates read */
-    lt_end_callback end_cb;
-    void *end_data;
-};
+typedef lt_slot slot;
 
 void
 lt_tracker_config_init(lt_tracker_config *cfg, int width, int height)
@@ -47,6 +24,12 @@ lt_tracker_config_init(lt_tracker_config *cfg, int width, int height)
     cfg->capacity = 64;
     cfg->max_score = 0;
     cfg->search_mode = LT_SEARCH_FULL;
+    cfg->first_id = 1;
+    cfg->confirm_hits = 3;
+    cfg->confirm_frames = 5;
+    cfg->max_coast = 30;
+    cfg->high_confidence = 0.5;
+    cfg->low_confidence = 0.1;
 }
 
 int
@@ -106,6 +89,23 @@ check_config(const lt_tracker_config *cfg, lt_tracker_config *res)
         cfg->search_mode != LT_SEARCH_PREDICTIVE)
         return lt_fail(LT_ERROR_RANGE, "%s: search mode %d is unknown", fn,
                        (int)cfg->search_mode);
+    if (cfg->first_id < 1 || cfg->first_id >= INT_MAX)
+        return lt_fail(LT_ERROR_RANGE, "%s: first_id %d is outside 1..%d", fn,
+                       cfg->first_id, INT_MAX - 1);
+    if (cfg->confirm_hits < 1 || cfg->confirm_frames < cfg->confirm_hits ||
+        cfg->confirm_frames > 1000)
+        return lt_fail(LT_ERROR_RANGE, "%s: confirmation %d of %d frames is "
+                       "not 1 <= k <= m <= 1000", fn, cfg->confirm_hits,
+                       cfg->confirm_frames);
+    if (cfg->max_coast < 0 || cfg->max_coast > 1000000)
+        return lt_fail(LT_ERROR_RANGE, "%s: max_coast %d is outside "
+                       "0..1000000", fn, cfg->max_coast);
+    if (!(cfg->low_confidence >= 0.0 &&
+          cfg->low_confidence <= cfg->high_confidence &&
+          cfg->high_confidence <= 1.0))
+        return lt_fail(LT_ERROR_RANGE, "%s: confidences %g and %g are not "
+                       "0 <= low <= high <= 1", fn, cfg->low_confidence,
+                       cfg->high_confidence);
     return LT_OK;
 }
 
@@ -129,15 +129,43 @@ lt_tracker_new(const lt_tracker_config *cfg, lt_tracker **out)
         return lt_fail(LT_ERROR_NO_MEMORY, "lt_tracker_new: out of memory");
     tr->cfg = res;
     tr->a_q16 = lt_alpha_q16(res.alpha);
-    tr->next_id = 1;
-    nn = (size_t)res.template_size * (size_t)res.template_size;
+    atomic_init(&tr->next_id, res.first_id);
+    /* Templates cut from a vehicle's box: up to 4 N_t a side (the
+     * vehicles of lt_default_template_size()'s note span up to about
+     * 2.5 N_t), LT_SAD_TEMPLATE_MAX and the frame. */
+    tr->max_side = 4 * res.template_size;
+    tr->max_side = tr->max_side > LT_SAD_TEMPLATE_MAX ? LT_SAD_TEMPLATE_MAX
+                                                     : tr->max_side;
+    tr->max_side = tr->max_side < res.template_size ? res.template_size
+                                                    : tr->max_side;
+    nn = (size_t)tr->max_side * (size_t)tr->max_side;
     tr->slots = calloc((size_t)res.capacity, sizeof *tr->slots);
     tr->order = calloc((size_t)res.capacity, sizeof *tr->order);
     tr->acc_pool = calloc((size_t)res.capacity * nn, sizeof *tr->acc_pool);
     tr->pix_pool = calloc((size_t)res.capacity * nn, 1);
     tr->grey = calloc((size_t)res.width, (size_t)res.height);
+    tr->cost = calloc((size_t)res.capacity * (size_t)res.capacity,
+                      sizeof *tr->cost);
+    tr->match = calloc((size_t)res.capacity, sizeof *tr->match);
+    tr->det_index = calloc((size_t)res.capacity, sizeof *tr->det_index);
+    tr->dets = calloc((size_t)res.capacity, sizeof *tr->dets);
+    tr->det_used = calloc((size_t)res.capacity, sizeof *tr->det_used);
+    tr->row_k = calloc((size_t)res.capacity, sizeof *tr->row_k);
+    {
+        /* An edge search's wholly-inside patches: at most the window's
+         * and the frame's side on each axis. */
+        size_t side = (size_t)res.search_size / 2 * 2 + 1;
+        size_t mw = side < (size_t)res.width ? side : (size_t)res.width;
+        size_t mh = side < (size_t)res.height ? side : (size_t)res.height;
+
+        tr->map = calloc(mw * mh, sizeof *tr->map);
+    }
+    tr->target_det = calloc((size_t)res.capacity, sizeof *tr->target_det);
     if (!tr->slots || !tr->order || !tr->acc_pool || !tr->pix_pool ||
-        !tr->grey) {
+        !tr->grey || !tr->cost || !tr->match || !tr->det_index ||
+        !tr->dets || !tr->det_used || !tr->row_k || !tr->target_det ||
+        !tr->map ||
+        lt_assigner_new(res.capacity, &tr->assigner) < 0) {
         lt_tracker_free(tr);
         return lt_fail(LT_ERROR_NO_MEMORY, "lt_tracker_new: out of memory for "
                        "%d targets", res.capacity);
@@ -161,6 +189,15 @@ lt_tracker_free(lt_tracker *tr)
     free(tr->acc_pool);
     free(tr->pix_pool);
     free(tr->grey);
+    free(tr->cost);
+    free(tr->match);
+    free(tr->det_index);
+    free(tr->dets);
+    free(tr->det_used);
+    free(tr->row_k);
+    free(tr->map);
+    free(tr->target_det);
+    lt_assigner_free(tr->assigner);
     free(tr);
 }
 
@@ -214,6 +251,19 @@ lt_tracker_set_search_mode(lt_tracker *tr, lt_search_mode mode)
 }
 
 int
+lt_tracker_set_max_coast(lt_tracker *tr, int max_coast)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_set_max_coast: tracker is "
+                       "NULL");
+    if (max_coast < 0 || max_coast > 1000000)
+        return lt_fail(LT_ERROR_RANGE, "lt_tracker_set_max_coast: %d is "
+                       "outside 0..1000000", max_coast);
+    tr->cfg.max_coast = max_coast;
+    return LT_OK;
+}
+
+int
 lt_tracker_set_end_callback(lt_tracker *tr, lt_end_callback cb,
                             void *user_data)
 {
@@ -225,8 +275,9 @@ lt_tracker_set_end_callback(lt_tracker *tr, lt_end_callback cb,
     return LT_OK;
 }
 
-static int
-check_frame(const char *fn, const lt_tracker *tr, const lt_image *frame)
+int
+lt_tracker_check_frame(const char *fn, const lt_tracker *tr,
+                       const lt_image *frame)
 {
     int ret;
 
@@ -252,9 +303,9 @@ check_frame(const char *fn, const lt_tracker *tr, const lt_image *frame)
  * template reads its frame inside such a rectangle only, and a pixel's
  * luma does not depend on which rectangle converted it, so tracking an
  * RGB frame gives exactly what tracking its lt_image_to_gray() would. */
-static const lt_image *
-luma(lt_tracker *tr, const lt_image *frame, lt_image *view, int64_t x0,
-     int64_t y0, int64_t x1, int64_t y1)
+const lt_image *
+lt_tracker_luma(lt_tracker *tr, const lt_image *frame, lt_image *view,
+                int64_t x0, int64_t y0, int64_t x1, int64_t y1)
 {
     if (frame->format == LT_FORMAT_GRAY8)
         return frame;
@@ -270,38 +321,82 @@ luma(lt_tracker *tr, const lt_image *frame, lt_image *view, int64_t x0,
     return view;
 }
 
-int
-lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y)
+/* The template centre nearest c that keeps an n-wide template in a
+ * frame of the given side. */
+static int
+inwards(int c, int n, int side)
 {
-    int ret, n, tx, ty, s;
+    if (c < n / 2)
+        return n / 2;
+    if (c - n / 2 > side - n)
+        return side - n + n / 2;
+    return c;
+}
+
+void
+lt_tracker_cut(lt_tracker *tr, const lt_image *frame, lt_slot *sl, int x,
+               int y, const lt_box *box)
+{
+    int tw = tr->cfg.template_size, th = tw, cx, cy, tx, ty;
     lt_image view;
     const lt_image *grey;
-    slot *sl;
 
-    ret = check_frame(__func__, tr, frame);
-    if (ret < 0)
-        return ret;
-    n = tr->cfg.template_size;
-    /* Checked before the subtraction, which x = INT_MIN would overflow. */
-    if (x < n / 2 || y < n / 2 || x - n / 2 > frame->width - n ||
-        y - n / 2 > frame->height - n)
-        return lt_fail(LT_ERROR_RANGE, "lt_tracker_add: a %dx%d template "
-                       "centred on (%d,%d) does not fit in the %dx%d frame",
-                       n, n, x, y, frame->width, frame->height);
-    tx = x - n / 2;
-    ty = y - n / 2;
-    if (tr->count >= tr->cfg.capacity)
-        return lt_fail(LT_ERROR_FULL, "lt_tracker_add: all %d target slots "
-                       "are in use", tr->cfg.capacity);
-    if (tr->next_id == INT_MAX)
-        return lt_fail(LT_ERROR_FULL, "lt_tracker_add: target ids are "
-                       "exhausted");
+    if (box) {
+        int bw = (int)floor(box->w + 0.5), bh = (int)floor(box->h + 0.5);
+
+        if (lt_sad_template_size(bw < 1 ? 1 : bw, bh < 1 ? 1 : bh,
+                                 frame->width, frame->height, &tw, &th) < 0)
+            tw = th = tr->cfg.template_size;
+        tw = tw > tr->max_side ? tr->max_side : tw;
+        th = th > tr->max_side ? tr->max_side : th;
+    }
+    sl->tw = tw;
+    sl->th = th;
+    cx = inwards(x, tw, frame->width);
+    cy = inwards(y, th, frame->height);
+    tx = cx - tw / 2;
+    ty = cy - th / 2;
+    grey = lt_tracker_luma(tr, frame, &view, tx, ty, tx + tw - 1,
+                           ty + th - 1);
+    lt_template_set_rect(sl->tmpl.acc, sl->tmpl.pixels, tw, th,
+                         grey->data + (ptrdiff_t)ty * grey->stride + tx,
+                         grey->stride);
+    sl->ox = x - cx;
+    sl->oy = y - cy;
+    sl->recent = 0;
+}
+
+void
+lt_tracker_refresh(const lt_tracker *tr, lt_slot *sl)
+{
+    lt_track *t = &sl->track;
+    double s = 1.0 - t->score / 32.0, c;
+
+    if (lt_box_clip(&sl->box, tr->cfg.width, tr->cfg.height, &t->box) == 0) {
+        /* Nothing of the box is in view: the centre's pixel stands in. */
+        t->box.x = t->x;
+        t->box.y = t->y;
+        t->box.w = t->box.h = 1;
+    }
+    c = sl->det_conf *
+        (1.0 - (double)t->coast / ((double)tr->cfg.max_coast + 1.0));
+    s = s < 0 ? 0 : s;
+    c = c < 0 ? 0 : c;
+    t->confidence = s * c;
+}
+
+int
+lt_tracker_start(lt_tracker *tr, const lt_image *frame, int x, int y, int id,
+                 const lt_box *box, bool designated)
+{
+    int n = tr->cfg.template_size, s;
+    slot *sl;
 
     for (s = 0; tr->slots[s].active; s++)
         ;
     sl = &tr->slots[s];
     sl->active = true;
-    sl->track.id = tr->next_id++;
+    sl->track.id = id;
     sl->track.x = x;
     sl->track.y = y;
     sl->track.vx = 0;
@@ -312,19 +407,138 @@ lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y)
     sl->track.frames = 0;
     sl->track.unconfirmed = 0;
     sl->track.candidates = 0;
+    sl->track.state = designated ? LT_TRACK_CONFIRMED : LT_TRACK_TENTATIVE;
+    sl->track.designated = designated;
+    sl->track.hits = designated ? 0 : 1;
+    sl->track.coast = 0;
+    sl->track.user = NULL;
     sl->expiry = 0;
-    sl->recent = 0;
-    grey = luma(tr, frame, &view, tx, ty, tx + n - 1, ty + n - 1);
-    lt_template_set_patch(&sl->tmpl,
-                          grey->data + (ptrdiff_t)ty * grey->stride + tx,
-                          grey->stride);
+    sl->fvx = sl->fvy = sl->fvx0 = sl->fvy0 = 0;
+    sl->px = x;
+    sl->py = y;
+    sl->det_conf = 1.0;
+    sl->age = designated ? 0 : 1;
+    if (!designated && sl->track.hits >= tr->cfg.confirm_hits)
+        sl->track.state = LT_TRACK_CONFIRMED;
+    if (box) {
+        sl->box = *box;
+    } else {
+        sl->box.x = x - n / 2;
+        sl->box.y = y - n / 2;
+        sl->box.w = sl->box.h = n;
+    }
+    lt_tracker_cut(tr, frame, sl, x, y, designated ? NULL : box);
+    lt_tracker_refresh(tr, sl);
     tr->order[tr->count++] = s;
-    return sl->track.id;
+    return id;
 }
 
-/* Ends the target at position k of the order, telling the callback. */
-static void
-end_at(lt_tracker *tr, int k, lt_end_reason reason)
+/* A new id, or LT_ERROR_FULL. */
+static int
+take_id(lt_tracker *tr, const char *fn)
+{
+    int id = atomic_load(&tr->next_id);
+
+    do {
+        if (id >= INT_MAX)
+            return lt_fail(LT_ERROR_FULL, "%s: target ids are exhausted", fn);
+    } while (!atomic_compare_exchange_weak(&tr->next_id, &id, id + 1));
+    return id;
+}
+
+int
+lt_tracker_reserve_id(lt_tracker *tr)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_reserve_id: tracker is "
+                       "NULL");
+    return take_id(tr, "lt_tracker_reserve_id");
+}
+
+int
+lt_tracker_next_id(const lt_tracker *tr)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_next_id: tracker is NULL");
+    return atomic_load(&((lt_tracker *)tr)->next_id);
+}
+
+int
+lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y)
+{
+    int ret, n, id;
+
+    ret = lt_tracker_check_frame(__func__, tr, frame);
+    if (ret < 0)
+        return ret;
+    n = tr->cfg.template_size;
+    /* Checked before the subtraction, which x = INT_MIN would overflow. */
+    if (x < n / 2 || y < n / 2 || x - n / 2 > frame->width - n ||
+        y - n / 2 > frame->height - n)
+        return lt_fail(LT_ERROR_RANGE, "lt_tracker_add: a %dx%d template "
+                       "centred on (%d,%d) does not fit in the %dx%d frame",
+                       n, n, x, y, frame->width, frame->height);
+    if (tr->count >= tr->cfg.capacity)
+        return lt_fail(LT_ERROR_FULL, "lt_tracker_add: all %d target slots "
+                       "are in use", tr->cfg.capacity);
+    id = take_id(tr, "lt_tracker_add");
+    if (id < 0)
+        return id;
+    return lt_tracker_start(tr, frame, x, y, id, NULL, true);
+}
+
+static int find(const lt_tracker *tr, int id);
+
+int
+lt_tracker_add_target(lt_tracker *tr, const lt_image *frame, int x, int y,
+                      int id, const lt_box *box)
+{
+    static const char fn[] = "lt_tracker_add_target";
+    lt_box clipped;
+    int ret;
+
+    ret = lt_tracker_check_frame(fn, tr, frame);
+    if (ret < 0)
+        return ret;
+    if (x < 0 || y < 0 || x >= frame->width || y >= frame->height)
+        return lt_fail(LT_ERROR_RANGE, "%s: (%d,%d) is outside the %dx%d "
+                       "frame", fn, x, y, frame->width, frame->height);
+    if (box && lt_box_clip(box, frame->width, frame->height, &clipped) != 1)
+        return lt_fail(LT_ERROR_RANGE, "%s: box %gx%g at (%g,%g) is not in "
+                       "the frame", fn, box->w, box->h, box->x, box->y);
+    if (id != 0 && (id < 1 || id >= atomic_load(&tr->next_id) ||
+                    find(tr, id) >= 0))
+        return lt_fail(LT_ERROR_RANGE, "%s: id %d was not reserved, or is "
+                       "in use", fn, id);
+    if (tr->count >= tr->cfg.capacity)
+        return lt_fail(LT_ERROR_FULL, "%s: all %d target slots are in use",
+                       fn, tr->cfg.capacity);
+    if (id == 0) {
+        id = take_id(tr, fn);
+        if (id < 0)
+            return id;
+    }
+    return lt_tracker_start(tr, frame, x, y, id, box ? &clipped : NULL,
+                            true);
+}
+
+int
+lt_tracker_set_user(lt_tracker *tr, int id, void *user)
+{
+    int k;
+
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_set_user: tracker is NULL");
+    k = find(tr, id);
+    if (k < 0)
+        return lt_fail(LT_ERROR_NOT_FOUND, "lt_tracker_set_user: no target "
+                       "has id %d", id);
+    tr->slots[tr->order[k]].track.user = user;
+    return LT_OK;
+}
+
+void
+lt_tracker_end_at(lt_tracker *tr, int k, lt_end_reason reason)
 {
     slot *sl = &tr->slots[tr->order[k]];
 
@@ -388,6 +602,8 @@ lt_end_reason_name(lt_end_reason reason)
         [LT_END_LEFT_VIEW] = "left the view",
         [LT_END_LOST] = "lost",
         [LT_END_UNCONFIRMED] = "unconfirmed",
+        [LT_END_TENTATIVE] = "not confirmed",
+        [LT_END_UNDETECTED] = "not detected",
     };
 
     if ((unsigned)reason >= sizeof names / sizeof names[0])
@@ -406,7 +622,7 @@ lt_tracker_remove(lt_tracker *tr, int id)
     if (k < 0)
         return lt_fail(LT_ERROR_NOT_FOUND, "lt_tracker_remove: no target has "
                        "id %d", id);
-    end_at(tr, k, LT_END_REMOVED);
+    lt_tracker_end_at(tr, k, LT_END_REMOVED);
     return LT_OK;
 }
 
@@ -419,7 +635,7 @@ lt_tracker_clear(lt_tracker *tr)
         return lt_fail(LT_ERROR_NULL, "lt_tracker_clear: tracker is NULL");
     n = tr->count;
     while (tr->count > 0)
-        end_at(tr, tr->count - 1, LT_END_REMOVED);
+        lt_tracker_end_at(tr, tr->count - 1, LT_END_REMOVED);
     return n;
 }
 
@@ -452,128 +668,331 @@ lt_tracker_find_nearest(const lt_tracker *tr, int x, int y, int max_dist)
 
 /* A match as good as the target's recent ones (lt-tracker.h). */
 static bool
-usual(const slot *sl, uint32_t sad, int n)
+usual(const slot *sl, uint32_t sad)
 {
-    return (uint64_t)sad * 8 <= 2 * sl->recent + 16 * (uint64_t)n * n;
+    return (uint64_t)sad * 8 <= 2 * sl->recent +
+                                    16 * (uint64_t)sl->tw * (uint64_t)sl->th;
 }
 
-/* LT_SEARCH_PREDICTIVE's small search (see lt-tracker.h), its patches
+/* LT_SEARCH_PREDICTIVE's small search (see lt-tracker.h) around the
+ * template centre (tcx, tcy) moved by the last displacement, its patches
  * added to *candidates.  true, with *grey and *m set, if its match is
  * kept. */
 static bool
-predicted(lt_tracker *tr, const lt_image *frame, const slot *sl, bool whole,
-          lt_image *view, const lt_image **grey, lt_match *m, int *candidates)
+predicted(lt_tracker *tr, const lt_image *frame, const slot *sl, int tcx,
+          int tcy, bool whole, lt_image *view, const lt_image **grey,
+          lt_match *m, int *candidates)
 {
-    int n = tr->cfg.template_size, half = n / 2;
+    int tw = sl->tw, th = sl->th, hw = tw / 2, hh = th / 2;
     int rs = tr->cfg.search_size / 8 < 4 ? 4 : tr->cfg.search_size / 8;
-    int64_t cx = (int64_t)sl->track.x + sl->track.vx;
-    int64_t cy = (int64_t)sl->track.y + sl->track.vy;
+    int64_t cx = (int64_t)tcx + sl->track.vx;
+    int64_t cy = (int64_t)tcy + sl->track.vy;
     const lt_image *g;
 
     /* No patch of the small window inside the frame: a full search. */
-    if (cx - half + rs < 0 || cy - half + rs < 0 ||
-        cx - half - rs > frame->width - n || cy - half - rs > frame->height - n)
+    if (cx - hw + rs < 0 || cy - hh + rs < 0 ||
+        cx - hw - rs > frame->width - tw || cy - hh - rs > frame->height - th)
         return false;
     g = whole ? view
-              : luma(tr, frame, view, cx - half - rs, cy - half - rs,
-                     cx - half + rs + n - 1, cy - half + rs + n - 1);
-    if (lt_sad_search(g, sl->tmpl.pixels, n, n, (int)cx, (int)cy, 2 * rs,
-                      m) < 0)
+              : lt_tracker_luma(tr, frame, view, cx - hw - rs, cy - hh - rs,
+                                cx - hw + rs + tw - 1, cy - hh + rs + th - 1);
+    if (lt_sad_search_rect(g, sl->tmpl.pixels, tw, tw, th, (int)cx, (int)cy,
+                           2 * rs, 2 * rs, m) < 0)
         return false;
     *candidates += m->candidates;
     if (m->dx <= -rs || m->dx >= rs || m->dy <= -rs || m->dy >= rs ||
-        !usual(sl, m->sad, n))
+        !usual(sl, m->sad))
         return false;
     *grey = g;
     return true;
 }
 
+/* The search of a window that crosses the frame's edge (see Edges in
+ * lt-tracker.h): template centres (cx + dx, cy + dy), |dx|, |dy| <= r,
+ * where at least ceil(n / 2) of the template's columns and rows are in the
+ * frame, compared over that overlap only; the least mean absolute
+ * difference wins (compared exactly, as sad_a * count_b < sad_b *
+ * count_a), ties to the offset nearest the centre, then the smaller dy,
+ * then the smaller dx.  m->sad is the winner's SAD scaled to n * n pixels
+ * (rounded down).  The one place that compares a template partly outside
+ * the frame; false if no position has enough overlap. */
+static bool
+search_clipped(const lt_image *g, const uint8_t *tmpl, int tw, int th, int cx,
+               int cy, int r, uint32_t *map, lt_match *m)
+{
+    int need_w = (tw + 1) / 2, need_h = (th + 1) / 2, candidates = 0;
+    uint64_t best_sad = 0, best_count = 0;
+    int64_t best_d2 = 0;
+    int bdx = 0, bdy = 0;
+    bool found = false;
+    /* The offsets whose patch is wholly in the frame go to lt_sad_map()
+     * (the SIMD kernels), all at once; the others are compared here. */
+    int64_t fx0 = (int64_t)tw / 2 - cx;
+    int64_t fx1 = (int64_t)g->width - tw + tw / 2 - cx;
+    int64_t fy0 = (int64_t)th / 2 - cy;
+    int64_t fy1 = (int64_t)g->height - th + th / 2 - cy;
+    int stride;
+
+    fx0 = fx0 < -r ? -r : fx0;
+    fy0 = fy0 < -r ? -r : fy0;
+    fx1 = fx1 > r ? r : fx1;
+    fy1 = fy1 > r ? r : fy1;
+    /* At most the window's and the frame's width: what map holds. */
+    stride = fx1 >= fx0 ? (int)(fx1 - fx0 + 1) : 1;
+    if (fx0 <= fx1 && fy0 <= fy1 &&
+        lt_sad_map_rect(g, tmpl, tw, tw, th, (int)(cx + fx0 - tw / 2),
+                   (int)(cy + fy0 - th / 2), (int)(fx1 - fx0 + 1),
+                   (int)(fy1 - fy0 + 1), map, stride) < 0)
+        fx0 = fx1 + 1; /* cannot happen: those patches are inside */
+
+    for (int dy = -r; dy <= r; dy++) {
+        int64_t ty = (int64_t)cy + dy - th / 2;
+        int64_t y0 = ty < 0 ? -ty : 0;
+        int64_t y1 = ty + th > g->height ? g->height - ty : th;
+
+        if (y1 - y0 < need_h)
+            continue;
+        for (int dx = -r; dx <= r; dx++) {
+            int64_t tx = (int64_t)cx + dx - tw / 2;
+            int64_t x0 = tx < 0 ? -tx : 0;
+            int64_t x1 = tx + tw > g->width ? g->width - tx : tw;
+            uint64_t sad = 0, count;
+            int64_t d2;
+
+            if (x1 - x0 < need_w)
+                continue;
+            if (dx >= fx0 && dx <= fx1 && dy >= fy0 && dy <= fy1) {
+                sad = map[(dy - fy0) * stride + (dx - fx0)];
+            } else {
+                for (int64_t j = y0; j < y1; j++) {
+                    const uint8_t *f = g->data + (ty + j) * g->stride + tx;
+                    const uint8_t *t = tmpl + j * tw;
+
+                    for (int64_t i = x0; i < x1; i++)
+                        sad += (uint64_t)abs((int)f[i] - (int)t[i]);
+                }
+            }
+            count = (uint64_t)((x1 - x0) * (y1 - y0));
+            candidates++;
+            d2 = (int64_t)dx * dx + (int64_t)dy * dy;
+            if (!found || sad * best_count < best_sad * count ||
+                (sad * best_count == best_sad * count && d2 < best_d2)) {
+                found = true;
+                best_sad = sad;
+                best_count = count;
+                best_d2 = d2;
+                bdx = dx;
+                bdy = dy;
+            }
+        }
+    }
+    if (!found)
+        return false;
+    m->dx = bdx;
+    m->dy = bdy;
+    m->x = cx + bdx;
+    m->y = cy + bdy;
+    m->sad = (uint32_t)(best_sad * (uint64_t)tw * (uint64_t)th / best_count);
+    m->candidates = candidates;
+    return true;
+}
+
+/* Rounds a velocity to whole pixels, halves away from zero. */
+static int
+round_v(double v)
+{
+    return (int)lround(v);
+}
+
+bool
+lt_tracker_heading_out(const lt_tracker *tr, const lt_slot *sl)
+{
+    int64_t nx = (int64_t)sl->track.x + round_v(sl->fvx);
+    int64_t ny = (int64_t)sl->track.y + round_v(sl->fvy);
+
+    return nx < 0 || ny < 0 || nx >= tr->cfg.width || ny >= tr->cfg.height;
+}
+
 int
 lt_tracker_update(lt_tracker *tr, const lt_image *frame)
 {
-    int ret, n, k, r, half;
+    int ret, n, k, r;
     bool whole = false;
     lt_image view;
 
-    ret = check_frame(__func__, tr, frame);
+    ret = lt_tracker_check_frame(__func__, tr, frame);
     if (ret < 0)
         return ret;
     n = tr->cfg.template_size;
     r = tr->cfg.search_size / 2;
-    half = n / 2;
     /* An RGB frame is converted window by window, unless the windows
      * together cover at least the frame: then once, whole. */
     if (frame->format != LT_FORMAT_GRAY8 &&
         (int64_t)tr->count * (2 * r + n) * (2 * r + n) >=
             (int64_t)frame->width * frame->height) {
-        luma(tr, frame, &view, 0, 0, frame->width - 1, frame->height - 1);
+        lt_tracker_luma(tr, frame, &view, 0, 0, frame->width - 1,
+                        frame->height - 1);
         whole = true;
     }
 
     for (k = 0; k < tr->count;) {
         slot *sl = &tr->slots[tr->order[k]];
-        int64_t wx = (int64_t)sl->track.x - half - r;
-        int64_t wy = (int64_t)sl->track.y - half - r;
+        /* The template's centre, and where the search is centred: there,
+         * or where its velocity predicts while it coasts. */
+        int tcx = sl->track.x - sl->ox, tcy = sl->track.y - sl->oy;
+        int scx = tcx, scy = tcy;
+        int64_t wx, wy;
         const lt_image *grey = NULL;
         lt_match m;
-        int tx, ty, dx, dy, candidates = 0;
+        int tx, ty, dx, dy, candidates = 0, tw = sl->tw, th = sl->th;
+        bool inside, moved = true;
+        bool detected = sl->track.hits > 0 && sl->track.coast == 0;
 
         /* Expired before it is searched: its last state is what ends. */
         if (sl->expiry > 0 && sl->track.unconfirmed >= sl->expiry) {
-            end_at(tr, k, LT_END_UNCONFIRMED);
+            lt_tracker_end_at(tr, k, LT_END_UNCONFIRMED);
             continue;
         }
-        /* From its second update on (E is set by the first). */
-        if (tr->cfg.search_mode == LT_SEARCH_PREDICTIVE && sl->track.frames > 0)
-            predicted(tr, frame, sl, whole, &view, &grey, &m, &candidates);
-        if (!grey) {
-            /* The window, and so the matched patch, lies in this
-             * rectangle. */
-            grey = whole ? &view
-                         : luma(tr, frame, &view, wx, wy, wx + 2 * r + n - 1,
-                                wy + 2 * r + n - 1);
-            ret = lt_sad_search(grey, sl->tmpl.pixels, n, n, sl->track.x,
-                                sl->track.y, tr->cfg.search_size, &m);
-            if (ret < 0)
-                return ret; /* cannot happen for a target that was inside */
-            candidates += m.candidates;
+        /* A target detections follow (they correct it, and their
+         * velocity predicts it) is looked for at the place its velocity
+         * predicts, in half the window while it coasts (the detector lost
+         * it: an occlusion, a tree; the search must not jump to a
+         * look-alike), in a quarter while it is detected: its template,
+         * the vehicle's size, then costs less than the paper's square in
+         * the full window. */
+        if (sl->track.hits > 0) {
+            scx += round_v(sl->fvx);
+            scy += round_v(sl->fvy);
+            /* A quarter of the window while the detector still sees it. */
+            r = sl->track.coast > 0 ? tr->cfg.search_size / 4
+                                    : tr->cfg.search_size / 8;
+            /* At least 4 (as the predictive search's), at most the
+             * paper's. */
+            r = r < 4 ? 4 : r;
+            r = r > tr->cfg.search_size / 2 ? tr->cfg.search_size / 2 : r;
+        } else {
+            r = tr->cfg.search_size / 2;
         }
-        dx = m.x - sl->track.x;
-        dy = m.y - sl->track.y;
-        sl->track.x = m.x;
-        sl->track.y = m.y;
+        wx = (int64_t)scx - tw / 2 - r;
+        wy = (int64_t)scy - th / 2 - r;
+        inside = wx >= 0 && wy >= 0 && wx + 2 * r + tw <= frame->width &&
+                 wy + 2 * r + th <= frame->height;
+        sl->px = sl->track.x;
+        sl->py = sl->track.y;
+        sl->fvx0 = sl->fvx;
+        sl->fvy0 = sl->fvy;
+        /* The window, and so the matched patch, lies in this rectangle. */
+        if (!inside)
+            grey = whole ? &view
+                         : lt_tracker_luma(tr, frame, &view, wx, wy,
+                                           wx + 2 * r + tw - 1,
+                                           wy + 2 * r + th - 1);
+        if (!inside) {
+            moved = search_clipped(grey, sl->tmpl.pixels, tw, th, scx, scy,
+                                   r, tr->map, &m);
+            if (moved)
+                candidates = m.candidates;
+        } else {
+            /* From its second update on (E is set by the first). */
+            if (tr->cfg.search_mode == LT_SEARCH_PREDICTIVE &&
+                sl->track.frames > 0 && sl->track.hits == 0)
+                predicted(tr, frame, sl, tcx, tcy, whole, &view, &grey, &m,
+                          &candidates);
+            if (!grey) {
+                int sw = sl->track.hits > 0 ? 2 * r : tr->cfg.search_size;
+
+                grey = whole ? &view
+                             : lt_tracker_luma(tr, frame, &view, wx, wy,
+                                               wx + 2 * r + tw - 1,
+                                               wy + 2 * r + th - 1);
+                ret = lt_sad_search_rect(grey, sl->tmpl.pixels, tw, tw, th,
+                                         scx, scy, sw, sw, &m);
+                if (ret < 0)
+                    return ret; /* cannot happen: the window is inside */
+                candidates += m.candidates;
+            }
+        }
+        /* Too little of the template left in view, or, for a target
+         * detections follow, no match as good as its usual ones (what
+         * hides it, or the ground it left): its velocity carries it. */
+        if (!moved || (sl->track.hits > 0 && !usual(sl, m.sad))) {
+            if (moved)
+                sl->track.sad = m.sad;
+            m.x = tcx + round_v(sl->fvx);
+            m.y = tcy + round_v(sl->fvy);
+            m.sad = sl->track.sad;
+            moved = false;
+        }
+        dx = m.x - tcx;
+        dy = m.y - tcy;
+        sl->track.x = m.x + sl->ox;
+        sl->track.y = m.y + sl->oy;
         sl->track.vx = dx;
         sl->track.vy = dy;
+        sl->box.x += dx;
+        sl->box.y += dy;
+        /* A target detections follow takes its velocity from them
+         * (lt_tracker_associate()); coasting, it keeps it (a
+         * constant-velocity prediction): the search may be held back by
+         * what hides it or by the edge it is leaving through. */
+        if (sl->track.frames == 0) {
+            sl->fvx = dx;
+            sl->fvy = dy;
+        } else if (sl->track.hits == 0) {
+            sl->fvx = 0.5 * sl->fvx + 0.5 * dx;
+            sl->fvy = 0.5 * sl->fvy + 0.5 * dy;
+        }
         sl->track.sad = m.sad;
         sl->track.candidates = candidates;
         /* E follows the usual matches only: an occluded or lost target's
          * worse ones must not widen what counts as good. */
         if (sl->track.frames == 0)
             sl->recent = 8 * (uint64_t)m.sad;
-        else if (usual(sl, m.sad, n))
+        else if (usual(sl, m.sad))
             sl->recent = sl->recent - sl->recent / 8 + m.sad;
-        sl->track.score = (double)m.sad / ((double)n * n);
+        sl->track.score = (double)m.sad / ((double)tw * th);
         sl->track.frames++;
         sl->track.unconfirmed++;
-        tx = m.x - n / 2;
-        ty = m.y - n / 2;
-        /* A match against the edge is where a target that left the view
-         * stops, since the window is clipped to the frame; one more step
-         * at its speed tells a target on its way out before its template
-         * is cut and the search latches onto the ground instead. */
-        if (tx <= 0 || ty <= 0 || tx >= frame->width - n ||
-            ty >= frame->height - n || tx + dx < 0 || ty + dy < 0 ||
-            tx + dx > frame->width - n || ty + dy > frame->height - n) {
-            end_at(tr, k, LT_END_LEFT_VIEW);
+        /* A target the detector saw last time stays in the frame: at the
+         * edge the search is least sure, and the next detection says. */
+        if (detected) {
+            int cx = sl->track.x < 0 ? 0
+                     : sl->track.x >= frame->width ? frame->width - 1
+                                                   : sl->track.x;
+            int cy = sl->track.y < 0 ? 0
+                     : sl->track.y >= frame->height ? frame->height - 1
+                                                    : sl->track.y;
+
+            sl->ox += cx - sl->track.x;
+            sl->oy += cy - sl->track.y;
+            sl->track.x = cx;
+            sl->track.y = cy;
+        }
+        /* Followed while its centre is in the frame, and ended when its
+         * velocity takes it out by the next frame: at the edge the search
+         * cannot tell a target leaving from the ground it leaves behind
+         * (a target detections follow has their velocity, not the
+         * search's). */
+        if (sl->track.x < 0 || sl->track.y < 0 ||
+            sl->track.x >= frame->width || sl->track.y >= frame->height ||
+            lt_tracker_heading_out(tr, sl)) {
+            lt_tracker_end_at(tr, k, LT_END_LEFT_VIEW);
             continue;
         }
         if (tr->cfg.max_score > 0 && sl->track.score > tr->cfg.max_score) {
-            end_at(tr, k, LT_END_LOST);
+            lt_tracker_end_at(tr, k, LT_END_LOST);
             continue;
         }
-        lt_template_blend_patch(&sl->tmpl,
-                                grey->data + (ptrdiff_t)ty * grey->stride + tx,
-                                grey->stride, tr->a_q16);
+        tx = m.x - tw / 2;
+        ty = m.y - th / 2;
+        /* Only a patch wholly in view is blended in. */
+        if (moved && tx >= 0 && ty >= 0 && tx <= frame->width - tw &&
+            ty <= frame->height - th)
+            lt_template_blend_rect(sl->tmpl.acc, sl->tmpl.pixels, tw, th,
+                                   grey->data + (ptrdiff_t)ty * grey->stride +
+                                       tx,
+                                   grey->stride, tr->a_q16);
+        lt_tracker_refresh(tr, sl);
         k++;
     }
     tr->frame++;

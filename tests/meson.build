@@ -13,9 +13,14 @@ c_tests = {
   'sad' : [files('test-sad.c'), 'unit'],
   # every SIMD SAD kernel against the C reference
   'sad-simd' : [files('test-sad-simd.c'), 'simd'],
+  # the kernel table: every set's entries and fallbacks, the active one
+  'kernels' : [files('test-kernels.c'), 'unit'],
   # template update and the multi-target tracker
   'template' : [files('test-template.c'), 'unit'],
   'tracker' : [files('test-tracker.c'), 'unit'],
+  # boxes and the gated assignment; tracking by detection
+  'assign' : [files('test-assign.c'), 'unit'],
+  'associate' : [files('test-associate.c'), 'unit'],
   # extraction: saturation, mask, morphology, labelling, size filter
   'extract' : [files('test-extract.c'), 'unit'],
   'extract-simd' : [files('test-extract-simd.c'), 'simd'],
@@ -57,6 +62,17 @@ test('eval', executable('test-eval', 'test-eval.c',
     include_directories : synth_inc,
     link_with : eval_lib,
     dependencies : [cmocka_dep, m_dep]),
+  suite : 'unit')
+
+# bench/hover's geometry (bench/hover-geom.c), and its CLI on a photograph
+# that the test draws (a PNG: libpng), when it is built and can run here.
+test('hover', executable('test-hover', 'test-hover.c',
+    include_directories : synth_inc,
+    c_args : hover_cli.length() > 0 ? ['-DTEST_HOVER_CLI'] : [],
+    link_with : hover_lib,
+    dependencies : [cmocka_dep, m_dep] +
+      (hover_cli.length() > 0 ? [hover_png_dep] : [])),
+  args : meson.is_cross_build() ? [] : hover_cli,
   suite : 'unit')
 
 # The Maestro's USB backend through the real libusb, against Maestros that

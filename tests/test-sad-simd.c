@@ -1,9 +1,11 @@
 /* Every SIMD SAD map kernel this build and CPU have, against the C
- * reference kernel, on the same seeded inputs: every template size 1..64
- * and 96, 128, 255, odd widths, padded strides, source and template
- * buffers that end (or start) at an inaccessible page, saturated inputs
- * that would overflow 16-bit partial sums, windows at every border of a
- * frame, and whole searches that must agree between every set. */
+ * reference kernel, on the same seeded inputs: every square template size
+ * 1..64 and 96, 128, 255, rectangular templates of every width 1..64 with
+ * random heights (and the large and vehicle-shaped ones), odd widths,
+ * padded strides, source and template buffers that end (or start) at an
+ * inaccessible page, saturated inputs that would overflow 16-bit partial
+ * sums, windows at every border of a frame, and whole searches, square and
+ * rectangular, that must agree between every set. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stdbool.h>
@@ -15,7 +17,7 @@
 
 #include <cmocka.h>
 
-#include "sad/sad-private.h"
+#include "kernels.h"
 #include "lt-test.h"
 
 static const lt_simd simd_sets[] = LT_TEST_SIMD_SETS;
@@ -31,11 +33,12 @@ enum fill {
 };
 
 typedef struct {
-    int n, cols, rows;
+    int n, cols, rows;  /* n: the template's width */
     int ss, ts, ms;     /* strides: source, template, map */
     enum fill fill;
     bool at_start;      /* source starts right after an inaccessible page
                          * (else it ends right before one) */
+    int th;             /* the template's height; 0: n (square) */
 } sad_case;
 
 static size_t
@@ -73,10 +76,11 @@ fill(uint8_t *p, size_t len, int stride, enum fill how, bool is_src,
 static long
 run_case(lt_sad_map_fn k, const sad_case *c, lt_rng *rng)
 {
+    int tw = c->n, th = c->th ? c->th : c->n;
     /* Exactly the bytes the contract lets a kernel read. */
-    size_t src_len = (size_t)(c->rows - 1 + c->n - 1) * c->ss + c->cols - 1 +
-                     c->n;
-    size_t tmpl_len = (size_t)(c->n - 1) * c->ts + c->n;
+    size_t src_len = (size_t)(c->rows - 1 + th - 1) * c->ss + c->cols - 1 +
+                     tw;
+    size_t tmpl_len = (size_t)(th - 1) * c->ts + tw;
     size_t alloc = c->at_start ? round_page(src_len) : src_len;
     size_t map_len = (size_t)(c->rows - 1) * c->ms + c->cols;
     uint8_t *buf = lt_page_end_alloc(alloc);
@@ -91,12 +95,12 @@ run_case(lt_sad_map_fn k, const sad_case *c, lt_rng *rng)
     fill(src, src_len, c->ss, c->fill, true, rng);
     fill(tmpl, tmpl_len, c->ts, c->fill, false, rng);
     if (c->fill == FILL_SRC_MAX || c->fill == FILL_TMPL_MAX)
-        fixed = (uint32_t)(c->n * c->n * 255);
+        fixed = (uint32_t)(tw * th * 255);
     memset(got, 0xa5, map_len * sizeof *got);
     if (!fixed)
-        lt_sad_map_c(src, c->ss, tmpl, c->ts, c->n, c->cols, c->rows, ref,
+        lt_sad_map_c(src, c->ss, tmpl, c->ts, tw, th, c->cols, c->rows, ref,
                      c->ms);
-    k(src, c->ss, tmpl, c->ts, c->n, c->cols, c->rows, got, c->ms);
+    k(src, c->ss, tmpl, c->ts, tw, th, c->cols, c->rows, got, c->ms);
     for (int j = 0; j < c->rows; j++) {
         for (int i = 0; i < c->ms && (size_t)(j * c->ms + i) < map_len; i++) {
             uint32_t v = got[j * c->ms + i];
@@ -104,14 +108,14 @@ run_case(lt_sad_map_fn k, const sad_case *c, lt_rng *rng)
             if (i >= c->cols) {
                 /* The map's padding is not written. */
                 if (v != 0xa5a5a5a5u)
-                    fail_msg("n %d, %dx%d: padding at (%d,%d) written", c->n,
-                             c->cols, c->rows, i, j);
+                    fail_msg("%dx%d, %dx%d: padding at (%d,%d) written", tw,
+                             th, c->cols, c->rows, i, j);
                 continue;
             }
             if (v != (fixed ? fixed : ref[j * c->ms + i]))
-                fail_msg("n %d, %d cols x %d rows, strides %d/%d/%d, fill %d: "
-                         "(%d,%d) is %u, not %u", c->n, c->cols, c->rows,
-                         c->ss, c->ts, c->ms, (int)c->fill, i, j, v,
+                fail_msg("%dx%d, %d cols x %d rows, strides %d/%d/%d, fill "
+                         "%d: (%d,%d) is %u, not %u", tw, th, c->cols,
+                         c->rows, c->ss, c->ts, c->ms, (int)c->fill, i, j, v,
                          fixed ? fixed : ref[j * c->ms + i]);
         }
     }
@@ -128,6 +132,15 @@ static const int some_cols[] = { 1, 2, 3, 7, 8, 9, 15, 16, 17, 31, 32, 33,
                                  96, 100, 127, 128, 129, 193 };
 #define NCOLS (sizeof some_cols / sizeof some_cols[0])
 
+/* The SAD kernel of a set, NULL if this build lacks the set. */
+static lt_sad_map_fn
+sad_kernel(lt_simd simd)
+{
+    const lt_kernels *k = lt_kernels_of(simd);
+
+    return k ? k->sad_map : NULL;
+}
+
 static int
 sets_available(void)
 {
@@ -136,6 +149,46 @@ sets_available(void)
     for (size_t s = 0; s < NSETS; s++)
         count += lt_simd_available(simd_sets[s]);
     return count;
+}
+
+/* Every template width 1..64 and the large ones of big[], each over
+ * cases of random geometry: square (th = tw) or, if rect, with random
+ * heights 1..80 and one in four 81..255.  Returns the candidates
+ * compared with kernel k. */
+static long
+every_size(lt_sad_map_fn k, const int *big, int nbig, uint64_t seed,
+           bool rect)
+{
+    lt_rng rng;
+    long compared = 0;
+
+    lt_rng_seed(&rng, seed);
+    for (int n = 1; n <= 64 + nbig; n++) {
+        int nn = n <= 64 ? n : big[n - 65];
+        int cases = rect ? 4 : nn <= 64 ? 5 : 2;
+
+        for (int i = 0; i < cases; i++) {
+            sad_case c = { 0 };
+            bool tall;
+
+            c.n = nn;
+            if (rect)
+                c.th = i == 3 ? lt_rng_range(&rng, 81, 255)
+                              : lt_rng_range(&rng, 1, 80);
+            tall = nn > 64 || c.th > 80;
+            c.cols = some_cols[lt_rng_range(&rng, 0, NCOLS - 1)];
+            if (tall && c.cols > 73)
+                c.cols = 73;
+            c.rows = lt_rng_range(&rng, 1, tall ? 2 : 9);
+            c.ss = c.cols + nn - 1 + (i % 2 ? lt_rng_range(&rng, 1, 37) : 0);
+            c.ts = nn + (i % 3 == 1 ? lt_rng_range(&rng, 1, 9) : 0);
+            c.ms = c.cols + (i % 2 ? 0 : lt_rng_range(&rng, 1, 3));
+            c.fill = i == (rect ? 2 : 4) ? FILL_LOW_CONTRAST : FILL_RANDOM;
+            c.at_start = i % 2 == 1;
+            compared += run_case(k, &c, &rng);
+        }
+    }
+    return compared;
 }
 
 /* Every n in 1..64 and 96, 128, 255, with random geometry. */
@@ -148,37 +201,14 @@ test_every_size(void **state)
     if (!sets_available())
         skip();
     for (size_t s = 0; s < NSETS; s++) {
-        lt_sad_map_fn k = lt_sad_map_kernel(simd_sets[s]);
-        lt_rng rng;
-        long compared = 0;
+        lt_sad_map_fn k = sad_kernel(simd_sets[s]);
 
         if (!lt_simd_available(simd_sets[s]))
             continue;
         assert_non_null(k);
-        lt_rng_seed(&rng, 1000 + s);
-        for (int n = 1; n <= 64 + 3; n++) {
-            int nn = n <= 64 ? n : big[n - 65];
-            int cases = nn <= 64 ? 5 : 2;
-
-            for (int i = 0; i < cases; i++) {
-                sad_case c;
-
-                c.n = nn;
-                c.cols = some_cols[lt_rng_range(&rng, 0, NCOLS - 1)];
-                if (nn > 64 && c.cols > 73)
-                    c.cols = 73;
-                c.rows = lt_rng_range(&rng, 1, nn > 64 ? 2 : 9);
-                c.ss = c.cols + nn - 1 + (i % 2 ? lt_rng_range(&rng, 1, 37)
-                                                : 0);
-                c.ts = nn + (i % 3 == 1 ? lt_rng_range(&rng, 1, 9) : 0);
-                c.ms = c.cols + (i % 2 ? 0 : lt_rng_range(&rng, 1, 3));
-                c.fill = i == 4 ? FILL_LOW_CONTRAST : FILL_RANDOM;
-                c.at_start = i % 2 == 1;
-                compared += run_case(k, &c, &rng);
-            }
-        }
         print_message("%s: %ld candidates compared\n",
-                      lt_simd_name(simd_sets[s]), compared);
+                      lt_simd_name(simd_sets[s]),
+                      every_size(k, big, 3, 1000 + s, false));
     }
 }
 
@@ -193,7 +223,7 @@ test_every_width(void **state)
     if (!sets_available())
         skip();
     for (size_t s = 0; s < NSETS; s++) {
-        lt_sad_map_fn k = lt_sad_map_kernel(simd_sets[s]);
+        lt_sad_map_fn k = sad_kernel(simd_sets[s]);
         lt_rng rng;
 
         if (!lt_simd_available(simd_sets[s]))
@@ -202,7 +232,7 @@ test_every_width(void **state)
         for (size_t ni = 0; ni < sizeof ns / sizeof ns[0]; ni++) {
             for (size_t ci = 0; ci < NCOLS; ci++) {
                 sad_case c = { ns[ni], some_cols[ci], 5, 0, ns[ni], 0,
-                               FILL_RANDOM, ci % 2 == 0 };
+                               FILL_RANDOM, ci % 2 == 0, 0 };
 
                 c.ss = c.cols + c.n - 1 + (int)(ci % 3);
                 c.ms = c.cols + (int)(ci % 2);
@@ -226,7 +256,7 @@ test_saturated(void **state)
     if (!sets_available())
         skip();
     for (size_t s = 0; s < NSETS; s++) {
-        lt_sad_map_fn k = lt_sad_map_kernel(simd_sets[s]);
+        lt_sad_map_fn k = sad_kernel(simd_sets[s]);
         lt_rng rng;
 
         if (!lt_simd_available(simd_sets[s]))
@@ -240,12 +270,95 @@ test_saturated(void **state)
                  * edge. */
                 sad_case c = { n, f == FILL_CHECKER && n > 64 ? 20 : 70,
                                f == FILL_CHECKER ? 2 : 5, 0, n, 0,
-                               (enum fill)f, f == FILL_TMPL_MAX };
+                               (enum fill)f, f == FILL_TMPL_MAX, 0 };
 
                 if (f == FILL_CHECKER && i % 8 != 1 && i <= 64)
                     continue;
                 c.ss = c.cols + n - 1 + 3;
                 c.ms = c.cols;
+                run_case(k, &c, &rng);
+            }
+        }
+    }
+}
+
+/* Rectangular templates: every width 1..64 and 96, 128, 200, 255, each
+ * with random heights 1..80 (a few up to 255), random geometry, padded
+ * strides and page-end buffers; then the vehicle shapes the tracker cuts,
+ * wider than high and higher than wide. */
+static void
+test_rect_sizes(void **state)
+{
+    static const int big[] = { 96, 128, 200, 255 };
+    static const int shapes[][2] = { { 24, 12 }, { 40, 20 }, { 64, 32 },
+                                     { 12, 24 }, { 20, 40 }, { 128, 64 },
+                                     { 32, 128 }, { 4, 128 }, { 128, 4 },
+                                     { 44, 13 }, { 15, 16 }, { 17, 16 } };
+
+    (void)state;
+    if (!sets_available())
+        skip();
+    for (size_t s = 0; s < NSETS; s++) {
+        lt_sad_map_fn k = sad_kernel(simd_sets[s]);
+        lt_rng rng;
+        long compared;
+
+        if (!lt_simd_available(simd_sets[s]))
+            continue;
+        assert_non_null(k);
+        compared = every_size(k, big, 4, 6000 + s, true);
+        lt_rng_seed(&rng, 6100 + s);
+        for (size_t i = 0; i < sizeof shapes / sizeof shapes[0]; i++) {
+            for (size_t ci = 0; ci < NCOLS; ci += 2) {
+                sad_case c = { 0 };
+
+                c.n = shapes[i][0];
+                c.th = shapes[i][1];
+                c.cols = some_cols[ci];
+                c.rows = 1 + (int)((ci + i) % 6);
+                c.ss = c.cols + c.n - 1 + (int)(ci % 3);
+                c.ts = c.n + (int)(i % 2);
+                c.ms = c.cols + (int)(ci % 2);
+                c.fill = FILL_RANDOM;
+                c.at_start = (ci + i) % 2 == 0;
+                compared += run_case(k, &c, &rng);
+            }
+        }
+        print_message("%s: %ld rectangular candidates compared\n",
+                      lt_simd_name(simd_sets[s]), compared);
+    }
+}
+
+/* Saturated rectangular inputs: SADs of tw * th * 255, the 16-bit partial
+ * sums of every kernel pushed to their limit by the tallest templates. */
+static void
+test_rect_saturated(void **state)
+{
+    static const int ths[] = { 1, 63, 64, 65, 128, 254, 255 };
+
+    (void)state;
+    if (!sets_available())
+        skip();
+    for (size_t s = 0; s < NSETS; s++) {
+        lt_sad_map_fn k = sad_kernel(simd_sets[s]);
+        lt_rng rng;
+
+        if (!lt_simd_available(simd_sets[s]))
+            continue;
+        lt_rng_seed(&rng, 7000 + s);
+        for (int tw = 1; tw <= 68; tw += tw < 8 ? 1 : 5) {
+            for (size_t hi = 0; hi < sizeof ths / sizeof ths[0]; hi++) {
+                sad_case c = { 0 };
+
+                c.n = tw;
+                c.th = ths[hi];
+                c.cols = 70;
+                c.rows = 2;
+                c.ss = c.cols + tw - 1 + 3;
+                c.ts = tw;
+                c.ms = c.cols;
+                c.fill = hi % 2 ? FILL_SRC_MAX : FILL_TMPL_MAX;
+                c.at_start = hi % 2 == 0;
                 run_case(k, &c, &rng);
             }
         }
@@ -305,50 +418,63 @@ test_frame_borders(void **state)
 }
 
 /* Whole searches, with centres anywhere (clipped at any border), give the
- * same match with every set. */
+ * same match with every set: square templates up to 48 through
+ * lt_sad_search, or (rect) templates up to 96 x 64 and windows up to
+ * 130 x 70 through lt_sad_search_rect. */
 static void
-test_search_agrees(void **state)
+searches_agree(uint64_t seed, bool rect)
 {
     enum { W = 211, H = 97 };
+    int ts = rect ? 96 : 64, tlen = ts * 64;
     uint8_t *f = lt_page_end_alloc((size_t)W * H);
-    uint8_t *t = malloc(64 * 64);
+    uint8_t *t = malloc((size_t)tlen);
     lt_image img;
     lt_rng rng;
 
-    (void)state;
     assert_non_null(t);
-    lt_rng_seed(&rng, 5000);
+    lt_rng_seed(&rng, seed);
     lt_image_init(&img, f, W, W, H, LT_FORMAT_GRAY8);
     for (int i = 0; i < 120; i++) {
-        int n = lt_rng_range(&rng, 1, 48);
+        int tw = lt_rng_range(&rng, 1, rect ? 96 : 48);
+        int th = rect ? lt_rng_range(&rng, 1, 64) : tw;
         int cx = lt_rng_range(&rng, -20, W + 20);
         int cy = lt_rng_range(&rng, -20, H + 20);
-        int search = lt_rng_range(&rng, 0, 130);
+        int sw = lt_rng_range(&rng, 0, 130);
+        int sh = rect ? lt_rng_range(&rng, 0, 70) : sw;
         lt_match ref, m;
         int ret;
 
         /* Every tenth frame is flat, so that every candidate ties. */
         if (i % 10 == 0) {
             memset(f, i, (size_t)W * H);
-            memset(t, i + (i % 20 ? 0 : 3), 64 * 64);
+            memset(t, i + (i % 20 ? 0 : 3), (size_t)tlen);
         } else if (i % 10 == 1) {
             lt_rng_fill(&rng, f, (size_t)W * H);
-            lt_rng_fill(&rng, t, 64 * 64);
+            lt_rng_fill(&rng, t, (size_t)tlen);
         } else if (i % 10 == 2) {
             /* Low contrast: many equal SADs, the tie rule decides. */
             for (int p = 0; p < W * H; p++)
                 f[p] = (uint8_t)(lt_rng_u32(&rng) & 1);
-            for (int p = 0; p < 64 * 64; p++)
+            for (int p = 0; p < tlen; p++)
                 t[p] = (uint8_t)(lt_rng_u32(&rng) & 1);
         }
-        assert_int_equal(lt_simd_select(LT_SIMD_C), LT_OK);
-        ret = lt_sad_search(&img, t, 64, n, cx, cy, search, &ref);
-        for (size_t s = 0; s < NSETS; s++) {
-            if (!lt_simd_available(simd_sets[s]))
+        for (size_t s = 0; s <= NSETS; s++) {
+            /* First C, the reference, then every set. */
+            lt_simd set = s == 0 ? LT_SIMD_C : simd_sets[s - 1];
+            lt_match *out = s == 0 ? &ref : &m;
+            int r;
+
+            if (!lt_simd_available(set))
                 continue;
-            assert_int_equal(lt_simd_select(simd_sets[s]), LT_OK);
-            assert_int_equal(lt_sad_search(&img, t, 64, n, cx, cy, search,
-                                           &m), ret);
+            assert_int_equal(lt_simd_select(set), LT_OK);
+            r = rect ? lt_sad_search_rect(&img, t, ts, tw, th, cx, cy, sw, sh,
+                                          out)
+                     : lt_sad_search(&img, t, ts, tw, cx, cy, sw, out);
+            if (s == 0) {
+                ret = r;
+                continue;
+            }
+            assert_int_equal(r, ret);
             if (ret < 0)
                 continue;
             assert_int_equal(m.x, ref.x);
@@ -362,6 +488,20 @@ test_search_agrees(void **state)
     lt_page_end_free(f, (size_t)W * H);
 }
 
+static void
+test_search_agrees(void **state)
+{
+    (void)state;
+    searches_agree(5000, false);
+}
+
+static void
+test_search_rect_agrees(void **state)
+{
+    (void)state;
+    searches_agree(8000, true);
+}
+
 int
 main(void)
 {
@@ -371,6 +511,9 @@ main(void)
         cmocka_unit_test(test_saturated),
         cmocka_unit_test(test_frame_borders),
         cmocka_unit_test(test_search_agrees),
+        cmocka_unit_test(test_rect_sizes),
+        cmocka_unit_test(test_rect_saturated),
+        cmocka_unit_test(test_search_rect_agrees),
     };
 
     for (size_t s = 0; s < NSETS; s++)

@@ -4,7 +4,9 @@
 #define LIBTRACK_LIBTRACK_H
 
 #include <libtrack/lt-common.h>
+#include <libtrack/lt-simd.h>
 #include <libtrack/lt-sad.h>
+#include <libtrack/lt-assign.h>
 #include <libtrack/lt-tracker.h>
 #include <libtrack/lt-extract.h>
 #include <libtrack/lt-pantilt.h>
