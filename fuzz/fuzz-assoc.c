@@ -84,7 +84,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fz_reader r = { data, size };
     lt_tracker_config cfg;
     lt_tracker *tr = NULL;
-    lt_detection dets[MAX_DETS];
+    lt_tracker_detection dets[MAX_DETS];
     uint8_t *pixels;
     lt_image img;
     int w, h, steps;

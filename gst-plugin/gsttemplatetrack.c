@@ -273,7 +273,7 @@ struct _GstTemplateTrack
   lt_traffic *traffic;
   gint capacity;                /* max-targets when started */
   lt_track *tracks;             /* this frame's confirmed tracks */
-  GArray *dets;                 /* lt_detection: this frame's vehicles */
+  GArray *dets;                 /* lt_tracker_detection: this frame's vehicles */
   guint tracker_max_coast;
   lt_format format;             /* of the frames: GRAY8 for YUV's luma */
   gint n, search;               /* template and search size in force */
@@ -352,7 +352,7 @@ gst_template_track_init (GstTemplateTrack * self)
   self->confirm_hits = DEFAULT_CONFIRM_HITS;
   self->confirm_frames = DEFAULT_CONFIRM_FRAMES;
   self->sparse_detections = DEFAULT_SPARSE_DETECTIONS;
-  self->dets = g_array_new (FALSE, FALSE, sizeof (lt_detection));
+  self->dets = g_array_new (FALSE, FALSE, sizeof (lt_tracker_detection));
   self->search_mode = DEFAULT_SEARCH;
   self->template_size = DEFAULT_TEMPLATE_SIZE;
   self->search_size = DEFAULT_SEARCH_SIZE;
@@ -748,7 +748,7 @@ collect_vehicles (GstTemplateTrack * self, GstBuffer * buffer)
               GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE))) {
     GstVideoRegionOfInterestMeta *roi = (GstVideoRegionOfInterestMeta *) meta;
     GstStructure *s;
-    lt_detection d;
+    lt_tracker_detection d;
 
     if (!gst_lt_meta_is (roi, GST_LT_ROI_VEHICLE))
       continue;
@@ -770,7 +770,7 @@ collect_vehicles (GstTemplateTrack * self, GstBuffer * buffer)
         GST_LT_VEHICLE_PARAMS);
     if (s)
       gst_structure_get_double (s, "confidence", &d.confidence);
-    if (lt_detection_check (&d, self->width, self->height) < 0) {
+    if (lt_tracker_detection_check (&d, self->width, self->height) < 0) {
       GST_DEBUG_OBJECT (self, "vehicle %ux%u at (%u, %u) ignored: %s",
           roi->w, roi->h, roi->x, roi->y, lt_last_error ());
       continue;
@@ -788,7 +788,7 @@ associate_vehicles (GstTemplateTrack * self, const lt_image * img)
   lt_assoc_stats st;
 
   if (lt_tracker_associate (self->tracker, img,
-          (const lt_detection *) (gpointer) self->dets->data,
+          (const lt_tracker_detection *) (gpointer) self->dets->data,
           (gint) self->dets->len, &st) < 0) {
     GST_WARNING_OBJECT (self, "lt_tracker_associate: %s", lt_last_error ());
     return;
@@ -1368,7 +1368,6 @@ gst_template_track_finalize (GObject * object)
   lt_traffic_free (self->traffic);
   gst_lt_file_clear (&self->tracks_file);
   gst_lt_file_clear (&self->stats_file);
-  g_free (self->entries);
   g_free (self->tracks);
   g_array_unref (self->dets);
   g_free (self->targets);

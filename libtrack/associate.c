@@ -12,9 +12,9 @@
 #define HUGE_FACTOR 4.0
 
 int
-lt_detection_check(const lt_detection *d, int width, int height)
+lt_tracker_detection_check(const lt_tracker_detection *d, int width, int height)
 {
-    static const char fn[] = "lt_detection_check";
+    static const char fn[] = "lt_tracker_detection_check";
     const lt_box *b;
 
     if (!d)
@@ -64,7 +64,7 @@ point_in(const lt_box *b, double x, double y)
 /* Step 2's cost of target sl and detection d; HUGE_VAL beyond the
  * distance gate. */
 static double
-pair_cost(const lt_tracker *tr, const lt_slot *sl, const lt_detection *d)
+pair_cost(const lt_tracker *tr, const lt_slot *sl, const lt_tracker_detection *d)
 {
     double r = tr->cfg.search_size / 2 > 0 ? tr->cfg.search_size / 2 : 1;
     double ex = centre_x(&sl->box) - centre_x(&d->box);
@@ -120,7 +120,7 @@ pass(lt_tracker *tr, int from, int to, double gate)
  * anew. */
 static void
 pull(lt_tracker *tr, const lt_image *frame, lt_slot *sl,
-     const lt_detection *d, bool good)
+     const lt_tracker_detection *d, bool good)
 {
     const lt_tracker_config *c = &tr->cfg;
     int x = (int)floor(centre_x(&d->box)), y = (int)floor(centre_y(&d->box));
@@ -158,7 +158,7 @@ pull(lt_tracker *tr, const lt_image *frame, lt_slot *sl,
 
 /* Step 5: whether detection d's box is already some target's. */
 static bool
-taken(const lt_tracker *tr, const lt_detection *d)
+taken(const lt_tracker *tr, const lt_tracker_detection *d)
 {
     for (int k = 0; k < tr->count; k++) {
         const lt_slot *sl = &tr->slots[tr->order[k]];
@@ -173,7 +173,7 @@ taken(const lt_tracker *tr, const lt_detection *d)
 
 int
 lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
-                     const lt_detection *dets, int n, lt_assoc_stats *st)
+                     const lt_tracker_detection *dets, int n, lt_assoc_stats *st)
 {
     static const char fn[] = "lt_tracker_associate";
     lt_assoc_stats s = { 0, 0, 0, 0, 0, 0 };
@@ -195,7 +195,7 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
         double conf = dets[i].confidence;
         int at;
 
-        if (lt_detection_check(&dets[i], frame->width, frame->height) < 0) {
+        if (lt_tracker_detection_check(&dets[i], frame->width, frame->height) < 0) {
             s.ignored++;
             continue;
         }
@@ -243,7 +243,7 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
 
         sl->age++;
         if (j >= 0) {
-            const lt_detection *d = &tr->dets[j];
+            const lt_tracker_detection *d = &tr->dets[j];
 
             pull(tr, frame, sl, d,
                  j < high && lt_box_iou(&sl->box, &d->box) >= 0.3);
@@ -280,7 +280,7 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
 
     /* 5. New tentative targets, most confident first. */
     for (int j = 0; j < high; j++) {
-        const lt_detection *d = &tr->dets[j];
+        const lt_tracker_detection *d = &tr->dets[j];
         lt_slot *sl;
         int x, y, id;
 

@@ -52,7 +52,7 @@ struct lt_tracker {
     int *target_det;         /* capacity: order index -> kept detection */
     int *det_index;          /* capacity: kept detections, most confident
                               * first */
-    lt_detection *dets;      /* capacity: their clipped copies */
+    lt_tracker_detection *dets;      /* capacity: their clipped copies */
     bool *det_used;          /* capacity: kept detection assigned */
     uint32_t *map;           /* SADs of an edge search's patches wholly
                               * in the frame: min(window, frame) on each

@@ -62,10 +62,10 @@ draw(scene *s, const int *xs, const int *ys, int n)
         synth_paste(s->frame, W, W, H, s->patch[i], PW, PW, PH, xs[i], ys[i]);
 }
 
-static lt_detection
+static lt_tracker_detection
 det(double x, double y, double w, double h, double conf)
 {
-    lt_detection d;
+    lt_tracker_detection d;
 
     d.box.x = x;
     d.box.y = y;
@@ -132,7 +132,7 @@ test_assignment(void **state)
     scene *s = *state;
     lt_tracker *tr = new_tracker(1, 30, 8);
     int xs[2] = { 30, 100 }, ys[2] = { 40, 70 };
-    lt_detection d[2];
+    lt_tracker_detection d[2];
     lt_assoc_stats st;
     lt_track a, b;
 
@@ -197,7 +197,7 @@ test_confirmation(void **state)
     lt_tracker *tr = new_tracker(1, 30, 8);
     int xs[2] = { 30, 100 }, ys[2] = { 40, 70 };
     ended e = { 0, 0, LT_END_REMOVED };
-    lt_detection d[2];
+    lt_tracker_detection d[2];
     int k;
 
     lt_tracker_set_end_callback(tr, on_end, &e);
@@ -243,7 +243,7 @@ test_coasting(void **state)
     lt_tracker *tr = new_tracker(1, 2, 8);
     int xs[2] = { 30, 100 }, ys[2] = { 40, 70 };
     ended e = { 0, 0, LT_END_REMOVED };
-    lt_detection d = det(30, 40, 24, 16, 1.0);
+    lt_tracker_detection d = det(30, 40, 24, 16, 1.0);
     lt_track t;
     int id;
 
@@ -304,7 +304,7 @@ test_edges_and_counts(void **state)
     assert_int_equal(lt_traffic_new(&tc, &traffic), LT_OK);
     lt_tracker_set_end_callback(tr, on_end, &e);
     for (frame = 1; frame <= 40; frame++) {
-        lt_detection d[2];
+        lt_tracker_detection d[2];
         int n = 0, count, c = 0;
 
         draw(s, xs, ys, 2);
@@ -377,7 +377,7 @@ test_ids(void **state)
     assert_int_equal(r, 4);
     lt_tracker_update(next, &s->img);
     {
-        lt_detection d = det(100, 70, 24, 16, 1.0);
+        lt_tracker_detection d = det(100, 70, 24, 16, 1.0);
 
         lt_tracker_associate(next, &s->img, &d, 1, NULL);
     }
@@ -398,7 +398,7 @@ test_designated_priority(void **state)
     scene *s = *state;
     lt_tracker *tr = new_tracker(1, 30, 8);
     int xs[1] = { 30 }, ys[1] = { 40 };
-    lt_detection d = det(30, 40, 24, 16, 1.0);
+    lt_tracker_detection d = det(30, 40, 24, 16, 1.0);
     lt_assoc_stats st;
     lt_track t;
 
@@ -440,7 +440,7 @@ test_bad_detections(void **state)
 {
     scene *s = *state;
     lt_tracker *tr = new_tracker(1, 30, 2);
-    lt_detection d[8];
+    lt_tracker_detection d[8];
     lt_assoc_stats st;
     int xs[1] = { 30 }, ys[1] = { 40 };
 
@@ -454,9 +454,9 @@ test_bad_detections(void **state)
     d[5] = det(100, 70, 24, 16, 0.9);
     d[6] = det(60, 10, 20, 20, 0.6);
     d[7] = det(500, 10, 20, 20, 1.0);
-    assert_int_equal(lt_detection_check(&d[0], W, H), LT_ERROR_RANGE);
-    assert_int_equal(lt_detection_check(&d[5], W, H), LT_OK);
-    assert_int_equal(lt_detection_check(NULL, W, H), LT_ERROR_NULL);
+    assert_int_equal(lt_tracker_detection_check(&d[0], W, H), LT_ERROR_RANGE);
+    assert_int_equal(lt_tracker_detection_check(&d[5], W, H), LT_OK);
+    assert_int_equal(lt_tracker_detection_check(NULL, W, H), LT_ERROR_NULL);
     assert_int_equal(lt_tracker_associate(tr, &s->img, d, 8, &st), 2);
     assert_int_equal(st.ignored, 5);
     assert_int_equal(st.dropped, 1);

@@ -652,34 +652,42 @@ test_auto_targets_roi (void **state)
   GstBus *bus = gt_bus (h->element);
   GstBuffer *in = scene (fmt, 160, 120, 0, 0, 0, 0), *out;
   gchar *text = NULL;
-  gint id;
+  gint id, k;
 
   (void) state;
-  /* Centres (51.5, 39.5), inside, and (109.5, 69.5), outside. */
+  /* Centres (51.5, 39.5), inside, and (109.5, 69.5), outside.  The first
+   * frame's vehicles are confirmed at once. */
   gst_buffer_add_video_region_of_interest_meta (in, "vehicle", 40, 30, 24,
       20);
   gst_buffer_add_video_region_of_interest_meta (in, "vehicle", 100, 60, 20,
       20);
   out = gt_run (h, in);
   assert_int_equal (gt_roi_count (out, "track"), 1);
-  assert_track (out, 0, 1, 52, 40, 16, 0.0);
+  assert_track_box (out, 0, 1, 52, 40, 40, 30, 24, 20, 1.0);
   gst_buffer_unref (out);
   assert_int_equal (gt_count_messages (bus, GST_MESSAGE_WARNING, &text), 1);
   assert_non_null (strstr (text, "\"1,1 2,2\""));
   g_free (text);
 
   /* A click-like target outside the region is taken. */
-  g_signal_emit_by_name (h->element, "add-target", 120, 90, &id);
+  g_signal_emit_by_name (h->element, "add-target", 140, 20, &id);
   assert_int_equal (id, 2);
-  /* The region widened while playing: the second vehicle too. */
+  /* The region widened while playing: the second vehicle too, a tentative
+   * track until its third detection, then reported (the first coasts). */
   g_object_set (h->element, "roi", "0,0 160,0 160,120 0,120", NULL);
-  in = scene (fmt, 160, 120, 0, 0, 0, 0);
-  gst_buffer_add_video_region_of_interest_meta (in, "vehicle", 100, 60, 20,
-      20);
-  out = gt_run (h, in);
-  assert_int_equal (gt_roi_count (out, "track"), 3);
-  assert_track (out, 2, 3, 110, 70, 16, 0.0);
-  gst_buffer_unref (out);
+  for (k = 0; k < 3; k++) {
+    in = scene (fmt, 160, 120, 0, 0, 0, 0);
+    gst_buffer_add_video_region_of_interest_meta (in, "vehicle", 100, 60, 20,
+        20);
+    out = gt_run (h, in);
+    assert_int_equal (gt_roi_count (out, "track"), k < 2 ? 2 : 3);
+    if (k == 2) {
+      assert_int_equal (gt_roi (out, "track", 2)->id, 3);
+      assert_int_equal (gt_roi (out, "track", 2)->x, 100);
+      assert_int_equal (gt_roi (out, "track", 2)->y, 60);
+    }
+    gst_buffer_unref (out);
+  }
   gst_object_unref (bus);
   gst_harness_teardown (h);
 }

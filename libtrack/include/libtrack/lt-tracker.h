@@ -248,16 +248,16 @@ typedef struct {
                           * the frame on a side, within a frame's size of
                           * it; clipped to the frame when used */
     double confidence;   /* 0..1 (a detector without one: 1) */
-} lt_detection;
+} lt_tracker_detection;
 
 /* 0 if d can be used in a width x height frame, else LT_ERROR_RANGE with
  * lt_last_error() saying why (NaN, negative or huge box, a box outside
  * the frame, a confidence outside 0..1), or LT_ERROR_NULL. */
-LT_API int lt_detection_check(const lt_detection *d, int width, int height);
+LT_API int lt_tracker_detection_check(const lt_tracker_detection *d, int width, int height);
 
 /* What lt_tracker_associate() did. */
 typedef struct {
-    int ignored;         /* detections lt_detection_check() refused */
+    int ignored;         /* detections lt_tracker_detection_check() refused */
     int dropped;         /* beyond capacity, or below low_confidence */
     int matched;         /* assigned in the first pass */
     int matched_low;     /* assigned in the second pass */
@@ -269,7 +269,7 @@ typedef struct {
  * lt_tracker_update(), same format) with the targets, as SORT and ByteTrack
  * do.  Call it on every frame that has detections (a frame without any,
  * a detector skipping frames, is only lt_tracker_update()'d):
- *  1. detections lt_detection_check() refuses are ignored; boxes are
+ *  1. detections lt_tracker_detection_check() refuses are ignored; boxes are
  *     clipped to the frame; of the rest, at most capacity are kept, the
  *     most confident (ties: the first given), and those below
  *     low_confidence are dropped;
@@ -308,7 +308,7 @@ typedef struct {
  * targets, or LT_ERROR_NULL, LT_ERROR_MISMATCH, ... (dets may be NULL when
  * n is 0). */
 LT_API int lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
-                                const lt_detection *dets, int n,
+                                const lt_tracker_detection *dets, int n,
                                 lt_assoc_stats *st);
 
 /* Targets found by a detector (vehicle extraction) rather than designated by
