@@ -149,3 +149,45 @@ gst_lt_caps_limit_size (GstCaps * caps, GstCaps * filter, gint min_width,
   }
   return ret;
 }
+
+void
+gst_lt_traffic_meta_register (void)
+{
+  static gsize done = 0;
+
+  if (g_once_init_enter (&done)) {
+    /* No tags: the counts belong to the frame whatever is done to its
+     * pixels, so the meta survives every transform (the structure is
+     * copied). */
+    static const gchar *tags[] = { NULL };
+
+    if (!gst_meta_get_info (GST_LT_TRAFFIC_META))
+      gst_meta_register_custom (GST_LT_TRAFFIC_META, tags, NULL, NULL, NULL);
+    g_once_init_leave (&done, 1);
+  }
+}
+
+GstStructure *
+gst_lt_add_traffic_meta (GstBuffer * buffer, gint in_view, gint64 total,
+    gdouble flow)
+{
+  GstCustomMeta *meta;
+  GstStructure *s;
+
+  gst_lt_traffic_meta_register ();
+  meta = gst_buffer_add_custom_meta (buffer, GST_LT_TRAFFIC_META);
+  s = gst_custom_meta_get_structure (meta);
+  gst_structure_set (s, "in-view", G_TYPE_INT, in_view,
+      "total", G_TYPE_INT64, total, "flow", G_TYPE_DOUBLE, flow, NULL);
+  return s;
+}
+
+const GstStructure *
+gst_lt_get_traffic_meta (GstBuffer * buffer)
+{
+  GstCustomMeta *meta;
+
+  gst_lt_traffic_meta_register ();
+  meta = gst_buffer_get_custom_meta (buffer, GST_LT_TRAFFIC_META);
+  return meta ? gst_custom_meta_get_structure (meta) : NULL;
+}

@@ -77,6 +77,28 @@ void gst_lt_vehicle_meta_get (GstVideoRegionOfInterestMeta * meta,
 gboolean gst_lt_track_meta_get (GstVideoRegionOfInterestMeta * meta,
     gint * id, gint * x, gint * y, gdouble * score);
 
+/* Frame-level traffic measures, a GstCustomMeta named "LtTrafficMeta"
+ * (templatetrack attaches one per buffer; trackpublish reads it).  Its
+ * structure, also named "LtTrafficMeta", holds in-view (G_TYPE_INT, tracks
+ * in this frame), total (G_TYPE_INT64, distinct tracks so far) and flow
+ * (G_TYPE_DOUBLE, tracks ended per minute over the last 60 s), and may hold
+ * lines (GST_TYPE_ARRAY of GstStructure "line" with pos and neg,
+ * G_TYPE_INT64, a count line's cumulative crossings each way).  A track
+ * meta's parameters may also hold speed-kmh (G_TYPE_DOUBLE, km/h). */
+#define GST_LT_TRAFFIC_META "LtTrafficMeta"
+#define GST_LT_TRACK_SPEED "speed-kmh"
+
+/* Registers the meta (once; any thread). */
+void gst_lt_traffic_meta_register (void);
+
+/* Attaches the meta with those fields; its structure (owned by the meta)
+ * for more. */
+GstStructure *gst_lt_add_traffic_meta (GstBuffer * buffer, gint in_view,
+    gint64 total, gdouble flow);
+
+/* The meta's structure on buffer (owned by the meta), or NULL. */
+const GstStructure *gst_lt_get_traffic_meta (GstBuffer * buffer);
+
 G_END_DECLS
 
 #endif /* GST_LT_META_H */

@@ -79,6 +79,9 @@
  * * `tracks` (GstValueArray of GstStructure "track", oldest first): id, x,
  *   y (gint, template centre), score (gdouble).
  *
+ * Every buffer also carries the frame's in-view, total and flow in an
+ * "LtTrafficMeta" GstCustomMeta (gstltmeta.h), for trackpublish.
+ *
  * #GstTemplateTrack:tracks-location writes a MOTChallenge text file, one
  * line per active track per frame, `frame,id,left,top,width,height,score,-1,-1,-1`:
  * frame counted from 1, the box the template centred on the position, in
@@ -992,6 +995,7 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
           count) < 0)
     GST_WARNING_OBJECT (self, "lt_traffic_update: %s", lt_last_error ());
   lt_traffic_get_stats (self->traffic, &st);
+  gst_lt_add_traffic_meta (buffer, st.in_view, st.total, st.flow_per_minute);
 
   if (self->tracks_file.f)
     write_tracks_file (self, count);

@@ -12,6 +12,17 @@ gst_plugin_sources = files(
   'gstpantiltsink.c',
 )
 gst_plugin_deps = [libtrack_dep, gst_dep, gstbase_dep, gstvideo_dep, m_dep]
+gst_plugin_args = []
+# trackpublish needs libmosquitto (libmosquitto-dev) and json-glib
+# (libjson-glib-dev); without them the plugin has no trackpublish.
+mosquitto_dep = dependency('libmosquitto', required : false)
+jsonglib_dep = dependency('json-glib-1.0', required : false)
+have_trackpublish = mosquitto_dep.found() and jsonglib_dep.found()
+if have_trackpublish
+  gst_plugin_sources += files('gsttrackpublish.c')
+  gst_plugin_deps += [mosquitto_dep, jsonglib_dep]
+  gst_plugin_args += ['-DLT_HAVE_TRACKPUBLISH=1']
+endif
 
 gst_plugin_dir = get_option('libdir') / 'gstreamer-1.0'
 gst_plugin = shared_module('gstlibtrack', gst_plugin_sources,
@@ -20,7 +31,7 @@ gst_plugin = shared_module('gstlibtrack', gst_plugin_sources,
     '-DPACKAGE="libtrack"',
     '-DPACKAGE_NAME="libtrack"',
     '-DPACKAGE_ORIGIN="Unknown package origin"',
-  ],
+  ] + gst_plugin_args,
   dependencies : gst_plugin_deps,
   gnu_symbol_visibility : 'hidden',
   install : true,

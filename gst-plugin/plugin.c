@@ -6,7 +6,15 @@
 #define LIBTRACK_ELEMENTS(E) \
   E (vehicleextract) \
   E (templatetrack) \
-  E (pantiltsink)
+  E (pantiltsink) \
+  LT_TRACKPUBLISH (E)
+
+/* trackpublish only where libmosquitto and json-glib were found. */
+#ifdef LT_HAVE_TRACKPUBLISH
+#define LT_TRACKPUBLISH(E) E (trackpublish)
+#else
+#define LT_TRACKPUBLISH(E)
+#endif
 
 #define DECLARE_ELEMENT(name) GST_ELEMENT_REGISTER_DECLARE (name);
 #define REGISTER_ELEMENT(name) ret |= GST_ELEMENT_REGISTER (name, plugin);

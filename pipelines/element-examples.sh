@@ -7,10 +7,12 @@
 #   templatetrack   the ball found and tracked, drawn, with the tracks and
 #                   statistics files tracks.txt and stats.csv;
 #   pantiltsink     a dry run of the pan-tilt head following the ball,
-#                   every command in pantilt.csv.
+#                   every command in pantilt.csv;
+#   trackpublish    each frame's tracks as one JSON message, here to the
+#                   file tracks.jsonl (no broker needed).
 # The files are written to the current directory.
 #
-# Usage: pipelines/element-examples.sh vehicleextract|templatetrack|pantiltsink
+# Usage: pipelines/element-examples.sh vehicleextract|templatetrack|pantiltsink|trackpublish
 # Environment (and pipelines/common.sh's):
 #   SINK         instead of autovideosink, e.g. fakesink
 #   NUM_BUFFERS  frames to play (default: without end, or as written)
@@ -28,8 +30,11 @@ case "${1:-}" in
   pantiltsink)
     line='gst-launch-1.0 videotestsrc pattern=ball foreground-color=0xffff2020 background-color=0xff808080 num-buffers=250 ! video/x-raw,format=RGB,width=640,height=480 ! vehicleextract min-width=8 min-height=8 ! templatetrack ! pantiltsink device=dry-run log-location=pantilt.csv'
     ;;
+  trackpublish)
+    line='gst-launch-1.0 videotestsrc pattern=ball foreground-color=0xffff2020 background-color=0xff808080 num-buffers=100 ! video/x-raw,format=RGB,width=640,height=480 ! vehicleextract min-width=8 min-height=8 ! templatetrack ! trackpublish location=tracks.jsonl ! fakesink'
+    ;;
   *)
-    echo "usage: $(basename "$0") vehicleextract|templatetrack|pantiltsink" >&2
+    echo "usage: $(basename "$0") vehicleextract|templatetrack|pantiltsink|trackpublish" >&2
     exit 2
     ;;
 esac

@@ -13,7 +13,8 @@
 #          ximagesink (gstreamer1.0-x), gst-discoverer-1.0 (base-apps: a
 #          video's length, for the main job's progress), and GStreamer from
 #          /usr/bin/python3 (python3-gi, python3-gst-1.0) for
-#          examples/track-app.py
+#          examples/track-app.py; libmosquitto and json-glib for
+#          trackpublish (MQTT, JSON), mosquitto for its example
 #   fuzz   clang, its libFuzzer and sanitizer runtimes, llvm-symbolizer
 #          (.ci/fuzz)
 set -eu
@@ -22,10 +23,11 @@ pkgs=""
 for group in "$@"; do
   case "$group" in
     build) pkgs="$pkgs gcc meson ninja-build pkg-config libusb-1.0-0-dev" ;;
-    test) pkgs="$pkgs g++ libcmocka-dev libopencv-dev libusb-1.0-0-dev libumockdev-dev umockdev xvfb xdotool valgrind" ;;
+    test) pkgs="$pkgs g++ libcmocka-dev libopencv-dev libusb-1.0-0-dev libumockdev-dev umockdev xvfb xdotool valgrind mosquitto libmosquitto-dev libjson-glib-dev" ;;
     bench) pkgs="$pkgs g++ libopencv-dev python3-matplotlib" ;;
     gst) pkgs="$pkgs libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-tools"
-      pkgs="$pkgs gstreamer1.0-plugins-ugly gstreamer1.0-libav gstreamer1.0-x gstreamer1.0-plugins-base-apps python3-gi python3-gst-1.0" ;;
+      pkgs="$pkgs gstreamer1.0-plugins-ugly gstreamer1.0-libav gstreamer1.0-x gstreamer1.0-plugins-base-apps python3-gi python3-gst-1.0"
+      pkgs="$pkgs libmosquitto-dev libjson-glib-dev mosquitto" ;;
     fuzz) pkgs="$pkgs clang libclang-rt-14-dev llvm-14" ;;
     *) echo "deps.sh: unknown group '$group'" >&2; exit 2 ;;
   esac

@@ -14,7 +14,16 @@ if usb_dep.found() and umockdev_dep.found() and umockdev_wrapper.found()
   gst_test_usb = { 'pantiltsink' : files('../maestro-emu.c') }
 endif
 
-foreach name : ['vehicleextract', 'templatetrack', 'pantiltsink', 'badinput']
+gst_test_names = ['vehicleextract', 'templatetrack', 'pantiltsink', 'badinput']
+# trackpublish's test starts a real broker (Debian's mosquitto).
+gst_test_extra = {}
+mosquitto_prog = find_program('mosquitto', dirs : ['/usr/sbin'],
+  required : false)
+if have_trackpublish and mosquitto_prog.found()
+  gst_test_names += ['trackpublish']
+  gst_test_extra = { 'trackpublish' : [mosquitto_dep, jsonglib_dep] }
+endif
+foreach name : gst_test_names
   usb = name in gst_test_usb
   env = environment()
   env.set('GST_PLUGIN_PATH', gst_plugin_build_dir)
@@ -36,7 +45,8 @@ foreach name : ['vehicleextract', 'templatetrack', 'pantiltsink', 'badinput']
     gst_test_usb.get(name, []),
     link_with : gst_test_lib,
     c_args : usb ? ['-DLT_TEST_UMOCKDEV=1'] : [],
-    dependencies : gst_test_deps + (usb ? [usb_dep, umockdev_dep] : []))
+    dependencies : gst_test_deps + (usb ? [usb_dep, umockdev_dep] : []) +
+      gst_test_extra.get(name, []))
   test(name, exe, suite : 'gst', env : env, depends : gst_plugin,
     timeout : 300)
   if usb

@@ -130,7 +130,14 @@ run_rtp() {
 }
 
 run_element_examples() {
-  for e in vehicleextract templatetrack pantiltsink; do
+  elements="vehicleextract templatetrack pantiltsink"
+  # trackpublish is built only where libmosquitto and json-glib are.
+  if gst-inspect-1.0 trackpublish >/dev/null 2>&1; then
+    elements="$elements trackpublish"
+  else
+    echo "trackpublish: not built (no libmosquitto or json-glib), skipped"
+  fi
+  for e in $elements; do
     d=$(work_dir "element-examples/$e")
     st=0
     (cd "$d" && SINK=fakesink NUM_BUFFERS=30 \
@@ -146,6 +153,10 @@ run_element_examples() {
         check_stats "$d/stats.csv" 30 ;;
       pantiltsink)
         check_nonempty "$d/pantilt.csv" ;;
+      trackpublish)
+        # num-buffers=100 in the line wins; one JSON object per frame.
+        n=$(grep -c '^{"frame":' "$d/tracks.jsonl" || true)
+        [ "$n" -eq 100 ] || fail "$e: $n JSON lines, expected 100" ;;
     esac
     echo "$e: the example launch line runs"
   done
