@@ -30,7 +30,7 @@
  * not answered yet, refused the credentials, or went away), messages wait
  * in a queue of at most #GstTrackPublish:queue-size messages (beyond it the
  * oldest are dropped; 0 drops every message of the gap) and go out, oldest
- * first, with the first frame after the connection is back.  The thread
+ * first, as soon as the connection is back.  The thread
  * tries again after 0.25 s, then twice as long each time up to 10 s.  The
  * start of each outage is one warning on the bus (the broker, and why),
  * and its end an info message.  Also while connected, at most 1000
@@ -125,6 +125,7 @@ struct _GstTrackPublish
    * callbacks (in the network thread), under lock; no libmosquitto call is
    * made with it held. */
   GMutex lock;
+  GMutex publish_lock;          /* taken before lock, see drain () */
   GCond cond;
   GQueue queue;                 /* GBytes, oldest first */
   gboolean connected;           /* CONNACK accepted, not lost since */
@@ -263,6 +264,8 @@ on_publish (struct mosquitto *mosq, void *data, int mid)
 
 /* ---- the network thread ---- */
 
+static void drain (GstTrackPublish * self);
+
 /* The start of an outage: one warning.  Called with the lock held. */
 static void
 outage (GstTrackPublish * self, const gchar * what, int rc, int err)
@@ -327,6 +330,8 @@ network_thread (gpointer data)
     g_mutex_unlock (&self->lock);
     rc = mosquitto_loop (self->mosq, 100, 1);
     err = errno;
+    if (rc == MOSQ_ERR_SUCCESS)
+      drain (self);
     g_mutex_lock (&self->lock);
     now = g_get_monotonic_time ();
     if (rc != MOSQ_ERR_SUCCESS) {
@@ -506,18 +511,22 @@ build_message (GstTrackPublish * self, GstBuffer * buf, gsize * length)
   return text;
 }
 
-/* Queues the message (if not NULL) and hands what may go to libmosquitto. */
+/* Hands libmosquitto what may go, oldest first, and drops from the queue
+ * what is beyond its bound.  Both the streaming thread (after queueing a
+ * message) and the network thread (after each turn of its loop: an
+ * acknowledgement or the connection back) call it; publish_lock keeps
+ * their messages in order and is never held while waiting for anything
+ * but a non-blocking mosquitto_publish. */
 static void
-publish (GstTrackPublish * self, gchar * text, gsize length)
+drain (GstTrackPublish * self)
 {
   GBytes *batch[64];
-  guint n = 0, i;
+  guint n, i;
 
-  g_mutex_lock (&self->lock);
-  if (text)
-    g_queue_push_tail (&self->queue, g_bytes_new_take (text, length));
+  g_mutex_lock (&self->publish_lock);
   do {
     n = 0;
+    g_mutex_lock (&self->lock);
     while (self->connected && self->in_flight < MAX_IN_FLIGHT &&
         n < G_N_ELEMENTS (batch) && !g_queue_is_empty (&self->queue)) {
       batch[n++] = g_queue_pop_head (&self->queue);
@@ -528,7 +537,6 @@ publish (GstTrackPublish * self, gchar * text, gsize length)
       self->dropped++;
     }
     g_mutex_unlock (&self->lock);
-    /* Only this thread publishes, so the order holds outside the lock. */
     for (i = 0; i < n; i++) {
       gsize size;
       gconstpointer data = g_bytes_get_data (batch[i], &size);
@@ -545,9 +553,17 @@ publish (GstTrackPublish * self, gchar * text, gsize length)
       }
       g_bytes_unref (batch[i]);
     }
-    g_mutex_lock (&self->lock);
   } while (n == G_N_ELEMENTS (batch));
+  g_mutex_unlock (&self->publish_lock);
+}
+
+static void
+publish (GstTrackPublish * self, gchar * text, gsize length)
+{
+  g_mutex_lock (&self->lock);
+  g_queue_push_tail (&self->queue, g_bytes_new_take (text, length));
   g_mutex_unlock (&self->lock);
+  drain (self);
 }
 
 static GstFlowReturn
@@ -674,17 +690,11 @@ close_mqtt (GstTrackPublish * self)
   if (self->thread) {
     gint64 until = g_get_monotonic_time () + STOP_WAIT_US;
 
-    /* What is queued goes out if it can, within the wait. */
+    /* What is queued goes out if it can (the network thread drains it),
+     * within the wait. */
     g_mutex_lock (&self->lock);
-    while (self->connected && !g_queue_is_empty (&self->queue) &&
-        g_get_monotonic_time () < until) {
-      g_mutex_unlock (&self->lock);
-      publish (self, NULL, 0);
-      g_mutex_lock (&self->lock);
-      if (!g_queue_is_empty (&self->queue))
-        g_cond_wait_until (&self->cond, &self->lock, until);
-    }
-    while (self->connected && self->in_flight > 0 &&
+    while (self->connected && (self->in_flight > 0 ||
+            !g_queue_is_empty (&self->queue)) &&
         g_cond_wait_until (&self->cond, &self->lock, until));
     self->stopping = TRUE;
     g_cond_broadcast (&self->cond);
@@ -878,6 +888,7 @@ gst_track_publish_finalize (GObject * object)
   g_clear_object (&self->builder);
   g_clear_object (&self->generator);
   g_mutex_clear (&self->lock);
+  g_mutex_clear (&self->publish_lock);
   g_cond_clear (&self->cond);
   G_OBJECT_CLASS (gst_track_publish_parent_class)->finalize (object);
 }
@@ -892,6 +903,7 @@ gst_track_publish_init (GstTrackPublish * self)
   self->builder = json_builder_new ();
   self->generator = json_generator_new ();
   g_mutex_init (&self->lock);
+  g_mutex_init (&self->publish_lock);
   g_cond_init (&self->cond);
   g_queue_init (&self->queue);
   gst_base_transform_set_passthrough (GST_BASE_TRANSFORM (self), TRUE);

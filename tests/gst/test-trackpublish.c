@@ -577,7 +577,6 @@ restart (guint queue_size)
   gchar *addr, *want, pts[32];
   gint64 worst = 0;
   guint i, n, frame = 0, gap_end, j;
-  gboolean c = FALSE;
 
   broker_start (&b, 0, NULL);
   sub = sub_new (b.port, NULL, NULL);
@@ -612,15 +611,8 @@ restart (guint queue_size)
 
   broker_start (&b, b.port, NULL);
   sub = sub_new (b.port, NULL, NULL);
-  /* Frames go on until the element is back (its back-off: < 1 s here). */
-  for (i = 0; i < 300; i++) {
-    g_object_get (h->element, "connected", &c, NULL);
-    if (c)
-      break;
-    gst_buffer_unref (gt_run (h, plain (++frame * GST_MSECOND)));
-    g_usleep (10000);
-  }
-  assert_true (c);
+  /* Back (its back-off: < 1 s here); what the queue kept goes out then. */
+  wait_connected (h->element, TRUE);
   gap_end = frame;
   gst_buffer_unref (gt_run (h, plain (++frame * GST_MSECOND)));
   n = MIN (queue_size, gap_end - 10) + 1;
