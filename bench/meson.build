@@ -81,3 +81,15 @@ if gst_found and bench_gstapp_dep.found() and get_option('bench').allowed()
     link_with : [scene_lib, eval_lib],
     dependencies : [gst_dep, bench_gstapp_dep, m_dep])
 endif
+
+# trackpublish's cost per message and a local broker's messages a second
+# from 1, 8, 32 pipelines (bench/bench-mqtt.c, run by bench/mqtt.sh with a
+# mosquitto of its own): built where trackpublish is.
+if gst_found and get_option('bench').allowed() and is_variable('have_trackpublish') and have_trackpublish
+  executable('bench-mqtt', 'bench-mqtt.c', 'bench-common.c',
+    c_args : ['-DBENCH_GST',
+      '-DBENCH_PLUGIN_DIR="@0@"'.format(gst_plugin_build_dir),
+      '-DBENCH_REGISTRY="@0@"'.format(
+        meson.current_build_dir() / 'registry-bench-mqtt.bin')],
+    dependencies : [gst_dep, bench_gstapp_dep, gstvideo_dep, mosquitto_dep, m_dep])
+endif

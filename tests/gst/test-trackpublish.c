@@ -12,6 +12,7 @@
 #include <setjmp.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
 
@@ -38,6 +39,34 @@ typedef struct {
   gint port;
   gchar *conf;
 } Broker;
+
+/* Brokers still running: a failed test leaves its own, ended at exit. */
+static GPid live[8];
+
+static void
+kill_live (void)
+{
+  guint i;
+
+  for (i = 0; i < G_N_ELEMENTS (live); i++)
+    if (live[i]) {
+      kill (live[i], SIGTERM);
+      waitpid (live[i], NULL, 0);
+      live[i] = 0;
+    }
+}
+
+static void
+set_live (GPid pid, GPid to)
+{
+  guint i;
+
+  for (i = 0; i < G_N_ELEMENTS (live); i++)
+    if (live[i] == pid) {
+      live[i] = to;
+      return;
+    }
+}
 
 static gint
 free_port (void)
@@ -92,6 +121,7 @@ broker_start (Broker * b, gint port, const gchar * password_file)
           G_SPAWN_STDOUT_TO_DEV_NULL | G_SPAWN_STDERR_TO_DEV_NULL, NULL, NULL,
           &b->pid, &err))
     fail_msg ("%s: %s", MOSQUITTO, err->message);
+  set_live (0, b->pid);
   for (i = 0; i < 500 && !port_accepts (b->port); i++)
     g_usleep (10000);
   assert_true (port_accepts (b->port));
@@ -106,6 +136,7 @@ broker_stop (Broker * b)
     return;
   kill (b->pid, SIGTERM);
   waitpid (b->pid, &status, 0);
+  set_live (b->pid, 0);
   g_spawn_close_pid (b->pid);
   b->pid = 0;
 }
@@ -761,6 +792,24 @@ test_bad_broker (void **state)
   }
 }
 
+/* TLS files that cannot be used: an error at start naming them. */
+static void
+test_bad_tls (void **state)
+{
+  GstElement *p = gt_parse ("fakesrc num-buffers=3 ! trackpublish name=t "
+      "tls-ca-file=/nonexistent/ca.pem ! fakesink");
+  GtLaunch run;
+
+  (void) state;
+  gt_launch_pipeline (p, 5000, 5000, &run);
+  assert_int_equal (run.errors->len, 1);
+  if (!strstr (gt_launch_error (&run, 0)->text,
+          "TLS settings not accepted (tls-ca-file \"/nonexistent/ca.pem\""))
+    fail_msg ("%s", gt_launch_error (&run, 0)->text);
+  assert_true (run.stopped);
+  gt_launch_clear (&run);
+}
+
 static void
 test_good_addresses (void **state)
 {
@@ -880,6 +929,7 @@ main (void)
     cmocka_unit_test (test_down_at_start),
     cmocka_unit_test (test_stalled_broker),
     cmocka_unit_test (test_bad_broker),
+    cmocka_unit_test (test_bad_tls),
     cmocka_unit_test (test_good_addresses),
     cmocka_unit_test (test_location),
     cmocka_unit_test (test_pipeline),
@@ -887,6 +937,7 @@ main (void)
   };
 
   signal (SIGPIPE, SIG_IGN);
+  atexit (kill_live);
   mosquitto_lib_init ();
   gt_init ("trackpublish");
   return cmocka_run_group_tests (tests, NULL, NULL);
