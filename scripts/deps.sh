@@ -6,7 +6,8 @@
 #          (an emulated Maestro for the USB servo test), Xvfb and xdotool
 #          (the click test, in a real X display), valgrind (the
 #          reliability tests' memcheck run)
-#   bench  OpenCV (the benchmarks' peer), matplotlib for bench/plot.py
+#   bench  OpenCV (the benchmarks' peer), matplotlib for bench/plot.py; mosquitto
+#          (the broker of bench/mqtt.sh)
 #   gst    GStreamer 1.22 development files, base and good plugins, the
 #          gst-launch-1.0 / gst-inspect-1.0 tools (the plugin and its tests);
 #          for pipelines/: x264enc (ugly) and avdec_h264 (libav) for H.264,
@@ -24,7 +25,7 @@ for group in "$@"; do
   case "$group" in
     build) pkgs="$pkgs gcc meson ninja-build pkg-config libusb-1.0-0-dev" ;;
     test) pkgs="$pkgs g++ libcmocka-dev libopencv-dev libusb-1.0-0-dev libumockdev-dev umockdev xvfb xdotool valgrind mosquitto libmosquitto-dev libjson-glib-dev" ;;
-    bench) pkgs="$pkgs g++ libopencv-dev python3-matplotlib" ;;
+    bench) pkgs="$pkgs g++ libopencv-dev python3-matplotlib mosquitto" ;;
     gst) pkgs="$pkgs libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-tools"
       pkgs="$pkgs gstreamer1.0-plugins-ugly gstreamer1.0-libav gstreamer1.0-x gstreamer1.0-plugins-base-apps python3-gi python3-gst-1.0"
       pkgs="$pkgs libmosquitto-dev libjson-glib-dev mosquitto" ;;
