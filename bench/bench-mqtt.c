@@ -9,10 +9,9 @@
  *    per buffer of the pushing thread (what the video pays) and of the
  *    whole process per message the subscriber received (with libmosquitto's
  *    network thread).
- * 2. The rest of the pipeline: videotestsrc ! vehicleextract !
- *    templatetrack at 640x480 (300 frames of the ball), process CPU ms per
- *    frame, less videotestsrc ! fakesink alone, and with trackpublish at
- *    the end.
+ * 2. The rest of the pipeline: vehicleextract ! templatetrack at 640x480
+ *    (a car driving through 150 frames), the same way, with and without
+ *    trackpublish at the end.
  * 3. The most messages a second the broker takes from N = 1, 8, 32
  *    pipelines, each a thread with its own trackpublish (QoS 0 and 1,
  *    queue-size 100, 5 tracks a message), pushing as fast as they can for
@@ -358,66 +357,87 @@ cost(void)
 
 /* ---- 2. the rest of the pipeline ---- */
 
-static double
-pipeline_ms(const char *tail, int frames)
+/* 640x480 RGB frames, grey with a red 24x24 car driving right. */
+static GstBuffer *
+car_frame(int i)
 {
-    char desc[768];
-    GError *err = NULL;
-    GstElement *p;
-    GstMessage *m;
-    double p0;
+    GstBuffer *buf = gst_buffer_new_allocate(NULL, 640 * 480 * 3, NULL);
+    GstMapInfo map;
+    int x, y;
 
-    snprintf(desc, sizeof desc,
-             "videotestsrc pattern=ball foreground-color=0xffff2020 "
-             "background-color=0xff808080 num-buffers=%d ! "
-             "video/x-raw,format=RGB,width=640,height=480,framerate=25/1 ! "
-             "%s",
-             frames, tail);
-    p = gst_parse_launch(desc, &err);
-    if (!p) {
-        fprintf(stderr, "bench-mqtt: %s\n", err->message);
-        g_error_free(err);
-        return -1;
+    gst_buffer_map(buf, &map, GST_MAP_WRITE);
+    memset(map.data, 128, map.size);
+    for (y = 200; y < 224; y++)
+        for (x = 100 + 3 * i; x < 124 + 3 * i; x++) {
+            guint8 *p = map.data + (y * 640 + x) * 3;
+
+            p[0] = 230;
+            p[1] = 30;
+            p[2] = 30;
+        }
+    gst_buffer_unmap(buf, &map);
+    GST_BUFFER_PTS(buf) = i * 40 * GST_MSECOND;
+    return buf;
+}
+
+/* Thread CPU us per frame of desc fed the frames (the least of 3 runs). */
+static double
+frames_us(const char *desc, int frames)
+{
+    double best = 1e300;
+    int r, i;
+
+    for (r = 0; r < 3; r++) {
+        GstBuffer **bufs = g_new(GstBuffer *, frames);
+        Chain c;
+        double t0;
+
+        for (i = 0; i < frames; i++)
+            bufs[i] = car_frame(i);
+        if (chain_open(&c, desc) < 0)
+            return -1;
+        t0 = cpu_us(1);
+        for (i = 0; i < frames; i++)
+            gst_pad_push(c.src, bufs[i]);
+        best = MIN(best, cpu_us(1) - t0);
+        chain_close(&c);
+        g_free(bufs);
     }
-    p0 = cpu_us(0);
-    gst_element_set_state(p, GST_STATE_PLAYING);
-    m = gst_bus_timed_pop_filtered(GST_ELEMENT_BUS(p), 120 * GST_SECOND,
-                                   GST_MESSAGE_EOS | GST_MESSAGE_ERROR);
-    p0 = cpu_us(0) - p0;
-    if (!m || GST_MESSAGE_TYPE(m) != GST_MESSAGE_EOS)
-        p0 = -1e3 * frames;
-    if (m)
-        gst_message_unref(m);
-    gst_element_set_state(p, GST_STATE_NULL);
-    gst_object_unref(p);
-    return p0 / 1e3 / frames;
+    return best / frames;
 }
 
 static int
 rest(void)
 {
-    const int frames = 300;
-    char tail[256];
-    double base, track, publish;
+    const int frames = 150;
+    char desc[256];
+    double floor_us, track, file, mqtt;
 
-    base = pipeline_ms("fakesink sync=false async=false", frames);
-    track = pipeline_ms("vehicleextract min-width=8 min-height=8 ! "
-                        "templatetrack ! fakesink sync=false async=false", frames);
-    snprintf(tail, sizeof tail,
-             "vehicleextract min-width=8 min-height=8 ! templatetrack ! "
-             "trackpublish broker=127.0.0.1:%d topic=bench/pipe ! "
-             "fakesink sync=false async=false", port);
-    publish = pipeline_ms(tail, frames);
-    if (base < 0 || track < 0 || publish < 0)
+    floor_us = frames_us("identity name=first ! fakesink sync=false "
+                         "async=false", frames);
+    track = frames_us("vehicleextract name=first min-width=8 min-height=8 ! "
+                      "templatetrack ! fakesink sync=false async=false",
+                      frames);
+    file = frames_us("vehicleextract name=first min-width=8 min-height=8 ! "
+                     "templatetrack ! trackpublish location=/dev/null ! "
+                     "fakesink sync=false async=false", frames);
+    snprintf(desc, sizeof desc,
+             "vehicleextract name=first min-width=8 min-height=8 ! "
+             "templatetrack ! trackpublish broker=127.0.0.1:%d "
+             "topic=bench/pipe ! fakesink sync=false async=false", port);
+    mqtt = frames_us(desc, frames);
+    if (floor_us < 0 || track < 0 || file < 0 || mqtt < 0)
         return -1;
-    printf("### The rest of the pipeline, 640x480 RGB, %d frames\n\n", frames);
-    printf("Process CPU ms per frame (all threads).\n\n");
-    printf("| pipeline | ms/frame | less videotestsrc |\n|---|---|---|\n");
-    printf("| videotestsrc ! fakesink | %.3f | |\n", base);
-    printf("| + vehicleextract ! templatetrack | %.3f | %.3f |\n", track,
-           track - base);
-    printf("| + vehicleextract ! templatetrack ! trackpublish (QoS 0) | %.3f "
-           "| %.3f |\n\n", publish, publish - base);
+    printf("### Beside the rest of the pipeline: 640x480 RGB, one car\n\n");
+    printf("%d frames pushed from one thread (every element runs in it), its "
+           "CPU us per frame, the least of 3 runs.\n\n", frames);
+    printf("| pipeline | us/frame |\n|---|---|\n");
+    printf("| identity ! fakesink (floor) | %.1f |\n", floor_us);
+    printf("| vehicleextract ! templatetrack ! fakesink | %.1f |\n", track);
+    printf("| ... ! trackpublish location=/dev/null ! fakesink | %.1f |\n",
+           file);
+    printf("| ... ! trackpublish broker (QoS 0) ! fakesink | %.1f |\n\n",
+           mqtt);
     return 0;
 }
 
