@@ -26,7 +26,8 @@
  * default `libtrack/` and the element's name.
  *
  * The broker is never in the way of the video.  The connection is made by
- * a thread of the element's; while there is none (the broker is down, has
+ * a thread of the element's (a host name is looked up there too, and
+ * stopping waits for a lookup under way); while there is none (the broker is down, has
  * not answered yet, refused the credentials, or went away), messages wait
  * in a queue of at most #GstTrackPublish:queue-size messages (beyond it the
  * oldest are dropped; 0 drops every message of the gap) and go out, oldest
@@ -588,6 +589,8 @@ gst_track_publish_transform_ip (GstBaseTransform * trans, GstBuffer * buf)
 
 /* ---- start and stop ---- */
 
+static void close_mqtt (GstTrackPublish * self);
+
 static gboolean
 open_mqtt (GstTrackPublish * self)
 {
@@ -596,6 +599,8 @@ open_mqtt (GstTrackPublish * self)
   gint keepalive;
   int rc;
 
+  /* What a start that failed left (stop is not called then). */
+  close_mqtt (self);
   GST_OBJECT_LOCK (self);
   broker = g_strdup (self->broker);
   topic = self->topic ? g_strdup (self->topic) :
