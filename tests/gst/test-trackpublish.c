@@ -5,7 +5,8 @@
  * and wrong passwords); the broker stopped (SIGTERM) and restarted on the
  * same port mid-stream, with and without a queue; a broker that is down
  * at start or takes the connection and never answers; addresses that do
- * not parse; JSON lines with location; and the whole chain from
+ * not parse; TLS with a CA of the test's (and a wrong one); JSON lines
+ * with location; and the whole chain from
  * videotestsrc through vehicleextract and templatetrack. */
 #include <stdarg.h>
 #include <stddef.h>
@@ -97,10 +98,21 @@ port_accepts (gint port)
   return ok;
 }
 
+static void broker_start_with (Broker * b, gint port,
+    const gchar * password_file, const gchar * more);
+
 /* Starts mosquitto on port (0: a free one), with a password file or
  * anonymous clients; returns once the port takes connections. */
 static void
 broker_start (Broker * b, gint port, const gchar * password_file)
+{
+  broker_start_with (b, port, password_file, NULL);
+}
+
+/* The same with more lines of configuration (other listeners). */
+static void
+broker_start_with (Broker * b, gint port, const gchar * password_file,
+    const gchar * more)
 {
   gchar *argv[] = { (gchar *) MOSQUITTO, (gchar *) "-c", NULL, NULL };
   gchar *text;
@@ -111,9 +123,9 @@ broker_start (Broker * b, gint port, const gchar * password_file)
   g_free (b->conf);
   b->conf = gt_path ("mosquitto-test.conf");
   text = g_strdup_printf ("listener %d 127.0.0.1\npersistence false\n"
-      "allow_anonymous %s\n%s%s%s", b->port, password_file ? "false" : "true",
-      password_file ? "password_file " : "", password_file ? password_file :
-      "", password_file ? "\n" : "");
+      "allow_anonymous %s\n%s%s%s%s", b->port, password_file ? "false" :
+      "true", password_file ? "password_file " : "", password_file ?
+      password_file : "", password_file ? "\n" : "", more ? more : "");
   assert_true (g_file_set_contents (b->conf, text, -1, NULL));
   g_free (text);
   argv[2] = b->conf;
@@ -792,6 +804,111 @@ test_bad_broker (void **state)
   }
 }
 
+/* openssl with args in the test's directory; FALSE if it failed. */
+static gboolean
+openssl (const gchar * args)
+{
+  gchar *dir = gt_path (""), *cmd = g_strdup_printf ("openssl %s", args);
+  gchar **argv = NULL;
+  gint status = -1;
+  gboolean ok;
+
+  ok = g_shell_parse_argv (cmd, NULL, &argv, NULL) &&
+      g_spawn_sync (dir, argv, NULL, G_SPAWN_SEARCH_PATH |
+      G_SPAWN_STDOUT_TO_DEV_NULL | G_SPAWN_STDERR_TO_DEV_NULL, NULL, NULL,
+      NULL, NULL, &status, NULL) && status == 0;
+  g_strfreev (argv);
+  g_free (cmd);
+  g_free (dir);
+  return ok;
+}
+
+/* A broker with a plain listener (the subscriber's) and a TLS one whose
+ * certificate, for IP 127.0.0.1, a CA of the test's signs: the element
+ * with that CA publishes over TLS; with another CA it cannot, which is a
+ * warning while the video flows. */
+static void
+test_tls (void **state)
+{
+  Broker b = { 0 };
+  Sub *sub;
+  GstHarness *h;
+  GstBus *bus;
+  gchar *more, *addr, *ca, *other, *cert, *key, *want;
+  gchar *ext = gt_path ("tls-ext.cnf");
+  gint tls_port = free_port (), i;
+  gboolean c;
+
+  (void) state;
+  if (!openssl ("req -x509 -newkey rsa:2048 -nodes -keyout tls-ca.key "
+          "-out tls-ca.pem -days 2 -subj /CN=libtrack-test-CA") ||
+      !openssl ("req -x509 -newkey rsa:2048 -nodes -keyout tls-other.key "
+          "-out tls-other.pem -days 2 -subj /CN=another-CA") ||
+      !openssl ("req -newkey rsa:2048 -nodes -keyout tls-server.key "
+          "-out tls-server.csr -subj /CN=127.0.0.1") ||
+      !g_file_set_contents (ext, "subjectAltName=IP:127.0.0.1\n", -1,
+          NULL) ||
+      !openssl ("x509 -req -in tls-server.csr -CA tls-ca.pem -CAkey "
+          "tls-ca.key -CAcreateserial -out tls-server.pem -days 2 "
+          "-extfile tls-ext.cnf")) {
+    print_message ("openssl could not make the certificates: skipped\n");
+    skip ();
+  }
+  ca = gt_path ("tls-ca.pem");
+  other = gt_path ("tls-other.pem");
+  cert = gt_path ("tls-server.pem");
+  key = gt_path ("tls-server.key");
+  /* mosquitto started as root reads them as user mosquitto. */
+  assert_int_equal (g_chmod (key, 0644), 0);
+  more = g_strdup_printf ("listener %d 127.0.0.1\ncafile %s\ncertfile %s\n"
+      "keyfile %s\n", tls_port, ca, cert, key);
+  broker_start_with (&b, 0, NULL, more);
+  for (i = 0; i < 500 && !port_accepts (tls_port); i++)
+    g_usleep (10000);
+  sub = sub_new (b.port, NULL, NULL);
+  addr = broker_address (tls_port);
+
+  h = publisher ("tls", "broker", addr, "tls-ca-file", ca, "qos", 1, NULL);
+  bus = gt_bus (h->element);
+  gst_harness_play (h);
+  wait_connected (h->element, TRUE);
+  gst_buffer_unref (gt_run (h, full (0)));
+  assert_int_equal (sub_wait (sub, 1), 1);
+  assert_string_equal (sub_get (sub, 0)->topic, "libtrack/tls");
+  want = expect (FULL_JSON, 1, "0");
+  assert_json (sub_get (sub, 0)->payload, want);
+  g_free (want);
+  assert_int_equal (count_type (bus, GST_MESSAGE_WARNING, NULL), 0);
+  gst_harness_teardown (h);
+  gst_object_unref (bus);
+
+  h = publisher ("tls2", "broker", addr, "tls-ca-file", other, NULL);
+  bus = gt_bus (h->element);
+  gst_harness_play (h);
+  for (i = 0; i < 100; i++) {
+    gst_buffer_unref (gt_run (h, plain (i)));
+    g_usleep (10000);
+  }
+  g_object_get (h->element, "connected", &c, NULL);
+  assert_false (c);
+  assert_int_equal (count_type (bus, GST_MESSAGE_WARNING,
+          "MQTT broker 127.0.0.1:"), 1);
+  assert_int_equal (count_type (bus, GST_MESSAGE_ERROR, NULL), 0);
+  assert_int_equal (sub_wait (sub, 2), 1);
+  gst_harness_teardown (h);
+  gst_object_unref (bus);
+
+  sub_free (sub);
+  broker_clear (&b);
+  g_free (addr);
+  g_free (more);
+  g_free (ca);
+  g_free (other);
+  g_free (cert);
+  g_free (key);
+  g_free (ext);
+}
+
 /* TLS files that cannot be used: an error at start naming them. */
 static void
 test_bad_tls (void **state)
@@ -929,6 +1046,7 @@ main (void)
     cmocka_unit_test (test_down_at_start),
     cmocka_unit_test (test_stalled_broker),
     cmocka_unit_test (test_bad_broker),
+    cmocka_unit_test (test_tls),
     cmocka_unit_test (test_bad_tls),
     cmocka_unit_test (test_good_addresses),
     cmocka_unit_test (test_location),
