@@ -464,6 +464,26 @@ count_type (GstBus * bus, GstMessageType type, const gchar * part)
   return n;
 }
 
+/* The first warning on the bus, within 10 s (a loaded machine, valgrind);
+ * its text must hold part.  Later ones stay on the bus. */
+static void
+wait_warning (GstBus * bus, const gchar * part)
+{
+  GstMessage *msg = gst_bus_timed_pop_filtered (bus, 10 * GST_SECOND,
+      GST_MESSAGE_WARNING);
+  GError *err = NULL;
+  gchar *dbg = NULL;
+
+  if (!msg)
+    fail_msg ("no warning saying \"%s\"", part);
+  gst_message_parse_warning (msg, &err, &dbg);
+  if (!strstr (err->message, part))
+    fail_msg ("\"%s\" does not say \"%s\"", err->message, part);
+  g_error_free (err);
+  g_free (dbg);
+  gst_message_unref (msg);
+}
+
 /* ---- tests ---- */
 
 static void
@@ -594,8 +614,9 @@ test_password (void **state)
   }
   g_object_get (h->element, "connected", &c, NULL);
   assert_false (c);
-  assert_int_equal (count_type (bus, GST_MESSAGE_WARNING,
-          "refused the connection: Connection Refused: not authorised"), 1);
+  wait_warning (bus,
+      "refused the connection: Connection Refused: not authorised");
+  assert_int_equal (count_type (bus, GST_MESSAGE_WARNING, NULL), 0);
   assert_int_equal (count_type (bus, GST_MESSAGE_ERROR, NULL), 0);
   assert_int_equal (sub_wait (sub, 2), 1);
   gst_harness_teardown (h);
@@ -636,10 +657,7 @@ restart (guint queue_size)
 
   broker_stop (&b);
   wait_connected (h->element, FALSE);
-  for (i = 0; i < 100 && !gst_bus_have_pending (bus); i++)
-    g_usleep (10000);
-  assert_int_equal (count_type (bus, GST_MESSAGE_WARNING,
-          "Lost the connection to MQTT broker 127.0.0.1:"), 1);
+  wait_warning (bus, "Lost the connection to MQTT broker 127.0.0.1:");
   /* Frames flow, each push as quick as with a broker. */
   for (i = 0; i < 30; i++) {
     gint64 t0 = g_get_monotonic_time ();
@@ -720,8 +738,8 @@ test_down_at_start (void **state)
     gst_buffer_unref (gt_run (h, plain (i)));
     g_usleep (20000);
   }
-  assert_int_equal (count_type (bus, GST_MESSAGE_WARNING,
-          "Could not connect to MQTT broker 127.0.0.1:"), 1);
+  wait_warning (bus, "Could not connect to MQTT broker 127.0.0.1:");
+  assert_int_equal (count_type (bus, GST_MESSAGE_WARNING, NULL), 0);
   broker_start (&b, port, NULL);
   sub = sub_new (port, NULL, NULL);
   wait_connected (h->element, TRUE);
@@ -767,8 +785,8 @@ test_stalled_broker (void **state)
     g_usleep (5000);
   }
   assert_true (worst < 100000);
-  assert_int_equal (count_type (bus, GST_MESSAGE_WARNING,
-          "does not answer"), 1);
+  wait_warning (bus, "does not answer");
+  assert_int_equal (count_type (bus, GST_MESSAGE_WARNING, NULL), 0);
   gst_harness_teardown (h);
   gst_object_unref (bus);
   close (fd);
@@ -891,8 +909,8 @@ test_tls (void **state)
   }
   g_object_get (h->element, "connected", &c, NULL);
   assert_false (c);
-  assert_int_equal (count_type (bus, GST_MESSAGE_WARNING,
-          "MQTT broker 127.0.0.1:"), 1);
+  wait_warning (bus, "MQTT broker 127.0.0.1:");
+  assert_int_equal (count_type (bus, GST_MESSAGE_WARNING, NULL), 0);
   assert_int_equal (count_type (bus, GST_MESSAGE_ERROR, NULL), 0);
   assert_int_equal (sub_wait (sub, 2), 1);
   gst_harness_teardown (h);
