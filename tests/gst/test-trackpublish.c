@@ -303,8 +303,11 @@ wait_connected (GstElement * e, gboolean want)
   assert_int_equal (c, want);
 }
 
+/* A harness around a new trackpublish, with a bus of the test's in *bus
+ * (if not NULL) set before the harness starts the element, so that no
+ * early warning of its network thread goes elsewhere. */
 static GstHarness *
-publisher (const gchar * name, const gchar * first_prop, ...)
+publisher (GstBus ** bus, const gchar * name, const gchar * first_prop, ...)
 {
   GstElement *e = gst_element_factory_make ("trackpublish", name);
   GstHarness *h;
@@ -315,6 +318,8 @@ publisher (const gchar * name, const gchar * first_prop, ...)
   if (first_prop)
     g_object_set_valist (G_OBJECT (e), first_prop, ap);
   va_end (ap);
+  if (bus)
+    *bus = gt_bus (e);
   h = gst_harness_new_with_element (e, "sink", "src");
   gst_harness_set_src_caps_str (h, "video/x-raw,format=GRAY8,width=64,"
       "height=48,framerate=25/1");
@@ -499,8 +504,7 @@ test_messages (void **state)
   broker_start (&b, 0, NULL);
   sub = sub_new (b.port, NULL, NULL);
   addr = broker_address (b.port);
-  h = publisher ("drone7", "broker", addr, "qos", 1, NULL);
-  bus = gt_bus (h->element);
+  h = publisher (&bus, "drone7", "broker", addr, "qos", 1, NULL);
   gst_harness_play (h);
   wait_connected (h->element, TRUE);
 
@@ -544,7 +548,7 @@ test_topic_set (void **state)
   broker_start (&b, 0, NULL);
   sub = sub_new (b.port, NULL, NULL);
   addr = broker_address (b.port);
-  h = publisher (NULL, "broker", addr, "topic", "city/fleet/drone-12",
+  h = publisher (NULL, NULL, "broker", addr, "topic", "city/fleet/drone-12",
       "client-id", "drone-12", "qos", 2, NULL);
   gst_harness_play (h);
   wait_connected (h->element, TRUE);
@@ -591,9 +595,8 @@ test_password (void **state)
   addr = broker_address (b.port);
 
   /* The right password: the messages arrive. */
-  h = publisher ("p1", "broker", addr, "username", "drone", "password",
+  h = publisher (&bus, "p1", "broker", addr, "username", "drone", "password",
       "s3cret", "qos", 1, NULL);
-  bus = gt_bus (h->element);
   gst_harness_play (h);
   wait_connected (h->element, TRUE);
   gst_buffer_unref (gt_run (h, full (0)));
@@ -604,9 +607,8 @@ test_password (void **state)
   gst_object_unref (bus);
 
   /* A wrong one: a warning, video flows, nothing arrives. */
-  h = publisher ("p2", "broker", addr, "username", "drone", "password",
+  h = publisher (&bus, "p2", "broker", addr, "username", "drone", "password",
       "wrong", "qos", 1, NULL);
-  bus = gt_bus (h->element);
   gst_harness_play (h);
   for (i = 0; i < 100; i++) {
     gst_buffer_unref (gt_run (h, full (i * GST_MSECOND)));
@@ -645,9 +647,8 @@ restart (guint queue_size)
   broker_start (&b, 0, NULL);
   sub = sub_new (b.port, NULL, NULL);
   addr = broker_address (b.port);
-  h = publisher ("r", "broker", addr, "qos", 1, "queue-size", queue_size,
+  h = publisher (&bus, "r", "broker", addr, "qos", 1, "queue-size", queue_size,
       NULL);
-  bus = gt_bus (h->element);
   gst_harness_play (h);
   wait_connected (h->element, TRUE);
   for (i = 0; i < 10; i++)
@@ -731,8 +732,7 @@ test_down_at_start (void **state)
 
   (void) state;
   addr = broker_address (port);
-  h = publisher ("d", "broker", addr, "queue-size", 3, NULL);
-  bus = gt_bus (h->element);
+  h = publisher (&bus, "d", "broker", addr, "queue-size", 3, NULL);
   gst_harness_play (h);
   for (i = 0; i < 50; i++) {
     gst_buffer_unref (gt_run (h, plain (i)));
@@ -773,8 +773,7 @@ test_stalled_broker (void **state)
   assert_int_equal (listen (fd, 8), 0);
   assert_int_equal (getsockname (fd, (struct sockaddr *) &a, &len), 0);
   addr = broker_address (ntohs (a.sin_port));
-  h = publisher ("s", "broker", addr, "queue-size", 1000, NULL);
-  bus = gt_bus (h->element);
+  h = publisher (&bus, "s", "broker", addr, "queue-size", 1000, NULL);
   gst_harness_play (h);
   start = g_get_monotonic_time ();
   for (i = 0; g_get_monotonic_time () - start < 3 * G_USEC_PER_SEC; i++) {
@@ -886,8 +885,8 @@ test_tls (void **state)
   sub = sub_new (b.port, NULL, NULL);
   addr = broker_address (tls_port);
 
-  h = publisher ("tls", "broker", addr, "tls-ca-file", ca, "qos", 1, NULL);
-  bus = gt_bus (h->element);
+  h = publisher (&bus, "tls", "broker", addr, "tls-ca-file", ca, "qos", 1,
+      NULL);
   gst_harness_play (h);
   wait_connected (h->element, TRUE);
   gst_buffer_unref (gt_run (h, full (0)));
@@ -900,8 +899,7 @@ test_tls (void **state)
   gst_harness_teardown (h);
   gst_object_unref (bus);
 
-  h = publisher ("tls2", "broker", addr, "tls-ca-file", other, NULL);
-  bus = gt_bus (h->element);
+  h = publisher (&bus, "tls2", "broker", addr, "tls-ca-file", other, NULL);
   gst_harness_play (h);
   for (i = 0; i < 100; i++) {
     gst_buffer_unref (gt_run (h, plain (i)));
@@ -979,7 +977,7 @@ test_location (void **state)
 
   (void) state;
   g_unlink (path);
-  h = publisher ("f", "location", path, "broker", "not an address", NULL);
+  h = publisher (NULL, "f", "location", path, "broker", "not an address", NULL);
   gst_harness_play (h);
   gst_buffer_unref (gt_run (h, plain (GST_CLOCK_TIME_NONE)));
   gst_buffer_unref (gt_run (h, full (40 * GST_MSECOND)));
