@@ -101,6 +101,9 @@
  *   y (gint, centre), score, confidence (gdouble), left, top, width,
  *   height (gint, the box).
  *
+ * Every buffer also carries the frame's in-view, total and flow in an
+ * "LtTrafficMeta" GstCustomMeta (gstltmeta.h), for trackpublish.
+ *
  * #GstTemplateTrack:tracks-location writes a MOTChallenge text file, one
  * line per confirmed track per frame,
  * `frame,id,left,top,width,height,confidence,-1,-1,-1`: frame counted from
@@ -1115,6 +1118,7 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
           count) < 0)
     GST_WARNING_OBJECT (self, "lt_traffic_update: %s", lt_last_error ());
   lt_traffic_get_stats (self->traffic, &st);
+  gst_lt_add_traffic_meta (buffer, st.in_view, st.total, st.flow_per_minute);
 
   if (self->tracks_file.f)
     write_tracks_file (self, count);

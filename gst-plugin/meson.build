@@ -33,6 +33,16 @@ if lt_dnn_dep.found()
       install_data(model_file, install_dir : lt_model_dir)
     endif
   endforeach
+
+# trackpublish needs libmosquitto (libmosquitto-dev) and json-glib
+# (libjson-glib-dev); without them the plugin has no trackpublish.
+mosquitto_dep = dependency('libmosquitto', required : false)
+jsonglib_dep = dependency('json-glib-1.0', required : false)
+have_trackpublish = mosquitto_dep.found() and jsonglib_dep.found()
+if have_trackpublish
+  gst_plugin_sources += files('gsttrackpublish.c')
+  gst_plugin_deps += [mosquitto_dep, jsonglib_dep]
+  gst_plugin_c_args += ['-DLT_HAVE_TRACKPUBLISH=1']
 endif
 
 gst_plugin_dir = get_option('libdir') / 'gstreamer-1.0'

@@ -7,13 +7,21 @@
   E (vehicleextract) \
   E (templatetrack) \
   E (pantiltsink) \
-  LIBTRACK_DNN_ELEMENTS (E)
+  LIBTRACK_DNN_ELEMENTS (E) \
+  LT_TRACKPUBLISH (E)
 
 /* vehicledetect only where libtrack-dnn (OpenCV's dnn module) is built. */
 #ifdef LT_HAVE_DNN
 #define LIBTRACK_DNN_ELEMENTS(E) E (vehicledetect)
 #else
 #define LIBTRACK_DNN_ELEMENTS(E)
+#endif
+
+/* trackpublish only where libmosquitto and json-glib were found. */
+#ifdef LT_HAVE_TRACKPUBLISH
+#define LT_TRACKPUBLISH(E) E (trackpublish)
+#else
+#define LT_TRACKPUBLISH(E)
 #endif
 
 #define DECLARE_ELEMENT(name) GST_ELEMENT_REGISTER_DECLARE (name);

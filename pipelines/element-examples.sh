@@ -11,10 +11,12 @@
 #   vehicledetect   the learned detector on one frame in five at 960x540,
 #                   its "vehicledetect" messages (gst-launch -m), and
 #                   templatetrack carrying the tracks in between (where
-#                   the plugin was built with OpenCV's dnn module).
+#                   the plugin was built with OpenCV's dnn module);
+#   trackpublish    each frame's tracks as one JSON message, here to the
+#                   file tracks.jsonl (no broker needed).
 # The files are written to the current directory.
 #
-# Usage: pipelines/element-examples.sh vehicleextract|templatetrack|pantiltsink|vehicledetect
+# Usage: pipelines/element-examples.sh vehicleextract|templatetrack|pantiltsink|vehicledetect|trackpublish
 # Environment (and pipelines/common.sh's):
 #   SINK         instead of autovideosink, e.g. fakesink
 #   NUM_BUFFERS  frames to play (default: without end, or as written)
@@ -35,8 +37,11 @@ case "${1:-}" in
   vehicledetect)
     line='gst-launch-1.0 -m videotestsrc pattern=ball ! video/x-raw,format=RGB,width=960,height=540 ! vehicledetect interval=4 post-messages=true ! templatetrack draw=true ! videoconvert ! autovideosink'
     ;;
+  trackpublish)
+    line='gst-launch-1.0 videotestsrc pattern=ball foreground-color=0xffff2020 background-color=0xff808080 num-buffers=100 ! video/x-raw,format=RGB,width=640,height=480 ! vehicleextract min-width=8 min-height=8 ! templatetrack ! trackpublish location=tracks.jsonl ! fakesink'
+    ;;
   *)
-    echo "usage: $(basename "$0") vehicleextract|templatetrack|pantiltsink|vehicledetect" >&2
+    echo "usage: $(basename "$0") vehicleextract|templatetrack|pantiltsink|vehicledetect|trackpublish" >&2
     exit 2
     ;;
 esac

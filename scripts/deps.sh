@@ -12,17 +12,21 @@
 #          reliability tests' memcheck run), python3-onnx (the small
 #          ONNX nets that vehicledetect's test makes), python3-opencv (the
 #          project's model checked in OpenCV's importer), locales (the
-#          sources from which test-roi builds a decimal-comma locale)
+#          sources from which test-roi builds a decimal-comma locale),
+#          mosquitto, libmosquitto-dev, libjson-glib-dev and openssl
+#          (trackpublish and its test against a real broker with TLS)
 #   bench  OpenCV (the benchmarks' peer), matplotlib for bench/plot.py,
 #          libpng and libjpeg (bench/hover reads the photographs),
-#          python3-venv (bench/mot-peers.sh's venv for the peer tracker)
+#          python3-venv (bench/mot-peers.sh's venv for the peer tracker),
+#          mosquitto (the broker of bench/mqtt.sh)
 #   gst    GStreamer 1.22 development files, base and good plugins, the
 #          gst-launch-1.0 / gst-inspect-1.0 tools (the plugin and its tests);
 #          for pipelines/: x264enc (ugly) and avdec_h264 (libav) for H.264,
 #          ximagesink (gstreamer1.0-x), gst-discoverer-1.0 (base-apps: a
 #          video's length, for the main job's progress), and GStreamer from
 #          /usr/bin/python3 (python3-gi, python3-gst-1.0) for
-#          examples/track-app.py
+#          examples/track-app.py; libmosquitto and json-glib for
+#          trackpublish (MQTT, JSON), mosquitto for its example
 #   fuzz   clang, its libFuzzer and sanitizer runtimes, llvm-symbolizer
 #          (.ci/fuzz)
 #   aarch64  the cross compiler with the arm64 C library it links against
@@ -49,10 +53,11 @@ pkgs=""
 for group in "$@"; do
   case "$group" in
     build) pkgs="$pkgs gcc libc6-dev meson ninja-build pkg-config libusb-1.0-0-dev" ;;
-    test) pkgs="$pkgs g++ libcmocka-dev libopencv-dev libusb-1.0-0-dev libumockdev-dev umockdev xvfb xdotool valgrind python3-onnx python3-opencv locales" ;;
-    bench) pkgs="$pkgs g++ libopencv-dev python3-matplotlib libpng-dev libjpeg62-turbo-dev python3-venv" ;;
+    test) pkgs="$pkgs g++ libcmocka-dev libopencv-dev libusb-1.0-0-dev libumockdev-dev umockdev xvfb xdotool valgrind python3-onnx python3-opencv locales mosquitto libmosquitto-dev libjson-glib-dev openssl" ;;
+    bench) pkgs="$pkgs g++ libopencv-dev python3-matplotlib libpng-dev libjpeg62-turbo-dev python3-venv mosquitto" ;;
     gst) pkgs="$pkgs libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-tools"
-      pkgs="$pkgs gstreamer1.0-plugins-ugly gstreamer1.0-libav gstreamer1.0-x gstreamer1.0-plugins-base-apps python3-gi python3-gst-1.0" ;;
+      pkgs="$pkgs gstreamer1.0-plugins-ugly gstreamer1.0-libav gstreamer1.0-x gstreamer1.0-plugins-base-apps python3-gi python3-gst-1.0"
+      pkgs="$pkgs libmosquitto-dev libjson-glib-dev mosquitto" ;;
     fuzz) pkgs="$pkgs clang libclang-rt-14-dev llvm-14" ;;
     fresh) pkgs="$pkgs mmdebstrap git" ;;
     aarch64) pkgs="$pkgs gcc-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user meson ninja-build pkg-config libcmocka-dev:arm64" ;;

@@ -32,6 +32,13 @@ if lt_dnn_dep.found()
   ] }
 endif
 
+# trackpublish's test starts a real broker (Debian's mosquitto).
+mosquitto_prog = find_program('mosquitto', dirs : ['/usr/sbin'],
+  required : false)
+if have_trackpublish and mosquitto_prog.found()
+  gst_test_names += ['trackpublish']
+  gst_test_extra_deps += { 'trackpublish' : [mosquitto_dep, jsonglib_dep] }
+endif
 foreach name : gst_test_names
   usb = name in gst_test_usb
   env = environment()

@@ -272,7 +272,14 @@ run_rtp() {
 }
 
 run_element_examples() {
-  for e in vehicleextract templatetrack pantiltsink vehicledetect; do
+  elements="vehicleextract templatetrack pantiltsink vehicledetect"
+  # trackpublish is built only where libmosquitto and json-glib are.
+  if gst-inspect-1.0 trackpublish >/dev/null 2>&1; then
+    elements="$elements trackpublish"
+  else
+    echo "trackpublish: not built (no libmosquitto or json-glib), skipped"
+  fi
+  for e in $elements; do
     # vehicledetect: only in a plugin built with OpenCV's dnn module, and
     # with the project's model beside it.
     if [ "$e" = vehicledetect ]; then
@@ -304,6 +311,10 @@ run_element_examples() {
         # Frames 1, 6, ... 26 of 30.
         n=$(grep -c '(element): vehicledetect, frame=' "$d/log" || true)
         [ "$n" -eq 6 ] || fail "$e: $n vehicledetect messages, expected 6" ;;
+      trackpublish)
+        # num-buffers=100 in the line wins; one JSON object per frame.
+        n=$(grep -c '^{"frame":' "$d/tracks.jsonl" || true)
+        [ "$n" -eq 100 ] || fail "$e: $n JSON lines, expected 100" ;;
     esac
     echo "$e: the example launch line runs"
   done
