@@ -117,6 +117,8 @@ if (lt_dnn_dep.found() and gst_found and bench_gstapp_dep.found() and
       '-DLT_SOURCE_DIR="@0@"'.format(meson.project_source_root())],
     dependencies : [lt_dnn_dep, gst_dep, bench_gstapp_dep, opencv_dep,
       m_dep])
+endif
+
 # trackpublish's cost per message and a local broker's messages a second
 # from 1, 8, 32 pipelines (bench/bench-mqtt.c, run by bench/mqtt.sh with a
 # mosquitto of its own): built where trackpublish is.

@@ -33,6 +33,7 @@ if lt_dnn_dep.found()
       install_data(model_file, install_dir : lt_model_dir)
     endif
   endforeach
+endif
 
 # trackpublish needs libmosquitto (libmosquitto-dev) and json-glib
 # (libjson-glib-dev); without them the plugin has no trackpublish.
