@@ -9,9 +9,10 @@
 #      build of only the plugin and that test,
 #   6. cross-built for aarch64 (NEON) and run under qemu-user,
 #   7. libFuzzer targets (fuzz/, clang), FUZZ_SECONDS each (default 60),
-#   8. with LIBTRACK_FRESH_CHECK=1 (and root), scripts/fresh-check.sh: both
-#      of the README's commands in a fresh Debian 12 root (long: it builds
-#      everything again, from the installation of the packages on),
+#   8. on CI (CI=true) or with LIBTRACK_FRESH_CHECK=1 (as root),
+#      scripts/fresh-check.sh: both of the README's commands in a fresh
+#      Debian 12 root (long: it installs the packages and builds everything
+#      again; LIBTRACK_FRESH_CHECK=0 skips it on CI),
 # and last, a check that /dev/null is still the character device it was.
 # Usage: scripts/test.sh      (build directories go under ./build-ci/)
 set -eu
@@ -35,7 +36,9 @@ setup "$out/native"
 meson test -C "$out/native" --print-errorlogs
 
 echo "== native build, C kernels forced"
-LIBTRACK_SIMD=c meson test -C "$out/native" --print-errorlogs
+# The scripts suite (install lists, file helpers) runs no kernel: once is
+# enough.
+LIBTRACK_SIMD=c meson test -C "$out/native" --no-suite scripts --print-errorlogs
 
 echo "== install, pkg-config and Meson subproject use"
 scripts/check-install.sh "$out/native" "$out/install-check"
@@ -60,9 +63,16 @@ echo "== aarch64 cross build under qemu-user"
 echo "== libFuzzer targets, ${FUZZ_SECONDS:-60} s each"
 .ci/fuzz "$out/fuzz"
 
-if [ "${LIBTRACK_FRESH_CHECK:-0}" = 1 ]; then
+# The fresh root: on CI (CI=true) unless LIBTRACK_FRESH_CHECK=0, elsewhere
+# only with LIBTRACK_FRESH_CHECK=1.  Its own run fuzzes each target for
+# FRESH_FUZZ_SECONDS (default 10): the fuzzers ran in full just above.
+fresh=${LIBTRACK_FRESH_CHECK:-0}
+if [ "${CI:-}" = true ] && [ -z "${LIBTRACK_FRESH_CHECK:-}" ]; then
+  fresh=1
+fi
+if [ "$fresh" = 1 ]; then
   echo "== the two commands in a fresh Debian 12 root"
-  scripts/fresh-check.sh "$out/fresh"
+  FUZZ_SECONDS=${FRESH_FUZZ_SECONDS:-10} scripts/fresh-check.sh "$out/fresh"
 fi
 
 # Nothing above may have removed or replaced a device: /dev/null is still
