@@ -29,8 +29,8 @@
 #                 line, relative to the data directory (comments with #).
 #                 Default: minsk-dji0005/DJI_0005-0018.jpg,
 #                 aerial-cars-dev/DJI_0013-0036.jpg and
-#                 aerial-cars-dev/MOS83.png (to be replaced by the images
-#                 that the detector's training holds out).
+#                 aerial-cars-dev/MOS81.png, all three held out from the
+#                 detector's training (train/split.txt).
 #   HOVER_ARGS    bench/hover options, default "--width 640 --height 480
 #                 --frames 300 --seed 1".
 #   LT_DATA       the shared data (else ../shared/data, /work/shared/data);
@@ -198,7 +198,7 @@ else
     else
         list="minsk-dji0005/DJI_0005-0018.jpg
 aerial-cars-dev/DJI_0013-0036.jpg
-aerial-cars-dev/MOS83.png"
+aerial-cars-dev/MOS81.png"
     fi
     for img in $list; do
         if [ ! -f "$data/$img" ]; then
