@@ -164,6 +164,7 @@ test_hand_made(void **state)
                      LT_ERROR_RANGE);
     assert_int_equal(lt_assigner_solve(NULL, c, 2, 3, 1.0, m), LT_ERROR_NULL);
     assert_int_equal(lt_assigner_solve(a, c, 2, 3, 1.0, NULL), LT_ERROR_NULL);
+    lt_assigner_free(a);
     assert_int_equal(lt_assigner_new(0, &a), LT_ERROR_SIZE);
     assert_null(a);
     assert_int_equal(lt_assigner_new(4097, &a), LT_ERROR_SIZE);
