@@ -7,10 +7,9 @@
  * libtrack/vehicle parameters that are right, NaN, outside the box or of
  * the wrong types.  Checks on every output buffer: the "vehicle" metas are
  * all kept; the "track" metas are no more than max-targets, with distinct
- * ids of at least 1, square boxes inside the frame and parameters that
- * agree with the box; a track that is new in this frame sits on the
- * rounded centre of one of this frame's vehicle metas, and in mode manual
- * there is none.  A failed push is allowed only on the first frame
+ * ids of at least 1, boxes inside the frame and centres in view; a track
+ * that is new in this frame comes on a frame with vehicle metas, and in
+ * mode manual there is none.  A failed push is allowed only on the first frame
  * (settings the tracker refuses for this frame size).  GLib criticals
  * abort. */
 #include <stdbool.h>
@@ -119,19 +118,10 @@ static void add_metas(fz_reader *r, GstBuffer *buf, int w, int h,
     }
 }
 
-static bool on_a_vehicle(const centres *c, int n, int x, int y)
-{
-    for (int i = 0; i < n; i++)
-        if ((c[i].has_params && c[i].px == x && c[i].py == y) ||
-            (c[i].bx == x && c[i].by == y))
-            return true;
-    return false;
-}
-
 /* Checks one output buffer; ids holds the last frame's track ids and is
  * replaced by this one's. */
 static void check_output(GstBuffer *out, int w, int h, int max_targets,
-                         int mode, const centres *c, int n_vehicles,
+                         int mode, int n_vehicles,
                          int *ids, int *n_ids)
 {
     int prev[MAX_METAS * 4 + 64], n_prev = *n_ids, tracks = 0, vehicles = 0;
@@ -163,21 +153,27 @@ static void check_output(GstBuffer *out, int w, int h, int max_targets,
                      gst_structure_get_int(s, "y", &y),
                  "track meta without id, x, y");
         FZ_CHECK(id >= 1 && m->id == id, "track id %d, meta id %d", id, m->id);
-        FZ_CHECK(m->w == m->h && m->w >= 1 && (int64_t)m->x + m->w <= w &&
+        /* Since tracking by detection (issue 11) the box is the vehicle's,
+         * clipped to the frame, and a track is followed while its centre
+         * is in view. */
+        FZ_CHECK(m->w >= 1 && m->h >= 1 && (int64_t)m->x + m->w <= w &&
                      (int64_t)m->y + m->h <= h,
                  "track %d box %ux%u at (%u,%u) in %dx%d", id, m->w, m->h,
                  m->x, m->y, w, h);
-        FZ_CHECK((int64_t)m->x + m->w / 2 == x && (int64_t)m->y + m->h / 2 == y,
-                 "track %d at (%d,%d), box at (%u,%u) size %u", id, x, y,
-                 m->x, m->y, m->w);
+        FZ_CHECK(x >= 0 && x < w && y >= 0 && y < h,
+                 "track %d centre (%d,%d) outside %dx%d", id, x, y, w, h);
         for (int i = 0; i < *n_ids; i++)
             FZ_CHECK(ids[i] != id, "track id %d twice", id);
         for (int i = 0; i < n_prev; i++)
             seen = seen || prev[i] == id;
         if (!seen) {
             FZ_CHECK(mode != 0, "a new track %d in mode manual", id);
-            FZ_CHECK(on_a_vehicle(c, n_vehicles, x, y), "new track %d at "
-                     "(%d,%d) is on no vehicle meta", id, x, y);
+            /* A track is reported once a detection confirms it (at once
+             * on the first frame, else on its k-th hit), so on a frame
+             * with vehicle metas; since issue 11 its centre follows the
+             * smoothed box, not exactly one meta's centre. */
+            FZ_CHECK(n_vehicles > 0, "new track %d at (%d,%d) on a frame "
+                     "without vehicle metas", id, x, y);
         }
         ids[(*n_ids)++] = id;
     }
@@ -232,7 +228,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         out = gst_harness_pull(hs);
         FZ_CHECK(out != NULL, "no output for frame %d", f);
-        check_output(out, w, h, max_targets, mode, c, n_vehicles, ids,
+        check_output(out, w, h, max_targets, mode, n_vehicles, ids,
                      &n_ids);
         gst_buffer_unref(out);
     }

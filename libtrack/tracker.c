@@ -79,8 +79,11 @@ check_config(const lt_tracker_config *cfg, lt_tracker_config *res)
     if (!(cfg->alpha >= 0.0 && cfg->alpha <= 1.0))
         return lt_fail(LT_ERROR_RANGE, "%s: alpha %g is outside [0, 1]", fn,
                        cfg->alpha);
-    if (cfg->capacity < 1 || cfg->capacity > 65536)
-        return lt_fail(LT_ERROR_RANGE, "%s: capacity %d is outside 1..65536",
+    /* The association's cost matrix is capacity x capacity, and the
+     * assigner takes at most 4096 a side: refused here, before anything
+     * is allocated. */
+    if (cfg->capacity < 1 || cfg->capacity > 4096)
+        return lt_fail(LT_ERROR_RANGE, "%s: capacity %d is outside 1..4096",
                        fn, cfg->capacity);
     if (!(cfg->max_score >= 0.0 && cfg->max_score <= 255.0))
         return lt_fail(LT_ERROR_RANGE, "%s: max_score %g is outside [0, 255]",

@@ -101,7 +101,7 @@ typedef struct {
     int template_size;   /* N_t; 0 = lt_default_template_size() */
     int search_size;     /* N_search; 0 = lt_default_search_size() */
     double alpha;        /* template update rate a, [0, 1] */
-    int capacity;        /* most targets tracked at once, >= 1 */
+    int capacity;        /* most targets tracked at once, 1..4096 */
     double max_score;    /* abandon a target whose mean absolute difference
                           * per pixel exceeds this (0 = never, 0..255) */
     lt_search_mode search_mode;
