@@ -767,13 +767,15 @@ search_clipped(const lt_image *g, const uint8_t *tmpl, int tw, int th, int cx,
             if (dx >= fx0 && dx <= fx1 && dy >= fy0 && dy <= fy1) {
                 sad = map[(dy - fy0) * stride + (dx - fx0)];
             } else {
-                for (int64_t j = y0; j < y1; j++) {
-                    const uint8_t *f = g->data + (ty + j) * g->stride + tx;
-                    const uint8_t *t = tmpl + j * tw;
+                /* The overlap alone, as a template of its own: one patch,
+                 * through the same kernels. */
+                uint32_t one;
 
-                    for (int64_t i = x0; i < x1; i++)
-                        sad += (uint64_t)abs((int)f[i] - (int)t[i]);
-                }
+                if (lt_sad_map_rect(g, tmpl + y0 * tw + x0, tw, (int)(x1 - x0),
+                                    (int)(y1 - y0), (int)(tx + x0),
+                                    (int)(ty + y0), 1, 1, &one, 1) < 0)
+                    continue; /* cannot happen: the overlap is inside */
+                sad = one;
             }
             count = (uint64_t)((x1 - x0) * (y1 - y0));
             candidates++;
