@@ -46,15 +46,8 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     return 0;
 }
 
-/* A vehicle meta's candidate centres, rounded: its parameters' (cx, cy),
- * if they are doubles, and its box's centre. */
-typedef struct {
-    int64_t px, py, bx, by;
-    bool has_params;
-} centres;
-
 static void add_metas(fz_reader *r, GstBuffer *buf, int w, int h,
-                      centres *c, int *n_vehicles)
+                      int *n_vehicles)
 {
     static const char *const types[] = {
         "vehicle", "vehicle", "vehicle", "vehicle", "vehicle", "track",
@@ -105,15 +98,6 @@ static void add_metas(fz_reader *r, GstBuffer *buf, int w, int h,
                                   (int)fz_u32(r), NULL));
         if (!vehicle)
             continue;
-        /* (A centre far outside any frame is never used: not rounded.) */
-        c[*n_vehicles].has_params = sel == 1 && fabs(cx) < 1e9 &&
-                                    fabs(cy) < 1e9;
-        if (c[*n_vehicles].has_params) {
-            c[*n_vehicles].px = (int64_t)floor(cx + 0.5);
-            c[*n_vehicles].py = (int64_t)floor(cy + 0.5);
-        }
-        c[*n_vehicles].bx = (int64_t)floor(x + ((double)bw - 1) / 2 + 0.5);
-        c[*n_vehicles].by = (int64_t)floor(y + ((double)bh - 1) / 2 + 0.5);
         (*n_vehicles)++;
     }
 }
@@ -209,7 +193,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
     for (int f = 0; f < frames; f++) {
         GstBuffer *buf = gst_buffer_new_allocate(NULL, info.size, NULL);
-        centres c[MAX_METAS];
         int n_vehicles;
         GstMapInfo map;
         GstFlowReturn ret;
@@ -219,7 +202,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fz_fill(&r, map.data, map.size);
         gst_buffer_unmap(buf, &map);
         GST_BUFFER_PTS(buf) = (GstClockTime)f * GST_SECOND / 30;
-        add_metas(&r, buf, w, h, c, &n_vehicles);
+        add_metas(&r, buf, w, h, &n_vehicles);
         ret = gst_harness_push(hs, buf);
         if (ret != GST_FLOW_OK) {
             FZ_CHECK(f == 0, "frame %d refused: %s", f,
