@@ -11,12 +11,20 @@
  * (dilation then erosion), 8-connected components and a filter on their
  * bounding box size.  The picture passes unchanged (in place, any size, any
  * stride) unless #GstVehicleExtract:show replaces it with one step of the
- * extraction.  The size filter's default bounds are the paper's, W/10 x H/10
- * to W/3 x H/3 (rounded to whole pixels inwards).  Frame sizes the bounds
- * leave no room for are refused at negotiation (not-negotiated), from the
- * bounds in force then: the paper's need at least 3 x 3; a min-width m
- * alone, a width of at least 3 m; a max-width M alone, at most 10 M (and
- * the same for heights); both bounds of an axis in pixels, any size.
+ * extraction.  The size filter's bounds left at 0 follow
+ * #GstVehicleExtract:size-rule.  By default (vehicle) they are sizes of
+ * cars and lorries as a drone sees them from common flying heights: with
+ * #GstVehicleExtract:metres-per-pixel set, 1.2 m to 20 m on both axes; else
+ * at least 1/64 of the frame's shorter side and at most W/3 x H/3, so that
+ * 640x480 keeps boxes of 8..213 x 8..160 (a car spanning W/25 to W/15 is
+ * 26..43 pixels long there).  size-rule=paper gives the paper's bounds, W/10
+ * x H/10 to W/3 x H/3 (rounded to whole pixels inwards), which drop such
+ * cars.  Frame sizes the bounds leave no room for are refused at
+ * negotiation (not-negotiated), from the bounds in force then: 0 bounds
+ * need at least 3 x 3; a min-width m alone, a width of at least 3 m; with
+ * the paper's rule, a max-width M alone, at most 10 M (and the same for
+ * heights); both bounds of an axis in pixels, or metres-per-pixel, any
+ * size (a minimum then above its maximum is an error at negotiation).
  *
  * Each kept component is attached to the buffer as a
  * #GstVideoRegionOfInterestMeta of type "vehicle": its bounding box, its
@@ -69,6 +77,9 @@ GST_DEBUG_CATEGORY_STATIC (gst_vehicle_extract_debug);
 #define DEFAULT_MAX_WIDTH 0
 #define DEFAULT_MAX_HEIGHT 0
 #define DEFAULT_MAX_DETECTIONS 256
+#define DEFAULT_SIZE_RULE GST_VEHICLE_EXTRACT_SIZE_RULE_VEHICLE
+#define DEFAULT_METRES_PER_PIXEL 0.0
+#define MAX_METRES_PER_PIXEL 1000.0
 #define DEFAULT_SHOW GST_VEHICLE_EXTRACT_SHOW_NONE
 #define DEFAULT_POST_MESSAGES FALSE
 
@@ -88,6 +99,8 @@ enum
   PROP_MAX_WIDTH,
   PROP_MAX_HEIGHT,
   PROP_MAX_DETECTIONS,
+  PROP_SIZE_RULE,
+  PROP_METRES_PER_PIXEL,
   PROP_SHOW,
   PROP_POST_MESSAGES,
   PROP_ROI
@@ -104,6 +117,8 @@ struct _GstVehicleExtract
   gint morph_count;
   gint min_width, min_height, max_width, max_height;
   gint max_detections;
+  GstVehicleExtractSizeRule size_rule;
+  gdouble metres_per_pixel;
   GstVehicleExtractShow show;
   gboolean post_messages;
   /* An extraction setting changed since the extractor was made. */
@@ -162,6 +177,27 @@ gst_vehicle_extract_show_get_type (void)
   return type;
 }
 
+GType
+gst_vehicle_extract_size_rule_get_type (void)
+{
+  static GType type = 0;
+  static const GEnumValue values[] = {
+    {GST_VEHICLE_EXTRACT_SIZE_RULE_VEHICLE, "Vehicle sizes at common flying "
+          "heights: 1.2 m to 20 m with metres-per-pixel, else from 1/64 of "
+          "the shorter side to W/3 x H/3", "vehicle"},
+    {GST_VEHICLE_EXTRACT_SIZE_RULE_PAPER,
+        "The paper's W/10 x H/10 to W/3 x H/3", "paper"},
+    {0, NULL, NULL}
+  };
+
+  if (g_once_init_enter (&type)) {
+    GType t = g_enum_register_static ("GstVehicleExtractSizeRule", values);
+
+    g_once_init_leave (&type, t);
+  }
+  return type;
+}
+
 static void
 gst_vehicle_extract_init (GstVehicleExtract * self)
 {
@@ -173,6 +209,8 @@ gst_vehicle_extract_init (GstVehicleExtract * self)
   self->max_width = DEFAULT_MAX_WIDTH;
   self->max_height = DEFAULT_MAX_HEIGHT;
   self->max_detections = DEFAULT_MAX_DETECTIONS;
+  self->size_rule = DEFAULT_SIZE_RULE;
+  self->metres_per_pixel = DEFAULT_METRES_PER_PIXEL;
   self->show = DEFAULT_SHOW;
   self->post_messages = DEFAULT_POST_MESSAGES;
   gst_base_transform_set_in_place (GST_BASE_TRANSFORM (self), TRUE);
@@ -225,6 +263,14 @@ gst_vehicle_extract_set_property (GObject * object, guint prop_id,
       break;
     case PROP_MAX_DETECTIONS:
       self->max_detections = g_value_get_int (value);
+      self->config_changed = TRUE;
+      break;
+    case PROP_SIZE_RULE:
+      self->size_rule = g_value_get_enum (value);
+      self->config_changed = TRUE;
+      break;
+    case PROP_METRES_PER_PIXEL:
+      self->metres_per_pixel = g_value_get_double (value);
       self->config_changed = TRUE;
       break;
     case PROP_SHOW:
@@ -281,6 +327,12 @@ gst_vehicle_extract_get_property (GObject * object, guint prop_id,
     case PROP_MAX_DETECTIONS:
       g_value_set_int (value, self->max_detections);
       break;
+    case PROP_SIZE_RULE:
+      g_value_set_enum (value, self->size_rule);
+      break;
+    case PROP_METRES_PER_PIXEL:
+      g_value_set_double (value, self->metres_per_pixel);
+      break;
     case PROP_SHOW:
       g_value_set_enum (value, self->show);
       break;
@@ -332,6 +384,10 @@ read_config (GstVehicleExtract * self, gint width, gint height,
   cfg->max_width = self->max_width;
   cfg->max_height = self->max_height;
   cfg->max_detections = self->max_detections;
+  /* The frame size is valid here (caps) and the metres in range: this
+   * cannot fail. */
+  if (self->size_rule == GST_VEHICLE_EXTRACT_SIZE_RULE_VEHICLE)
+    (void) lt_extract_vehicle_bounds (cfg, self->metres_per_pixel);
   self->config_changed = FALSE;
 }
 
@@ -370,6 +426,8 @@ gst_vehicle_extract_set_info (GstVideoFilter * filter, GstCaps * incaps,
   gint width = GST_VIDEO_INFO_WIDTH (in_info);
   gint height = GST_VIDEO_INFO_HEIGHT (in_info);
   lt_extract_config cfg;
+  GstVehicleExtractSizeRule size_rule;
+  gdouble mpp;
 
   (void) incaps;
   (void) outcaps;
@@ -387,6 +445,8 @@ gst_vehicle_extract_set_info (GstVideoFilter * filter, GstCaps * incaps,
    * a new extractor (it holds the per-pixel buffers). */
   GST_OBJECT_LOCK (self);
   read_config (self, width, height, &cfg);
+  size_rule = self->size_rule;
+  mpp = self->metres_per_pixel;
   GST_OBJECT_UNLOCK (self);
   if (make_extractor (self, &cfg) < 0) {
     GST_ELEMENT_ERROR (self, LIBRARY, SETTINGS,
@@ -398,6 +458,16 @@ gst_vehicle_extract_set_info (GstVideoFilter * filter, GstCaps * incaps,
   g_free (self->stage);
   self->stage_stride = width;
   self->stage = g_malloc ((gsize) width * height);
+  /* What the size filter keeps, for the log of a run (gst-launch-1.0
+   * prints it). */
+  if (lt_extractor_get_config (self->extractor, &cfg) == 0)
+    GST_ELEMENT_INFO (self, LIBRARY, SETTINGS, (NULL),
+        ("vehicle extraction for %dx%d video: boxes of %d..%d x %d..%d "
+            "pixels are kept (size-rule %s%s)", width, height, cfg.min_width,
+            cfg.max_width, cfg.min_height, cfg.max_height,
+            size_rule == GST_VEHICLE_EXTRACT_SIZE_RULE_PAPER ? "paper" :
+            "vehicle", size_rule == GST_VEHICLE_EXTRACT_SIZE_RULE_VEHICLE &&
+            mpp > 0.0 ? ", from metres-per-pixel" : ""));
   return TRUE;
 }
 
@@ -420,6 +490,20 @@ gst_vehicle_extract_transform_caps (GstBaseTransform * trans,
   cfg.min_height = self->min_height;
   cfg.max_width = self->max_width;
   cfg.max_height = self->max_height;
+  if (self->size_rule == GST_VEHICLE_EXTRACT_SIZE_RULE_VEHICLE) {
+    if (self->metres_per_pixel > 0.0) {
+      /* Bounds in pixels on both axes: any size. */
+      (void) lt_extract_vehicle_bounds (&cfg, self->metres_per_pixel);
+    } else {
+      /* The vehicle rule's 0 minimum is never above the paper's, its 0
+       * maximum is the paper's: only a max alone differs, and admits any
+       * size here (set_info says when the frame's minimum exceeds it). */
+      if (!cfg.min_width && cfg.max_width)
+        cfg.min_width = 1;
+      if (!cfg.min_height && cfg.max_height)
+        cfg.min_height = 1;
+    }
+  }
   GST_OBJECT_UNLOCK (self);
   if (lt_extract_frame_limits (&cfg, &w0, &w1, &h0, &h1) < 0) {
     w0 = h0 = 1;
@@ -617,24 +701,38 @@ gst_vehicle_extract_class_init (GstVehicleExtractClass * klass)
           0, MAX_MORPH_COUNT, DEFAULT_MORPH_COUNT, rw));
   g_object_class_install_property (gobject_class, PROP_MIN_WIDTH,
       g_param_spec_int ("min-width", "Minimum width",
-          "Narrowest bounding box kept, in pixels (0 = width / 10, rounded up)",
+          "Narrowest bounding box kept, in pixels (0 = by size-rule: "
+          "vehicle, 1.2 m or shorter side / 64; paper, width / 10)",
           0, MAX_BOUND, DEFAULT_MIN_WIDTH, rw));
   g_object_class_install_property (gobject_class, PROP_MIN_HEIGHT,
       g_param_spec_int ("min-height", "Minimum height",
-          "Shortest bounding box kept, in pixels (0 = height / 10, rounded up)",
+          "Shortest bounding box kept, in pixels (0 = by size-rule: "
+          "vehicle, 1.2 m or shorter side / 64; paper, height / 10)",
           0, MAX_BOUND, DEFAULT_MIN_HEIGHT, rw));
   g_object_class_install_property (gobject_class, PROP_MAX_WIDTH,
       g_param_spec_int ("max-width", "Maximum width",
-          "Widest bounding box kept, in pixels (0 = width / 3, rounded down)",
+          "Widest bounding box kept, in pixels (0 = by size-rule: "
+          "vehicle, 20 m or width / 3; paper, width / 3)",
           0, MAX_BOUND, DEFAULT_MAX_WIDTH, rw));
   g_object_class_install_property (gobject_class, PROP_MAX_HEIGHT,
       g_param_spec_int ("max-height", "Maximum height",
-          "Tallest bounding box kept, in pixels (0 = height / 3, rounded down)",
+          "Tallest bounding box kept, in pixels (0 = by size-rule: "
+          "vehicle, 20 m or height / 3; paper, height / 3)",
           0, MAX_BOUND, DEFAULT_MAX_HEIGHT, rw));
   g_object_class_install_property (gobject_class, PROP_MAX_DETECTIONS,
       g_param_spec_int ("max-detections", "Maximum detections",
           "Most vehicles reported per frame (the first ones in raster order)",
           1, MAX_DETECTIONS, DEFAULT_MAX_DETECTIONS, rw));
+  g_object_class_install_property (gobject_class, PROP_SIZE_RULE,
+      g_param_spec_enum ("size-rule", "Size rule",
+          "How the size bounds left at 0 are chosen: vehicle sizes at "
+          "common flying heights, or the paper's W/10 x H/10 to W/3 x H/3",
+          GST_TYPE_VEHICLE_EXTRACT_SIZE_RULE, DEFAULT_SIZE_RULE, rw));
+  g_object_class_install_property (gobject_class, PROP_METRES_PER_PIXEL,
+      g_param_spec_double ("metres-per-pixel", "Metres per pixel",
+          "Ground size of a pixel (0 = not known); with size-rule=vehicle "
+          "the 0 bounds are then 1.2 m to 20 m",
+          0.0, MAX_METRES_PER_PIXEL, DEFAULT_METRES_PER_PIXEL, rw));
   g_object_class_install_property (gobject_class, PROP_SHOW,
       g_param_spec_enum ("show", "Show",
           "Replace the picture with a step of the extraction, as grey in "
@@ -664,4 +762,5 @@ gst_vehicle_extract_class_init (GstVehicleExtractClass * klass)
       GST_DEBUG_FUNCPTR (gst_vehicle_extract_transform_frame_ip);
 
   gst_type_mark_as_plugin_api (GST_TYPE_VEHICLE_EXTRACT_SHOW, 0);
+  gst_type_mark_as_plugin_api (GST_TYPE_VEHICLE_EXTRACT_SIZE_RULE, 0);
 }

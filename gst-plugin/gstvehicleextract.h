@@ -19,6 +19,18 @@ typedef enum {
   GST_VEHICLE_EXTRACT_SHOW_COMPONENTS
 } GstVehicleExtractShow;
 
+/* How the size bounds left at 0 are chosen: by libtrack's vehicle rule
+ * (lt_extract_vehicle_bounds: vehicle sizes, in metres when the ground size
+ * of a pixel is known) or the paper's W/10 x H/10 .. W/3 x H/3. */
+typedef enum {
+  GST_VEHICLE_EXTRACT_SIZE_RULE_VEHICLE = 0,
+  GST_VEHICLE_EXTRACT_SIZE_RULE_PAPER
+} GstVehicleExtractSizeRule;
+
+#define GST_TYPE_VEHICLE_EXTRACT_SIZE_RULE \
+  (gst_vehicle_extract_size_rule_get_type ())
+GType gst_vehicle_extract_size_rule_get_type (void);
+
 #define GST_TYPE_VEHICLE_EXTRACT_SHOW (gst_vehicle_extract_show_get_type ())
 GType gst_vehicle_extract_show_get_type (void);
 

@@ -957,6 +957,99 @@ test_frame_limits(void **state)
                      LT_ERROR_NULL);
 }
 
+/* The vehicle rule's bounds, exactly: from the frame's shorter side without
+ * metres, from 1.2 m and 20 m with them; bounds given stay; bad input
+ * leaves cfg alone.  An extractor takes the result and keeps a car the
+ * paper's rule drops. */
+static void
+test_vehicle_bounds(void **state)
+{
+    static const struct {
+        int w, h;
+        double mpp;
+        int minw, minh, maxw, maxh;
+    } cases[] = {
+        {640, 480, 0, 8, 8, 213, 160},
+        {1920, 1080, 0, 17, 17, 640, 360},
+        {3840, 2160, 0, 34, 34, 1280, 720},
+        {480, 640, 0, 8, 8, 160, 213},
+        {64, 48, 0, 1, 1, 21, 16},
+        {65, 65, 0, 2, 2, 21, 21},
+        {3, 3, 0, 1, 1, 1, 1},
+        {2, 1, 0, 1, 1, 1, 1},
+        {640, 480, 0.1, 12, 12, 200, 200},
+        {0, 0, 0.05, 24, 24, 400, 400},
+        {0, 0, 0.07, 18, 18, 285, 285},
+        {0, 0, 30.0, 1, 1, 1, 1},
+        {0, 0, 1e-9, 65536, 65536, 65536, 65536},
+    };
+    lt_extract_config cfg, before;
+    lt_extractor *ex;
+    uint8_t *pix;
+    lt_blob blobs[4];
+    lt_image img;
+
+    (void)state;
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        lt_extract_config_init(&cfg, cases[i].w, cases[i].h);
+        assert_int_equal(lt_extract_vehicle_bounds(&cfg, cases[i].mpp),
+                         LT_OK);
+        assert_int_equal(cfg.min_width, cases[i].minw);
+        assert_int_equal(cfg.min_height, cases[i].minh);
+        assert_int_equal(cfg.max_width, cases[i].maxw);
+        assert_int_equal(cfg.max_height, cases[i].maxh);
+    }
+    /* Bounds given in pixels stay. */
+    lt_extract_config_init(&cfg, 640, 480);
+    cfg.min_width = 5;
+    cfg.max_height = 7;
+    assert_int_equal(lt_extract_vehicle_bounds(&cfg, 0.0), LT_OK);
+    assert_true(cfg.min_width == 5 && cfg.min_height == 8 &&
+                cfg.max_width == 213 && cfg.max_height == 7);
+    /* Bad input: cfg untouched. */
+    lt_extract_config_init(&cfg, 640, 480);
+    before = cfg;
+    assert_int_equal(lt_extract_vehicle_bounds(&cfg, -0.1), LT_ERROR_RANGE);
+    assert_non_null(strstr(lt_last_error(), "metres_per_pixel -0.1"));
+    assert_int_equal(lt_extract_vehicle_bounds(&cfg, NAN), LT_ERROR_RANGE);
+    assert_int_equal(lt_extract_vehicle_bounds(&cfg, INFINITY),
+                     LT_ERROR_RANGE);
+    assert_memory_equal(&cfg, &before, sizeof cfg);
+    lt_extract_config_init(&cfg, 0, 480);
+    before = cfg;
+    assert_int_equal(lt_extract_vehicle_bounds(&cfg, 0.0), LT_ERROR_SIZE);
+    assert_non_null(strstr(lt_last_error(), "frame 0x480"));
+    assert_memory_equal(&cfg, &before, sizeof cfg);
+    assert_int_equal(lt_extract_vehicle_bounds(NULL, 0.0), LT_ERROR_NULL);
+
+    /* A 30 x 12 red car on grey, 640 x 480: the vehicle rule keeps it, the
+     * paper's (64..213 x 48..160) does not. */
+    pix = calloc((size_t)640 * 480 * 3, 1);
+    assert_non_null(pix);
+    memset(pix, 100, (size_t)640 * 480 * 3);
+    for (int y = 200; y < 212; y++)
+        for (int x = 300; x < 330; x++) {
+            uint8_t *p = pix + ((size_t)y * 640 + x) * 3;
+            p[0] = 200;
+            p[1] = 30;
+            p[2] = 30;
+        }
+    lt_image_init(&img, pix, 640 * 3, 640, 480, LT_FORMAT_RGB);
+    for (int rule = 0; rule < 2; rule++) {
+        lt_extract_config_init(&cfg, 640, 480);
+        if (rule == 0)
+            assert_int_equal(lt_extract_vehicle_bounds(&cfg, 0.0), LT_OK);
+        assert_int_equal(lt_extractor_new(&cfg, &ex), LT_OK);
+        assert_int_equal(lt_extract(ex, &img, 0, blobs, 4),
+                         rule == 0 ? 1 : 0);
+        if (rule == 0)
+            assert_true(blobs[0].x == 300 && blobs[0].y == 200 &&
+                        blobs[0].width == 30 && blobs[0].height == 12);
+        lt_extractor_free(ex);
+    }
+    free(pix);
+}
+
 static void
 test_argument_checks(void **state)
 {
@@ -1095,6 +1188,7 @@ main(void)
         cmocka_unit_test(test_stages),
         cmocka_unit_test(test_config_checks),
         cmocka_unit_test(test_frame_limits),
+        cmocka_unit_test(test_vehicle_bounds),
         cmocka_unit_test(test_argument_checks),
     };
 

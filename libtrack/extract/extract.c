@@ -9,6 +9,7 @@
  * the stages are only made when asked for.
  */
 #include <limits.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -96,6 +97,63 @@ resolve_config(const char *fn, const lt_extract_config *cfg,
         return lt_fail(LT_ERROR_RANGE, "%s: min_height %d is more than "
                        "max_height %d (0 bounds resolved for a %dx%d frame)",
                        fn, res->min_height, res->max_height, w, h);
+    return LT_OK;
+}
+
+/* A side in pixels from metres: rounded up (a min) or down (a max), and
+ * kept within 1..65536. */
+static int
+metres_to_px(double metres, double mpp, bool up)
+{
+    double px = metres / mpp;
+
+    px = up ? ceil(px) : floor(px);
+    if (!(px >= 1.0))
+        return 1;
+    return px > 65536.0 ? 65536 : (int)px;
+}
+
+int
+lt_extract_vehicle_bounds(lt_extract_config *cfg, double metres_per_pixel)
+{
+    static const char fn[] = "lt_extract_vehicle_bounds";
+    int lo_w, lo_h, hi_w, hi_h;
+
+    if (!cfg)
+        return lt_fail(LT_ERROR_NULL, "%s: cfg is NULL", fn);
+    if (!(metres_per_pixel >= 0.0 && metres_per_pixel <= 1e300))
+        return lt_fail(LT_ERROR_RANGE, "%s: metres_per_pixel %g is not a "
+                       "finite number >= 0", fn, metres_per_pixel);
+    if (metres_per_pixel > 0.0) {
+        lo_w = lo_h = metres_to_px(LT_VEHICLE_MIN_METRES, metres_per_pixel,
+                                   true);
+        hi_w = hi_h = metres_to_px(LT_VEHICLE_MAX_METRES, metres_per_pixel,
+                                   false);
+    } else {
+        int w = cfg->width, h = cfg->height, s;
+
+        if (w < 1 || h < 1 || w > (1 << 16) || h > (1 << 16))
+            return lt_fail(LT_ERROR_SIZE, "%s: frame %dx%d is not within "
+                           "1..65536 on each side", fn, w, h);
+        s = w < h ? w : h;
+        lo_w = lo_h = (s + LT_VEHICLE_MIN_DIVISOR - 1) / LT_VEHICLE_MIN_DIVISOR;
+        hi_w = w / 3;
+        hi_h = h / 3;
+        /* Frames under 3 pixels: the paper's rule refuses them, this one
+         * keeps at least a pixel. */
+        if (hi_w < 1)
+            hi_w = 1;
+        if (hi_h < 1)
+            hi_h = 1;
+    }
+    if (!cfg->min_width)
+        cfg->min_width = lo_w;
+    if (!cfg->min_height)
+        cfg->min_height = lo_h;
+    if (!cfg->max_width)
+        cfg->max_width = hi_w;
+    if (!cfg->max_height)
+        cfg->max_height = hi_h;
     return LT_OK;
 }
 

@@ -196,7 +196,7 @@ test_refused_sizes (void **state)
     {"format=RGB,width=40,height=2", "vehicleextract name=ve"},
     {"format=RGB,width=11,height=40", "vehicleextract name=ve min-width=4"},
     {"format=RGB,width=40,height=40",
-        "vehicleextract name=ve max-height=3"},
+        "vehicleextract name=ve max-height=3 size-rule=paper"},
     {"format=GRAY8,width=15,height=40",
         "templatetrack name=tt template-size=16"},
     {"format=I420,width=40,height=15",
@@ -280,7 +280,13 @@ test_size_caps (void **state)
   } cases[] = {
     {"vehicleextract", "", 3, 65536, 3, 65536},
     {"vehicleextract", "min-width=5", 15, 65536, 3, 65536},
-    {"vehicleextract", "max-height=2", 3, 65536, 1, 20},
+    {"vehicleextract", "max-height=2 size-rule=paper", 3, 65536, 1, 20},
+    /* The vehicle rule's minimum is below the paper's: a max alone limits
+     * nothing (set_info says when the frame's minimum exceeds it); with
+     * metres, every bound is in pixels. */
+    {"vehicleextract", "max-height=2", 3, 65536, 1, 65536},
+    {"vehicleextract", "metres-per-pixel=0.1", 1, 65536, 1, 65536},
+    {"vehicleextract", "min-width=5 size-rule=paper", 15, 65536, 3, 65536},
     {"vehicleextract", "min-width=1 max-width=1 min-height=2 max-height=7",
         1, 65536, 1, 65536},
     /* No size suits these: they limit nothing, set_info says why. */

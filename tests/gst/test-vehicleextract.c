@@ -13,6 +13,9 @@
 #include "gst-test.h"
 
 #define GREY 128
+/* size-rule's values (GstVehicleExtractSizeRule). */
+#define RULE_VEHICLE 0
+#define RULE_PAPER 1
 
 /* A frame of grey (v, v, v) with a w x h rectangle of colour rgb at (x, y). */
 static GstBuffer *
@@ -64,7 +67,8 @@ test_property_docs_and_defaults (void **state)
   GParamSpec **specs;
   guint n, i, own = 0;
   gdouble t;
-  gint size, count, minw, minh, maxw, maxh, maxd, show;
+  gint size, count, minw, minh, maxw, maxh, maxd, show, rule;
+  gdouble mpp;
   gboolean post, qos;
 
   (void) state;
@@ -80,17 +84,21 @@ test_property_docs_and_defaults (void **state)
     assert_true (specs[i]->flags & G_PARAM_READWRITE);
   }
   g_free (specs);
-  assert_int_equal (own, 11);
+  assert_int_equal (own, 13);
   /* Every frame is analysed, late or not. */
   g_object_get (e, "qos", &qos, NULL);
   assert_false (qos);
 
-  /* The defaults are libtrack's, the paper's values. */
+  /* The defaults are libtrack's, the paper's values, but for the size
+   * rule: vehicle sizes, the pixel's ground size not known. */
   lt_extract_config_init (&cfg, 640, 480);
   g_object_get (e, "saturation-threshold", &t, "morph-size", &size,
       "morph-count", &count, "min-width", &minw, "min-height", &minh,
       "max-width", &maxw, "max-height", &maxh, "max-detections", &maxd,
-      "show", &show, "post-messages", &post, NULL);
+      "show", &show, "post-messages", &post, "size-rule", &rule,
+      "metres-per-pixel", &mpp, NULL);
+  assert_int_equal (rule, RULE_VEHICLE);
+  assert_true (mpp == 0.0);
   assert_true (t == cfg.saturation_threshold);
   assert_true (t == 0.2);
   assert_int_equal (size, cfg.morph_size);
@@ -221,12 +229,13 @@ static void
 test_size_filter_and_max_detections (void **state)
 {
   GstVideoFormat fmt = GST_VIDEO_FORMAT_BGRx;
-  GstHarness *h = gt_harness_new ("vehicleextract", fmt, 96, 72, NULL);
+  GstHarness *h = gt_harness_new ("vehicleextract", fmt, 96, 72,
+      "size-rule", RULE_PAPER, NULL);
   GstBuffer *buf, *out;
   GstVideoFrame f;
 
   (void) state;
-  /* 96x72: bounds 10..32 x 8..24.  Four blobs: two kept, one too small
+  /* 96x72, the paper's rule: bounds 10..32 x 8..24.  Four blobs: two kept, one too small
    * (9 wide), one too large (33 wide).  All are more than two pixels
    * from the edges, where the closing (which ignores pixels outside the
    * frame, as cv::morphologyEx does) would stretch them to the edge. */
@@ -283,6 +292,115 @@ test_size_filter_and_max_detections (void **state)
   gst_harness_teardown (h);
 }
 
+/* The INFO message the element posts at negotiation: its debug text,
+ * after the "file(line): function (): /element:" line GStreamer puts
+ * first. */
+static gchar *
+pop_info (GstBus * bus)
+{
+  GstMessage *msg = gst_bus_pop_filtered (bus, GST_MESSAGE_INFO);
+  GError *err = NULL;
+  gchar *dbg = NULL, *text;
+  const gchar *nl;
+
+  if (!msg)
+    return NULL;
+  gst_message_parse_info (msg, &err, &dbg);
+  g_clear_error (&err);
+  gst_message_unref (msg);
+  assert_non_null (dbg);
+  nl = strrchr (dbg, '\n');
+  text = g_strdup (nl ? nl + 1 : dbg);
+  g_free (dbg);
+  return text;
+}
+
+/* The size rules on 640x480: a 30 x 12 car (a W/21 car seen from above)
+ * and a 7 x 7 speck.  The default vehicle rule (8..213 x 8..160) keeps the
+ * car, the paper's (64..213 x 48..160) nothing; metres-per-pixel 0.1 gives
+ * 12..200 (the car), 0.25 gives 5..80 (both); bounds given in pixels stay.
+ * Each rule in force is said at negotiation, in an INFO message. */
+static void
+test_size_rules (void **state)
+{
+  static const guint8 red[3] = { 200, 30, 30 };
+  static const guint8 blue[3] = { 30, 30, 220 };
+  GstVideoFormat fmt = GST_VIDEO_FORMAT_RGB;
+  GstHarness *h = gt_harness_new ("vehicleextract", fmt, 64, 48, NULL);
+  GstBus *bus = gt_bus (h->element);
+  GstBuffer *in, *out;
+  GstVideoFrame f;
+  gchar *text;
+  gint w0;
+  gdouble mpp;
+
+  (void) state;
+  in = frame_with_rect (fmt, 640, 480, 0, 300, 200, 30, 12, red);
+  gt_map (in, fmt, 640, 480, &f, GST_MAP_WRITE);
+  gt_fill (&f, 100, 100, 7, 7, blue[0], blue[1], blue[2]);
+  gst_video_frame_unmap (&f);
+
+  gst_harness_set_src_caps_str (h, "video/x-raw,format=RGB,width=640,"
+      "height=480,framerate=30/1");
+  out = gt_run (h, gst_buffer_copy_deep (in));
+  assert_int_equal (gt_roi_count (out, "vehicle"), 1);
+  assert_vehicle (out, 0, 300, 200, 30, 12, 314.5, 205.5, 360);
+  gst_buffer_unref (out);
+  text = pop_info (bus);
+  assert_string_equal (text, "vehicle extraction for 640x480 video: boxes "
+      "of 8..213 x 8..160 pixels are kept (size-rule vehicle)");
+  g_free (text);
+
+  /* While playing: the paper's rule drops the car. */
+  gst_util_set_object_arg (G_OBJECT (h->element), "size-rule", "paper");
+  out = gt_run (h, gst_buffer_copy_deep (in));
+  assert_int_equal (gt_roi_count (out, "vehicle"), 0);
+  gst_buffer_unref (out);
+
+  /* Metres: 12..200 keeps the car, 5..80 the speck too. */
+  g_object_set (h->element, "size-rule", RULE_VEHICLE, "metres-per-pixel",
+      0.1, NULL);
+  out = gt_run (h, gst_buffer_copy_deep (in));
+  assert_int_equal (gt_roi_count (out, "vehicle"), 1);
+  assert_vehicle (out, 0, 300, 200, 30, 12, 314.5, 205.5, 360);
+  gst_buffer_unref (out);
+  g_object_set (h->element, "metres-per-pixel", 0.25, NULL);
+  out = gt_run (h, gst_buffer_copy_deep (in));
+  assert_int_equal (gt_roi_count (out, "vehicle"), 2);
+  assert_vehicle (out, 0, 100, 100, 7, 7, 103.0, 103.0, 49);
+  assert_vehicle (out, 1, 300, 200, 30, 12, 314.5, 205.5, 360);
+  gst_buffer_unref (out);
+  /* A bound given in pixels stays: max-height 11 drops the car. */
+  g_object_set (h->element, "max-height", 11, NULL);
+  out = gt_run (h, gst_buffer_copy_deep (in));
+  assert_int_equal (gt_roi_count (out, "vehicle"), 1);
+  assert_vehicle (out, 0, 100, 100, 7, 7, 103.0, 103.0, 49);
+  gst_buffer_unref (out);
+
+  /* Renegotiated: the message says where the sizes come from. */
+  gst_harness_set_src_caps_str (h, "video/x-raw,format=RGB,width=320,"
+      "height=240,framerate=30/1");
+  gst_buffer_unref (gt_run (h, frame_with_rect (fmt, 320, 240, 0, 0, 0, 0,
+              0, red)));
+  text = pop_info (bus);
+  assert_string_equal (text, "vehicle extraction for 320x240 video: boxes "
+      "of 5..80 x 5..11 pixels are kept (size-rule vehicle, from "
+      "metres-per-pixel)");
+  g_free (text);
+  assert_null (pop_info (bus));
+
+  /* Out of range: a warning, and the value stays. */
+  w0 = gt_warnings ();
+  g_object_set (h->element, "metres-per-pixel", -1.0, NULL);
+  assert_int_equal (gt_warnings (), w0 + 1);
+  g_object_get (h->element, "metres-per-pixel", &mpp, NULL);
+  assert_true (mpp == 0.25);
+
+  gst_buffer_unref (in);
+  gst_object_unref (bus);
+  gst_harness_teardown (h);
+}
+
 /* ---- the stage images ---- */
 
 static void
@@ -309,7 +427,8 @@ test_show_stages (void **state)
     const GstVideoFormatInfo *finfo = gst_video_format_get_info (fmt);
 
     for (s = 0; s < G_N_ELEMENTS (stages); s++) {
-      GstHarness *h = gt_harness_new ("vehicleextract", fmt, 64, 48, NULL);
+      GstHarness *h = gt_harness_new ("vehicleextract", fmt, 64, 48,
+          "size-rule", RULE_PAPER, NULL);
       GstBuffer *in = gt_frame_new (fmt, 64, 48, 5, NULL), *out;
       GstVideoFrame fr;
       gint x, y;
@@ -445,11 +564,12 @@ test_renegotiate (void **state)
 {
   static const guint8 green[3] = { 0, 200, 0 };
   GstVideoFormat fmt = GST_VIDEO_FORMAT_xRGB;
-  GstHarness *h = gt_harness_new ("vehicleextract", fmt, 64, 48, NULL);
+  GstHarness *h = gt_harness_new ("vehicleextract", fmt, 64, 48,
+      "size-rule", RULE_PAPER, NULL);
   GstBuffer *out;
 
   (void) state;
-  /* 8 x 6 is inside 64x48's bounds (7..21 x 5..16) ... */
+  /* 8 x 6 is inside 64x48's paper bounds (7..21 x 5..16) ... */
   gst_harness_push (h, frame_with_rect (fmt, 64, 48, 0, 30, 20, 8, 6, green));
   out = gst_harness_pull (h);
   assert_int_equal (gt_roi_count (out, "vehicle"), 1);
@@ -623,6 +743,7 @@ main (void)
     cmocka_unit_test (test_property_ranges),
     cmocka_unit_test (test_one_vehicle_every_format),
     cmocka_unit_test (test_size_filter_and_max_detections),
+    cmocka_unit_test (test_size_rules),
     cmocka_unit_test (test_show_stages),
     cmocka_unit_test (test_messages),
     cmocka_unit_test (test_renegotiate),

@@ -60,6 +60,25 @@ typedef struct {
 LT_API void lt_extract_config_init(lt_extract_config *cfg, int width,
                                    int height);
 
+/* The vehicle rule: size bounds for cars and lorries as a drone sees them
+ * from common flying heights, where the paper's W/10 .. W/3 drops a car that
+ * spans W/25 to W/15 (a hovering drone at traffic height).  Writes each 0
+ * bound of cfg (the bounds given in pixels stay): with metres_per_pixel > 0
+ * (the ground size of a pixel), min = ceil(LT_VEHICLE_MIN_METRES / m), max =
+ * floor(LT_VEHICLE_MAX_METRES / m) on both axes (at least 1, at most 65536;
+ * cfg->width and cfg->height are not read); with metres_per_pixel 0 (not
+ * known), min = ceil(S / LT_VEHICLE_MIN_DIVISOR) on both axes, S the frame's
+ * shorter side, and max the paper's floor(W / 3) x floor(H / 3) (frame size
+ * 1..65536 a side needed).  640 x 480 gives 8..213 x 8..160; 1920 x 1080,
+ * 17..640 x 17..360; 0.1 m a pixel, 12..200.  Returns 0, or LT_ERROR_NULL,
+ * LT_ERROR_RANGE (metres_per_pixel negative or not finite), LT_ERROR_SIZE
+ * (the frame size, when needed, outside 1..65536); cfg is then untouched. */
+#define LT_VEHICLE_MIN_METRES 1.2   /* below a car's width */
+#define LT_VEHICLE_MAX_METRES 20.0  /* above an articulated lorry's length */
+#define LT_VEHICLE_MIN_DIVISOR 64
+LT_API int lt_extract_vehicle_bounds(lt_extract_config *cfg,
+                                     double metres_per_pixel);
+
 /* The frame sizes whose width and height the size bounds of cfg admit:
  * with cfg's bounds (cfg->width and cfg->height are not read), a frame
  * passes the bounds' checks of lt_extractor_new exactly when
