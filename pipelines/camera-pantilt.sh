@@ -9,6 +9,7 @@
 #            -> queue -> pantiltsink device=usb
 #
 # Usage: pipelines/camera-pantilt.sh
+#        pipelines/camera-pantilt.sh --help  (this text)
 # Environment (and pipelines/common.sh's):
 #   CAMERA        the V4L2 device (default /dev/video0)
 #   SRC           the whole source instead (default "v4l2src device=$CAMERA")
@@ -27,6 +28,7 @@
 set -eu
 . "$(dirname "$0")/common.sh"
 need_elements vehicleextract templatetrack pantiltsink
+shared_settings
 
 CAMERA=${CAMERA:-/dev/video0}
 SRC=${SRC:-v4l2src device=$CAMERA}
@@ -37,11 +39,12 @@ TARGET_ID=${TARGET_ID:--1}
 set -- templatetrack draw=true
 [ -n "${TRACKS:-}" ] && set -- "$@" tracks-location="$TRACKS"
 # shellcheck disable=SC2086
-set -- "$@" ${TRACK_OPTS:-} ! tee name=t \
+set -- "$@" $TRACK_ARGS ! tee name=t \
   t. ! queue ! videoconvert ! $SINK \
   t. ! queue ! pantiltsink device="$DEVICE" target-id="$TARGET_ID"
 [ -n "${LOG:-}" ] && set -- "$@" log-location="$LOG"
 # shellcheck disable=SC2086
-set -- $SRC ! videoconvert ! vehicleextract ${EXTRACT_OPTS:-} ! "$@" \
+set -- $SRC ! videoconvert ! vehicleextract $EXTRACT_ARGS ! "$@" \
   ${PANTILT_OPTS:-}
+print_settings
 launch "$@"

@@ -9,6 +9,7 @@
 #     -> videoconvert -> autovideosink
 #
 # Usage: pipelines/camera-track.sh
+#        pipelines/camera-track.sh --help    (this text)
 # Environment (and pipelines/common.sh's):
 #   CAMERA   the V4L2 device (default /dev/video0)
 #   SRC      the whole source instead (default "v4l2src device=$CAMERA";
@@ -23,6 +24,7 @@
 set -eu
 . "$(dirname "$0")/common.sh"
 need_elements vehicleextract templatetrack
+shared_settings
 
 CAMERA=${CAMERA:-/dev/video0}
 SRC=${SRC:-v4l2src device=$CAMERA}
@@ -32,6 +34,7 @@ set -- templatetrack draw=true
 [ -n "${TRACKS:-}" ] && set -- "$@" tracks-location="$TRACKS"
 [ -n "${STATS:-}" ] && set -- "$@" stats-location="$STATS"
 # shellcheck disable=SC2086
-set -- $SRC ! videoconvert ! vehicleextract ${EXTRACT_OPTS:-} ! \
-  "$@" ${TRACK_OPTS:-} ! videoconvert ! $SINK
+set -- $SRC ! videoconvert ! vehicleextract $EXTRACT_ARGS ! \
+  "$@" $TRACK_ARGS ! videoconvert ! $SINK
+print_settings
 launch "$@"

@@ -10,18 +10,39 @@
 #                    the source and the display of each script, so that a
 #                    test source (SRC="videotestsrc num-buffers=60") and
 #                    fakesink can stand in for a camera and a window.
-#   EXTRACT_OPTS     extra vehicleextract properties, e.g. "min-width=16"
+#   EXTRACT_OPTS     extra vehicleextract properties (default none: its
+#                    size-rule=vehicle keeps boxes from 1/64 of the frame's
+#                    shorter side to a third of the frame, or 1.2 m to 20 m
+#                    with METRES_PER_PIXEL), e.g. "size-rule=paper" for the
+#                    paper's W/10 to W/3, or "min-width=16 min-height=16"
 #   TRACK_OPTS       extra templatetrack properties, e.g. "mode=manual"
 #   PANTILT_OPTS     extra pantiltsink properties, e.g. "step=2"
+#   METRES_PER_PIXEL the ground size of a pixel, a number > 0: vehicleextract's
+#                    sizes in metres, and templatetrack's speeds (where it
+#                    has metres-per-pixel); default not set
+#   LINES            count lines for templatetrack, "x1,y1,x2,y2;..." in
+#                    image pixels (where it has lines); default none
 #   LAUNCH_OPTS      extra gst-launch-1.0 options, e.g. "-v"
 # A number in EXTRACT_OPTS, TRACK_OPTS or PANTILT_OPTS outside its
-# property's range is an error (exit status 2) before anything runs; an
-# unknown property or a value that is no value of its type, gst-launch-1.0's
-# own error (exit status 1).
+# property's range, a METRES_PER_PIXEL or LINES that does not parse, is an
+# error (exit status 2) before anything runs; an unknown property or a
+# value that is no value of its type, gst-launch-1.0's own error (exit
+# status 1).  Before its pipeline each script prints what it uses
+# (detector, sizes, lines); vehicleextract then prints the box sizes it
+# keeps for the frame size ("INFO: ... vehicle extraction for WxH video").
+# SCRIPT --help prints the script's usage and settings.
 
 pipelines_dir=$(cd "$(dirname "$0")" && pwd)
 top_dir=$(dirname "$pipelines_dir")
 . "$top_dir/scripts/files.sh"
+. "$top_dir/scripts/help.sh"
+
+case "${1:-}" in
+  -h | --help)
+    script_help "$0" "$pipelines_dir/common.sh"
+    exit 0
+    ;;
+esac
 
 if [ -z "${GST_PLUGIN_PATH:-}" ]; then
   build_dir=${LIBTRACK_BUILD:-$top_dir/build}
@@ -51,6 +72,87 @@ need_elements() {
       pantiltsink) check_props PANTILT_OPTS "$e" ${PANTILT_OPTS:-} ;;
     esac
   done
+}
+
+# The settings every script shares, checked (exit status 2 when one does
+# not parse), as the properties they give: EXTRACT_ARGS for vehicleextract
+# and TRACK_ARGS for templatetrack (the *_OPTS last, so that they win).
+# A setting templatetrack has no property for (a plugin older than lines
+# and speeds) is an error naming it.
+shared_settings() {
+  me_=$(basename "$0")
+  EXTRACT_ARGS=${EXTRACT_OPTS:-}
+  TRACK_ARGS=""
+  if [ -n "${METRES_PER_PIXEL:-}" ]; then
+    if ! printf '%s\n' "$METRES_PER_PIXEL" | awk '
+        $0 ~ /^[+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?$/ &&
+        $0 + 0 > 0 && $0 + 0 <= 1000 { ok = 1 } END { exit !ok }'; then
+      echo "$me_: METRES_PER_PIXEL=$METRES_PER_PIXEL is not a number" \
+        "above 0 and at most 1000 (the ground size of a pixel, in metres)" >&2
+      exit 2
+    fi
+    EXTRACT_ARGS="metres-per-pixel=$METRES_PER_PIXEL${EXTRACT_ARGS:+ $EXTRACT_ARGS}"
+    has_property templatetrack metres-per-pixel METRES_PER_PIXEL
+    TRACK_ARGS="metres-per-pixel=$METRES_PER_PIXEL"
+  fi
+  if [ -n "${LINES:-}" ]; then
+    # Spaces are allowed around the numbers and the separators.
+    lines_=$(printf '%s' "$LINES" | tr -d ' ')
+    bad_=$(printf '%s\n' "$lines_" | awk -F';' '{
+      for (i = 1; i <= NF; i++) {
+        n = split($i, v, ",")
+        ok = n == 4
+        for (j = 1; ok && j <= 4; j++)
+          ok = v[j] ~ /^[-+]?([0-9]+[.]?[0-9]*|[.][0-9]+)$/
+        if (ok && v[1] + 0 == v[3] + 0 && v[2] + 0 == v[4] + 0) {
+          print "\"" $i "\" has zero length"
+          exit
+        }
+        if (!ok && $i != "") {
+          print "\"" $i "\" is not x1,y1,x2,y2"
+          exit
+        }
+      }
+    }')
+    if [ -n "$bad_" ] || [ "$lines_" = "" ]; then
+      echo "$me_: LINES=$LINES: ${bad_:-no line} (LINES is" \
+        "\"x1,y1,x2,y2;...\", image pixels)" >&2
+      exit 2
+    fi
+    has_property templatetrack lines LINES
+    TRACK_ARGS="${TRACK_ARGS:+$TRACK_ARGS }lines=\"$lines_\""
+  fi
+  [ -n "${TRACK_OPTS:-}" ] && TRACK_ARGS="${TRACK_ARGS:+$TRACK_ARGS }$TRACK_OPTS"
+  return 0
+}
+
+# has_property ELEMENT PROPERTY VAR: exits 2 unless ELEMENT has PROPERTY.
+has_property() {
+  if ! gst-inspect-1.0 "$1" 2>/dev/null | grep -q "^  $2 *: "; then
+    echo "$(basename "$0"): $3 needs $1's property $2, which this plugin" \
+      "(GST_PLUGIN_PATH=${GST_PLUGIN_PATH:-unset}) does not have" >&2
+    exit 2
+  fi
+}
+
+# print_settings [DETECTOR]: what the run uses, on stderr before its
+# pipeline: the detector and its options, the tracker's, the lines.
+print_settings() {
+  det_=${1:-vehicleextract}
+  if [ "$det_" = vehicleextract ]; then
+    case " ${EXTRACT_ARGS:-} " in
+      *" size-rule=paper "*) sizes_="the paper's W/10 x H/10 to W/3 x H/3" ;;
+      *" metres-per-pixel="*) sizes_="vehicles of 1.2 m to 20 m" ;;
+      *) sizes_="from 1/64 of the shorter side to W/3 x H/3" ;;
+    esac
+    case " ${EXTRACT_ARGS:-} " in
+      *" min-"* | *" max-"*) sizes_="$sizes_, but for the bounds given" ;;
+    esac
+    det_="vehicleextract${EXTRACT_ARGS:+ $EXTRACT_ARGS} (boxes: $sizes_)"
+  fi
+  echo "$(basename "$0"): detector: $det_" >&2
+  echo "$(basename "$0"): tracker: templatetrack${TRACK_ARGS:+ $TRACK_ARGS}" >&2
+  echo "$(basename "$0"): lines: ${LINES:-none}" >&2
 }
 
 # check_props VAR ELEMENT PROP=VALUE...: exits 2, naming the property and

@@ -17,6 +17,7 @@
 # The files are written to the current directory.
 #
 # Usage: pipelines/element-examples.sh vehicleextract|templatetrack|pantiltsink|vehicledetect|trackpublish
+#        pipelines/element-examples.sh --help   (this text)
 # Environment (and pipelines/common.sh's):
 #   SINK         instead of autovideosink, e.g. fakesink
 #   NUM_BUFFERS  frames to play (default: without end, or as written)

@@ -11,6 +11,7 @@
 #     -> videoconvert -> x264enc -> matroskamux -> filesink
 #
 # Usage: pipelines/file-track.sh INPUT [OUTDIR]
+#        pipelines/file-track.sh --help      (this text)
 # Environment (and pipelines/common.sh's):
 #   OUTDIR    where the three files go (default ./libtrack-out)
 #   OUT       the annotated video (default $OUTDIR/annotated.mkv)
@@ -34,6 +35,7 @@
 set -eu
 . "$(dirname "$0")/common.sh"
 need_elements vehicleextract templatetrack
+shared_settings
 
 IN=${1:-${IN:-}}
 OUTDIR=${2:-${OUTDIR:-libtrack-out}}
@@ -99,18 +101,19 @@ else
 fi
 set -- "$@" ! videoconvert ! vehicleextract
 # shellcheck disable=SC2086
-[ -n "${EXTRACT_OPTS:-}" ] && set -- "$@" $EXTRACT_OPTS
+[ -n "$EXTRACT_ARGS" ] && set -- "$@" $EXTRACT_ARGS
 [ "$PROGRESS" = 1 ] && set -- "$@" ! progressreport update-freq=1 silent=true
 set -- "$@" ! templatetrack draw=true tracks-location="$tracks_tmp" \
   stats-location="$stats_tmp"
 [ "$PROGRESS" = 1 ] && set -- "$@" post-messages=true
 # shellcheck disable=SC2086
-[ -n "${TRACK_OPTS:-}" ] && set -- "$@" $TRACK_OPTS
+[ -n "$TRACK_ARGS" ] && set -- "$@" $TRACK_ARGS
 # 4:2:0, which every player plays (from RGB, x264enc would take 4:4:4).
 # shellcheck disable=SC2086
 set -- "$@" ! videoconvert ! video/x-raw,format=I420 ! $ENC ! $MUX ! \
   filesink location="$out_tmp"
 
+print_settings
 if [ "$PROGRESS" != 1 ]; then
   st=0
   run_launch "$@" || st=$?
@@ -151,6 +154,10 @@ trap : INT
   /^(WARNING|ERROR): / { to_stderr(); more = 1; next }
   more == 1 && /^Additional debug info:$/ { to_stderr(); more = 2; next }
   more == 2 { to_stderr(); more = 0; next }
+  # "INFO:", the element it is from, and what it says (vehicleextract:
+  # the box sizes it keeps).
+  /^INFO:$/ { to_stderr(); more = 3; next }
+  more == 3 { to_stderr(); more = 2; next }
   { more = 0 }
   # Frames per second over the last report interval, or on average.
   function report(final,   fps) {

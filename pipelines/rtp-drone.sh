@@ -10,6 +10,7 @@
 #     -> udpsink host=127.0.0.1 port=5000
 #
 # Usage: pipelines/rtp-drone.sh
+#        pipelines/rtp-drone.sh --help       (this text)
 # Environment (and pipelines/common.sh's):
 #   CAMERA   the V4L2 device (default /dev/video0)
 #   SRC      the whole source instead (default "v4l2src device=$CAMERA")
@@ -25,6 +26,7 @@
 set -eu
 . "$(dirname "$0")/common.sh"
 need_elements vehicleextract templatetrack rtph264pay udpsink
+shared_settings
 
 CAMERA=${CAMERA:-/dev/video0}
 SRC=${SRC:-v4l2src device=$CAMERA}
@@ -40,7 +42,8 @@ need_elements "${ENC%% *}"
 set -- templatetrack draw=true
 [ -n "${TRACKS:-}" ] && set -- "$@" tracks-location="$TRACKS"
 # shellcheck disable=SC2086
-set -- $SRC ! videoconvert ! vehicleextract ${EXTRACT_OPTS:-} ! "$@" \
-  ${TRACK_OPTS:-} ! videoconvert ! video/x-raw,format=I420 ! $ENC ! \
+set -- $SRC ! videoconvert ! vehicleextract $EXTRACT_ARGS ! "$@" \
+  $TRACK_ARGS ! videoconvert ! video/x-raw,format=I420 ! $ENC ! \
   rtph264pay config-interval=1 pt=96 ! udpsink host="$HOST" port="$PORT"
+print_settings
 launch "$@"

@@ -7,6 +7,7 @@
 #     -> videoconvert -> autovideosink
 #
 # Usage: pipelines/rtp-ground.sh       (stop it with Ctrl-C)
+#        pipelines/rtp-ground.sh --help (this text)
 # Environment (and pipelines/common.sh's):
 #   PORT     the UDP port to listen on (default 5000)
 #   LATENCY  the jitter buffer, ms (default 100)

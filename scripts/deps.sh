@@ -26,7 +26,9 @@
 #          video's length, for the main job's progress), and GStreamer from
 #          /usr/bin/python3 (python3-gi, python3-gst-1.0) for
 #          examples/track-app.py; libmosquitto and json-glib for
-#          trackpublish (MQTT, JSON), mosquitto for its example
+#          trackpublish (MQTT, JSON), mosquitto for its example;
+#          python3-matplotlib for the main job's summary.json and
+#          counts.png (scripts/summary.py)
 #   fuzz   clang, its libFuzzer and sanitizer runtimes, llvm-symbolizer
 #          (.ci/fuzz)
 #   aarch64  the cross compiler with the arm64 C library it links against
@@ -57,7 +59,7 @@ for group in "$@"; do
     bench) pkgs="$pkgs g++ libopencv-dev python3-matplotlib libpng-dev libjpeg62-turbo-dev python3-venv mosquitto" ;;
     gst) pkgs="$pkgs libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-tools"
       pkgs="$pkgs gstreamer1.0-plugins-ugly gstreamer1.0-libav gstreamer1.0-x gstreamer1.0-plugins-base-apps python3-gi python3-gst-1.0"
-      pkgs="$pkgs libmosquitto-dev libjson-glib-dev mosquitto" ;;
+      pkgs="$pkgs libmosquitto-dev libjson-glib-dev mosquitto python3-matplotlib" ;;
     fuzz) pkgs="$pkgs clang libclang-rt-14-dev llvm-14" ;;
     fresh) pkgs="$pkgs mmdebstrap git" ;;
     aarch64) pkgs="$pkgs gcc-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user meson ninja-build pkg-config libcmocka-dev:arm64" ;;

@@ -4,20 +4,46 @@
 # (a 10 s aerial traffic clip that bench/scenegen draws, kept in the build
 # directory), and runs pipelines/file-track.sh on it: vehicles found by
 # their colour are tracked, and the annotated video, the tracks and the
-# traffic statistics are written.  A line a second shows the progress; a
-# summary at the end says what was found and where the files are.
+# traffic statistics are written, with a summary (summary.json) and a plot
+# of the counts over time (counts.png).  A line a second shows the
+# progress; at the end it prints what it used, what was found and where
+# the files are.
 #
 # Usage: scripts/main.sh [INPUT]     INPUT: a video file instead of the clip
+#        scripts/main.sh --help      this text
 # Environment:
-#   LIBTRACK_BUILD  the build directory (default ./build)
-#   OUTDIR          where the results go (default $LIBTRACK_BUILD/main-out)
-#   EXTRACT_OPTS    vehicleextract's properties (default: the size filter
-#                   for the clip's cars, "min-width=16 min-height=16")
-#   TRACK_OPTS      templatetrack's extra properties
+#   LIBTRACK_BUILD    the build directory (default ./build)
+#   OUTDIR            where the results go (default $LIBTRACK_BUILD/main-out)
+#   EXTRACT_OPTS      vehicleextract's extra properties (default none: its
+#                     size-rule=vehicle, boxes from 1/64 of the frame's
+#                     shorter side to a third of the frame; "size-rule=paper"
+#                     for the paper's W/10 to W/3)
+#   TRACK_OPTS        templatetrack's extra properties
+#   METRES_PER_PIXEL  the ground size of a pixel (> 0): vehicle sizes in
+#                     metres, and speeds where templatetrack has them
+#   LINES             count lines "x1,y1,x2,y2;..." (image pixels), where
+#                     templatetrack has them: counts per line and direction
+# A setting that does not parse, or a number out of its property's range, is
+# an error (exit status 2) before anything runs.
+# Results, in OUTDIR: annotated.mkv, tracks.txt, stats.csv, summary.json
+# (frames, fps, tracks, vehicles counted, per line and direction, the
+# origin-destination table, mean speeds), counts.png, pipeline.log.
 set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
 . "$top/scripts/files.sh"
+. "$top/scripts/help.sh"
+case "${1:-}" in
+  -h | --help)
+    script_help "$0"
+    exit 0
+    ;;
+  -*)
+    echo "main.sh: unknown option $1 (scripts/main.sh --help)" >&2
+    exit 2
+    ;;
+esac
+[ $# -le 1 ] || { echo "usage: scripts/main.sh [INPUT]   (--help)" >&2; exit 2; }
 scripts/deps.sh build gst
 
 build=${LIBTRACK_BUILD:-$top/build}
@@ -83,8 +109,7 @@ else
 fi
 
 out=${OUTDIR:-$build/main-out}
-EXTRACT_OPTS=${EXTRACT_OPTS:-min-width=16 min-height=16}
-export EXTRACT_OPTS FRAMES
+export FRAMES
 echo "Tracking vehicles in $input ..."
 mkdir -p "$out"
 # The progress lines to stdout; everything on stderr (the pipeline, and
@@ -106,48 +131,24 @@ if [ "$rc" -ne 0 ]; then
   exit "$rc"
 fi
 
-# The summary, from the files: frames (the statistics' rows), tracks (the
-# distinct ids of the tracks file), and the traffic measures of the last
-# frame: vehicles counted, flow, and where the vehicles that left came
-# from and went to.
+# The summary, from the files (scripts/summary.py): summary.json, counts.png,
+# and the same as text.
+# Debian's python3, with its python3-matplotlib (not one that PATH may put
+# first, a pyenv's say).
+python=/usr/bin/python3
+[ -x "$python" ] || python=python3
 echo
-awk -F, -v tracks="$out/tracks.txt" -v truth="$truth" '
-  NR == 1 { for (i = 1; i <= NF; i++) col[i] = $i; next }
-  { last = $0; rows++ }
-  END {
-    n = split(last, v, ",")
-    while ((getline line < tracks) > 0) {
-      split(line, t, ",")
-      if (!(t[2] in ids)) { ids[t[2]] = 1; n_ids++ }
-    }
-    printf "frames:           %d\n", rows
-    printf "tracks found:     %d\n", n_ids
-    printf "vehicles counted: %d (flow %.1f a minute at the end)\n", v[4], v[5]
-    od = ""
-    for (i = 6; i <= n; i++)
-      if (v[i] > 0) {
-        split(col[i], p, "_")
-        od = od sprintf("%s%s->%s %d", od == "" ? "" : ", ", p[2], p[3], v[i])
-      }
-    printf "origin->destination (of the vehicles that left): %s\n",
-      od == "" ? "none yet" : od
-    if (truth != "") {
-      while ((getline line < truth) > 0) {
-        split(line, t, ",")
-        if (!(t[2] in tid)) {
-          tid[t[2]] = 1
-          n_truth++
-          if (t[10] == "saturated") n_sat++
-        }
-      }
-      printf "vehicles in the clip (scenegen truth): %d, %d of them " \
-        "saturated (which colour extraction finds)\n", n_truth, n_sat
-    }
-  }
-' "$out/stats.csv"
+st=0
+"$python" "$top/scripts/summary.py" "$out/stats.csv" "$out/tracks.txt" "$out" \
+  --input "$input" ${truth:+--truth "$truth"} || st=$?
+[ "$st" -eq 0 ] || { echo "main.sh: no summary (summary.py exited $st)" >&2; exit 1; }
 echo
 echo "Results in $out:"
 echo "  annotated.mkv  the video with each track's box, id and trail"
 echo "  tracks.txt     every track of every frame (MOTChallenge text)"
 echo "  stats.csv      the traffic measures of every frame"
+echo "  summary.json   frames, fps, vehicles counted, per line and direction,"
+echo "                 origin-destination table, mean speeds"
+[ -f "$out/counts.png" ] &&
+  echo "  counts.png     vehicles in view and cumulative counts over time"
 echo "  pipeline.log   the pipeline that ran, and what it said"
