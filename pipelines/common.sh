@@ -92,14 +92,21 @@ shared_settings() {
       exit 2
     fi
     EXTRACT_ARGS="metres-per-pixel=$METRES_PER_PIXEL${EXTRACT_ARGS:+ $EXTRACT_ARGS}"
-    has_property templatetrack metres-per-pixel METRES_PER_PIXEL
-    TRACK_ARGS="metres-per-pixel=$METRES_PER_PIXEL"
+    # Speeds where templatetrack measures them; the sizes either way.
+    if has_property templatetrack metres-per-pixel; then
+      TRACK_ARGS="metres-per-pixel=$METRES_PER_PIXEL"
+    else
+      echo "$me_: note: this templatetrack has no metres-per-pixel:" \
+        "METRES_PER_PIXEL sets vehicleextract's sizes only, no speeds" >&2
+    fi
   fi
   if [ -n "${LINES:-}" ]; then
     # Spaces are allowed around the numbers and the separators.
-    lines_=$(printf '%s' "$LINES" | tr -d ' ')
+    lines_=$(printf '%s' "$LINES" | tr -d ' ' | sed 's/;;*/;/g; s/^;//; s/;$//')
     bad_=$(printf '%s\n' "$lines_" | awk -F';' '{
       for (i = 1; i <= NF; i++) {
+        if ($i != "")
+          lines++
         n = split($i, v, ",")
         ok = n == 4
         for (j = 1; ok && j <= 4; j++)
@@ -113,26 +120,28 @@ shared_settings() {
           exit
         }
       }
+      if (!lines)
+        print "no line"
     }')
-    if [ -n "$bad_" ] || [ "$lines_" = "" ]; then
-      echo "$me_: LINES=$LINES: ${bad_:-no line} (LINES is" \
+    if [ -n "$bad_" ]; then
+      echo "$me_: LINES=$LINES: $bad_ (LINES is" \
         "\"x1,y1,x2,y2;...\", image pixels)" >&2
       exit 2
     fi
-    has_property templatetrack lines LINES
+    if ! has_property templatetrack lines; then
+      echo "$me_: LINES needs templatetrack's property lines, which this" \
+        "plugin (GST_PLUGIN_PATH=${GST_PLUGIN_PATH:-unset}) does not have" >&2
+      exit 2
+    fi
     TRACK_ARGS="${TRACK_ARGS:+$TRACK_ARGS }lines=\"$lines_\""
   fi
   [ -n "${TRACK_OPTS:-}" ] && TRACK_ARGS="${TRACK_ARGS:+$TRACK_ARGS }$TRACK_OPTS"
   return 0
 }
 
-# has_property ELEMENT PROPERTY VAR: exits 2 unless ELEMENT has PROPERTY.
+# has_property ELEMENT PROPERTY: whether ELEMENT has PROPERTY.
 has_property() {
-  if ! gst-inspect-1.0 "$1" 2>/dev/null | grep -q "^  $2 *: "; then
-    echo "$(basename "$0"): $3 needs $1's property $2, which this plugin" \
-      "(GST_PLUGIN_PATH=${GST_PLUGIN_PATH:-unset}) does not have" >&2
-    exit 2
-  fi
+  gst-inspect-1.0 "$1" 2>/dev/null | grep -q "^  $2 *: "
 }
 
 # print_settings [DETECTOR]: what the run uses, on stderr before its

@@ -31,6 +31,9 @@ pipeline_tests = {
   # warnings and errors reach the terminal and pipeline.log; a property out
   # of its range is an error (scripts/main.sh, pipelines/*.sh)
   'pipeline-messages' : ['gst', 'run-pipeline.sh', ['messages']],
+  # --help of every script; main.sh's summary.json against the run's CSVs
+  'pipeline-help' : ['gst', 'run-pipeline.sh', ['help']],
+  'pipeline-summary' : ['gst', 'run-pipeline.sh', ['summary']],
   'pipeline-rtp' : ['gst', 'run-pipeline.sh', ['rtp']],
   'pipeline-element-examples' : ['gst', 'run-pipeline.sh',
     ['element-examples']],
