@@ -126,7 +126,10 @@ trap : INT
 trap - INT
 rc=$(cat "$st")
 rm -f "$st"
-if [ "$rc" -ne 0 ]; then
+if [ "$rc" -eq 2 ]; then
+  echo "main.sh: stopped before the pipeline ran: a setting was refused (above)" >&2
+  exit 2
+elif [ "$rc" -ne 0 ]; then
   echo "main.sh: the pipeline failed, exit status $rc (its log: $log)" >&2
   exit "$rc"
 fi
