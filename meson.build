@@ -37,6 +37,9 @@ threads_dep = dependency('threads')
 host_cpu = host_machine.cpu_family()
 
 subdir('libtrack')
+# libtrack-servo: the servo controllers (termios, libusb), a library of
+# its own so that libtrack does no device I/O.
+subdir('libtrack-servo')
 
 # OpenCV is an independent oracle in tests and a peer in benchmarks, never
 # a dependency of libtrack; its dnn module runs vehicledetect's net in a

@@ -9,9 +9,9 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-static void read_servo(fz_reader *r, lt_servo_map *m)
+static void read_servo(fz_reader *r, lt_pantilt_servo *m)
 {
-    lt_servo_map_init(m);
+    lt_pantilt_servo_init(m);
     if (fz_u8(r) & 1) {
         m->min_us = fz_int(r, 1, 3000);
         m->max_us = fz_int(r, 1, 3000);
@@ -53,14 +53,14 @@ static void check_command(const lt_pantilt_config *c,
 
 static void check_map_pulse(fz_reader *r)
 {
-    lt_servo_map m;
+    lt_pantilt_servo m;
     double angle;
     int units, rc;
 
     read_servo(r, &m);
     angle = fz_double(r, -400, 400);
     units = fz_int(r, 1, 8);
-    rc = lt_servo_map_pulse(&m, angle, units);
+    rc = lt_pantilt_servo_pulse(&m, angle, units);
     if (rc < 0) {
         FZ_CHECK(*lt_last_error() != '\0', "map_pulse: rc %d, no message", rc);
         return;

@@ -3,6 +3,7 @@
  * or write a command whose fields decode back to an in-range channel and
  * value; an SSC-32 line must hold only pulses of 500..2500 us. */
 #include <libtrack/libtrack.h>
+#include <libtrack/lt-servo.h>
 
 #include "fuzz-common.h"
 

@@ -110,6 +110,8 @@
 #include <string.h>
 
 #include <gst/video/video.h>
+#include <libtrack/libtrack.h>
+#include <libtrack/lt-servo.h>
 
 #include "gstltfile.h"
 #include "gstltmeta.h"
@@ -119,7 +121,7 @@ GST_DEBUG_CATEGORY_STATIC (gst_pan_tilt_sink_debug);
 #define GST_CAT_DEFAULT gst_pan_tilt_sink_debug
 
 /* The law's and the servos' defaults are libtrack's (lt_pantilt_config_init,
- * lt_servo_map_init); the element test checks that they agree. */
+ * lt_pantilt_servo_init); the element test checks that they agree. */
 #define DEFAULT_DEVICE "usb"
 #define DEFAULT_TARGET_ID -1
 #define DEFAULT_PAN_CHANNEL 0
@@ -745,9 +747,9 @@ gst_pan_tilt_sink_set_caps (GstBaseSink * bsink, GstCaps * caps)
 /* ---- life cycle ---- */
 
 static void
-servo_map_from_props (lt_servo_map * map, const ServoProps * p)
+servo_map_from_props (lt_pantilt_servo * map, const ServoProps * p)
 {
-  lt_servo_map_init (map);
+  lt_pantilt_servo_init (map);
   map->min_us = p->min_pulse;
   map->max_us = p->max_pulse;
   map->neutral_us = p->neutral;
@@ -762,7 +764,7 @@ open_device (GstPanTiltSink * self, const gchar * device,
     const lt_pantilt_config * cfg, gint speed, gint accel)
 {
   static const gchar *const axis_name[2] = { "pan", "tilt" };
-  const lt_servo_map *map[2] = { &cfg->pan_servo, &cfg->tilt_servo };
+  const lt_pantilt_servo *map[2] = { &cfg->pan_servo, &cfg->tilt_servo };
   gint channels, tmin, tmax, a;
   int ret;
 
@@ -823,7 +825,7 @@ static void
 warn_unreachable_limits (GstPanTiltSink * self, const lt_pantilt_config * cfg)
 {
   static const gchar *const axis_name[2] = { "pan", "tilt" };
-  const lt_servo_map *map[2] = { &cfg->pan_servo, &cfg->tilt_servo };
+  const lt_pantilt_servo *map[2] = { &cfg->pan_servo, &cfg->tilt_servo };
   lt_pantilt_limits lim;
   gdouble want[2][2], got[2][2];
   GString *msg;

@@ -12,7 +12,8 @@ gst_plugin_sources = files(
   'gsttemplatetrack.c',
   'gstpantiltsink.c',
 )
-gst_plugin_deps = [libtrack_dep, gst_dep, gstbase_dep, gstvideo_dep, m_dep]
+gst_plugin_deps = [libtrack_dep, libtrack_servo_dep, gst_dep, gstbase_dep,
+  gstvideo_dep, m_dep]
 gst_plugin_c_args = []
 
 # vehicledetect needs libtrack-dnn (OpenCV's dnn module): without it the

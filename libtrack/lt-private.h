@@ -20,8 +20,10 @@
 
 /* Records a message for lt_last_error() on this thread and returns code,
  * so that a check reads: return lt_fail(LT_ERROR_NULL, "%s: frame is NULL",
- * __func__); */
-int lt_fail(int code, const char *fmt, ...) LT_PRINTF(2, 3);
+ * __func__);  Exported from libtrack.so, though in no installed header,
+ * for libtrack-servo (built from this tree at the same version), whose
+ * errors then reach the same lt_last_error(). */
+LT_API int lt_fail(int code, const char *fmt, ...) LT_PRINTF(2, 3);
 
 /* Checks a view as lt_image_check() does, naming fn and what in the
  * message; want is the required format, or -1 for any RGB-family format. */

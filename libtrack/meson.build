@@ -32,9 +32,6 @@ conf.set_quoted('LT_VERSION', meson.project_version())
 foreach set : ['sse2', 'avx2', 'avx512', 'neon']
   conf.set('LT_HAVE_' + set.to_upper(), simd_args.has_key(set) ? 1 : 0)
 endforeach
-# The Maestro's native-USB backend (libtrack/servo) needs libusb.
-usb_dep = dependency('libusb-1.0', required : get_option('usb'))
-conf.set('LT_HAVE_LIBUSB', usb_dep.found() ? 1 : 0)
 configure_file(output : 'lt-config.h', configuration : conf)
 lt_config_inc = include_directories('.')
 
@@ -58,7 +55,6 @@ lt_simd_libs = []
 subdir('sad')
 subdir('extract')
 subdir('luma')
-subdir('servo')
 subdir('detect')
 
 lt_public_headers = files(
@@ -71,7 +67,6 @@ lt_public_headers = files(
   'include/libtrack/lt-extract.h',
   'include/libtrack/lt-pantilt.h',
   'include/libtrack/lt-traffic.h',
-  'include/libtrack/lt-servo.h',
   'include/libtrack/lt-targets.h',
   'include/libtrack/lt-detect.h',
   'include/libtrack/lt-roi.h',
@@ -84,13 +79,13 @@ libtrack_internal = static_library('track-internal', lt_sources,
   include_directories : lt_inc,
   c_args : lt_c_args,
   link_whole : lt_simd_libs,
-  dependencies : [m_dep, usb_dep],
+  dependencies : [m_dep],
   gnu_symbol_visibility : 'hidden',
   pic : true)
 
 libtrack = library('track',
   link_whole : libtrack_internal,
-  dependencies : [m_dep, usb_dep],
+  dependencies : [m_dep],
   gnu_symbol_visibility : 'hidden',
   version : meson.project_version(),
   install : true)
@@ -100,7 +95,7 @@ libtrack_dep = declare_dependency(link_with : libtrack,
   dependencies : [m_dep])
 libtrack_internal_dep = declare_dependency(link_with : libtrack_internal,
   include_directories : lt_inc,
-  dependencies : [m_dep, usb_dep])
+  dependencies : [m_dep])
 meson.override_dependency('libtrack', libtrack_dep)
 
 pkg = import('pkgconfig')

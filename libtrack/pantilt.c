@@ -14,7 +14,7 @@ struct lt_pantilt {
 };
 
 void
-lt_servo_map_init(lt_servo_map *servo)
+lt_pantilt_servo_init(lt_pantilt_servo *servo)
 {
     if (!servo)
         return;
@@ -41,13 +41,13 @@ lt_pantilt_config_init(lt_pantilt_config *cfg, int width, int height)
     cfg->pan_max = LT_DEFAULT_PANTILT_PAN_LIMIT;
     cfg->tilt_min = -LT_DEFAULT_PANTILT_TILT_LIMIT;
     cfg->tilt_max = LT_DEFAULT_PANTILT_TILT_LIMIT;
-    lt_servo_map_init(&cfg->pan_servo);
-    lt_servo_map_init(&cfg->tilt_servo);
+    lt_pantilt_servo_init(&cfg->pan_servo);
+    lt_pantilt_servo_init(&cfg->tilt_servo);
 }
 
 /* what names the servo in messages ("servo", "pan_servo", ...). */
 static int
-check_servo(const char *fn, const char *what, const lt_servo_map *s)
+check_servo(const char *fn, const char *what, const lt_pantilt_servo *s)
 {
     if (!s)
         return lt_fail(LT_ERROR_NULL, "%s: %s is NULL", fn, what);
@@ -78,7 +78,7 @@ check_servo(const char *fn, const char *what, const lt_servo_map *s)
  * infinite or huge product lands on a bound; it is written so that a NaN
  * would land on min too. */
 static int
-servo_pulse(const lt_servo_map *s, double angle, int units)
+servo_pulse(const lt_pantilt_servo *s, double angle, int units)
 {
     double lo = (double)s->min_us * units, hi = (double)s->max_us * units;
     double v = (double)s->neutral_us * units +
@@ -92,23 +92,25 @@ servo_pulse(const lt_servo_map *s, double angle, int units)
 }
 
 int
-lt_servo_map_pulse(const lt_servo_map *servo, double angle, int units)
+lt_pantilt_servo_pulse(const lt_pantilt_servo *servo, double angle,
+                       int units)
 {
     int ret = check_servo(__func__, "servo", servo);
 
     if (ret < 0)
         return ret;
     if (isnan(angle))
-        return lt_fail(LT_ERROR_RANGE, "lt_servo_map_pulse: angle is NaN");
+        return lt_fail(LT_ERROR_RANGE, "lt_pantilt_servo_pulse: angle is "
+                       "NaN");
     if (units < 1 || units > 1000)
-        return lt_fail(LT_ERROR_RANGE, "lt_servo_map_pulse: units %d is outside "
-                       "1..1000", units);
+        return lt_fail(LT_ERROR_RANGE, "lt_pantilt_servo_pulse: units %d is "
+                       "outside 1..1000", units);
     return servo_pulse(servo, angle, units);
 }
 
 /* The angles whose exact pulse lies within [min_us, max_us]. */
 static void
-servo_reach(const lt_servo_map *s, double *lo, double *hi)
+servo_reach(const lt_pantilt_servo *s, double *lo, double *hi)
 {
     double below = (s->min_us - s->neutral_us) / s->us_per_degree;
     double above = (s->max_us - s->neutral_us) / s->us_per_degree;

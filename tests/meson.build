@@ -40,11 +40,16 @@ c_tests = {
   'servo' : [files('test-servo.c'), 'unit'],
 }
 
+# name : extra dependencies
+c_test_deps = {
+  'servo' : [libtrack_servo_internal_dep],
+}
+
 foreach name, t : c_tests
   exe = executable('test-' + name, t[0],
     include_directories : synth_inc,
     link_with : [lt_test_lib, synth_lib],
-    dependencies : test_deps)
+    dependencies : c_test_deps.get(name, []) + test_deps)
   test(name, exe, suite : t[1], timeout : 300)
 endforeach
 
@@ -87,7 +92,8 @@ if usb_dep.found() and umockdev_dep.found() and umockdev_wrapper.found()
     separator : ':')
   test('servo-usb', umockdev_wrapper,
     args : [executable('test-servo-usb', 'test-servo-usb.c', 'maestro-emu.c',
-      dependencies : test_deps + [usb_dep, umockdev_dep])],
+      dependencies : [libtrack_servo_internal_dep] + test_deps +
+        [usb_dep, umockdev_dep])],
     env : servo_usb_env, suite : 'unit', timeout : 120)
 endif
 
@@ -102,15 +108,16 @@ foreach name, value : {'c' : 'c', 'sse2' : 'sse2', 'avx2' : 'avx2',
   test('sad-env-' + name, sad_env_exe, args : [value], suite : 'unit')
 endforeach
 
-# The public headers alone: C99 pedantic, and C++.
+# The public headers alone (libtrack's and libtrack-servo's): C99
+# pedantic, and C++.
 test('headers-c99', executable('test-headers-c99', 'test-headers.c',
     c_args : ['-std=c99', '-pedantic', '-Werror', '-Wall', '-Wextra'],
-    dependencies : [libtrack_dep, cmocka_dep]),
+    dependencies : [libtrack_dep, libtrack_servo_dep, cmocka_dep]),
   suite : 'api')
 if have_cpp
   test('headers-cpp', executable('test-headers-cpp', 'test-headers-cpp.cpp',
       cpp_args : ['-pedantic', '-Werror', '-Wall', '-Wextra'],
-      dependencies : [libtrack_dep, cmocka_dep]),
+      dependencies : [libtrack_dep, libtrack_servo_dep, cmocka_dep]),
     suite : 'api')
 endif
 

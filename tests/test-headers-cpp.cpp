@@ -1,5 +1,6 @@
 // The public headers compile from C++ (-pedantic -Werror), with C linkage.
 #include <libtrack/libtrack.h>
+#include <libtrack/lt-servo.h>
 
 #include <csetjmp>
 #include <cstdarg>
@@ -35,6 +36,13 @@ test_cpp(void **)
     assert_int_equal(lb.scaled_height, 360);
     assert_string_equal(lt_strerror(LT_ERROR_NULL),
                         "A required pointer is NULL");
+    lt_pantilt_servo map;
+    lt_pantilt_servo_init(&map);
+    assert_int_equal(lt_pantilt_servo_pulse(&map, 10.0, 4), 6400);
+    lt_servo *servo = nullptr;
+    assert_int_equal(lt_servo_open("dry-run", nullptr, &servo), LT_OK);
+    assert_int_equal(lt_servo_channels(servo), 32);
+    lt_servo_close(servo);
 }
 
 int

@@ -1,6 +1,8 @@
 /* The public headers compile alone as C99 with -pedantic -Werror (the build
- * gives this file those flags), and the library links against them. */
-/* lt-targets.h first: it includes what it needs. */
+ * gives this file those flags), and the libraries (libtrack,
+ * libtrack-servo) link against them. */
+/* lt-servo.h and lt-targets.h first: each includes what it needs. */
+#include <libtrack/lt-servo.h>
 #include <libtrack/lt-targets.h>
 #include <libtrack/libtrack.h>
 
@@ -40,6 +42,19 @@ test_c99(void **state)
         assert_int_equal(lt_roi_parse(roi, "0,0 4,0 0,4", NULL, NULL), 1);
         assert_int_equal(lt_roi_contains(roi, 1, 1), 1);
         lt_roi_free(roi);
+    }
+    {
+        lt_servo *servo = NULL;
+        lt_servo_record rec;
+
+        assert_int_equal(lt_servo_open("dry-run", NULL, &servo), LT_OK);
+        assert_int_equal(lt_servo_set_target(servo, 1, 6000), LT_OK);
+        assert_int_equal(lt_servo_log_read(servo, &rec, 1), 1);
+        assert_int_equal(rec.channel, 1);
+        assert_int_equal(rec.value, 6000);
+        lt_servo_close(servo);
+        assert_int_equal(lt_servo_open("usb:", NULL, &servo), LT_ERROR_PARSE);
+        assert_non_null(strstr(lt_last_error(), "needs a serial number"));
     }
 }
 

@@ -25,7 +25,7 @@
     assert_true(strstr(lt_last_error(), (text)) != NULL)
 
 static void
-assert_servo_equal(const lt_servo_map *a, const lt_servo_map *b)
+assert_servo_equal(const lt_pantilt_servo *a, const lt_pantilt_servo *b)
 {
     assert_int_equal(a->neutral_us, b->neutral_us);
     assert_true(a->us_per_degree == b->us_per_degree);
@@ -60,7 +60,7 @@ test_defaults(void **state)
 {
     lt_pantilt_config cfg;
     lt_pantilt_command cmd;
-    lt_servo_map servo;
+    lt_pantilt_servo servo;
     lt_pantilt *pt;
 
     (void)state;
@@ -75,7 +75,7 @@ test_defaults(void **state)
     assert_int_equal(cfg.pan_servo.min_us, 1000);
     assert_int_equal(cfg.pan_servo.max_us, 2000);
     assert_servo_equal(&cfg.pan_servo, &cfg.tilt_servo);
-    lt_servo_map_init(&servo);
+    lt_pantilt_servo_init(&servo);
     assert_servo_equal(&servo, &cfg.pan_servo);
 
     lt_pantilt_config_init(&cfg, 1920, 1080);
@@ -83,7 +83,7 @@ test_defaults(void **state)
     lt_pantilt_config_init(&cfg, 15, 0);    /* sizes below 1 count as 1 */
     assert_true(cfg.deadband == 0.1);
     lt_pantilt_config_init(NULL, 640, 480); /* must not crash */
-    lt_servo_map_init(NULL);
+    lt_pantilt_servo_init(NULL);
 
     /* A new head is at home, with neutral pulses. */
     lt_pantilt_config_init(&cfg, 640, 480);
@@ -385,49 +385,49 @@ test_reachable_limits(void **state)
 static void
 test_servo_pulse(void **state)
 {
-    lt_servo_map s;
+    lt_pantilt_servo s;
 
     (void)state;
-    lt_servo_map_init(&s);
-    assert_int_equal(lt_servo_map_pulse(&s, 0.0, 1), 1500);
-    assert_int_equal(lt_servo_map_pulse(&s, 10.0, 1), 1600);
-    assert_int_equal(lt_servo_map_pulse(&s, -10.0, 1), 1400);
-    assert_int_equal(lt_servo_map_pulse(&s, 10.0, 4), 6400);
-    assert_int_equal(lt_servo_map_pulse(&s, 50.0, 1), 2000);
-    assert_int_equal(lt_servo_map_pulse(&s, -50.0, 1), 1000);
+    lt_pantilt_servo_init(&s);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 0.0, 1), 1500);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 10.0, 1), 1600);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, -10.0, 1), 1400);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 10.0, 4), 6400);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 50.0, 1), 2000);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, -50.0, 1), 1000);
     /* Clamping: beyond the range, huge, infinite. */
-    assert_int_equal(lt_servo_map_pulse(&s, 50.1, 1), 2000);
-    assert_int_equal(lt_servo_map_pulse(&s, -51.0, 4), 4000);
-    assert_int_equal(lt_servo_map_pulse(&s, 1e308, 1), 2000);
-    assert_int_equal(lt_servo_map_pulse(&s, -1e308, 1000), 1000000);
-    assert_int_equal(lt_servo_map_pulse(&s, DINF, 1), 2000);
-    assert_int_equal(lt_servo_map_pulse(&s, -DINF, 4), 4000);
-    assert_int_equal(lt_servo_map_pulse(&s, DBL_MAX, 1000), 2000000);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 50.1, 1), 2000);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, -51.0, 4), 4000);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 1e308, 1), 2000);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, -1e308, 1000), 1000000);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, DINF, 1), 2000);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, -DINF, 4), 4000);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, DBL_MAX, 1000), 2000000);
 
     /* Reversed. */
     s.direction = -1;
-    assert_int_equal(lt_servo_map_pulse(&s, 10.0, 1), 1400);
-    assert_int_equal(lt_servo_map_pulse(&s, -10.0, 1), 1600);
-    assert_int_equal(lt_servo_map_pulse(&s, DINF, 1), 1000);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 10.0, 1), 1400);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, -10.0, 1), 1600);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, DINF, 1), 1000);
 
     /* Rounding to the nearest unit, halves away from neutral (values
      * exact in binary). */
     s.direction = 1;
     s.us_per_degree = 2.0;
-    assert_int_equal(lt_servo_map_pulse(&s, 0.25, 1), 1501);   /* +0.5 us */
-    assert_int_equal(lt_servo_map_pulse(&s, -0.25, 1), 1499);  /* -0.5 us */
-    assert_int_equal(lt_servo_map_pulse(&s, 0.125, 1), 1500);  /* +0.25 us */
-    assert_int_equal(lt_servo_map_pulse(&s, 0.375, 1), 1501);  /* +0.75 us */
-    assert_int_equal(lt_servo_map_pulse(&s, -0.375, 1), 1499);
-    assert_int_equal(lt_servo_map_pulse(&s, 0.125, 4), 6001);  /* +1 q */
-    assert_int_equal(lt_servo_map_pulse(&s, 0.0625, 4), 6001); /* +0.5 q */
-    assert_int_equal(lt_servo_map_pulse(&s, -0.0625, 4), 5999);
-    assert_int_equal(lt_servo_map_pulse(&s, 0.03125, 4), 6000); /* +0.25 q */
-    assert_int_equal(lt_servo_map_pulse(&s, 0.0625, 1), 1500);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 0.25, 1), 1501); /* +0.5 us */
+    assert_int_equal(lt_pantilt_servo_pulse(&s, -0.25, 1), 1499); /* -0.5 us */
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 0.125, 1), 1500); /* +0.25 us */
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 0.375, 1), 1501); /* +0.75 us */
+    assert_int_equal(lt_pantilt_servo_pulse(&s, -0.375, 1), 1499);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 0.125, 4), 6001); /* +1 q */
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 0.0625, 4), 6001); /* +0.5 q */
+    assert_int_equal(lt_pantilt_servo_pulse(&s, -0.0625, 4), 5999);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 0.03125, 4), 6000); /* +0.25 q */
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 0.0625, 1), 1500);
     s.direction = -1;
-    assert_int_equal(lt_servo_map_pulse(&s, 0.25, 1), 1499);
-    assert_int_equal(lt_servo_map_pulse(&s, -0.25, 1), 1501);
-    assert_int_equal(lt_servo_map_pulse(&s, 0.0625, 4), 5999);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 0.25, 1), 1499);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, -0.25, 1), 1501);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 0.0625, 4), 5999);
 
     /* A narrow custom range. */
     s.direction = 1;
@@ -435,18 +435,18 @@ test_servo_pulse(void **state)
     s.neutral_us = 1520;
     s.min_us = 1100;
     s.max_us = 1900;
-    assert_int_equal(lt_servo_map_pulse(&s, 10.0, 1), 1635);
-    assert_int_equal(lt_servo_map_pulse(&s, 1.0, 1), 1532);    /* 11.5 -> 12 */
-    assert_int_equal(lt_servo_map_pulse(&s, -1.0, 1), 1508);   /* -11.5 -> -12 */
-    assert_int_equal(lt_servo_map_pulse(&s, 40.0, 1), 1900);
-    assert_int_equal(lt_servo_map_pulse(&s, -40.0, 4), 4400);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 10.0, 1), 1635);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 1.0, 1), 1532); /* 11.5 -> 12 */
+    assert_int_equal(lt_pantilt_servo_pulse(&s, -1.0, 1), 1508); /* -11.5 -> -12 */
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 40.0, 1), 1900);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, -40.0, 4), 4400);
     s.min_us = s.max_us = s.neutral_us;
-    assert_int_equal(lt_servo_map_pulse(&s, 30.0, 1), 1520);
+    assert_int_equal(lt_pantilt_servo_pulse(&s, 30.0, 1), 1520);
 }
 
 /* A servo configuration with every field random but valid. */
 static void
-random_servo(lt_rng *r, lt_servo_map *s)
+random_servo(lt_rng *r, lt_pantilt_servo *s)
 {
     s->min_us = lt_rng_range(r, 1, LT_SERVO_MAX_PULSE_US);
     s->max_us = lt_rng_range(r, s->min_us, LT_SERVO_MAX_PULSE_US);
@@ -472,7 +472,7 @@ random_angle(lt_rng *r)
 static void
 check_pulses(const lt_pantilt_config *cfg, const lt_pantilt_command *cmd)
 {
-    const lt_servo_map *ps = &cfg->pan_servo, *ts = &cfg->tilt_servo;
+    const lt_pantilt_servo *ps = &cfg->pan_servo, *ts = &cfg->tilt_servo;
 
     assert_in_range(cmd->pan_us, ps->min_us, ps->max_us);
     assert_in_range(cmd->tilt_us, ts->min_us, ts->max_us);
@@ -480,8 +480,8 @@ check_pulses(const lt_pantilt_config *cfg, const lt_pantilt_command *cmd)
     assert_in_range(cmd->tilt_qus, 4 * ts->min_us, 4 * ts->max_us);
     assert_true(cmd->pan >= cfg->pan_min && cmd->pan <= cfg->pan_max);
     assert_true(cmd->tilt >= cfg->tilt_min && cmd->tilt <= cfg->tilt_max);
-    assert_int_equal(cmd->pan_us, lt_servo_map_pulse(ps, cmd->pan, 1));
-    assert_int_equal(cmd->tilt_qus, lt_servo_map_pulse(ts, cmd->tilt, 4));
+    assert_int_equal(cmd->pan_us, lt_pantilt_servo_pulse(ps, cmd->pan, 1));
+    assert_int_equal(cmd->tilt_qus, lt_pantilt_servo_pulse(ts, cmd->tilt, 4));
     /* The angle reported is the one the servo is sent: its exact pulse is
      * within rounding of the pulse sent (relative slack for the
      * floating-point product). */
@@ -545,13 +545,13 @@ test_pulse_always_in_range(void **state)
             check_pulses(&cfg, &cmd);
         }
         for (int k = 0; k < 50; k++) {
-            lt_servo_map s;
+            lt_pantilt_servo s;
             double a = random_angle(&r);
             int units = lt_rng_range(&r, 1, 1000);
             int p;
 
             random_servo(&r, &s);
-            p = lt_servo_map_pulse(&s, a, units);
+            p = lt_pantilt_servo_pulse(&s, a, units);
             assert_in_range(p, s.min_us * units, s.max_us * units);
         }
         lt_pantilt_free(pt);
@@ -648,30 +648,33 @@ test_config_checks(void **state)
     assert_int_equal(lt_pantilt_new(&cfg, &pt), LT_OK);
     lt_pantilt_free(pt);
 
-    /* lt_servo_map_pulse checks its servo the same way. */
+    /* lt_pantilt_servo_pulse checks its servo the same way. */
     {
-        lt_servo_map s;
+        lt_pantilt_servo s;
 
-        lt_servo_map_init(&s);
-        assert_int_equal(lt_servo_map_pulse(NULL, 0.0, 1), LT_ERROR_NULL);
-        assert_string_equal(lt_last_error(), "lt_servo_map_pulse: servo is NULL");
-        assert_int_equal(lt_servo_map_pulse(&s, DNAN, 1), LT_ERROR_RANGE);
-        assert_string_equal(lt_last_error(), "lt_servo_map_pulse: angle is NaN");
-        assert_int_equal(lt_servo_map_pulse(&s, 0.0, 0), LT_ERROR_RANGE);
-        assert_string_equal(lt_last_error(), "lt_servo_map_pulse: units 0 is "
-                            "outside 1..1000");
-        assert_int_equal(lt_servo_map_pulse(&s, 0.0, 1001), LT_ERROR_RANGE);
-        assert_int_equal(lt_servo_map_pulse(&s, 0.0, 1000), 1500000);
+        lt_pantilt_servo_init(&s);
+        assert_int_equal(lt_pantilt_servo_pulse(NULL, 0.0, 1), LT_ERROR_NULL);
+        assert_string_equal(lt_last_error(),
+                            "lt_pantilt_servo_pulse: servo is NULL");
+        assert_int_equal(lt_pantilt_servo_pulse(&s, DNAN, 1), LT_ERROR_RANGE);
+        assert_string_equal(lt_last_error(),
+                            "lt_pantilt_servo_pulse: angle is NaN");
+        assert_int_equal(lt_pantilt_servo_pulse(&s, 0.0, 0), LT_ERROR_RANGE);
+        assert_string_equal(lt_last_error(), "lt_pantilt_servo_pulse: units 0 "
+                            "is outside 1..1000");
+        assert_int_equal(lt_pantilt_servo_pulse(&s, 0.0, 1001),
+                         LT_ERROR_RANGE);
+        assert_int_equal(lt_pantilt_servo_pulse(&s, 0.0, 1000), 1500000);
         s.us_per_degree = DNAN;
-        assert_int_equal(lt_servo_map_pulse(&s, 0.0, 1), LT_ERROR_RANGE);
-        assert_error_names("lt_servo_map_pulse: servo.us_per_degree");
-        lt_servo_map_init(&s);
+        assert_int_equal(lt_pantilt_servo_pulse(&s, 0.0, 1), LT_ERROR_RANGE);
+        assert_error_names("lt_pantilt_servo_pulse: servo.us_per_degree");
+        lt_pantilt_servo_init(&s);
         s.max_us = 0;
-        assert_int_equal(lt_servo_map_pulse(&s, 0.0, 1), LT_ERROR_RANGE);
+        assert_int_equal(lt_pantilt_servo_pulse(&s, 0.0, 1), LT_ERROR_RANGE);
         assert_error_names("servo.max_us");
-        lt_servo_map_init(&s);
+        lt_pantilt_servo_init(&s);
         s.direction = 0;
-        assert_int_equal(lt_servo_map_pulse(&s, 0.0, 1), LT_ERROR_RANGE);
+        assert_int_equal(lt_pantilt_servo_pulse(&s, 0.0, 1), LT_ERROR_RANGE);
         assert_error_names("servo.direction");
     }
 }

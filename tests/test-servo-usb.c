@@ -17,6 +17,7 @@
 #include <umockdev.h>
 
 #include <libtrack/libtrack.h>
+#include <libtrack/lt-servo.h>
 #include "maestro-emu.h"
 
 typedef struct {

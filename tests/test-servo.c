@@ -21,7 +21,8 @@
 #include <cmocka.h>
 
 #include <libtrack/libtrack.h>
-#include "lt-config.h"
+#include <libtrack/lt-servo.h>
+#include "lt-servo-config.h"
 
 /* ---- Pseudo-terminals ----------------------------------------------- */
 

@@ -4,20 +4,25 @@
 # installed copy of libtrack's plugin takes part.
 gst_test_lib = static_library('lt-gst-test', 'gst-test.c',
   dependencies : [gst_dep, gstvideo_dep, gstcheck_dep, cmocka_dep])
-gst_test_deps = [libtrack_dep, gst_dep, gstbase_dep, gstvideo_dep,
-  gstcheck_dep, cmocka_dep, m_dep]
-# pantiltsink's test also drives Pololu Maestros that umockdev emulates: a
-# second run with --usb under umockdev-wrapper, as tests/meson.build runs
-# servo-usb (libumockdev-preload then comes before ASan's runtime).
-gst_test_usb = {}
+gst_test_deps = [libtrack_dep, libtrack_servo_dep, gst_dep, gstbase_dep,
+  gstvideo_dep, gstcheck_dep, cmocka_dep, m_dep]
+# pantiltsink's two tests share its sink in a harness (pantiltsink-sink.c).
+# pantiltsink-usb drives Pololu Maestros that umockdev emulates, under
+# umockdev-wrapper, as tests/meson.build runs servo-usb (libumockdev-preload
+# then comes before ASan's runtime).
+gst_test_names = ['vehicleextract', 'templatetrack', 'pantiltsink', 'badinput']
+gst_test_sources = { 'pantiltsink' : files('pantiltsink-sink.c') }
+gst_test_usb = []
 if usb_dep.found() and umockdev_dep.found() and umockdev_wrapper.found()
-  gst_test_usb = { 'pantiltsink' : files('../maestro-emu.c') }
+  gst_test_names += 'pantiltsink-usb'
+  gst_test_sources += { 'pantiltsink-usb' :
+    files('pantiltsink-sink.c', '../maestro-emu.c') }
+  gst_test_usb += 'pantiltsink-usb'
 endif
 
 # vehicledetect's test, where libtrack-dnn is built: it runs libtrack-dnn
 # directly too, and makes its ONNX nets with Debian's python3-onnx (the
 # system Python: /usr/bin/python3).
-gst_test_names = ['vehicleextract', 'templatetrack', 'pantiltsink', 'badinput']
 gst_test_extra_deps = {}
 gst_test_extra_args = {}
 if lt_dnn_dep.found()
@@ -58,16 +63,16 @@ foreach name : gst_test_names
     env.append('ASAN_OPTIONS', 'verify_asan_link_order=0', separator : ':')
   endif
   exe = executable('test-' + name, 'test-' + name + '.c',
-    gst_test_usb.get(name, []),
+    gst_test_sources.get(name, []),
     link_with : gst_test_lib,
-    c_args : (usb ? ['-DLT_TEST_UMOCKDEV=1'] : []) +
-      gst_test_extra_args.get(name, []),
+    c_args : gst_test_extra_args.get(name, []),
     dependencies : gst_test_deps + (usb ? [usb_dep, umockdev_dep] : []) +
       gst_test_extra_deps.get(name, []))
-  test(name, exe, suite : 'gst', env : env, depends : gst_plugin,
-    timeout : 300)
   if usb
-    test(name + '-usb', umockdev_wrapper, args : [exe, '--usb'],
+    test(name, umockdev_wrapper, args : [exe],
       suite : 'gst', env : env, depends : gst_plugin, timeout : 300)
+  else
+    test(name, exe, suite : 'gst', env : env, depends : gst_plugin,
+      timeout : 300)
   endif
 endforeach

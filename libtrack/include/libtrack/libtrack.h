@@ -1,5 +1,7 @@
 /* libtrack: vision tracking for small unmanned aircraft, in plain C.
- * This umbrella header includes every public module. */
+ * This umbrella header includes every public module of libtrack; the
+ * servo controllers are a library of their own, libtrack-servo, with its
+ * own header, <libtrack/lt-servo.h>. */
 #ifndef LIBTRACK_LIBTRACK_H
 #define LIBTRACK_LIBTRACK_H
 
@@ -11,7 +13,6 @@
 #include <libtrack/lt-extract.h>
 #include <libtrack/lt-pantilt.h>
 #include <libtrack/lt-traffic.h>
-#include <libtrack/lt-servo.h>
 #include <libtrack/lt-targets.h>
 #include <libtrack/lt-detect.h>
 #include <libtrack/lt-roi.h>

@@ -73,11 +73,11 @@ typedef struct {
     int direction;          /* +1: the pulse grows with the angle;
                                -1: it shrinks (a servo mounted reversed) */
     int min_us, max_us;     /* 1 <= min_us <= max_us <= LT_SERVO_MAX_PULSE_US */
-} lt_servo_map;
+} lt_pantilt_servo;
 
 /* The defaults above: 1500 us neutral, 10 us per degree, direction +1,
  * 1000..2000 us. */
-LT_API void lt_servo_map_init(lt_servo_map *servo);
+LT_API void lt_pantilt_servo_init(lt_pantilt_servo *servo);
 
 /* The pulse of servo at angle (degrees) in 1/units microsecond: units 1
  * gives microseconds, 4 quarter-microseconds (the Pololu Maestro's target
@@ -85,8 +85,8 @@ LT_API void lt_servo_map_init(lt_servo_map *servo);
  * neutral, min and max scaled by units; an infinite or huge angle gives
  * min or max.  Returns the pulse (> 0), or LT_ERROR_NULL, LT_ERROR_RANGE (a
  * NaN angle, an invalid servo configuration, units out of range). */
-LT_API int lt_servo_map_pulse(const lt_servo_map *servo, double angle,
-                          int units);
+LT_API int lt_pantilt_servo_pulse(const lt_pantilt_servo *servo,
+                                  double angle, int units);
 
 /* Settings of a pan-tilt head.  Fill with lt_pantilt_config_init(), then
  * change. */
@@ -97,7 +97,7 @@ typedef struct {
     double step;           /* angle of one move, degrees, 0 < step <= 180 */
     double pan_min, pan_max;   /* mechanical limits, degrees, */
     double tilt_min, tilt_max; /* -180 <= min <= 0 <= max <= 180 */
-    lt_servo_map pan_servo, tilt_servo;
+    lt_pantilt_servo pan_servo, tilt_servo;
 } lt_pantilt_config;
 
 /* Defaults for a width x height frame: N = min(width, height) / 10, not

@@ -1,7 +1,7 @@
-/* libtrack: the Pololu Maestro's two command encodings, pure functions
+/* libtrack-servo: the Pololu Maestro's two command encodings, pure functions
  * shared by the serial and USB backends and usable by fuzzers: the
  * compact serial protocol and the native-USB control requests (see
- * lt-servo.h for the sources). */
+ * docs/servo.md for the sources). */
 #include "servo-private.h"
 
 /* Compact command bytes (User's Guide 5.e). */

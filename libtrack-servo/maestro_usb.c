@@ -1,6 +1,6 @@
-/* libtrack: the Pololu Maestro over its native USB interface, through
+/* libtrack-servo: the Pololu Maestro over its native USB interface, through
  * libusb: enumeration by vendor, product and serial number, and vendor
- * control transfers on endpoint 0 (see lt-servo.h for the protocol's
+ * control transfers on endpoint 0 (see docs/servo.md for the protocol's
  * sources).
  *
  * No interface is claimed and no kernel driver detached: requests to the
@@ -111,7 +111,8 @@ maestro_usb_open(lt_servo *servo)
         found++;
         ret = libusb_open(list[i], &h);
         if (ret < 0) {
-            snprintf(why, sizeof why, "; bus %d device %d: %s%s", libusb_get_bus_number(list[i]),
+            snprintf(why, sizeof why, "; bus %d device %d: %s%s",
+                     libusb_get_bus_number(list[i]),
                      libusb_get_device_address(list[i]),
                      libusb_strerror(ret),
                      ret == LIBUSB_ERROR_ACCESS

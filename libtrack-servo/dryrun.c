@@ -1,4 +1,4 @@
-/* libtrack: the dry run, a backend that sends nothing.  It accepts what
+/* libtrack-servo: the dry run, a backend that sends nothing.  It accepts what
  * any controller accepts (32 channels, every encodable target), so that a
  * pipeline set up for either controller can rehearse with it; the
  * servo's log holds what would have been sent. */

@@ -1,4 +1,4 @@
-/* libtrack: the Pololu Maestro on a serial port (its USB Command Port,
+/* libtrack-servo: the Pololu Maestro on a serial port (its USB Command Port,
  * /dev/ttyACM0, or its TTL UART), compact protocol.  Write-only: the
  * commands used have no reply. */
 #include "servo-private.h"

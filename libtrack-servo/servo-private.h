@@ -1,4 +1,4 @@
-/* libtrack servo internals: the table of operations each backend fills,
+/* libtrack-servo internals: the table of operations each backend fills,
  * the servo object they share, and the serial-port helpers used by both
  * serial backends.  Not installed. */
 #ifndef LIBTRACK_SERVO_PRIVATE_H
@@ -8,8 +8,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include <libtrack/lt-servo.h>
+
 #include "lt-private.h"
-#include "lt-config.h"
+#include "lt-servo-config.h"
 
 struct libusb_device_handle;
 

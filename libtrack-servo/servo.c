@@ -1,6 +1,7 @@
-/* libtrack: the servo layer every backend sits under: device strings, the
- * argument and range checks, connecting, losing and reconnecting, the
- * speeds and accelerations kept for reconnection, and the command log. */
+/* libtrack-servo: the servo layer every backend sits under: device
+ * strings, the argument and range checks, connecting, losing and
+ * reconnecting, the speeds and accelerations kept for reconnection, and
+ * the command log. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -344,10 +345,10 @@ open_spec(const char *fn, const lt_servo_spec *spec,
         return lt_fail(LT_ERROR_RANGE, "%s: opts->log_size %d is outside "
                        "0..%d", fn, o.log_size, MAX_LOG_SIZE);
     if (!backend_for(spec->kind))
-        return lt_fail(LT_ERROR_NOT_SUPPORTED, "%s: this libtrack was built "
-                       "without libusb, so \"usb\" is not available; use "
-                       "maestro:/dev/ttyACM0 (the Maestro's command port)",
-                       fn);
+        return lt_fail(LT_ERROR_NOT_SUPPORTED, "%s: this libtrack-servo was "
+                       "built without libusb, so \"usb\" is not available; "
+                       "use maestro:/dev/ttyACM0 (the Maestro's command "
+                       "port)", fn);
 
     servo = calloc(1, sizeof *servo);
     if (!servo)

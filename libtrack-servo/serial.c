@@ -1,6 +1,6 @@
-/* libtrack: the serial port under the Maestro-serial and SSC-32 backends:
- * opening through the caller's io functions, raw 8N1 termios, and writes
- * that never block the caller past the servo's timeout. */
+/* libtrack-servo: the serial port under the Maestro-serial and SSC-32
+ * backends: opening through the caller's io functions, raw 8N1 termios,
+ * and writes that never block the caller past the servo's timeout. */
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>

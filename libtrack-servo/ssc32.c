@@ -1,4 +1,4 @@
-/* libtrack: the Lynxmotion SSC-32 / SSC-32U, its text protocol on a
+/* libtrack-servo: the Lynxmotion SSC-32 / SSC-32U, its text protocol on a
  * serial port: the line encoder (pure) and the backend. */
 #include <stdio.h>
 #include <string.h>

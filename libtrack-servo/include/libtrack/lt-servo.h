@@ -1,79 +1,19 @@
-/* libtrack: servo controllers that point the camera.
+/* libtrack-servo: servo controllers that point the camera (a library of
+ * its own beside libtrack: pkg-config libtrack-servo).
  *
- * Four backends behind one small table of operations, chosen by a device
- * string:
+ * One handle, lt_servo, over four backends chosen by a device string:
+ * "usb" or "usb:SERIAL" (a Pololu Maestro through libusb, in builds with
+ * it), "maestro:PATH[@BAUD]" (a Maestro on a serial port, compact
+ * protocol), "ssc32:PATH[@BAUD]" (a Lynxmotion SSC-32 on a serial port)
+ * and "dry-run" (sends nothing, logs).  Targets are pulse widths in
+ * quarter-microseconds, as lt_pantilt_command gives them; every argument
+ * is checked and nothing out of the controller's range is ever sent.  A
+ * device that goes away makes commands return LT_ERROR_NO_DEVICE until
+ * lt_servo_reopen() succeeds.  Not thread-safe; failures record a message
+ * for lt_last_error().
  *
- *   "usb"                   the first Pololu Maestro that libusb finds
- *                           (vendor 0x1ffb, products 0x0089 Micro Maestro 6,
- *                           0x008a/0x008b/0x008c Mini Maestro 12/18/24),
- *                           driven by vendor control transfers on endpoint
- *                           0.  No interface is claimed, so the kernel's
- *                           cdc_acm driver keeps the Maestro's serial ports.
- *   "usb:SERIAL"            the Maestro whose USB iSerialNumber string is
- *                           SERIAL (as `lsusb -v` shows it, e.g. 00012345).
- *   "maestro:PATH[@BAUD]"   a Maestro on a serial port, compact protocol:
- *                           its USB Command Port (/dev/ttyACM0), which
- *                           takes commands only in the serial modes "USB
- *                           Dual Port" and "USB Chained" (the factory mode,
- *                           "UART, detect baud rate", ignores it), or its
- *                           RX line on a UART, in mode "UART, fixed baud
- *                           rate" at BAUD.  Native USB works in any mode.
- *   "ssc32:PATH[@BAUD]"     a Lynxmotion SSC-32 / SSC-32U on a serial port,
- *                           its text protocol.
- *   "dry-run"               sends nothing; commands are only logged.
- *
- * PATH is absolute.  BAUD is one of 1200, 2400, 4800, 9600, 19200, 38400,
- * 57600, 115200, 230400; the default is 9600 for both serial backends
- * (the SSC-32U ships at 9600; the older SSC-32's jumpers select 2400, 9600,
- * 38400 or 115200; a Maestro's USB Command Port ignores the rate).  Serial
- * ports are used raw, 8N1, no flow control.
- *
- * Units.  A target is a pulse width in quarter-microseconds, the Maestro's
- * own unit (6000 = 1500 us), as lt_pantilt_command's pan_qus and tilt_qus
- * give it.  0..16383 is what the Maestro's protocols can encode, and 0
- * tells a Maestro to stop sending pulses on that channel.  The SSC-32 takes
- * whole microseconds from 500 to 2500, so it accepts targets 2000..10000
- * and rounds them to the nearest microsecond (halves up).  A speed is in
- * the Maestro's unit, 0.25 us per 10 ms (25 us per second); 0 means no
- * limit.  An acceleration is in 0.25 us per 10 ms per 80 ms, 0..255; 0
- * means no limit.  The layer refuses (LT_ERROR_RANGE), and never sends, a
- * channel, target, speed or acceleration that the controller cannot take.
- *
- * Lifetime, as a GStreamer sink uses it: lt_servo_open() in start() (no
- * device: LT_ERROR_NO_DEVICE and a message that says what was looked for),
- * lt_servo_set_target() per frame, lt_servo_close() in stop().  If the
- * device goes away while in use, the command that notices returns
- * LT_ERROR_NO_DEVICE, the servo disconnects itself, and every later command
- * returns LT_ERROR_NO_DEVICE at once without touching the system until
- * lt_servo_reopen() succeeds.  lt_servo_reopen() may be retried as often
- * as wanted (an attempt costs one open(2), or a libusb_init() and a scan
- * of the bus: once a second is plenty) and, once connected again, re-sends
- * the speeds and accelerations that were set, since a controller that lost
- * power has forgotten them.  Other failures (a timeout, a stalled request)
- * are LT_ERROR_IO and leave the servo connected.
- *
- * An lt_servo is not thread-safe: one thread at a time (GstBaseSink
- * serialises start, stop and render).  Every function that fails records a
- * message for lt_last_error().
- *
- * Sources for the protocols (checked against, not copied):
- *   Pololu Maestro Servo Controller User's Guide (pololu.com/docs/0J40),
- *     5.c "Command Protocols" and 5.e "Serial Servo Commands": compact
- *     protocol Set Target 0x84, Set Speed 0x87, Set Acceleration 0x89, each
- *     followed by the channel and the value's low and high 7 bits; target
- *     0 stops the pulses; acceleration 0..255.
- *   Pololu USB SDK, Maestro/Usc/Usc.cs and Usc_protocol.cs: requests are
- *     vendor, host-to-device, to the device (bmRequestType 0x40);
- *     REQUEST_SET_TARGET 0x85 with wValue = target and wIndex = channel;
- *     REQUEST_SET_SERVO_VARIABLE 0x84 with wValue = speed and wIndex =
- *     channel, or wValue = acceleration and wIndex = channel | 0x80.  (0x82,
- *     REQUEST_SET_PARAMETER, writes the EEPROM settings and is not used.)
- *     Product ids 0x0089, 0x008a, 0x008b, 0x008c have 6, 12, 18, 24
- *     channels.
- *   Lynxmotion SSC-32U User Guide, "Commands": "#<ch>P<pw>S<spd>T<time><cr>"
- *     with ch 0..31, pw normally 500..2500 us, spd in us per second; several
- *     "#..P.." in one line move together ("command group"); ships at 9600
- *     baud.
+ * docs/servo.md is the manual: the device strings in full, the units,
+ * the lifetime and reconnection, and the protocols' sources.
  */
 #ifndef LIBTRACK_LT_SERVO_H
 #define LIBTRACK_LT_SERVO_H
@@ -87,7 +27,7 @@
 extern "C" {
 #endif
 
-/* Ranges, in the units above. */
+/* Ranges, in the units of docs/servo.md ("Units"). */
 #define LT_SERVO_TARGET_MAX 16383      /* 14 bits, quarter-microseconds */
 #define LT_SERVO_SPEED_MAX 16383       /* 14 bits */
 #define LT_SERVO_ACCEL_MAX 255
@@ -178,9 +118,10 @@ typedef struct {
     int baud;                              /* serial backends, else 0 */
 } lt_servo_spec;
 
-/* Parses a device string (the forms at the top of this file) into *spec.
- * Returns 0, or LT_ERROR_NULL, LT_ERROR_PARSE with a message that names
- * the fault and lists the accepted forms; *spec is zeroed on error. */
+/* Parses a device string (the forms at the top of this file, in full in
+ * docs/servo.md) into *spec.  Returns 0, or LT_ERROR_NULL, LT_ERROR_PARSE
+ * with a message that names the fault and lists the accepted forms;
+ * *spec is zeroed on error. */
 LT_API int lt_servo_parse(const char *device, lt_servo_spec *spec);
 
 /* ---- Devices ---------------------------------------------------------- */
