@@ -747,7 +747,7 @@ gst_pan_tilt_sink_set_caps (GstBaseSink * bsink, GstCaps * caps)
 /* ---- life cycle ---- */
 
 static void
-servo_map_from_props (lt_pantilt_servo * map, const ServoProps * p)
+pantilt_servo_from_props (lt_pantilt_servo * map, const ServoProps * p)
 {
   lt_pantilt_servo_init (map);
   map->min_us = p->min_pulse;
@@ -910,8 +910,8 @@ gst_pan_tilt_sink_start (GstBaseSink * bsink)
   cfg.pan_max = self->pan_max;
   cfg.tilt_min = self->tilt_min;
   cfg.tilt_max = self->tilt_max;
-  servo_map_from_props (&cfg.pan_servo, &self->servo_props[AXIS_PAN]);
-  servo_map_from_props (&cfg.tilt_servo, &self->servo_props[AXIS_TILT]);
+  pantilt_servo_from_props (&cfg.pan_servo, &self->servo_props[AXIS_PAN]);
+  pantilt_servo_from_props (&cfg.tilt_servo, &self->servo_props[AXIS_TILT]);
   speed = self->speed;
   accel = self->acceleration;
   log_path = g_strdup (self->log_location);
