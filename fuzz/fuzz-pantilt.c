@@ -4,6 +4,7 @@
  * outside the configured [min_us, max_us] may come out, and no angle
  * beyond the limits; that is the servo-safety property. */
 #include <libtrack/libtrack.h>
+#include <libtrack/lt-servo.h>
 
 #include "fuzz-common.h"
 

@@ -20,8 +20,9 @@ foreach name : ['sad', 'extract', 'servo', 'pantilt', 'traffic', 'targets',
   exe = executable('fuzz-' + name, 'fuzz-' + name + '.c',
     c_args : fuzz_args,
     link_args : fuzz_args,
-    dependencies : (name == 'servo' ? [libtrack_servo_internal_dep] : []) +
-      [libtrack_internal_dep, m_dep])
+    # fuzz-pantilt checks the law's pulses against lt-servo.h's range.
+    dependencies : (name in ['servo', 'pantilt'] ?
+      [libtrack_servo_internal_dep] : []) + [libtrack_internal_dep, m_dep])
   # meson test --suite fuzz replays the seed corpus once (-runs=0 runs
   # every input it loads and stops); .ci/fuzz does the timed fuzzing.
   test('fuzz-' + name, exe,
