@@ -5,12 +5,18 @@
  * "usb" or "usb:SERIAL" (a Pololu Maestro through libusb, in builds with
  * it), "maestro:PATH[@BAUD]" (a Maestro on a serial port, compact
  * protocol), "ssc32:PATH[@BAUD]" (a Lynxmotion SSC-32 on a serial port)
- * and "dry-run" (sends nothing, logs).  Targets are pulse widths in
- * quarter-microseconds, as lt_pantilt_command gives them; every argument
- * is checked and nothing out of the controller's range is ever sent.  A
+ * and "dry-run" (sends nothing, logs).  Every argument is checked and
+ * nothing out of the controller's range is ever sent (LT_ERROR_RANGE).  A
  * device that goes away makes commands return LT_ERROR_NO_DEVICE until
  * lt_servo_reopen() succeeds.  Not thread-safe; failures record a message
  * for lt_last_error().
+ *
+ * Units: a target is a pulse width in quarter-microseconds, as
+ * lt_pantilt_command's pan_qus and tilt_qus give it (6000 = 1500 us;
+ * 0 stops a Maestro's pulses on that channel; the SSC-32 takes 2000..10000
+ * and rounds to whole microseconds).  A speed is in 0.25 us per 10 ms (25
+ * us per second), an acceleration in 0.25 us per 10 ms per 80 ms; 0 means
+ * no limit for both.
  *
  * docs/servo.md is the manual: the device strings in full, the units,
  * the lifetime and reconnection, and the protocols' sources.
@@ -27,7 +33,7 @@
 extern "C" {
 #endif
 
-/* Ranges, in the units of docs/servo.md ("Units"). */
+/* Ranges, in the units above. */
 #define LT_SERVO_TARGET_MAX 16383      /* 14 bits, quarter-microseconds */
 #define LT_SERVO_SPEED_MAX 16383       /* 14 bits */
 #define LT_SERVO_ACCEL_MAX 255
