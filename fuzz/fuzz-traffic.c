@@ -3,7 +3,12 @@
  * times that go back or are NaN).  A refused update must change nothing;
  * the counts must stay consistent: completed is the sum of the
  * origin-destination table, and the callback sees exactly the tracks
- * each call says ended. */
+ * each call says ended.  Count lines (random, some of zero length) and a
+ * scale for speeds: a line's counts never go down nor change on a refused
+ * call, its mean speed is finite and >= 0 over at most pos + neg
+ * crossings, and every open track's speed is unknown or finite and >= 0. */
+#include <math.h>
+
 #include <libtrack/libtrack.h>
 
 #include "fuzz-common.h"
@@ -32,6 +37,22 @@ static void end_cb(const lt_traffic_path *p, void *user)
              "path %d runs backwards", p->id);
     st->last_id = p->id;
     st->calls++;
+}
+
+static void snap_lines(const lt_traffic *tr, lt_traffic_line_stats *ls,
+                       int n)
+{
+    for (int k = 0; k < n; k++) {
+        int rc = lt_traffic_get_line(tr, k, &ls[k]);
+
+        FZ_CHECK(rc == 0, "get_line %d: %d", k, rc);
+        FZ_CHECK(ls[k].pos >= 0 && ls[k].neg >= 0 && ls[k].speeds >= 0 &&
+                     ls[k].speeds <= ls[k].pos + ls[k].neg &&
+                     isfinite(ls[k].mean_kmh) && ls[k].mean_kmh >= 0,
+                 "line %d: pos %lld neg %lld speeds %lld mean %g", k,
+                 (long long)ls[k].pos, (long long)ls[k].neg,
+                 (long long)ls[k].speeds, ls[k].mean_kmh);
+    }
 }
 
 static void check_stats(const lt_traffic_stats *s)
@@ -68,7 +89,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     cb_state st = {0, 0};
     int64_t frame = 0;
     double t = 0;
-    int steps, i, rc, w, h;
+    int steps, i, rc, w, h, n_lines;
+    lt_traffic_line_stats lines_before[4], lines_after[4];
 
     lt_traffic_config_init(&cfg);
     if (fz_u8(&r) & 1) {
@@ -94,6 +116,20 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     lt_traffic_set_end_callback(tr, end_cb, &st);
     w = fz_range(&r, 1, 200);
     h = fz_range(&r, 1, 200);
+    n_lines = fz_int(&r, 0, 4);
+    for (i = 0; i < n_lines; i++) {
+        int x1 = fz_int(&r, -10, 210), y1 = fz_int(&r, -10, 210);
+        int x2 = fz_int(&r, -10, 210), y2 = fz_int(&r, -10, 210);
+
+        rc = lt_traffic_add_line(tr, x1, y1, x2, y2);
+        FZ_CHECK(rc == i || (rc == LT_ERROR_RANGE && x1 == x2 && y1 == y2),
+                 "add_line %d: %d", i, rc);
+        if (rc < 0)
+            i--, n_lines--;
+    }
+    FZ_CHECK(lt_traffic_line_count(tr) == n_lines, "line count");
+    rc = lt_traffic_set_scale(tr, fz_double(&r, -1, 2));
+    FZ_CHECK(rc == 0 || rc == LT_ERROR_RANGE, "set_scale %d", rc);
 
     steps = fz_range(&r, 1, 64);
     for (i = 0; i < steps; i++) {
@@ -102,6 +138,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         double ts = t + fz_range(&r, 0, 8) * 0.25;
 
         lt_traffic_get_stats(tr, &before);
+        snap_lines(tr, lines_before, n_lines);
         st.calls = 0;
         st.last_id = 0;
         if (op == 0) {
@@ -149,6 +186,23 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         lt_traffic_get_stats(tr, &after);
         check_stats(&after);
+        snap_lines(tr, lines_after, n_lines);
+        for (j = 0; j < n_lines; j++)
+            FZ_CHECK(lines_after[j].pos >= lines_before[j].pos &&
+                         lines_after[j].neg >= lines_before[j].neg &&
+                         (rc >= 0 || memcmp(&lines_after[j],
+                                            &lines_before[j],
+                                            sizeof lines_after[j]) == 0),
+                     "line %d went down or changed on refusal", j);
+        if (rc >= 0 && op != 0)
+            for (j = 0; j < count && j < MAX_TRACKS; j++) {
+                double kmh = -1;
+                int known = lt_traffic_get_speed(tr, tracks[j].id, &kmh);
+
+                FZ_CHECK((known == 0 && kmh == 0) ||
+                             (known == 1 && isfinite(kmh) && kmh >= 0),
+                         "speed of %d: %d, %g", tracks[j].id, known, kmh);
+            }
         if (rc < 0) {
             FZ_CHECK(*lt_last_error() != '\0', "rc %d, no message", rc);
             FZ_CHECK(memcmp(&before, &after, sizeof before) == 0,

@@ -45,53 +45,68 @@ skip_spaces(const char *s, size_t *i, size_t end)
         (*i)++;
 }
 
-/* Parses s[start .. end), an item without spaces around it, as "x,y". */
+static const char *const ordinals[] = { "first", "second", "third",
+                                        "fourth" };
+static const char *const commas[] = { "", "second ", "third " };
+
+/* Parses s[start .. end), an item without spaces around it, as n (2 or
+ * 4) numbers separated by ',', each 0..INT_MAX, into v. */
 static int
-parse_item(const char *s, size_t start, size_t end, int *x, int *y)
+parse_item(const char *fn, const char *s, size_t start, size_t end, int *v,
+           int n)
 {
     size_t i = start;
-    int64_t vx, vy;
+    int64_t vv[4];
+    int k;
 
-    if (!read_number(s, &i, end, &vx))
-        return lt_fail(LT_ERROR_PARSE, "lt_targets_next: \"%.*s\" does not "
-                       "start with a number", (int)(end - start), s + start);
-    skip_spaces(s, &i, end);
-    if (i >= end || s[i] != ',')
-        return lt_fail(LT_ERROR_PARSE, "lt_targets_next: \"%.*s\" has no ',' "
-                       "after its first number", (int)(end - start),
-                       s + start);
-    i++;
-    if (!read_number(s, &i, end, &vy))
-        return lt_fail(LT_ERROR_PARSE, "lt_targets_next: \"%.*s\" has no "
-                       "number after its ','", (int)(end - start), s + start);
+    for (k = 0; k < n; k++) {
+        if (k > 0) {
+            skip_spaces(s, &i, end);
+            if (i >= end || s[i] != ',')
+                return lt_fail(LT_ERROR_PARSE, "%s: \"%.*s\" has no ',' "
+                               "after its %s number", fn, (int)(end - start),
+                               s + start, ordinals[k - 1]);
+            i++;
+        }
+        if (!read_number(s, &i, end, &vv[k]))
+            return k == 0
+                ? lt_fail(LT_ERROR_PARSE, "%s: \"%.*s\" does not start with "
+                          "a number", fn, (int)(end - start), s + start)
+                : lt_fail(LT_ERROR_PARSE, "%s: \"%.*s\" has no number after "
+                          "its %s','", fn, (int)(end - start), s + start,
+                          commas[k - 1]);
+    }
     if (i != end)
-        return lt_fail(LT_ERROR_PARSE, "lt_targets_next: \"%.*s\" goes on "
-                       "after its second number", (int)(end - start),
-                       s + start);
-    if (vx < 0 || vy < 0 || vx > INT_MAX || vy > INT_MAX)
-        return lt_fail(LT_ERROR_PARSE, "lt_targets_next: \"%.*s\" is outside "
-                       "0..%d", (int)(end - start), s + start, INT_MAX);
-    *x = (int)vx;
-    *y = (int)vy;
+        return lt_fail(LT_ERROR_PARSE, "%s: \"%.*s\" goes on after its %s "
+                       "number", fn, (int)(end - start), s + start,
+                       ordinals[n - 1]);
+    for (k = 0; k < n; k++)
+        if (vv[k] < 0 || vv[k] > INT_MAX)
+            return lt_fail(LT_ERROR_PARSE, "%s: \"%.*s\" is outside "
+                           "0..%d", fn, (int)(end - start), s + start,
+                           INT_MAX);
+    for (k = 0; k < n; k++)
+        v[k] = (int)vv[k];
     return 1;
 }
 
-int
-lt_targets_next(const char *text, size_t *pos, lt_target_item *item)
+/* The next item of a list of n-number items (lt_targets_next's rules). */
+static int
+next_item(const char *fn, const char *text, size_t *pos, size_t *istart,
+          size_t *ilength, int *v, int n)
 {
     size_t i, start, end;
-    int x = 0, y = 0, ret;
 
     if (!text)
-        return lt_fail(LT_ERROR_NULL, "lt_targets_next: text is NULL");
+        return lt_fail(LT_ERROR_NULL, "%s: text is NULL", fn);
     if (!pos)
-        return lt_fail(LT_ERROR_NULL, "lt_targets_next: pos is NULL");
-    if (!item)
-        return lt_fail(LT_ERROR_NULL, "lt_targets_next: item is NULL");
+        return lt_fail(LT_ERROR_NULL, "%s: pos is NULL", fn);
+    if (!istart)
+        return lt_fail(LT_ERROR_NULL, "%s: item is NULL", fn);
     /* memchr stops at the first NUL: text need not be *pos bytes long. */
     if (*pos > 0 && memchr(text, '\0', *pos))
-        return lt_fail(LT_ERROR_RANGE, "lt_targets_next: pos %zu is beyond "
-                       "the end of the text (%zu bytes)", *pos, strlen(text));
+        return lt_fail(LT_ERROR_RANGE, "%s: pos %zu is beyond the end of the "
+                       "text (%zu bytes)", fn, *pos, strlen(text));
 
     for (i = *pos;; i = end + 1) {
         start = i;
@@ -113,17 +128,44 @@ lt_targets_next(const char *text, size_t *pos, lt_target_item *item)
     i = end;
     while (i > start && is_space(text[i - 1]))
         i--;
-    item->start = start;
-    item->length = i - start;
-    ret = parse_item(text, start, i, &x, &y);
-    if (ret < 0)
-        return ret;
-    item->x = x;
-    item->y = y;
-    return 1;
+    *istart = start;
+    *ilength = i - start;
+    return parse_item(fn, text, start, i, v, n);
 }
 
-/* Rule 3: a track's centre within n of (x, y), or inside the box. */
+int
+lt_targets_next(const char *text, size_t *pos, lt_target_item *item)
+{
+    int v[2], ret;
+
+    ret = next_item("lt_targets_next", text, pos,
+                    item ? &item->start : NULL, item ? &item->length : NULL,
+                    v, 2);
+    if (ret == 1) {
+        item->x = v[0];
+        item->y = v[1];
+    }
+    return ret;
+}
+
+int
+lt_traffic_lines_next(const char *text, size_t *pos,
+                      lt_traffic_line_item *item)
+{
+    int v[4], ret;
+
+    ret = next_item("lt_traffic_lines_next", text, pos,
+                    item ? &item->start : NULL, item ? &item->length : NULL,
+                    v, 4);
+    if (ret == 1) {
+        item->x1 = v[0];
+        item->y1 = v[1];
+        item->x2 = v[2];
+        item->y2 = v[3];
+    }
+    return ret;
+}
+
 static bool
 vehicle_tracked(const lt_tracker *tr, const lt_vehicle *v, int x, int y,
                 int n)

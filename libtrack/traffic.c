@@ -5,7 +5,11 @@
  * both continues, one only in the old list has ended, one only in the new
  * list has started.  The merge writes into scratch arrays and the state is
  * only changed once every check has passed, so a failed update changes
- * nothing. */
+ * nothing.
+ *
+ * Each open track also carries its sides of the count lines and the ring
+ * of its last positions for its speed; both are brought up to date after
+ * the checks, when the update commits. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,7 +31,23 @@ typedef struct {
     bool last_near;             /* the last position was near an edge */
     int64_t first_frame;
     double first_time;
+    bool has_prev;              /* prev_x, prev_y: the frame before's */
+    int prev_x, prev_y;
+    signed char side[LT_TRAFFIC_MAX_LINES];   /* last strict side, 0: none */
+    unsigned char counted[LT_TRAFFIC_MAX_LINES]; /* COUNTED_POS | _NEG */
+    int n_samples, sample_head;  /* ring of the last positions (speed) */
+    int sample_x[LT_TRAFFIC_SPEED_SAMPLES], sample_y[LT_TRAFFIC_SPEED_SAMPLES];
+    double sample_t[LT_TRAFFIC_SPEED_SAMPLES];
 } open_track;
+
+#define COUNTED_POS 1
+#define COUNTED_NEG 2
+
+typedef struct {
+    int x1, y1, x2, y2;
+    int64_t pos, neg, speeds;
+    double speed_sum;
+} count_line;
 
 /* The tracks that ended in frames whose last-seen timestamp was time. */
 typedef struct {
@@ -58,6 +78,10 @@ struct lt_traffic {
     int in_view;
     int64_t total, completed, unknown;
     int64_t od[LT_SIDE_COUNT][LT_SIDE_COUNT];
+
+    count_line lines[LT_TRAFFIC_MAX_LINES];
+    int n_lines;
+    double scale;               /* metres per pixel, 0: none */
 };
 
 static const char *const side_names[LT_SIDE_COUNT] = {
@@ -159,6 +183,10 @@ clear_state(lt_traffic *tr)
     tr->in_view = 0;
     tr->total = tr->completed = tr->unknown = 0;
     memset(tr->od, 0, sizeof tr->od);
+    for (int k = 0; k < tr->n_lines; k++) {
+        tr->lines[k].pos = tr->lines[k].neg = tr->lines[k].speeds = 0;
+        tr->lines[k].speed_sum = 0.0;
+    }
 }
 
 void
@@ -433,6 +461,96 @@ report_ended(const lt_traffic *tr, int n)
             tr->cb(&tr->ended[i], tr->cb_data);
 }
 
+/* The sign of (B - A) x (P - A) for line l. */
+static int
+line_side(const count_line *l, int64_t px, int64_t py)
+{
+    int64_t c = ((int64_t)l->x2 - l->x1) * (py - l->y1) -
+                ((int64_t)l->y2 - l->y1) * (px - l->x1);
+
+    return (c > 0) - (c < 0);
+}
+
+/* Whether the step from q to p meets segment AB of l: A and B are not both
+ * strictly on one side of the line through q and p.  Called only when q
+ * and p lie on different sides of AB (or q on it), so p != q. */
+static bool
+step_meets(const count_line *l, int qx, int qy, int px, int py)
+{
+    int64_t dx = (int64_t)px - qx, dy = (int64_t)py - qy;
+    int64_t da = dx * ((int64_t)l->y1 - qy) - dy * ((int64_t)l->x1 - qx);
+    int64_t db = dx * ((int64_t)l->y2 - qy) - dy * ((int64_t)l->x2 - qx);
+
+    return !((da > 0 && db > 0) || (da < 0 && db < 0));
+}
+
+/* The speed of o from its ring of positions, km/h; false if unknown. */
+static bool
+track_speed(const lt_traffic *tr, const open_track *o, double *kmh)
+{
+    int newest = o->sample_head, oldest;
+    double dt, dx, dy;
+
+    *kmh = 0.0;
+    if (tr->scale <= 0.0 || o->n_samples < 2)
+        return false;
+    oldest = (newest - (o->n_samples - 1) + LT_TRAFFIC_SPEED_SAMPLES) %
+             LT_TRAFFIC_SPEED_SAMPLES;
+    dt = o->sample_t[newest] - o->sample_t[oldest];
+    if (!(dt > 0.0))
+        return false;
+    dx = (double)o->sample_x[newest] - o->sample_x[oldest];
+    dy = (double)o->sample_y[newest] - o->sample_y[oldest];
+    *kmh = sqrt(dx * dx + dy * dy) * tr->scale / dt * 3.6;
+    return true;
+}
+
+/* Brings track o, at (last_x, last_y) at time now, up to date: its ring
+ * of positions, then its sides of the lines, counting its crossings. */
+static void
+advance_track(lt_traffic *tr, open_track *o, double now)
+{
+    double kmh = 0.0;
+    bool known;
+
+    if (o->n_samples == 0) {
+        o->sample_head = 0;
+    } else {
+        o->sample_head = (o->sample_head + 1) % LT_TRAFFIC_SPEED_SAMPLES;
+    }
+    o->sample_x[o->sample_head] = o->last_x;
+    o->sample_y[o->sample_head] = o->last_y;
+    o->sample_t[o->sample_head] = now;
+    if (o->n_samples < LT_TRAFFIC_SPEED_SAMPLES)
+        o->n_samples++;
+    known = track_speed(tr, o, &kmh);
+
+    for (int k = 0; k < tr->n_lines; k++) {
+        count_line *l = &tr->lines[k];
+        int s = line_side(l, o->last_x, o->last_y);
+        unsigned char dir;
+
+        if (s == 0)
+            continue;           /* on the line: the side stays */
+        if (o->side[k] != 0 && s != o->side[k] && o->has_prev &&
+            step_meets(l, o->prev_x, o->prev_y, o->last_x, o->last_y)) {
+            dir = s > 0 ? COUNTED_POS : COUNTED_NEG;
+            if (!(o->counted[k] & dir)) {
+                o->counted[k] |= dir;
+                if (s > 0)
+                    l->pos++;
+                else
+                    l->neg++;
+                if (known) {
+                    l->speeds++;
+                    l->speed_sum += kmh;
+                }
+            }
+        }
+        o->side[k] = (signed char)s;
+    }
+}
+
 static int
 check_update(const lt_traffic *tr, int64_t frame, double timestamp, int width,
              int height, const lt_track *tracks, int count)
@@ -513,7 +631,11 @@ lt_traffic_update(lt_traffic *tr, int64_t frame, double timestamp, int width,
 
             if (i < tr->n_open && tr->open[i].id == t->id) {
                 *o = tr->open[i++];
+                o->has_prev = true;
+                o->prev_x = o->last_x;
+                o->prev_y = o->last_y;
             } else {
+                memset(o, 0, sizeof *o);
                 o->id = t->id;
                 o->origin = near_edge(tr, width, height, t)
                                 ? nearest_side(width, height, t->x, t->y)
@@ -545,6 +667,8 @@ lt_traffic_update(lt_traffic *tr, int64_t frame, double timestamp, int width,
     /* Every check has passed: commit. */
     flow_drop(tr, expired);
     commit_ended(tr, n_ended, timestamp);
+    for (i = 0; i < n_next; i++)
+        advance_track(tr, &tr->next[i], timestamp);
     {
         open_track *t = tr->open;
 
@@ -616,4 +740,119 @@ lt_traffic_get_stats(const lt_traffic *tr, lt_traffic_stats *out)
                                       : 0.0;
     memcpy(out->od, tr->od, sizeof out->od);
     return LT_OK;
+}
+
+int
+lt_traffic_add_line(lt_traffic *tr, int x1, int y1, int x2, int y2)
+{
+    const int lim = LT_TRAFFIC_LINE_LIMIT;
+    count_line *l;
+
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_add_line: tr is NULL");
+    if (x1 < -lim || x1 > lim || y1 < -lim || y1 > lim || x2 < -lim ||
+        x2 > lim || y2 < -lim || y2 > lim)
+        return lt_fail(LT_ERROR_RANGE, "lt_traffic_add_line: (%d,%d)-(%d,%d) "
+                       "has a coordinate outside -%d..%d", x1, y1, x2, y2,
+                       lim, lim);
+    if (x1 == x2 && y1 == y2)
+        return lt_fail(LT_ERROR_RANGE, "lt_traffic_add_line: (%d,%d)-(%d,%d) "
+                       "has zero length", x1, y1, x2, y2);
+    if (tr->n_lines == LT_TRAFFIC_MAX_LINES)
+        return lt_fail(LT_ERROR_FULL, "lt_traffic_add_line: there are "
+                       "already %d lines, the most", LT_TRAFFIC_MAX_LINES);
+    l = &tr->lines[tr->n_lines];
+    memset(l, 0, sizeof *l);
+    l->x1 = x1;
+    l->y1 = y1;
+    l->x2 = x2;
+    l->y2 = y2;
+    /* The open tracks have no side of it yet. */
+    for (int i = 0; i < tr->n_open; i++) {
+        tr->open[i].side[tr->n_lines] = 0;
+        tr->open[i].counted[tr->n_lines] = 0;
+    }
+    return tr->n_lines++;
+}
+
+int
+lt_traffic_clear_lines(lt_traffic *tr)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_clear_lines: tr is NULL");
+    tr->n_lines = 0;
+    return LT_OK;
+}
+
+int
+lt_traffic_line_count(const lt_traffic *tr)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_line_count: tr is NULL");
+    return tr->n_lines;
+}
+
+int
+lt_traffic_get_line(const lt_traffic *tr, int index,
+                    lt_traffic_line_stats *out)
+{
+    const count_line *l;
+
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_get_line: tr is NULL");
+    if (!out)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_get_line: out is NULL");
+    if (index < 0 || index >= tr->n_lines)
+        return lt_fail(LT_ERROR_RANGE, "lt_traffic_get_line: index %d is "
+                       "outside 0..%d", index, tr->n_lines - 1);
+    l = &tr->lines[index];
+    out->x1 = l->x1;
+    out->y1 = l->y1;
+    out->x2 = l->x2;
+    out->y2 = l->y2;
+    out->pos = l->pos;
+    out->neg = l->neg;
+    out->speeds = l->speeds;
+    out->mean_kmh = l->speeds > 0 ? l->speed_sum / (double)l->speeds : 0.0;
+    return LT_OK;
+}
+
+int
+lt_traffic_set_scale(lt_traffic *tr, double metres_per_pixel)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_set_scale: tr is NULL");
+    /* Written so that NaN fails too. */
+    if (!(metres_per_pixel >= 0.0 && isfinite(metres_per_pixel)))
+        return lt_fail(LT_ERROR_RANGE, "lt_traffic_set_scale: %g metres per "
+                       "pixel must be positive and finite, or 0 for none",
+                       metres_per_pixel);
+    tr->scale = metres_per_pixel;
+    return LT_OK;
+}
+
+int
+lt_traffic_get_speed(const lt_traffic *tr, int id, double *kmh)
+{
+    int lo = 0, hi;
+
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_get_speed: tr is NULL");
+    if (!kmh)
+        return lt_fail(LT_ERROR_NULL, "lt_traffic_get_speed: kmh is NULL");
+    /* open is sorted by id. */
+    hi = tr->n_open - 1;
+    while (lo <= hi) {
+        int mid = lo + (hi - lo) / 2;
+
+        if (tr->open[mid].id == id)
+            return track_speed(tr, &tr->open[mid], kmh) ? 1 : 0;
+        if (tr->open[mid].id < id)
+            lo = mid + 1;
+        else
+            hi = mid - 1;
+    }
+    *kmh = 0.0;
+    return lt_fail(LT_ERROR_NOT_FOUND, "lt_traffic_get_speed: no open track "
+                   "has id %d", id);
 }

@@ -965,6 +965,309 @@ test_argument_checks(void **state)
     lt_traffic_free(tr);
 }
 
+/* ---- count lines and speed ---- */
+
+/* Feeds one frame with n tracks given as id, x, y triples. */
+static void
+feed(lt_traffic *tr, int64_t frame, double t, int w, int h, int n, ...)
+{
+    lt_track list[8];
+    va_list ap;
+
+    assert_true(n <= 8);
+    va_start(ap, n);
+    for (int i = 0; i < n; i++) {
+        int id = va_arg(ap, int), x = va_arg(ap, int), y = va_arg(ap, int);
+
+        list[i] = track_at(id, x, y);
+    }
+    va_end(ap);
+    assert_true(lt_traffic_update(tr, frame, t, w, h, list, n) >= 0);
+}
+
+static lt_traffic_line_stats
+line_of(const lt_traffic *tr, int k)
+{
+    lt_traffic_line_stats ls;
+
+    assert_int_equal(lt_traffic_get_line(tr, k, &ls), LT_OK);
+    return ls;
+}
+
+#define assert_line(tr, k, p, n) \
+    do { \
+        lt_traffic_line_stats ls_ = line_of((tr), (k)); \
+        assert_int_equal(ls_.pos, (p)); \
+        assert_int_equal(ls_.neg, (n)); \
+    } while (0)
+
+/* One track after the other against a vertical line from A (50, 10) to
+ * B (50, 70) and the same line drawn the other way: (B - A) x (P - A) =
+ * -60 (x - 50), so x < 50 is the side > 0 and moving right is a neg
+ * crossing of line 0, a pos one of line 1. */
+static void
+test_line_crossings(void **state)
+{
+    lt_traffic *tr = new_traffic(8, 60.0, 64, 64);
+    int64_t f = 0;
+
+    (void) state;
+    assert_int_equal(lt_traffic_add_line(tr, 50, 10, 50, 70), 0);
+    assert_int_equal(lt_traffic_add_line(tr, 50, 70, 50, 10), 1);
+    assert_int_equal(lt_traffic_line_count(tr), 2);
+
+    /* Track 1 reaches the line (c = 0: its side stays) and goes over. */
+    feed(tr, ++f, 0.0, FW, FH, 1, 1, 40, 40);
+    feed(tr, ++f, 0.0, FW, FH, 1, 1, 45, 40);
+    feed(tr, ++f, 0.0, FW, FH, 1, 1, 50, 40);
+    assert_line(tr, 0, 0, 0);
+    feed(tr, ++f, 0.0, FW, FH, 1, 1, 55, 40);
+    assert_line(tr, 0, 0, 1);
+    assert_line(tr, 1, 1, 0);
+
+    /* Track 2 touches it from the right and goes back: nothing. */
+    feed(tr, ++f, 0.0, FW, FH, 1, 2, 60, 40);
+    feed(tr, ++f, 0.0, FW, FH, 1, 2, 50, 40);
+    feed(tr, ++f, 0.0, FW, FH, 1, 2, 60, 40);
+    assert_line(tr, 0, 0, 1);
+
+    /* Track 3 jitters across it six times: one neg and one pos. */
+    for (int k = 0; k < 6; k++)
+        feed(tr, ++f, 0.0, FW, FH, 1, 3, k % 2 ? 51 : 49, 40);
+    assert_line(tr, 0, 1, 2);
+    assert_line(tr, 1, 2, 1);
+
+    /* Track 4 goes right above the segment (y 5 < 10): it changes side
+     * without meeting it, then comes back through it: one pos. */
+    feed(tr, ++f, 0.0, FW, FH, 1, 4, 40, 5);
+    feed(tr, ++f, 0.0, FW, FH, 1, 4, 60, 5);
+    assert_line(tr, 0, 1, 2);
+    feed(tr, ++f, 0.0, FW, FH, 1, 4, 40, 40);
+    assert_line(tr, 0, 2, 2);
+
+    /* Through the ends themselves: A (straight) and B (slanted step). */
+    feed(tr, ++f, 0.0, FW, FH, 1, 5, 40, 10);
+    feed(tr, ++f, 0.0, FW, FH, 1, 5, 60, 10);
+    assert_line(tr, 0, 2, 3);
+    feed(tr, ++f, 0.0, FW, FH, 1, 6, 40, 71);
+    feed(tr, ++f, 0.0, FW, FH, 1, 6, 60, 69);
+    assert_line(tr, 0, 2, 4);
+    /* Just past B: the step meets the line's extension only. */
+    feed(tr, ++f, 0.0, FW, FH, 1, 7, 40, 72);
+    feed(tr, ++f, 0.0, FW, FH, 1, 7, 60, 70);
+    assert_line(tr, 0, 2, 4);
+    assert_line(tr, 1, 4, 2);
+
+    /* Two tracks in one frame, opposite ways; an id that comes back is a
+     * new track and counts again. */
+    feed(tr, ++f, 0.0, FW, FH, 2, 8, 45, 30, 9, 55, 30);
+    feed(tr, ++f, 0.0, FW, FH, 2, 8, 55, 30, 9, 45, 30);
+    assert_line(tr, 0, 3, 5);
+    feed(tr, ++f, 0.0, FW, FH, 0);
+    feed(tr, ++f, 0.0, FW, FH, 1, 8, 45, 30);
+    feed(tr, ++f, 0.0, FW, FH, 1, 8, 55, 30);
+    assert_line(tr, 0, 3, 6);
+
+    /* A line added while a track is open takes its side on the next
+     * frame; a reset keeps the lines and zeroes their counts. */
+    assert_int_equal(lt_traffic_add_line(tr, 70, 0, 70, 79), 2);
+    feed(tr, ++f, 0.0, FW, FH, 1, 8, 75, 30);
+    assert_line(tr, 2, 0, 0);
+    feed(tr, ++f, 0.0, FW, FH, 1, 8, 65, 30);
+    assert_line(tr, 2, 1, 0);
+    assert_int_equal(lt_traffic_reset(tr), LT_OK);
+    assert_int_equal(lt_traffic_line_count(tr), 3);
+    assert_line(tr, 0, 0, 0);
+    assert_line(tr, 2, 0, 0);
+    {
+        lt_traffic_line_stats ls = line_of(tr, 1);
+
+        assert_int_equal(ls.x1, 50);
+        assert_int_equal(ls.y1, 70);
+        assert_int_equal(ls.x2, 50);
+        assert_int_equal(ls.y2, 10);
+        assert_int_equal(ls.speeds, 0);
+        assert_true(ls.mean_kmh == 0.0);
+    }
+    assert_int_equal(lt_traffic_clear_lines(tr), LT_OK);
+    assert_int_equal(lt_traffic_line_count(tr), 0);
+    lt_traffic_free(tr);
+}
+
+/* Speeds over the window of the last 8 positions, at 0.25 m a pixel and
+ * 4 frames a second (all exact in binary), and the lines' means. */
+static void
+test_speed(void **state)
+{
+    lt_traffic *tr = new_traffic(8, 60.0, 64, 64);
+    double kmh = -1.0;
+    int x1 = 0, x2 = 190;
+
+    (void) state;
+    assert_int_equal(lt_traffic_add_line(tr, 30, 0, 30, 79), 0);
+    /* No scale yet: unknown. */
+    feed(tr, 1, 0.0, 200, FH, 2, 1, x1, 40, 2, x2, 40);
+    assert_int_equal(lt_traffic_get_speed(tr, 1, &kmh), 0);
+    assert_true(kmh == 0.0);
+    assert_int_equal(lt_traffic_set_scale(tr, 0.25), LT_OK);
+    /* One position: unknown. */
+    assert_int_equal(lt_traffic_get_speed(tr, 1, &kmh), 0);
+    x1 += 4;
+    x2 -= 20;
+    feed(tr, 2, 0.25, 200, FH, 2, 1, x1, 40, 2, x2, 40);
+    /* 4 px in 0.25 s: 4 m/s. */
+    assert_int_equal(lt_traffic_get_speed(tr, 1, &kmh), 1);
+    assert_true(kmh == 4.0 * 3.6);
+    for (int k = 3; k <= 10; k++) {
+        x1 += 12;
+        x2 -= 20;
+        feed(tr, k, 0.25 * (k - 1), 200, FH, 2, 1, x1, 40, 2, x2, 40);
+        if (k == 3) {
+            /* 0, 4, 16: 16 px in 0.5 s, 8 m/s. */
+            assert_int_equal(lt_traffic_get_speed(tr, 1, &kmh), 1);
+            assert_true(kmh == 8.0 * 3.6);
+        }
+        if (k == 4) {
+            /* Track 1 crosses at 28 -> 40: 40 px in 1 s, 10 m/s. */
+            assert_line(tr, 0, 0, 0);
+        }
+        if (k == 5) {
+            assert_line(tr, 0, 0, 1);
+            assert_true(line_of(tr, 0).mean_kmh == 10.0 * 3.6);
+        }
+    }
+    /* Frame 10: the window holds frames 3..10, x 16..100: 84 px in
+     * 1.75 s, 12 m/s.  Track 2 rested on the line at frame 9 (x 30) and
+     * left it at frame 10 (x 10): 150 -> 10, 140 px in 1.75 s, 20 m/s. */
+    assert_int_equal(lt_traffic_get_speed(tr, 1, &kmh), 1);
+    assert_true(kmh == 12.0 * 3.6);
+    assert_int_equal(lt_traffic_get_speed(tr, 2, &kmh), 1);
+    assert_true(kmh == 20.0 * 3.6);
+    assert_line(tr, 0, 1, 1);
+    assert_int_equal(line_of(tr, 0).speeds, 2);
+    assert_true(fabs(line_of(tr, 0).mean_kmh - 15.0 * 3.6) < 1e-12);
+
+    /* A diagonal 3-4-5 step; frames with the same time give no speed. */
+    feed(tr, 11, 3.0, 200, FH, 1, 3, 10, 10);
+    feed(tr, 12, 3.0, 200, FH, 1, 3, 13, 14);
+    assert_int_equal(lt_traffic_get_speed(tr, 3, &kmh), 0);
+    feed(tr, 13, 3.25, 200, FH, 1, 3, 16, 18);
+    assert_int_equal(lt_traffic_get_speed(tr, 3, &kmh), 1);
+    assert_true(kmh == 10.0 * 0.25 / 0.25 * 3.6);
+    /* The scale applies at once; 0 makes speeds unknown again. */
+    assert_int_equal(lt_traffic_set_scale(tr, 0.5), LT_OK);
+    assert_int_equal(lt_traffic_get_speed(tr, 3, &kmh), 1);
+    assert_true(kmh == 20.0 * 3.6);
+    assert_int_equal(lt_traffic_set_scale(tr, 0.0), LT_OK);
+    assert_int_equal(lt_traffic_get_speed(tr, 3, &kmh), 0);
+    /* Track 1 ended with frame 11. */
+    assert_int_equal(lt_traffic_get_speed(tr, 1, &kmh), LT_ERROR_NOT_FOUND);
+    assert_string_equal(lt_last_error(), "lt_traffic_get_speed: no open "
+                        "track has id 1");
+    lt_traffic_free(tr);
+}
+
+/* The lines list and the arguments of the line and speed calls. */
+static void
+test_line_checks(void **state)
+{
+    const char *text = " 10,20, 30 ,40 ; bad;1,2,3;;1,2,3,4,5;-1,0,0,0;"
+                       "0,0,0,0";
+    lt_traffic_line_item it;
+    lt_traffic_line_stats ls;
+    lt_traffic *tr = new_traffic(8, 60.0, 64, 64);
+    size_t pos = 0;
+    double kmh;
+
+    (void) state;
+    assert_int_equal(lt_traffic_lines_next(text, &pos, &it), 1);
+    assert_int_equal(it.x1, 10);
+    assert_int_equal(it.y1, 20);
+    assert_int_equal(it.x2, 30);
+    assert_int_equal(it.y2, 40);
+    assert_int_equal(it.start, 1);
+    assert_int_equal(it.length, 13);
+#define NEXT_FAILS(item, why) \
+    do { \
+        assert_int_equal(lt_traffic_lines_next(text, &pos, &it), \
+                         LT_ERROR_PARSE); \
+        assert_memory_equal(text + it.start, (item), strlen(item)); \
+        assert_int_equal(it.length, strlen(item)); \
+        assert_string_equal(lt_last_error(), why); \
+    } while (0)
+    NEXT_FAILS("bad", "lt_traffic_lines_next: \"bad\" does not start with "
+               "a number");
+    NEXT_FAILS("1,2,3", "lt_traffic_lines_next: \"1,2,3\" has no ',' after "
+               "its third number");
+    NEXT_FAILS("1,2,3,4,5", "lt_traffic_lines_next: \"1,2,3,4,5\" goes on "
+               "after its fourth number");
+    NEXT_FAILS("-1,0,0,0", "lt_traffic_lines_next: \"-1,0,0,0\" is outside "
+               "0..2147483647");
+#undef NEXT_FAILS
+    /* Well formed, but of zero length: lt_traffic_add_line refuses it. */
+    assert_int_equal(lt_traffic_lines_next(text, &pos, &it), 1);
+    assert_int_equal(lt_traffic_lines_next(text, &pos, &it), 0);
+    assert_int_equal(pos, strlen(text));
+    assert_int_equal(lt_traffic_lines_next(NULL, &pos, &it), LT_ERROR_NULL);
+    assert_int_equal(lt_traffic_lines_next(text, NULL, &it), LT_ERROR_NULL);
+    assert_int_equal(lt_traffic_lines_next(text, &pos, NULL), LT_ERROR_NULL);
+    pos = strlen(text) + 1;
+    assert_int_equal(lt_traffic_lines_next(text, &pos, &it), LT_ERROR_RANGE);
+
+    assert_int_equal(lt_traffic_add_line(tr, 5, 5, 5, 5), LT_ERROR_RANGE);
+    assert_string_equal(lt_last_error(), "lt_traffic_add_line: (5,5)-(5,5) "
+                        "has zero length");
+    assert_int_equal(lt_traffic_add_line(tr, 0, 0, 1048577, 0),
+                     LT_ERROR_RANGE);
+    assert_string_equal(lt_last_error(), "lt_traffic_add_line: "
+                        "(0,0)-(1048577,0) has a coordinate outside "
+                        "-1048576..1048576");
+    assert_int_equal(lt_traffic_add_line(NULL, 0, 0, 1, 1), LT_ERROR_NULL);
+    assert_int_equal(lt_traffic_line_count(tr), 0);
+    for (int k = 0; k < LT_TRAFFIC_MAX_LINES; k++)
+        assert_int_equal(lt_traffic_add_line(tr, -1048576, k, 1048576, k),
+                         k);
+    assert_int_equal(lt_traffic_add_line(tr, 0, 0, 1, 1), LT_ERROR_FULL);
+    assert_string_equal(lt_last_error(), "lt_traffic_add_line: there are "
+                        "already 16 lines, the most");
+    assert_int_equal(lt_traffic_get_line(tr, 16, &ls), LT_ERROR_RANGE);
+    assert_string_equal(lt_last_error(), "lt_traffic_get_line: index 16 is "
+                        "outside 0..15");
+    assert_int_equal(lt_traffic_get_line(tr, -1, &ls), LT_ERROR_RANGE);
+    assert_int_equal(lt_traffic_get_line(tr, 0, NULL), LT_ERROR_NULL);
+    assert_int_equal(lt_traffic_get_line(NULL, 0, &ls), LT_ERROR_NULL);
+    assert_int_equal(lt_traffic_line_count(NULL), LT_ERROR_NULL);
+    assert_int_equal(lt_traffic_clear_lines(NULL), LT_ERROR_NULL);
+
+    assert_int_equal(lt_traffic_set_scale(tr, -0.1), LT_ERROR_RANGE);
+    assert_string_equal(lt_last_error(), "lt_traffic_set_scale: -0.1 metres "
+                        "per pixel must be positive and finite, or 0 for "
+                        "none");
+    assert_int_equal(lt_traffic_set_scale(tr, DNAN), LT_ERROR_RANGE);
+    assert_int_equal(lt_traffic_set_scale(tr, DINF), LT_ERROR_RANGE);
+    assert_int_equal(lt_traffic_set_scale(NULL, 1.0), LT_ERROR_NULL);
+    assert_int_equal(lt_traffic_get_speed(tr, 1, NULL), LT_ERROR_NULL);
+    assert_int_equal(lt_traffic_get_speed(NULL, 1, &kmh), LT_ERROR_NULL);
+
+    /* Lines 0..15 are rows 0..15 across the frame; a refused update
+     * (a repeated id) counts nothing. */
+    {
+        lt_track two[2] = { track_at(1, 10, 20), track_at(1, 10, 3) };
+
+        feed(tr, 1, 0.0, FW, FH, 1, 1, 10, 20);
+        assert_int_equal(lt_traffic_update(tr, 2, 0.0, FW, FH, two, 2),
+                         LT_ERROR_RANGE);
+        for (int k = 0; k < LT_TRAFFIC_MAX_LINES; k++)
+            assert_line(tr, k, 0, 0);
+        /* From row 20 to row 3: lines 4..15 crossed, upwards: (B - A) x
+         * (P - A) = 2097152 (y - k), from > 0 to < 0, neg. */
+        feed(tr, 2, 0.0, FW, FH, 1, 1, 10, 3);
+        for (int k = 0; k < LT_TRAFFIC_MAX_LINES; k++)
+            assert_line(tr, k, 0, k >= 4 ? 1 : 0);
+    }
+    lt_traffic_free(tr);
+}
+
 int
 main(void)
 {
@@ -980,6 +1283,9 @@ main(void)
         cmocka_unit_test(test_random_against_model),
         cmocka_unit_test(test_config_checks),
         cmocka_unit_test(test_argument_checks),
+        cmocka_unit_test(test_line_crossings),
+        cmocka_unit_test(test_speed),
+        cmocka_unit_test(test_line_checks),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -50,6 +50,32 @@
  * tracks than that have ended counts anew.  lt_tracker ids are never
  * reused, so with a tracker the total is exact.
  *
+ * Count lines.  A line is a segment from A = (x1, y1) to B = (x2, y2) in
+ * image coordinates (x right, y down).  A track's side of it at centre P is
+ * the sign of the cross product c = (B - A) x (P - A)
+ *     = (x2 - x1) (P.y - y1) - (y2 - y1) (P.x - x1):
+ * negative, zero (on the line, or on its extension) or positive.  A track
+ * crosses the line when its strict side changes (-1 to +1: a "pos"
+ * crossing, +1 to -1: "neg") and the step from its centre in the frame
+ * before to its centre now meets the segment AB, ends included.  A centre
+ * exactly on the line (c = 0) keeps the side the track had before, so a
+ * track that touches the line and goes back, or rests on it, counts
+ * nothing; a track's first strict side is where it starts, never a
+ * crossing.  A track counts at most once per line and direction: a centre
+ * that jitters across the line, or a vehicle that stops on it, gives at
+ * most one pos and one neg, never a count per wobble.  Only the tracks of
+ * lt_traffic_update() are counted (the element feeds confirmed tracks).
+ *
+ * Speed.  With a scale of s metres per pixel (lt_traffic_set_scale), a
+ * track's speed is its displacement over a window of its last
+ * LT_TRAFFIC_SPEED_SAMPLES positions (those of its last frames, the
+ * current one included), over the time they span:
+ *     v = |P_newest - P_oldest| * s / (t_newest - t_oldest) * 3.6 km/h,
+ * the window smoothing the whole-pixel steps of a centre (a moving
+ * average of the velocity over the window); unknown until the track has
+ * two positions whose times differ.  A crossing counted while the track's
+ * speed is known adds that speed to its line's mean.
+ *
  * All memory is allocated by lt_traffic_new(); an update allocates nothing
  * and costs O(n log n) in the number n of tracks (O(n) when, as from
  * lt_tracker_get(), they come in increasing id order), plus O(id_memory)
@@ -170,10 +196,70 @@ LT_API int lt_traffic_update(lt_traffic *tr, int64_t frame, double timestamp,
  * Later updates go on, and an id seen again then starts a new track. */
 LT_API int lt_traffic_flush(lt_traffic *tr);
 
-/* Forgets everything, as if just created (the callback stays). */
+/* Forgets everything, as if just created (the callback, the lines and the
+ * scale stay; the lines' counts go back to 0). */
 LT_API int lt_traffic_reset(lt_traffic *tr);
 
 LT_API int lt_traffic_get_stats(const lt_traffic *tr, lt_traffic_stats *out);
+
+/* Count lines and speed (see the top of this file). */
+#define LT_TRAFFIC_MAX_LINES 16
+#define LT_TRAFFIC_SPEED_SAMPLES 8
+#define LT_TRAFFIC_LINE_LIMIT 1048576 /* |coordinate| of a line's end */
+
+/* One item of a lines list, as lt_traffic_lines_next() reads it. */
+typedef struct {
+    int x1, y1, x2, y2; /* the line's ends, pixels; set when well formed */
+    size_t start;       /* offset of the item's text in the list */
+    size_t length;      /* its length in bytes, >= 1 */
+} lt_traffic_line_item;
+
+/* Reads the next item of a lines list "x1,y1,x2,y2;x1,y1,x2,y2;...",
+ * with the rules of lt_targets_next() (lt-targets.h) and four numbers in
+ * an item instead of two.  Returns 1 (item set), 0 at the end, or
+ * LT_ERROR_PARSE for a malformed item (start and length set; the caller
+ * may go on), LT_ERROR_NULL / LT_ERROR_RANGE as lt_targets_next(). */
+LT_API int lt_traffic_lines_next(const char *text, size_t *pos,
+                                 lt_traffic_line_item *item);
+
+/* Adds a count line from (x1, y1) to (x2, y2), each coordinate within
+ * +-LT_TRAFFIC_LINE_LIMIT.  The open tracks' sides of it are taken from
+ * the next update on.  Returns its index (0 for the first), or
+ * LT_ERROR_NULL, LT_ERROR_RANGE (a zero-length line, a coordinate out of
+ * range), LT_ERROR_FULL (LT_TRAFFIC_MAX_LINES lines already). */
+LT_API int lt_traffic_add_line(lt_traffic *tr, int x1, int y1, int x2,
+                               int y2);
+
+/* Removes every line and its counts. */
+LT_API int lt_traffic_clear_lines(lt_traffic *tr);
+
+/* The number of lines (>= 0), or LT_ERROR_NULL. */
+LT_API int lt_traffic_line_count(const lt_traffic *tr);
+
+/* A line and what has crossed it since it was added (or the last reset). */
+typedef struct {
+    int x1, y1, x2, y2;
+    int64_t pos, neg;     /* crossings each way */
+    int64_t speeds;       /* crossings counted with a known speed */
+    double mean_kmh;      /* their mean speed, km/h; 0 when speeds is 0 */
+} lt_traffic_line_stats;
+
+/* Returns 0, or LT_ERROR_NULL, LT_ERROR_RANGE (index not in
+ * 0..lt_traffic_line_count() - 1). */
+LT_API int lt_traffic_get_line(const lt_traffic *tr, int index,
+                               lt_traffic_line_stats *out);
+
+/* Sets the scale for speeds, metres per pixel: > 0 and finite, or 0 for
+ * none (speeds unknown).  Applies to the speeds worked out from then on;
+ * a line's mean keeps those already added.  0, or LT_ERROR_NULL /
+ * LT_ERROR_RANGE. */
+LT_API int lt_traffic_set_scale(lt_traffic *tr, double metres_per_pixel);
+
+/* The speed of open track id (one of the last update's tracks) in km/h:
+ * 1 with *kmh set when known, 0 when not (no scale, fewer than two
+ * positions that differ in time; *kmh is then 0), LT_ERROR_NOT_FOUND if
+ * no open track has that id, LT_ERROR_NULL. */
+LT_API int lt_traffic_get_speed(const lt_traffic *tr, int id, double *kmh);
 
 #ifdef __cplusplus
 }
