@@ -6,6 +6,7 @@
 #define GST_LT_DRAW_H
 
 #include <gst/video/video.h>
+#include <libtrack/libtrack.h>
 
 G_BEGIN_DECLS
 
@@ -40,6 +41,34 @@ gint gst_lt_draw_number (GstVideoFrame * frame, const GstLtPaint * paint,
 gint gst_lt_number_width (gint scale, guint value);
 
 #define GST_LT_DIGIT_HEIGHT 5
+
+/* Text in the same font: digits, A-Z (a-z drawn as A-Z), space and
+ * ": + - / ."; other characters are drawn as spaces.  Returns its width;
+ * gst_lt_text_width() says it without drawing. */
+gint gst_lt_draw_text (GstVideoFrame * frame, const GstLtPaint * paint,
+    gint x, gint y, gint scale, const gchar * text);
+gint gst_lt_text_width (gint scale, const gchar * text);
+
+/* The last positions of a track, drawn as its trail. */
+#define GST_LT_TRAIL_LENGTH 32
+typedef struct {
+  gint len, head;
+  gint x[GST_LT_TRAIL_LENGTH], y[GST_LT_TRAIL_LENGTH];
+} GstLtTrail;
+
+void gst_lt_trail_push (GstLtTrail * trail, gint x, gint y);
+
+/* templatetrack's overlay of one track: its box (whole pixels), its id
+ * above the box (below it at the top of the frame) and its trail, in a
+ * colour of the id's; line widths and digits scale with the frame. */
+void gst_lt_draw_track (GstVideoFrame * frame, gint id, gint left, gint top,
+    gint w, gint h, const GstLtTrail * trail);
+
+/* templatetrack's overlay of the counts: each line of tr with its number
+ * and counts ("L1 +3 -1") at its middle, and in the top-left corner, on
+ * black, "IN VIEW n", "TOTAL n" and a row per line. */
+void gst_lt_draw_counts (GstVideoFrame * frame, gint in_view, gint64 total,
+    const lt_traffic * tr);
 
 G_END_DECLS
 

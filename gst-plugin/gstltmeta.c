@@ -205,3 +205,47 @@ gst_lt_get_traffic_meta (GstBuffer * buffer)
   meta = gst_buffer_get_custom_meta (buffer, GST_LT_TRAFFIC_META);
   return meta ? gst_custom_meta_get_structure (meta) : NULL;
 }
+
+gboolean
+gst_lt_vehicle_detections (GstBuffer * buffer, const lt_roi * roi,
+    gint width, gint height, GArray * dets, GstElement * element)
+{
+  gpointer state = NULL;
+  GstMeta *meta;
+
+  g_array_set_size (dets, 0);
+  while ((meta = gst_buffer_iterate_meta_filtered (buffer, &state,
+              GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE))) {
+    GstVideoRegionOfInterestMeta *v = (GstVideoRegionOfInterestMeta *) meta;
+    GstStructure *s;
+    lt_tracker_detection d;
+
+    if (!gst_lt_meta_is (v, GST_LT_ROI_VEHICLE))
+      continue;
+    /* Outside the regions of interest: not a vehicle of ours. */
+    if (roi) {
+      gdouble cx, cy;
+      gint area;
+
+      gst_lt_vehicle_meta_get (v, &cx, &cy, &area);
+      if (lt_roi_contains (roi, cx, cy) != 1)
+        continue;
+    }
+    d.box.x = v->x;
+    d.box.y = v->y;
+    d.box.w = v->w;
+    d.box.h = v->h;
+    d.confidence = 1.0;
+    s = gst_video_region_of_interest_meta_get_param (v,
+        GST_LT_VEHICLE_PARAMS);
+    if (s)
+      gst_structure_get_double (s, "confidence", &d.confidence);
+    if (lt_tracker_detection_check (&d, width, height) < 0) {
+      GST_DEBUG_OBJECT (element, "vehicle %ux%u at (%u, %u) ignored: %s",
+          v->w, v->h, v->x, v->y, lt_last_error ());
+      continue;
+    }
+    g_array_append_val (dets, d);
+  }
+  return dets->len > 0;
+}

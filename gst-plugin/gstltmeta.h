@@ -85,6 +85,15 @@ void gst_lt_vehicle_meta_get (GstVideoRegionOfInterestMeta * meta,
 gboolean gst_lt_track_meta_get (GstVideoRegionOfInterestMeta * meta,
     gint * id, gint * x, gint * y, gdouble * score);
 
+/* The "vehicle" metas of buffer as tracker detections, in dets (an
+ * lt_tracker_detection GArray, emptied first): those whose centre lies in
+ * roi (all when roi is NULL) and that lt_tracker_detection_check() takes
+ * in a width x height frame (others are logged on element and skipped),
+ * with the "confidence" double of their libtrack/vehicle parameters when
+ * given (vehicleextract's have none: 1).  FALSE if there are none. */
+gboolean gst_lt_vehicle_detections (GstBuffer * buffer, const lt_roi * roi,
+    gint width, gint height, GArray * dets, GstElement * element);
+
 /* Frame-level traffic measures, a GstCustomMeta named "LtTrafficMeta"
  * (templatetrack attaches one per buffer; trackpublish reads it).  Its
  * structure, also named "LtTrafficMeta", holds in-view (G_TYPE_INT, tracks

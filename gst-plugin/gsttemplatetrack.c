@@ -88,37 +88,35 @@
  * matched to it (1 if none ever was), coast the frames with detections
  * since then.
  *
- * With #GstTemplateTrack:post-messages, an element message named
- * "templatetrack" is posted for every frame with these fields:
+ * #GstTemplateTrack:lines ("x1,y1,x2,y2;..." in frame pixels) are count
+ * lines: each confirmed track whose centre crosses one is counted once per
+ * direction, pos when it goes from the side where (B - A) x (P - A) < 0 to
+ * the side where it is > 0 (A, B the line's ends, P the centre; a centre
+ * on the line keeps its side: libtrack's lt-traffic.h has the rules).  A
+ * malformed entry is skipped with a warning naming it, and so is a line of
+ * zero length.  With #GstTemplateTrack:metres-per-pixel, each track's
+ * speed (km/h, its displacement over its last 8 frames, timed by the
+ * buffers' timestamps, or the frame rate without them) is known, and each
+ * line keeps the mean speed of the tracks it counted.
  *
- * * `frame` (guint64): the frame's number, counted from 1 since start;
- * * `pts`, `running-time` (guint64, nanoseconds, GST_CLOCK_TIME_NONE if
- *   unknown);
- * * `in-view` (gint): tracks in this frame; `total` (gint64): distinct
- *   tracks so far; `flow` (gdouble): tracks ended per minute over the last
- *   60 s (libtrack's traffic measures);
- * * `tracks` (GstValueArray of GstStructure "track", oldest first): id, x,
- *   y (gint, centre), score, confidence (gdouble), left, top, width,
- *   height (gint, the box).
+ * Outputs (their formats are defined in docs/formats.md):
  *
- * Every buffer also carries the frame's in-view, total and flow in an
- * "LtTrafficMeta" GstCustomMeta (gstltmeta.h), for trackpublish.
- *
- * #GstTemplateTrack:tracks-location writes a MOTChallenge text file, one
- * line per confirmed track per frame,
- * `frame,id,left,top,width,height,confidence,-1,-1,-1`: frame counted from
- * 1, the box in whole 0-based pixels (its edges rounded to the nearest
- * pixel boundary), the confidence as above.
- *
- * #GstTemplateTrack:stats-location writes a CSV file, one row per frame,
- * `frame,pts,in_view,total,flow_per_minute,od_N_N,od_N_E,...,od_W_W,unknown`:
- * pts in seconds (empty if unknown), then the origin-destination counts of
- * the tracks that have ended, od_O_D counting those that entered by side O
- * and left by side D (N top, E right, S bottom, W left), and unknown those
- * that started or ended farther than search-size / 2 from every edge (a
- * vehicle found or lost inside the image: counted as a vehicle, never as a
- * trip).  Tracks still in view at the end of the stream are not in the
- * table.
+ * * with #GstTemplateTrack:post-messages, an element message
+ *   "templatetrack" per frame: frame, pts, running-time, in-view, total,
+ *   flow, tracks (id, centre, score, confidence, box, speed-kmh when
+ *   known) and lines (pos, neg, kmh when known);
+ * * on every buffer, an "LtTrafficMeta" GstCustomMeta (gstltmeta.h) with
+ *   in-view, total, flow and lines, for trackpublish;
+ * * #GstTemplateTrack:tracks-location, a MOTChallenge text file,
+ *   `frame,id,left,top,width,height,confidence,-1,-1,-1`, the box in
+ *   whole 0-based pixels (its edges rounded to the nearest pixel
+ *   boundary);
+ * * #GstTemplateTrack:stats-location, a CSV file, a row per frame:
+ *   `frame,pts,in_view,total,flow_per_minute,od_N_N,...,od_W_W,unknown`,
+ *   then `line1_pos,line1_neg,...` and `line1_kmh,...` per count line.
+ *   od_O_D counts the ended tracks that entered by side O and left by
+ *   side D; unknown those that started or ended farther than search-size
+ *   / 2 from every edge (a vehicle found or lost inside the image).
  *
  * Both files are opened when the element starts (an unwritable path is an
  * error then), flushed at end of stream, and closed when it stops.  A
@@ -146,6 +144,7 @@
 #include "gstltdraw.h"
 #include "gstltfile.h"
 #include "gstltmeta.h"
+#include "gstltoutput.h"
 #include "gstltroi.h"
 #include "gsttemplatetrack.h"
 
@@ -170,13 +169,13 @@ GST_DEBUG_CATEGORY_STATIC (gst_template_track_debug);
 #define DEFAULT_CONFIRM_HITS 3
 #define DEFAULT_CONFIRM_FRAMES 5
 #define DEFAULT_SPARSE_DETECTIONS TRUE
+#define DEFAULT_LINES NULL
+#define DEFAULT_METRES_PER_PIXEL 0.0
+#define MAX_METRES_PER_PIXEL 1000.0
 
 #define MAX_TEMPLATE_SIZE 255
 #define MAX_SEARCH_SIZE 65536
 #define MAX_TARGETS 4096
-
-/* Positions kept per track for the drawn trail. */
-#define TRAIL_LENGTH 32
 
 enum
 {
@@ -198,7 +197,9 @@ enum
   PROP_MAX_COAST,
   PROP_CONFIRM_HITS,
   PROP_CONFIRM_FRAMES,
-  PROP_SPARSE_DETECTIONS
+  PROP_SPARSE_DETECTIONS,
+  PROP_LINES,
+  PROP_METRES_PER_PIXEL
 };
 
 enum
@@ -228,14 +229,9 @@ typedef struct
   gint x, y;
 } TargetOp;
 
-/* The element's side of a libtrack target, its user data (lt_track.user):
- * the trail drawn behind it.  Allocated when the element first sees the
- * target, freed when the tracker ends it. */
-typedef struct
-{
-  gint trail_len, trail_head;
-  gint trail_x[TRAIL_LENGTH], trail_y[TRAIL_LENGTH];
-} TrackTrail;
+/* A track's user data (lt_track.user) is its drawn trail, a GstLtTrail
+ * allocated when the element first sees the track and freed when the
+ * tracker ends it. */
 
 struct _GstTemplateTrack
 {
@@ -260,6 +256,8 @@ struct _GstTemplateTrack
   GstTemplateTrackSearch search_mode;
   gchar *roi_text;
   gboolean roi_changed;         /* parsed by the streaming thread */
+  gchar *lines_text;            /* parsed when the element starts */
+  gdouble metres_per_pixel;     /* 0: none */
 
   /* Shared with application and sink threads, under the object lock. */
   GArray *pending;              /* TargetOp, applied on the next frame */
@@ -276,6 +274,8 @@ struct _GstTemplateTrack
   lt_traffic *traffic;
   gint capacity;                /* max-targets when started */
   lt_track *tracks;             /* this frame's confirmed tracks */
+  gdouble *speeds;              /* their speeds, km/h, NaN if unknown */
+  gdouble traffic_scale;        /* metres per pixel given to traffic */
   GArray *dets;                 /* lt_tracker_detection: this frame's vehicles */
   guint tracker_max_coast;
   lt_format format;             /* of the frames: GRAY8 for YUV's luma */
@@ -442,6 +442,21 @@ gst_template_track_set_property (GObject * object, guint prop_id,
       self->roi_text = g_value_dup_string (value);
       self->roi_changed = TRUE;
       break;
+    case PROP_LINES:
+      g_free (self->lines_text);
+      self->lines_text = g_value_dup_string (value);
+      break;
+    case PROP_METRES_PER_PIXEL:{
+      gdouble v = g_value_get_double (value);
+
+      /* The param spec's range lets NaN through. */
+      if (isnan (v))
+        g_warning ("templatetrack: metres-per-pixel NaN is out of range; "
+            "kept %g", self->metres_per_pixel);
+      else
+        self->metres_per_pixel = v;
+      break;
+    }
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
       break;
@@ -508,6 +523,12 @@ gst_template_track_get_property (GObject * object, guint prop_id,
       break;
     case PROP_ROI:
       g_value_set_string (value, self->roi_text);
+      break;
+    case PROP_LINES:
+      g_value_set_string (value, self->lines_text);
+      break;
+    case PROP_METRES_PER_PIXEL:
+      g_value_set_double (value, self->metres_per_pixel);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
@@ -736,53 +757,6 @@ apply_ops (GstTemplateTrack * self, const lt_image * img)
   g_array_set_size (self->ops, 0);
 }
 
-/* This frame's upstream "vehicle" metas as detections; FALSE if it has
- * none.  A detector's own confidence, a "confidence" double in the
- * libtrack/vehicle parameters, is used when given (vehicleextract's
- * detections have none: 1). */
-static gboolean
-collect_vehicles (GstTemplateTrack * self, GstBuffer * buffer)
-{
-  gpointer state = NULL;
-  GstMeta *meta;
-
-  g_array_set_size (self->dets, 0);
-  while ((meta = gst_buffer_iterate_meta_filtered (buffer, &state,
-              GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE))) {
-    GstVideoRegionOfInterestMeta *roi = (GstVideoRegionOfInterestMeta *) meta;
-    GstStructure *s;
-    lt_tracker_detection d;
-
-    if (!gst_lt_meta_is (roi, GST_LT_ROI_VEHICLE))
-      continue;
-    /* Outside the regions of interest: not a vehicle of ours. */
-    if (self->roi) {
-      gdouble cx, cy;
-      gint area;
-
-      gst_lt_vehicle_meta_get (roi, &cx, &cy, &area);
-      if (lt_roi_contains (self->roi, cx, cy) != 1)
-        continue;
-    }
-    d.box.x = roi->x;
-    d.box.y = roi->y;
-    d.box.w = roi->w;
-    d.box.h = roi->h;
-    d.confidence = 1.0;
-    s = gst_video_region_of_interest_meta_get_param (roi,
-        GST_LT_VEHICLE_PARAMS);
-    if (s)
-      gst_structure_get_double (s, "confidence", &d.confidence);
-    if (lt_tracker_detection_check (&d, self->width, self->height) < 0) {
-      GST_DEBUG_OBJECT (self, "vehicle %ux%u at (%u, %u) ignored: %s",
-          roi->w, roi->h, roi->x, roi->y, lt_last_error ());
-      continue;
-    }
-    g_array_append_val (self->dets, d);
-  }
-  return self->dets->len > 0;
-}
-
 /* Tracking by detection (lt_tracker_associate): the vehicles assigned to
  * the tracks, new tentative tracks, tracks no longer detected ended. */
 static void
@@ -804,162 +778,14 @@ associate_vehicles (GstTemplateTrack * self, const lt_image * img)
 /* ---- output ---- */
 
 static void
-push_trail (TrackTrail * e, gint x, gint y)
-{
-  if (e->trail_len == 0) {
-    e->trail_len = 1;
-    e->trail_x[0] = x;
-    e->trail_y[0] = y;
-    return;
-  }
-  e->trail_head = (e->trail_head + 1) % TRAIL_LENGTH;
-  e->trail_x[e->trail_head] = x;
-  e->trail_y[e->trail_head] = y;
-  if (e->trail_len < TRAIL_LENGTH)
-    e->trail_len++;
-}
-
-/* A track's box in whole pixels: its edges rounded to the nearest pixel
- * boundary (halves up), at least one pixel on a side. */
-static void
-box_pixels (const lt_box * b, gint * left, gint * top, gint * w, gint * h)
-{
-  gint x1 = (gint) floor (b->x + b->w + 0.5), y1 = (gint) floor (b->y + b->h +
-      0.5);
-
-  *left = (gint) floor (b->x + 0.5);
-  *top = (gint) floor (b->y + 0.5);
-  *w = MAX (x1 - *left, 1);
-  *h = MAX (y1 - *top, 1);
-}
-
-static void
-draw_tracks (GstTemplateTrack * self, GstVideoFrame * frame, gint count)
-{
-  static const guint8 palette[][3] = {
-    {255, 48, 48}, {48, 255, 48}, {64, 128, 255}, {255, 255, 0},
-    {255, 0, 255}, {0, 255, 255}, {255, 140, 0}, {255, 255, 255},
-  };
-  gint side = MIN (GST_VIDEO_FRAME_WIDTH (frame),
-      GST_VIDEO_FRAME_HEIGHT (frame));
-  gint thick = MAX (1, side / 240), scale = MAX (1, side / 160);
-  gint i, k;
-
-  for (i = 0; i < count; i++) {
-    const lt_track *t = &self->tracks[i];
-    const TrackTrail *e = t->user;
-    const guint8 *rgb = palette[t->id % G_N_ELEMENTS (palette)];
-    gint left, top, w, h, ty;
-    GstLtPaint paint;
-
-    box_pixels (&t->box, &left, &top, &w, &h);
-
-    gst_lt_paint_init (&paint, frame, rgb[0], rgb[1], rgb[2]);
-    for (k = 1; k < e->trail_len; k++) {
-      gint a = (e->trail_head - k + TRAIL_LENGTH) % TRAIL_LENGTH;
-      gint b = (a + 1) % TRAIL_LENGTH;
-
-      gst_lt_draw_line (frame, &paint, e->trail_x[a], e->trail_y[a],
-          e->trail_x[b], e->trail_y[b], MAX (1, thick / 2));
-    }
-    gst_lt_draw_box (frame, &paint, left, top, w, h, thick);
-    /* The id above the box, or below it at the top of the frame. */
-    ty = top - thick - GST_LT_DIGIT_HEIGHT * scale;
-    if (ty < 0)
-      ty = top + h + thick;
-    gst_lt_draw_number (frame, &paint, left, ty, scale, (guint) t->id);
-  }
-}
-
-static void
-write_tracks_file (GstTemplateTrack * self, gint count)
-{
-  gint i;
-
-  for (i = 0; i < count; i++) {
-    const lt_track *t = &self->tracks[i];
-    gchar conf[G_ASCII_DTOSTR_BUF_SIZE];
-    gint left, top, w, h;
-
-    box_pixels (&t->box, &left, &top, &w, &h);
-    /* g_ascii_formatd: a '.' whatever the locale. */
-    g_ascii_formatd (conf, sizeof conf, "%.3f", t->confidence);
-    gst_lt_file_printf (&self->tracks_file, "%" G_GUINT64_FORMAT
-        ",%d,%d,%d,%d,%d,%s,-1,-1,-1\n", self->frame_count, t->id, left,
-        top, w, h, conf);
-  }
-}
-
-static void
-write_stats_header (GstLtFile * f)
-{
-  static const char sides[] = "NESW";
-  gint o, d;
-
-  gst_lt_file_printf (f, "frame,pts,in_view,total,flow_per_minute");
-  for (o = 0; o < LT_SIDE_COUNT; o++)
-    for (d = 0; d < LT_SIDE_COUNT; d++)
-      gst_lt_file_printf (f, ",od_%c_%c", sides[o], sides[d]);
-  gst_lt_file_printf (f, ",unknown\n");
-}
-
-static void
-write_stats_row (GstTemplateTrack * self, GstClockTime pts,
-    const lt_traffic_stats * st)
-{
-  gchar pts_text[G_ASCII_DTOSTR_BUF_SIZE] = "";
-  gchar flow[G_ASCII_DTOSTR_BUF_SIZE];
-  gint o, d;
-
-  if (GST_CLOCK_TIME_IS_VALID (pts))
-    g_ascii_formatd (pts_text, sizeof pts_text, "%.9f",
-        (gdouble) pts / GST_SECOND);
-  g_ascii_formatd (flow, sizeof flow, "%.3f", st->flow_per_minute);
-  gst_lt_file_printf (&self->stats_file, "%" G_GUINT64_FORMAT ",%s,%d,%"
-      G_GINT64_FORMAT ",%s", self->frame_count, pts_text, st->in_view,
-      st->total, flow);
-  for (o = 0; o < LT_SIDE_COUNT; o++)
-    for (d = 0; d < LT_SIDE_COUNT; d++)
-      gst_lt_file_printf (&self->stats_file, ",%" G_GINT64_FORMAT,
-          st->od[o][d]);
-  gst_lt_file_printf (&self->stats_file, ",%" G_GINT64_FORMAT "\n",
-      st->unknown);
-}
-
-static void
 post_tracks (GstTemplateTrack * self, GstClockTime pts, gint count,
     const lt_traffic_stats * st)
 {
   GstBaseTransform *trans = GST_BASE_TRANSFORM (self);
-  GValue list = G_VALUE_INIT;
-  GstStructure *s;
-  gint i;
-
-  g_value_init (&list, GST_TYPE_ARRAY);
-  for (i = 0; i < count; i++) {
-    const lt_track *t = &self->tracks[i];
-    GValue v = G_VALUE_INIT;
-    gint left, top, w, h;
-
-    box_pixels (&t->box, &left, &top, &w, &h);
-    g_value_init (&v, GST_TYPE_STRUCTURE);
-    g_value_take_boxed (&v, gst_structure_new ("track",
-            "id", G_TYPE_INT, t->id, "x", G_TYPE_INT, t->x,
-            "y", G_TYPE_INT, t->y, "score", G_TYPE_DOUBLE, t->score,
-            "confidence", G_TYPE_DOUBLE, t->confidence,
-            "left", G_TYPE_INT, left, "top", G_TYPE_INT, top,
-            "width", G_TYPE_INT, w, "height", G_TYPE_INT, h, NULL));
-    gst_value_array_append_and_take_value (&list, &v);
-  }
-  s = gst_structure_new ("templatetrack",
-      "frame", G_TYPE_UINT64, self->frame_count,
-      "pts", G_TYPE_UINT64, pts,
-      "running-time", G_TYPE_UINT64,
+  GstStructure *s = gst_lt_tracks_message (self->frame_count, pts,
       gst_segment_to_running_time (&trans->segment, GST_FORMAT_TIME, pts),
-      "in-view", G_TYPE_INT, st->in_view,
-      "total", G_TYPE_INT64, st->total,
-      "flow", G_TYPE_DOUBLE, st->flow_per_minute, NULL);
-  gst_structure_take_value (s, "tracks", &list);
+      self->tracks, self->speeds, count, st, self->traffic);
+
   gst_element_post_message (GST_ELEMENT (self),
       gst_message_new_element (GST_OBJECT (self), s));
 }
@@ -981,6 +807,65 @@ frame_time (GstTemplateTrack * self, GstClockTime pts)
     t = self->last_time;
   self->last_time = t;
   return t;
+}
+
+/* The confirmed tracks' metas, with their speeds, and the frame's traffic
+ * meta with the lines' counts. */
+static void
+add_metas (GstTemplateTrack * self, GstBuffer * buffer, gint count,
+    const lt_traffic_stats * st)
+{
+  GstStructure *s;
+  GValue lines = G_VALUE_INIT;
+  gint i;
+
+  for (i = 0; i < count; i++) {
+    const lt_track *t = &self->tracks[i];
+    GstVideoRegionOfInterestMeta *roi;
+    gint left, top, w, h;
+    gdouble kmh;
+
+    gst_lt_box_pixels (&t->box, &left, &top, &w, &h);
+    roi = gst_lt_add_track_meta (buffer, t->id, t->x, t->y, left, top, w, h,
+        t->score, t->confidence);
+    self->speeds[i] = NAN;
+    if (lt_traffic_get_speed (self->traffic, t->id, &kmh) == 1) {
+      self->speeds[i] = kmh;
+      gst_structure_set (gst_video_region_of_interest_meta_get_param (roi,
+              GST_LT_TRACK_PARAMS), GST_LT_TRACK_SPEED, G_TYPE_DOUBLE, kmh,
+          NULL);
+    }
+  }
+  s = gst_lt_add_traffic_meta (buffer, st->in_view, st->total,
+      st->flow_per_minute);
+  gst_lt_lines_value (self->traffic, &lines);
+  gst_structure_take_value (s, "lines", &lines);
+}
+
+/* The lines property, item by item (lt_traffic_lines_next): a malformed
+ * item or a line libtrack refuses (zero length) is a warning that quotes
+ * it, and the others are still counted. */
+static void
+add_lines (GstTemplateTrack * self, const gchar * str)
+{
+  lt_traffic_line_item item;
+  gsize pos = 0;
+  gint ret;
+
+  while (str && (ret = lt_traffic_lines_next (str, &pos, &item)) != 0) {
+    gint len = (gint) MIN (item.length, G_MAXINT);
+
+    if (ret < 0)
+      GST_ELEMENT_WARNING (self, LIBRARY, SETTINGS,
+          ("Ignoring \"%.*s\" in the lines property: each line is "
+              "x1,y1,x2,y2 in pixels, lines are separated by ';'.", len,
+              str + item.start), (NULL));
+    else if (lt_traffic_add_line (self->traffic, item.x1, item.y1, item.x2,
+            item.y2) < 0)
+      GST_ELEMENT_WARNING (self, LIBRARY, SETTINGS,
+          ("Ignoring the line \"%.*s\": %s.", len, str + item.start,
+              lt_last_error ()), (NULL));
+  }
 }
 
 /* A failed write is an error (posted once), and the stream stops. */
@@ -1013,8 +898,10 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   gint count, all, i, ret;
   gchar *roi_text = NULL;
   gboolean roi_changed;
+  gdouble scale;
 
   GST_OBJECT_LOCK (self);
+  scale = self->metres_per_pixel;
   roi_changed = self->roi_changed;
   if (roi_changed)
     roi_text = g_strdup (self->roi_text);
@@ -1055,6 +942,9 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
     lt_tracker_set_max_score (self->tracker, max_score);
     self->tracker_max_score = max_score;
   }
+  if (scale != self->traffic_scale &&
+      lt_traffic_set_scale (self->traffic, scale) == LT_OK)
+    self->traffic_scale = scale;
   if (max_coast != self->tracker_max_coast) {
     lt_tracker_set_max_coast (self->tracker, (gint) max_coast);
     self->tracker_max_coast = max_coast;
@@ -1090,26 +980,23 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   /* Only frames with vehicles carry the detector's verdict, unless
    * sparse-detections is off (vehicleextract's every frame). */
   if (mode != GST_TEMPLATE_TRACK_MODE_MANUAL &&
-      (collect_vehicles (self, buffer) || !sparse))
+      (gst_lt_vehicle_detections (buffer, self->roi, self->width,
+              self->height, self->dets, GST_ELEMENT (self)) || !sparse))
     associate_vehicles (self, &img);
 
   /* Only confirmed tracks are reported, drawn and counted. */
   all = lt_tracker_count (self->tracker);
   for (i = 0, count = 0; i < all; i++) {
     lt_track *t = &self->tracks[count];
-    gint left, top, w, h;
 
     lt_tracker_get (self->tracker, i, t);
     if (t->state != LT_TRACK_CONFIRMED)
       continue;
     if (!t->user) {
-      t->user = g_new0 (TrackTrail, 1);
+      t->user = g_new0 (GstLtTrail, 1);
       lt_tracker_set_user (self->tracker, t->id, t->user);
     }
-    push_trail (t->user, t->x, t->y);
-    box_pixels (&t->box, &left, &top, &w, &h);
-    gst_lt_add_track_meta (buffer, t->id, t->x, t->y, left, top, w, h,
-        t->score, t->confidence);
+    gst_lt_trail_push (t->user, t->x, t->y);
     count++;
   }
 
@@ -1118,14 +1005,24 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
           count) < 0)
     GST_WARNING_OBJECT (self, "lt_traffic_update: %s", lt_last_error ());
   lt_traffic_get_stats (self->traffic, &st);
-  gst_lt_add_traffic_meta (buffer, st.in_view, st.total, st.flow_per_minute);
+  add_metas (self, buffer, count, &st);
 
   if (self->tracks_file.f)
-    write_tracks_file (self, count);
+    gst_lt_write_mot (&self->tracks_file, self->frame_count, self->tracks,
+        count);
   if (self->stats_file.f)
-    write_stats_row (self, pts, &st);
-  if (draw)
-    draw_tracks (self, frame, count);
+    gst_lt_write_stats_row (&self->stats_file, self->frame_count, pts, &st,
+        self->traffic);
+  if (draw) {
+    for (i = 0; i < count; i++) {
+      const lt_track *t = &self->tracks[i];
+      gint left, top, w, h;
+
+      gst_lt_box_pixels (&t->box, &left, &top, &w, &h);
+      gst_lt_draw_track (frame, t->id, left, top, w, h, t->user);
+    }
+    gst_lt_draw_counts (frame, st.in_view, st.total, self->traffic);
+  }
   if (post)
     post_tracks (self, pts, count, &st);
 
@@ -1290,6 +1187,7 @@ gst_template_track_stop (GstBaseTransform * trans)
   lt_traffic_free (self->traffic);
   self->traffic = NULL;
   g_clear_pointer (&self->tracks, g_free);
+  g_clear_pointer (&self->speeds, g_free);
   self->capacity = 0;
 
   GST_OBJECT_LOCK (self);
@@ -1305,11 +1203,12 @@ gst_template_track_start (GstBaseTransform * trans)
 {
   GstTemplateTrack *self = GST_TEMPLATE_TRACK (trans);
   lt_traffic_config tcfg;
-  gchar *tracks_path, *stats_path;
+  gchar *tracks_path, *stats_path, *lines;
   gboolean opened;
 
   GST_OBJECT_LOCK (self);
   self->capacity = self->max_targets;
+  lines = g_strdup (self->lines_text);
   tracks_path = g_strdup (self->tracks_location);
   stats_path = g_strdup (self->stats_location);
   self->targets_pending = self->targets != NULL;
@@ -1324,8 +1223,6 @@ gst_template_track_start (GstBaseTransform * trans)
   g_free (stats_path);
   if (!opened)
     goto fail;
-  if (self->stats_file.f)
-    write_stats_header (&self->stats_file);
 
   lt_traffic_config_init (&tcfg);
   tcfg.capacity = self->capacity;
@@ -1334,12 +1231,20 @@ gst_template_track_start (GstBaseTransform * trans)
         ("lt_traffic_new: %s", lt_last_error ()));
     goto fail;
   }
+  add_lines (self, lines);
+  g_clear_pointer (&lines, g_free);
+  self->traffic_scale = 0.0;
+  if (self->stats_file.f)
+    gst_lt_write_stats_header (&self->stats_file,
+        lt_traffic_line_count (self->traffic));
   self->tracks = g_new0 (lt_track, self->capacity);
+  self->speeds = g_new0 (gdouble, self->capacity);
   self->frame_count = 0;
   self->last_time = 0;
   return TRUE;
 
 fail:
+  g_free (lines);
   gst_template_track_stop (trans);
   return FALSE;
 }
@@ -1373,6 +1278,8 @@ gst_template_track_finalize (GObject * object)
   gst_lt_file_clear (&self->tracks_file);
   gst_lt_file_clear (&self->stats_file);
   g_free (self->tracks);
+  g_free (self->speeds);
+  g_free (self->lines_text);
   g_array_unref (self->dets);
   g_free (self->targets);
   g_free (self->tracks_location);
@@ -1498,6 +1405,19 @@ gst_template_track_class_init (GstTemplateTrackClass * klass)
           "Post a \"templatetrack\" element message on the bus for every "
           "frame, listing the tracks", DEFAULT_POST_MESSAGES,
           rw | GST_PARAM_MUTABLE_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_LINES,
+      g_param_spec_string ("lines", "Count lines",
+          "Lines that count the tracks crossing them, \"x1,y1,x2,y2;...\" "
+          "in frame pixels, each way (pos: from the side where (B-A)x(P-A) "
+          "< 0 to > 0); a malformed entry or a zero-length line is skipped "
+          "with a warning; read when the element starts", DEFAULT_LINES,
+          rw | GST_PARAM_MUTABLE_READY));
+  g_object_class_install_property (gobject_class, PROP_METRES_PER_PIXEL,
+      g_param_spec_double ("metres-per-pixel", "Metres per pixel",
+          "Ground distance of one pixel, for the tracks' speeds in km/h "
+          "(0 = unknown: no speeds)", 0.0, MAX_METRES_PER_PIXEL,
+          DEFAULT_METRES_PER_PIXEL, rw | GST_PARAM_MUTABLE_PLAYING |
+          GST_PARAM_CONTROLLABLE));
   g_object_class_install_property (gobject_class, PROP_ROI,
       g_param_spec_string ("roi", "Regions of interest", GST_LT_ROI_BLURB
           " (upstream vehicle metadata only; targets from clicks, signals "

@@ -57,6 +57,7 @@
 
 #include "gstltfile.h"
 #include "gstltmeta.h"
+#include "gstltoutput.h"
 #include "gsttrackpublish.h"
 
 GST_DEBUG_CATEGORY_STATIC (gst_track_publish_debug);
@@ -422,24 +423,16 @@ add_track (JsonBuilder * b, GstVideoRegionOfInterestMeta * roi)
 static void
 add_lines (JsonBuilder * b, const GstStructure * traffic)
 {
-  const GValue *lines = traffic ?
-      gst_structure_get_value (traffic, "lines") : NULL;
-  guint i, n;
+  guint i, n = gst_lt_lines_count (traffic);
 
   json_builder_set_member_name (b, "lines");
   json_builder_begin_array (b);
-  n = lines && GST_VALUE_HOLDS_ARRAY (lines) ? gst_value_array_get_size (lines)
-      : 0;
   for (i = 0; i < n; i++) {
-    const GValue *v = gst_value_array_get_value (lines, i);
-    const GstStructure *line;
-    gint64 pos = 0, neg = 0;
+    gint64 pos, neg;
 
-    if (!GST_VALUE_HOLDS_STRUCTURE (v))
+    /* LtTrafficMeta's lines as templatetrack writes them (gstltoutput). */
+    if (!gst_lt_lines_get (traffic, i, &pos, &neg))
       continue;
-    line = gst_value_get_structure (v);
-    gst_structure_get_int64 (line, "pos", &pos);
-    gst_structure_get_int64 (line, "neg", &neg);
     json_builder_begin_object (b);
     json_builder_set_member_name (b, "line");
     json_builder_add_int_value (b, i + 1);

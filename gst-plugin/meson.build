@@ -7,6 +7,7 @@ gst_plugin_sources = files(
   'gstltmeta.c',
   'gstltdraw.c',
   'gstltfile.c',
+  'gstltoutput.c',
   'gstltroi.c',
   'gstvehicleextract.c',
   'gsttemplatetrack.c',

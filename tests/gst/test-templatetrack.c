@@ -164,7 +164,7 @@ test_property_docs_and_defaults (void **state)
     assert_true (strlen (g_param_spec_get_nick (specs[i])) > 2);
   }
   g_free (specs);
-  assert_int_equal (own, 18);
+  assert_int_equal (own, 20);  /* lines and metres-per-pixel since issue 12 */
   /* Every frame is analysed, late or not. */
   g_object_get (e, "qos", &qos, NULL);
   assert_false (qos);
