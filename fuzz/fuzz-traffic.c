@@ -8,6 +8,7 @@
  * call, its mean speed is finite and >= 0 over at most pos + neg
  * crossings, and every open track's speed is unknown or finite and >= 0. */
 #include <math.h>
+#include <stdbool.h>
 
 #include <libtrack/libtrack.h>
 
@@ -89,8 +90,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     cb_state st = {0, 0};
     int64_t frame = 0;
     double t = 0;
-    int steps, i, rc, w, h, n_lines;
-    lt_traffic_line_stats lines_before[4], lines_after[4];
+    int steps, i, rc, w, h, n_lines, tries;
+    lt_traffic_line_stats lines_before[6], lines_after[6];
 
     lt_traffic_config_init(&cfg);
     if (fz_u8(&r) & 1) {
@@ -116,16 +117,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     lt_traffic_set_end_callback(tr, end_cb, &st);
     w = fz_range(&r, 1, 200);
     h = fz_range(&r, 1, 200);
-    n_lines = fz_int(&r, 0, 4);
-    for (i = 0; i < n_lines; i++) {
+    n_lines = 0;
+    tries = fz_range(&r, 0, 6);
+    for (i = 0; i < tries; i++) {
         int x1 = fz_int(&r, -10, 210), y1 = fz_int(&r, -10, 210);
         int x2 = fz_int(&r, -10, 210), y2 = fz_int(&r, -10, 210);
+        const int lim = LT_TRAFFIC_LINE_LIMIT;
+        bool ok = !(x1 == x2 && y1 == y2) && x1 >= -lim && x1 <= lim &&
+                  y1 >= -lim && y1 <= lim && x2 >= -lim && x2 <= lim &&
+                  y2 >= -lim && y2 <= lim;
 
         rc = lt_traffic_add_line(tr, x1, y1, x2, y2);
-        FZ_CHECK(rc == i || (rc == LT_ERROR_RANGE && x1 == x2 && y1 == y2),
-                 "add_line %d: %d", i, rc);
-        if (rc < 0)
-            i--, n_lines--;
+        FZ_CHECK(ok ? rc == n_lines : rc == LT_ERROR_RANGE,
+                 "add_line (%d,%d)-(%d,%d): %d", x1, y1, x2, y2, rc);
+        if (rc >= 0)
+            n_lines++;
     }
     FZ_CHECK(lt_traffic_line_count(tr) == n_lines, "line count");
     rc = lt_traffic_set_scale(tr, fz_double(&r, -1, 2));

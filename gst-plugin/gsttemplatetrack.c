@@ -446,17 +446,10 @@ gst_template_track_set_property (GObject * object, guint prop_id,
       g_free (self->lines_text);
       self->lines_text = g_value_dup_string (value);
       break;
-    case PROP_METRES_PER_PIXEL:{
-      gdouble v = g_value_get_double (value);
-
-      /* The param spec's range lets NaN through. */
-      if (isnan (v))
-        g_warning ("templatetrack: metres-per-pixel NaN is out of range; "
-            "kept %g", self->metres_per_pixel);
-      else
-        self->metres_per_pixel = v;
+    case PROP_METRES_PER_PIXEL:
+      /* GLib refuses values outside 0..1000 and NaN before this. */
+      self->metres_per_pixel = g_value_get_double (value);
       break;
-    }
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
       break;

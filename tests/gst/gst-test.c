@@ -371,6 +371,28 @@ gt_harness_new (const gchar * factory, GstVideoFormat format, gint width,
 }
 
 GstBuffer *
+gt_squares (GstVideoFormat format, gint width, gint height, gint n,
+    const gint * px, const gint * py, gint ps)
+{
+  GstBuffer *buf = gt_frame_new (format, width, height, 0, NULL);
+  GstVideoFrame f;
+  gint x, y, i;
+
+  gt_map (buf, format, width, height, &f, GST_MAP_WRITE);
+  for (y = 0; y < height; y++)
+    for (x = 0; x < width; x++) {
+      guint8 v = gt_texture (1, x, y);
+
+      for (i = 0; i < n; i++)
+        if (x >= px[i] && x < px[i] + ps && y >= py[i] && y < py[i] + ps)
+          v = gt_texture (2 + (guint32) i, x - px[i], y - py[i]);
+      gt_put (&f, x, y, v, v, v);
+    }
+  gst_video_frame_unmap (&f);
+  return buf;
+}
+
+GstBuffer *
 gt_run (GstHarness * h, GstBuffer * buf)
 {
   GstFlowReturn ret = gst_harness_push (h, buf);

@@ -44,6 +44,12 @@ guint8 gt_get (const GstVideoFrame * frame, guint comp, gint x, gint y);
  * template matching on it has exactly one best match. */
 guint8 gt_texture (guint32 seed, gint x, gint y);
 
+/* A frame of gt_texture (1, x, y) with n textured ps x ps squares, the
+ * i-th at top-left (px[i], py[i]) of texture gt_texture (2 + i, ...), the
+ * later ones over the earlier. */
+GstBuffer *gt_squares (GstVideoFormat format, gint width, gint height,
+    gint n, const gint * px, const gint * py, gint ps);
+
 /* "video/x-raw,format=F,width=W,height=H,framerate=25/1" */
 gchar *gt_caps (GstVideoFormat format, gint width, gint height);
 

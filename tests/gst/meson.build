@@ -17,7 +17,8 @@ endif
 # vehicledetect's test, where libtrack-dnn is built: it runs libtrack-dnn
 # directly too, and makes its ONNX nets with Debian's python3-onnx (the
 # system Python: /usr/bin/python3).
-gst_test_names = ['vehicleextract', 'templatetrack', 'pantiltsink', 'badinput']
+gst_test_names = ['vehicleextract', 'templatetrack', 'lines', 'pantiltsink',
+  'badinput']
 gst_test_extra_deps = {}
 gst_test_extra_args = {}
 if lt_dnn_dep.found()
