@@ -1050,6 +1050,62 @@ test_no_glib_criticals (void **state)
   assert_int_equal (gt_criticals (), 0);
 }
 
+/* What templatetrack gives trackpublish since issue 12: two scripted
+ * targets (tests/gst/test-lines.c's) crossing a count line both ways at
+ * 3 m/s, with metres-per-pixel: the JSON's lines and speed_kmh. */
+static void
+test_lines_and_speed (void **state)
+{
+  gchar *path = gt_path ("trackpublish-lines.jsonl"), *d, **lines, *want;
+  gchar speed[G_ASCII_DTOSTR_BUF_SIZE];
+  GstHarness *h;
+  gint k;
+
+  (void) state;
+  g_unlink (path);
+  d = g_strdup_printf ("templatetrack targets=\"40,20;120,44\" "
+      "lines=\"80,0,80,63\" metres-per-pixel=0.25 ! trackpublish "
+      "location=\"%s\"", path);
+  h = gst_harness_new_parse (d);
+  g_free (d);
+  d = gt_caps (GST_VIDEO_FORMAT_GRAY8, 160, 64);
+  gst_harness_set_src_caps_str (h, d);
+  g_free (d);
+  for (k = 0; k < 15; k++) {
+    const gint px[2] = { 28 + 3 * k, 108 - 3 * k }, py[2] = { 8, 32 };
+    GstBuffer *buf = gt_squares (GST_VIDEO_FORMAT_GRAY8, 160, 64, 2, px, py,
+        24);
+
+    GST_BUFFER_PTS (buf) = (GstClockTime) k * GST_SECOND / 4;
+    gst_buffer_unref (gt_run (h, buf));
+  }
+  gst_harness_teardown (h);
+  lines = gt_read_lines (path);
+  assert_int_equal (g_strv_length (lines), 15);
+  /* No speed on the first frame (one position); nothing crossed yet. */
+  assert_json (lines[0], "{\"frame\":1,\"pts\":0,\"tracks\":[{\"id\":1,"
+      "\"x\":32,\"y\":12,\"width\":16,\"height\":16,\"cx\":40,\"cy\":20,"
+      "\"score\":0.0,\"confidence\":1.0,\"speed_kmh\":null},{\"id\":2,"
+      "\"x\":112,\"y\":36,\"width\":16,\"height\":16,\"cx\":120,\"cy\":44,"
+      "\"score\":0.0,\"confidence\":1.0,\"speed_kmh\":null}],\"in_view\":2,"
+      "\"total\":2,\"flow_per_minute\":0.0,\"lines\":[{\"line\":1,"
+      "\"pos\":0,\"neg\":0}]}");
+  /* Frame 15: track 1 went 79 -> 82 (neg), track 2 81 -> 78 (pos). */
+  g_ascii_dtostr (speed, sizeof speed, 3.0 * 3.6);
+  want = g_strdup_printf ("{\"frame\":15,\"pts\":3500000000,\"tracks\":"
+      "[{\"id\":1,\"x\":74,\"y\":12,\"width\":16,\"height\":16,\"cx\":82,"
+      "\"cy\":20,\"score\":0.0,\"confidence\":1.0,\"speed_kmh\":%s},"
+      "{\"id\":2,\"x\":70,\"y\":36,\"width\":16,\"height\":16,\"cx\":78,"
+      "\"cy\":44,\"score\":0.0,\"confidence\":1.0,\"speed_kmh\":%s}],"
+      "\"in_view\":2,\"total\":2,\"flow_per_minute\":0.0,\"lines\":"
+      "[{\"line\":1,\"pos\":1,\"neg\":1}]}", speed, speed);
+  assert_json (lines[14], want);
+  g_free (want);
+  g_strfreev (lines);
+  g_unlink (path);
+  g_free (path);
+}
+
 int
 main (void)
 {
@@ -1067,6 +1123,7 @@ main (void)
     cmocka_unit_test (test_good_addresses),
     cmocka_unit_test (test_location),
     cmocka_unit_test (test_pipeline),
+    cmocka_unit_test (test_lines_and_speed),
     cmocka_unit_test (test_no_glib_criticals),
   };
 
