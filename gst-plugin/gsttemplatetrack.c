@@ -130,7 +130,7 @@
  *
  * ## Example launch line
  * |[
- * gst-launch-1.0 videotestsrc pattern=ball foreground-color=0xffff2020 background-color=0xff808080 ! video/x-raw,format=RGB,width=640,height=480 ! vehicleextract min-width=8 min-height=8 ! templatetrack draw=true tracks-location=tracks.txt stats-location=stats.csv ! videoconvert ! autovideosink
+ * gst-launch-1.0 videotestsrc pattern=ball foreground-color=0xffff2020 background-color=0xff808080 ! video/x-raw,format=RGB,width=640,height=480 ! vehicleextract min-width=8 min-height=8 ! templatetrack draw=true tracks-location=tracks.txt stats-location=stats.csv lines="320,0,320,479" metres-per-pixel=0.05 ! videoconvert ! autovideosink
  * ]|
  */
 

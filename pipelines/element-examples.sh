@@ -29,7 +29,7 @@ case "${1:-}" in
     line='gst-launch-1.0 -m videotestsrc pattern=ball foreground-color=0xffff2020 background-color=0xff808080 ! video/x-raw,format=RGB,width=640,height=480 ! vehicleextract min-width=8 min-height=8 show=mask post-messages=true ! videoconvert ! autovideosink'
     ;;
   templatetrack)
-    line='gst-launch-1.0 videotestsrc pattern=ball foreground-color=0xffff2020 background-color=0xff808080 ! video/x-raw,format=RGB,width=640,height=480 ! vehicleextract min-width=8 min-height=8 ! templatetrack draw=true tracks-location=tracks.txt stats-location=stats.csv ! videoconvert ! autovideosink'
+    line='gst-launch-1.0 videotestsrc pattern=ball foreground-color=0xffff2020 background-color=0xff808080 ! video/x-raw,format=RGB,width=640,height=480 ! vehicleextract min-width=8 min-height=8 ! templatetrack draw=true tracks-location=tracks.txt stats-location=stats.csv lines="320,0,320,479" metres-per-pixel=0.05 ! videoconvert ! autovideosink'
     ;;
   pantiltsink)
     line='gst-launch-1.0 videotestsrc pattern=ball foreground-color=0xffff2020 background-color=0xff808080 num-buffers=250 ! video/x-raw,format=RGB,width=640,height=480 ! vehicleextract min-width=8 min-height=8 ! templatetrack ! pantiltsink device=dry-run log-location=pantilt.csv'
