@@ -80,7 +80,9 @@
  * better; confidence: double, 0..1, higher is better, see below).
  * Upstream "vehicle" metas are kept, so that later elements see both the
  * detections and the tracks.  With #GstTemplateTrack:draw, the boxes, ids
- * and a short trail are drawn into the picture.
+ * and a short trail are drawn into the picture, and the count lines with
+ * their counts, and in the top-left corner the vehicles in view, the total
+ * and each line's counts.
  *
  * The confidence of a track is s * c: s = max(0, 1 - score / 32) (the
  * template matches within 32 grey levels a pixel on average) and c = d *
@@ -1381,7 +1383,8 @@ gst_template_track_class_init (GstTemplateTrackClass * klass)
           DEFAULT_TARGETS, rw | GST_PARAM_MUTABLE_PLAYING));
   g_object_class_install_property (gobject_class, PROP_DRAW,
       g_param_spec_boolean ("draw", "Draw",
-          "Draw each track's box, id and recent trail into the picture",
+          "Draw each track's box, id and recent trail into the picture, and "
+          "the count lines with their counts and a block of the counts",
           DEFAULT_DRAW, rw | GST_PARAM_MUTABLE_PLAYING));
   g_object_class_install_property (gobject_class, PROP_TRACKS_LOCATION,
       g_param_spec_string ("tracks-location", "Tracks location",
