@@ -7,7 +7,9 @@
  * (boxes anywhere, centres in and out of them, NaN), each verdict checked
  * against the rule computed here from lt_tracker_get; a vehicle found new
  * must be addable at the returned point (its template fits) and is then
- * tracked. */
+ * tracked.  The same text is also read as a count lines list with
+ * lt_traffic_lines_next, whose items of four numbers must be exactly those
+ * that split at their second ',' into two points of the reference. */
 #include <errno.h>
 #include <limits.h>
 #include <stdbool.h>
@@ -106,6 +108,62 @@ static void fuzz_list(const char *text, size_t len)
     pos = len + 1;
     FZ_CHECK(lt_targets_next(text, &pos, &it) == LT_ERROR_RANGE &&
                  pos == len + 1, "pos beyond the end accepted");
+}
+
+/* The lines list: a piece is a line when its two halves around its second
+ * ',' are points. */
+static void fuzz_lines(const char *text, size_t len)
+{
+    static char item[MAX_TEXT + 1];
+    lt_traffic_line_item it;
+    size_t pos = 0, a = 0;
+    int ret;
+
+    while (a <= len) {
+        size_t b = a, s, e, c;
+        int v[4] = { -1, -1, -1, -1 }, commas = 0;
+        bool good = false;
+
+        while (b < len && text[b] != ';')
+            b++;
+        s = a;
+        e = b;
+        while (s < e && ref_space(text[s]))
+            s++;
+        while (e > s && ref_space(text[e - 1]))
+            e--;
+        a = b + 1;
+        if (s == e)
+            continue;
+        memcpy(item, text + s, e - s);
+        item[e - s] = '\0';
+        for (c = 0; item[c] && commas < 2; c++)
+            commas += item[c] == ',';
+        if (commas == 2) {
+            item[c - 1] = '\0';
+            good = ref_point(item, &v[0], &v[1]) &&
+                   ref_point(item + c, &v[2], &v[3]);
+            item[c - 1] = ',';
+        }
+        memset(&it, 0xa5, sizeof it);
+        ret = lt_traffic_lines_next(text, &pos, &it);
+        FZ_CHECK(ret == (good ? 1 : LT_ERROR_PARSE),
+                 "line \"%s\" at %zu: %d, the reference says %s", item, s,
+                 ret, good ? "a line" : "malformed");
+        FZ_CHECK(it.start == s && it.length == e - s,
+                 "line \"%s\" at %zu+%zu, reported at %zu+%zu", item, s,
+                 e - s, it.start, it.length);
+        FZ_CHECK(pos == (b < len ? b + 1 : len), "pos %zu after the line "
+                 "ending at %zu", pos, b);
+        if (good)
+            FZ_CHECK(it.x1 == v[0] && it.y1 == v[1] && it.x2 == v[2] &&
+                         it.y2 == v[3], "\"%s\": (%d,%d)-(%d,%d), the "
+                     "reference (%d,%d)-(%d,%d)", item, it.x1, it.y1, it.x2,
+                     it.y2, v[0], v[1], v[2], v[3]);
+    }
+    ret = lt_traffic_lines_next(text, &pos, &it);
+    FZ_CHECK(ret == 0 && pos == len, "lines end: %d, pos %zu of %zu", ret,
+             pos, len);
 }
 
 /* The verdict of the rule of lt-targets.h, from the tracker's tracks. */
@@ -245,6 +303,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     memcpy(text, data, len);
     text[len] = '\0';
     fuzz_list(text, len);
+    fuzz_lines(text, len);
 
     /* What follows the NUL, if there is one, is for the vehicles: an input
      * without one is a list alone, and runs faster. */

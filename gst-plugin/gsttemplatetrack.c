@@ -823,7 +823,7 @@ add_metas (GstTemplateTrack * self, GstBuffer * buffer, gint count,
     gst_lt_box_pixels (&t->box, &left, &top, &w, &h);
     roi = gst_lt_add_track_meta (buffer, t->id, t->x, t->y, left, top, w, h,
         t->score, t->confidence);
-    self->speeds[i] = NAN;
+    self->speeds[i] = (gdouble) NAN;
     if (lt_traffic_get_speed (self->traffic, t->id, &kmh) == 1) {
       self->speeds[i] = kmh;
       gst_structure_set (gst_video_region_of_interest_meta_get_param (roi,

@@ -101,7 +101,7 @@ get_line (const GValue * lines, guint index, gint64 * pos, gint64 * neg,
   assert_true (gst_structure_get_int64 (s, "pos", pos));
   assert_true (gst_structure_get_int64 (s, "neg", neg));
   if (!gst_structure_get_double (s, "kmh", kmh))
-    *kmh = NAN;
+    *kmh = (gdouble) NAN;
 }
 
 /* The counts the script gives after frame k (0-based): line 1 (x = 80)
