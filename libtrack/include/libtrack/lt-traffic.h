@@ -79,7 +79,8 @@
  * All memory is allocated by lt_traffic_new(); an update allocates nothing
  * and costs O(n log n) in the number n of tracks (O(n) when, as from
  * lt_tracker_get(), they come in increasing id order), plus O(id_memory)
- * for each id not seen in the previous frame.  Not thread-safe.
+ * for each id not seen in the previous frame, plus O(n) for each count
+ * line.  Not thread-safe.
  */
 #ifndef LIBTRACK_LT_TRAFFIC_H
 #define LIBTRACK_LT_TRAFFIC_H
