@@ -10,7 +10,8 @@ gst_test_deps = [libtrack_dep, libtrack_servo_dep, gst_dep, gstbase_dep,
 # pantiltsink-usb drives Pololu Maestros that umockdev emulates, under
 # umockdev-wrapper, as tests/meson.build runs servo-usb (libumockdev-preload
 # then comes before ASan's runtime).
-gst_test_names = ['vehicleextract', 'templatetrack', 'pantiltsink', 'badinput']
+gst_test_names = ['vehicleextract', 'templatetrack', 'lines', 'pantiltsink',
+  'badinput']
 gst_test_sources = { 'pantiltsink' : files('pantiltsink-sink.c') }
 gst_test_usb = []
 if usb_dep.found() and umockdev_dep.found() and umockdev_wrapper.found()
