@@ -50,8 +50,11 @@
  * partly in view at an edge.  A tentative track is reported, drawn and
  * counted once confirmed: detected on #GstTemplateTrack:confirm-hits of its
  * first #GstTemplateTrack:confirm-frames frames (the first frame's vehicles
- * are confirmed at once).  A track no vehicle matches coasts on the
- * template search and its velocity for up to #GstTemplateTrack:max-coast
+ * are confirmed at once), except one only ever seen as a box at the
+ * frame's edge larger than the largest vehicle template (4 template-size,
+ * at most 128, a side): the ground the view cuts (a lawn, a roof), which
+ * waits, unreported, until it comes wholly into view.  A track no vehicle
+ * matches coasts on the template search and its velocity for up to #GstTemplateTrack:max-coast
  * frames with detections, then ends.  A frame without any vehicle meta is
  * only searched (a detector that runs every few frames), unless
  * #GstTemplateTrack:sparse-detections is FALSE: then it counts as a frame

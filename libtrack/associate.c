@@ -130,12 +130,7 @@ pull(lt_tracker *tr, const lt_image *frame, lt_slot *sl,
     y = y < 0 ? 0 : y >= frame->height ? frame->height - 1 : y;
     /* The displacement over the frame is the detection's, not the
      * search's. */
-    sl->fvx = 0.5 * sl->fvx0 + 0.5 * (x - sl->px);
-    sl->fvy = 0.5 * sl->fvy0 + 0.5 * (y - sl->py);
-    if (sl->track.frames == 0) {
-        sl->fvx = x - sl->px;
-        sl->fvy = y - sl->py;
-    }
+    lt_tracker_velocity(tr, sl, x, y);
     if (good) {
         lt_tracker_cut(tr, frame, sl, x, y, &d->box);
     } else {
@@ -151,7 +146,9 @@ pull(lt_tracker *tr, const lt_image *frame, lt_slot *sl,
     sl->det_conf = d->confidence;
     sl->track.hits++;
     sl->track.coast = 0;
-    if (sl->track.state == LT_TRACK_TENTATIVE &&
+    if (lt_tracker_box_confirms(tr, &d->box))
+        sl->whole = true;
+    if (sl->track.state == LT_TRACK_TENTATIVE && sl->whole &&
         sl->track.hits >= c->confirm_hits && sl->age <= c->confirm_frames)
         sl->track.state = LT_TRACK_CONFIRMED;
 }
@@ -241,7 +238,14 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
         lt_slot *sl = &tr->slots[tr->order[k]];
         int j = tr->target_det[k];
 
-        sl->age++;
+        /* A tentative target only ever seen cut by the frame's edge
+         * waits, while detected so, for a detection wholly in view: its k
+         * of m frames start there.  What stays at the edge (a lawn or a
+         * roof the view cuts, which no camera motion brings wholly in) is
+         * never confirmed; a vehicle entering is, as soon as it is in. */
+        if (!(j >= 0 && sl->track.state == LT_TRACK_TENTATIVE &&
+              !sl->whole && !lt_tracker_box_confirms(tr, &tr->dets[j].box)))
+            sl->age++;
         if (j >= 0) {
             const lt_tracker_detection *d = &tr->dets[j];
 
@@ -258,8 +262,12 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
         lt_slot *sl = &tr->slots[tr->order[k]];
         const lt_track *t = &sl->track;
 
+        /* A partial one, undetected for more frames than k of m
+         * allows to miss, ends too. */
         if (t->state == LT_TRACK_TENTATIVE &&
-            t->hits + (c->confirm_frames - sl->age) < c->confirm_hits) {
+            (t->hits + (c->confirm_frames - sl->age) < c->confirm_hits ||
+             (!sl->whole &&
+              t->coast > c->confirm_frames - c->confirm_hits))) {
             lt_tracker_end_at(tr, k, LT_END_TENTATIVE);
             continue;
         }
@@ -302,7 +310,7 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
         sl->det_conf = d->confidence;
         /* The vehicles of the first frame with detections were there
          * before the stream began: nothing to confirm them against. */
-        if (tr->associated == 0)
+        if (tr->associated == 0 && sl->whole)
             sl->track.state = LT_TRACK_CONFIRMED;
         lt_tracker_refresh(tr, sl);
         s.started++;

@@ -9,6 +9,12 @@
 
 #include "lt-private.h"
 
+/* A target detections follow takes its velocity from its last
+ * LT_VELOCITY_DETECTIONS detections within LT_VELOCITY_FRAMES frames (see
+ * lt_tracker_velocity()). */
+#define LT_VELOCITY_DETECTIONS 8
+#define LT_VELOCITY_FRAMES 8
+
 typedef struct {
     bool active;
     int expiry;         /* lt_tracker_set_expiry(); 0 = never */
@@ -25,7 +31,16 @@ typedef struct {
     int px, py;         /* centre before the last update */
     lt_box box;         /* the vehicle's box, not clipped */
     double det_conf;    /* d of lt_track.confidence */
-    int age;            /* frames with detections since it started */
+    int age;            /* frames with detections since it started (not
+                         * counting those that matched it while it was
+                         * partial, below) */
+    /* Its last detections' centres and frames (lt_tracker.frame after
+     * the update of their frame), a ring; hn of them, the newest at hh. */
+    double hx[LT_VELOCITY_DETECTIONS], hy[LT_VELOCITY_DETECTIONS];
+    int64_t hf[LT_VELOCITY_DETECTIONS];
+    int hn, hh;
+    bool whole;         /* some detection of it could confirm it (see
+                         * lt_tracker_box_confirms()) */
 } lt_slot;
 
 struct lt_tracker {
@@ -84,6 +99,18 @@ void lt_tracker_end_at(lt_tracker *tr, int k, lt_end_reason reason);
 /* Whether a target's velocity takes its centre out of the frame by the
  * next frame. */
 bool lt_tracker_heading_out(const lt_tracker *tr, const lt_slot *sl);
+
+/* Whether detection box b (clipped to the frame) can confirm a target:
+ * wholly in view, or cut by the frame's edge (within a pixel of it) but no
+ * larger than the largest vehicle template (max_side) on either side.  A
+ * larger box at the edge is ground the view cuts (a lawn, a roof), whose
+ * extent, and whether it is a vehicle at all, is not known. */
+bool lt_tracker_box_confirms(const lt_tracker *tr, const lt_box *b);
+
+/* Records the centre (x, y) of a detection of slot s on the current frame
+ * and sets its velocity from its detections (see tracker.c). */
+void lt_tracker_velocity(const lt_tracker *tr, lt_slot *s, double x,
+                         double y);
 
 /* Recomputes the reported box and confidence of a slot. */
 void lt_tracker_refresh(const lt_tracker *tr, lt_slot *s);

@@ -370,6 +370,50 @@ lt_tracker_cut(lt_tracker *tr, const lt_image *frame, lt_slot *sl, int x,
 }
 
 void
+lt_tracker_velocity(const lt_tracker *tr, lt_slot *sl, double x, double y)
+{
+    int old, k;
+
+    sl->hh = sl->hn == 0 ? 0 : (sl->hh + 1) % LT_VELOCITY_DETECTIONS;
+    sl->hx[sl->hh] = x;
+    sl->hy[sl->hh] = y;
+    sl->hf[sl->hh] = tr->frame;
+    if (sl->hn < LT_VELOCITY_DETECTIONS)
+        sl->hn++;
+    if (sl->hn < 2)
+        return;
+    /* The oldest detection within LT_VELOCITY_FRAMES frames, else the
+     * one before this: the displacement over a few frames, not one (a
+     * box's edges jitter by a pixel, which over one frame is a pixel a
+     * frame of velocity, and 30 pixels after max_coast frames). */
+    old = (sl->hh + LT_VELOCITY_DETECTIONS - 1) % LT_VELOCITY_DETECTIONS;
+    for (k = 2; k <= sl->hn; k++) {
+        int i = (sl->hh + LT_VELOCITY_DETECTIONS - (k - 1)) %
+                LT_VELOCITY_DETECTIONS;
+
+        if (tr->frame - sl->hf[i] > LT_VELOCITY_FRAMES)
+            break;
+        old = i;
+    }
+    if (tr->frame > sl->hf[old]) {
+        sl->fvx = (x - sl->hx[old]) / (double)(tr->frame - sl->hf[old]);
+        sl->fvy = (y - sl->hy[old]) / (double)(tr->frame - sl->hf[old]);
+    }
+}
+
+bool
+lt_tracker_box_confirms(const lt_tracker *tr, const lt_box *b)
+{
+    /* Within a pixel of the edge: detectors' boxes of a vehicle cut by
+     * the edge end on its last pixel or one beyond. */
+    bool partial = b->x < 1.0 || b->y < 1.0 ||
+                   b->x + b->w > tr->cfg.width - 1.0 ||
+                   b->y + b->h > tr->cfg.height - 1.0;
+
+    return !partial || (b->w <= tr->max_side && b->h <= tr->max_side);
+}
+
+void
 lt_tracker_refresh(const lt_tracker *tr, lt_slot *sl)
 {
     lt_track *t = &sl->track;
@@ -419,9 +463,14 @@ lt_tracker_start(lt_tracker *tr, const lt_image *frame, int x, int y, int id,
     sl->fvx = sl->fvy = sl->fvx0 = sl->fvy0 = 0;
     sl->px = x;
     sl->py = y;
+    sl->hn = sl->hh = 0;
+    if (!designated)
+        lt_tracker_velocity(tr, sl, x, y);
     sl->det_conf = 1.0;
-    sl->age = designated ? 0 : 1;
-    if (!designated && sl->track.hits >= tr->cfg.confirm_hits)
+    sl->whole = designated || !box || lt_tracker_box_confirms(tr, box);
+    /* A partial start does not open the k of m window (associate.c). */
+    sl->age = designated || !sl->whole ? 0 : 1;
+    if (!designated && sl->whole && sl->track.hits >= tr->cfg.confirm_hits)
         sl->track.state = LT_TRACK_CONFIRMED;
     if (box) {
         sl->box = *box;
@@ -866,8 +915,14 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
          * the vehicle's size, then costs less than the paper's square in
          * the full window. */
         if (sl->track.hits > 0) {
-            scx += round_v(sl->fvx);
-            scy += round_v(sl->fvy);
+            /* From its last detection, so that a coasting target's
+             * rounding does not add up. */
+            int64_t gap = tr->frame + 1 - sl->hf[sl->hh];
+
+            scx = (int)lround(sl->hx[sl->hh] + sl->fvx * (double)gap) -
+                  sl->ox;
+            scy = (int)lround(sl->hy[sl->hh] + sl->fvy * (double)gap) -
+                  sl->oy;
             /* A quarter of the window while the detector still sees it. */
             r = sl->track.coast > 0 ? tr->cfg.search_size / 4
                                     : tr->cfg.search_size / 8;
@@ -923,8 +978,8 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         if (!moved || (sl->track.hits > 0 && !usual(sl, m.sad))) {
             if (moved)
                 sl->track.sad = m.sad;
-            m.x = tcx + round_v(sl->fvx);
-            m.y = tcy + round_v(sl->fvy);
+            m.x = sl->track.hits > 0 ? scx : tcx + round_v(sl->fvx);
+            m.y = sl->track.hits > 0 ? scy : tcy + round_v(sl->fvy);
             m.sad = sl->track.sad;
             moved = false;
         }

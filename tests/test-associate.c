@@ -351,6 +351,94 @@ test_edges_and_counts(void **state)
     lt_tracker_free(tr);
 }
 
+/* A coasting target's velocity is its detections' over up to 8 frames,
+ * not the last frame's: a vehicle moving 3 pixels a frame east, whose
+ * last box before it is hidden is 2 pixels too high (a box edge's
+ * jitter), is predicted at 3 a frame east and -2 / 5 a frame north (the
+ * displacement since its first detection, 5 frames before), from its last
+ * detection, rounded (halves away from zero) on each frame. */
+static void
+test_coast_velocity(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 30, 8);
+    static const int want_y[6] = { 56, 55, 55, 54, 54, 54 };
+    int frame;
+
+    for (frame = 1; frame <= 12; frame++) {
+        int xs[1] = { 20 + 3 * (frame - 1) }, ys[1] = { 50 };
+        lt_tracker_detection d = det(xs[0], frame == 6 ? 48 : 50, PW, PH,
+                                     1.0);
+        lt_track t;
+
+        draw(s, xs, ys, frame <= 6 ? 1 : 0);
+        lt_tracker_update(tr, &s->img);
+        lt_tracker_associate(tr, &s->img, &d, frame <= 6 ? 1 : 0, NULL);
+        t = get(tr, 1);
+        if (frame <= 6) {
+            assert_int_equal(t.x, 32 + 3 * (frame - 1));
+            assert_int_equal(t.y, frame == 6 ? 56 : 58);
+        } else {
+            assert_int_equal(t.coast, frame - 6);
+            assert_int_equal(t.x, 47 + 3 * (frame - 6));
+            assert_int_equal(t.y, want_y[frame - 7]);
+        }
+    }
+    lt_tracker_free(tr);
+}
+
+/* Ground the view cuts: a box at the frame's edge larger than the largest
+ * vehicle template (4 N_t = 64 here) on a side.  Detected on every frame,
+ * from the first on, such a box stays one tentative target (the first
+ * frame's rule does not confirm it, and no new target starts on it); one
+ * that is no longer detected ends once it has missed more frames than 3
+ * of 5 allows (coast 3); one that comes wholly into view is confirmed on
+ * that frame, having been detected 3 times.  A vehicle wholly in view on
+ * the first frame is confirmed at once as before. */
+static void
+test_edge_ground(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 30, 8);
+    ended e = { 0, 0, LT_END_REMOVED };
+    lt_tracker_detection d[3];
+    lt_track t;
+    int frame;
+
+    lt_tracker_set_end_callback(tr, on_end, &e);
+    draw(s, NULL, NULL, 0);
+    for (frame = 1; frame <= 16; frame++) {
+        int n = 0;
+
+        lt_tracker_update(tr, &s->img);
+        if (frame <= 10)
+            d[n++] = det(0, 10, 80, 40, 1.0);   /* west edge, 80 wide */
+        /* South edge, 70 high; wholly in view on frame 16. */
+        d[n++] = det(90, frame < 16 ? 50 : 45, 30, 70, 1.0);
+        d[n++] = det(40, 70, 24, 16, 1.0);       /* a vehicle */
+        lt_tracker_associate(tr, &s->img, d, n, NULL);
+        assert_int_equal(get(tr, 3).state, LT_TRACK_CONFIRMED);
+        if (frame < 13) {
+            assert_int_equal(lt_tracker_count(tr), 3);
+            assert_int_equal(get(tr, 1).state, LT_TRACK_TENTATIVE);
+            assert_int_equal(get(tr, 1).hits, frame <= 10 ? frame : 10);
+            assert_int_equal(e.calls, 0);
+        } else {
+            assert_int_equal(lt_tracker_count(tr), 2);
+            assert_int_equal(lt_tracker_lookup(tr, 1, &t),
+                             LT_ERROR_NOT_FOUND);
+            assert_int_equal(e.calls, 1);
+            assert_int_equal(e.id, 1);
+            assert_int_equal(e.reason, LT_END_TENTATIVE);
+        }
+        assert_int_equal(get(tr, 2).hits, frame);
+        assert_int_equal(get(tr, 2).state, frame < 16 ? LT_TRACK_TENTATIVE
+                                                      : LT_TRACK_CONFIRMED);
+    }
+    assert_int_equal(lt_tracker_next_id(tr), 4);
+    lt_tracker_free(tr);
+}
+
 /* Ids come from first_id and go on from one tracker to the next; ids can
  * be reserved and used later; an id that was not reserved, or is in use,
  * is refused. */
@@ -498,6 +586,9 @@ main(void)
         cmocka_unit_test_setup_teardown(test_confirmation, setup, teardown),
         cmocka_unit_test_setup_teardown(test_coasting, setup, teardown),
         cmocka_unit_test_setup_teardown(test_edges_and_counts, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(test_edge_ground, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_coast_velocity, setup,
                                         teardown),
         cmocka_unit_test_setup_teardown(test_ids, setup, teardown),
         cmocka_unit_test_setup_teardown(test_designated_priority, setup,

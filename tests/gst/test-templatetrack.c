@@ -1022,16 +1022,20 @@ test_vehicle_files (void **state)
   assert_string_equal (lines[3], "4,1,1,20,19,24,0.590,-1,-1,-1");
   assert_string_equal (lines[4], "5,1,1,20,22,24,0.800,-1,-1,-1");
   assert_string_equal (lines[10], "11,1,18,20,24,24,0.800,-1,-1,-1");
-  /* Frame 35: 7 columns left in view; the detections' velocity would
-   * take its centre out by the next frame: it ends. */
-  assert_string_equal (lines[34], "35,1,89,20,7,24,0.800,-1,-1,-1");
+  /* Frame 34: 9 columns left in view (the vehicle's centre left at
+   * frame 33).  On frame 35 the search puts its centre at 94, and the
+   * detections' velocity over the last 8 frames, (91 - 75) / 8 = 2 a
+   * frame (the visible box's centre moves at 3, then 1.5 as it leaves),
+   * would take it out by the next frame: it ends there.  (Before the
+   * 8-frame velocity, one frame's 1.5 kept it for frame 35.) */
+  assert_string_equal (lines[33], "34,1,86,20,10,24,0.800,-1,-1,-1");
   for (k = 0; k < n; k++) {
     gchar *prefix = g_strdup_printf ("%d,1,", k + 1);
 
     assert_true (g_str_has_prefix (lines[k], prefix));
     g_free (prefix);
   }
-  assert_int_equal (n, 35);
+  assert_int_equal (n, 34);
   g_strfreev (lines);
   /* One trip W -> E: at 3.9 s, 60 / 3.9 = 15.385 a minute; no unknown
    * path. */

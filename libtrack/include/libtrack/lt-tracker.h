@@ -286,17 +286,24 @@ typedef struct {
  *     the old and the detection's sizes, and, when the match is good (first
  *     pass and IoU >= 0.3), its template is cut anew there; hits + 1, coast
  *     0, and a tentative target detected k times within its first m frames
- *     with detections is confirmed;
+ *     with detections is confirmed; but a target only ever detected as a
+ *     box that touches the frame's edge (within a pixel) and is larger
+ *     than 4 N_t (the largest template, at most 128) on a side, ground
+ *     the view cuts (a lawn, a roof) rather than a vehicle entering, is
+ *     not: its m frames start with its first detection that is wholly in
+ *     view or no larger than that;
  *  5. a first-pass detection left over whose box is not already someone's
  *     (IoU > 0.3 with a target's box, or either centre inside the other's
  *     box) starts a tentative target at its centre, with its box (a
  *     vehicle entering is taken while partly in view); on the tracker's
  *     first call, as ByteTrack does on a stream's first frame, it is
- *     confirmed at once (those vehicles were there before the stream);
+ *     confirmed at once (those vehicles were there before the stream),
+ *     unless it is such ground at the edge;
  *  6. every other target coasts (except a designated one that no
  *     detection has matched yet: it is tracked by its template alone, as
  *     without detections): coast + 1; a tentative one that can no
- *     longer reach k detections in its first m frames ends
+ *     longer reach k detections in its first m frames, or, still waiting
+ *     at the edge, has coasted more than m - k frames, ends
  *     (LT_END_TENTATIVE), a confirmed one coasting more than max_coast
  *     frames ends (LT_END_UNDETECTED), a designated one never does; a
  *     coasting target whose velocity takes its centre out of the frame by
