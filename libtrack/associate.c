@@ -67,10 +67,16 @@ static double
 pair_cost(const lt_tracker *tr, const lt_slot *sl, const lt_tracker_detection *d)
 {
     double r = tr->cfg.search_size / 2 > 0 ? tr->cfg.search_size / 2 : 1;
-    double ex = centre_x(&sl->box) - centre_x(&d->box);
-    double ey = centre_y(&sl->box) - centre_y(&d->box);
-    double e = sqrt(ex * ex + ey * ey), c;
+    double ex, ey, e, c;
 
+    /* A coasting target's place is a prediction, the less sure the longer
+     * it coasts: R grows from R to 2 R over max_coast frames. */
+    if (sl->track.coast > 0)
+        r *= 1.0 + (double)sl->track.coast /
+                       ((double)tr->cfg.max_coast + 1.0);
+    ex = centre_x(&sl->box) - centre_x(&d->box);
+    ey = centre_y(&sl->box) - centre_y(&d->box);
+    e = sqrt(ex * ex + ey * ey);
     /* A designated target inside the box: below any other target. */
     if (sl->track.designated && point_in(&d->box, sl->track.x, sl->track.y))
         return e / r - 2.0;

@@ -387,6 +387,47 @@ test_coast_velocity(void **state)
     lt_tracker_free(tr);
 }
 
+/* A coasting target's gate widens with its coast, R (1 + coast /
+ * (max_coast + 1)): after 25 frames without detections (R = 16 grows to
+ * 28.9), a detection of its vehicle 17 pixels from the predicted box
+ * (beyond R, cost 1 - 0.171 + 17 / 28.9 = 1.41 <= 1.5) is its own, not a
+ * new target's. */
+static void
+test_coast_gate(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 30, 8);
+    lt_tracker_detection d = det(30, 40, PW, PH, 1.0);
+    int xs[1] = { 30 }, ys[1] = { 40 }, frame;
+    lt_track t;
+
+    /* The vehicle stays, undetected, then moves 17 pixels east, beyond
+     * the coasting search's reach (search_size / 4 = 8), and is
+     * detected. */
+    draw(s, xs, ys, 1);
+    lt_tracker_update(tr, &s->img);
+    lt_tracker_associate(tr, &s->img, &d, 1, NULL);
+    for (frame = 2; frame <= 26; frame++) {
+        lt_tracker_update(tr, &s->img);
+        lt_tracker_associate(tr, &s->img, NULL, 0, NULL);
+    }
+    t = get(tr, 1);
+    assert_int_equal(t.coast, 25);
+    assert_box(&t, 30, 40, PW, PH);
+    xs[0] = 47;
+    draw(s, xs, ys, 1);
+    d = det(47, 40, PW, PH, 1.0);
+    lt_tracker_update(tr, &s->img);
+    lt_tracker_associate(tr, &s->img, &d, 1, NULL);
+    assert_int_equal(lt_tracker_count(tr), 1);
+    t = get(tr, 1);
+    assert_int_equal(t.coast, 0);
+    assert_int_equal(t.hits, 2);
+    assert_int_equal(t.x, 59);
+    assert_int_equal(lt_tracker_next_id(tr), 2);
+    lt_tracker_free(tr);
+}
+
 /* Ground the view cuts: a box at the frame's edge larger than the largest
  * vehicle template (4 N_t = 64 here) on a side.  Detected on every frame,
  * from the first on, such a box stays one tentative target (the first
@@ -588,6 +629,7 @@ main(void)
         cmocka_unit_test_setup_teardown(test_edges_and_counts, setup,
                                         teardown),
         cmocka_unit_test_setup_teardown(test_edge_ground, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_coast_gate, setup, teardown),
         cmocka_unit_test_setup_teardown(test_coast_velocity, setup,
                                         teardown),
         cmocka_unit_test_setup_teardown(test_ids, setup, teardown),

@@ -274,8 +274,10 @@ typedef struct {
  *     most confident (ties: the first given), and those below
  *     low_confidence are dropped;
  *  2. cost of target t and detection d: 1 - IoU(t.box, d.box) + e / R, e
- *     the distance between the boxes' centres, R = search_size / 2, or
- *     beyond the gate if e > R; but e / R - 2 (below any other target's)
+ *     the distance between the boxes' centres, R = search_size / 2 (for a
+ *     coasting target R (1 + coast / (max_coast + 1)): its place is a
+ *     prediction, less sure the longer it coasts), or beyond the gate if
+ *     e > R; but e / R - 2 (below any other target's)
  *     when t is designated and its centre lies inside d's box, so that a
  *     detection on a designated target goes to it;
  *  3. first pass: the targets and the detections at or above
