@@ -27,8 +27,6 @@ typedef struct {
                          * max_side) once cut from a detection */
     int ox, oy;         /* track centre minus template centre */
     double fvx, fvy;    /* smoothed velocity, pixels a frame */
-    double fvx0, fvy0;  /* before the last update */
-    int px, py;         /* centre before the last update */
     lt_box box;         /* the vehicle's box, not clipped */
     double det_conf;    /* d of lt_track.confidence */
     int age;            /* frames with detections since it started (not

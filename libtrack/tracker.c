@@ -460,9 +460,7 @@ lt_tracker_start(lt_tracker *tr, const lt_image *frame, int x, int y, int id,
     sl->track.coast = 0;
     sl->track.user = NULL;
     sl->expiry = 0;
-    sl->fvx = sl->fvy = sl->fvx0 = sl->fvy0 = 0;
-    sl->px = x;
-    sl->py = y;
+    sl->fvx = sl->fvy = 0;
     sl->hn = sl->hh = 0;
     if (!designated)
         lt_tracker_velocity(tr, sl, x, y);
@@ -937,10 +935,6 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         wy = (int64_t)scy - th / 2 - r;
         inside = wx >= 0 && wy >= 0 && wx + 2 * r + tw <= frame->width &&
                  wy + 2 * r + th <= frame->height;
-        sl->px = sl->track.x;
-        sl->py = sl->track.y;
-        sl->fvx0 = sl->fvx;
-        sl->fvy0 = sl->fvy;
         /* The window, and so the matched patch, lies in this rectangle. */
         if (!inside)
             grey = whole ? &view
