@@ -442,7 +442,7 @@ searches_agree(uint64_t seed, bool rect)
         int sw = lt_rng_range(&rng, 0, 130);
         int sh = rect ? lt_rng_range(&rng, 0, 70) : sw;
         lt_match ref, m;
-        int ret;
+        int ret = 0;
 
         /* Every tenth frame is flat, so that every candidate ties. */
         if (i % 10 == 0) {

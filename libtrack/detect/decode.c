@@ -189,7 +189,7 @@ int
 lt_detect_guess_layout(const int *dims, int ndims, lt_layout *layout,
                        int *n_classes)
 {
-    tensor_shape ts;
+    tensor_shape ts = { 0 };
     int ret = resolve_shape(__func__, dims, ndims, LT_LAYOUT_AUTO, &ts);
 
     if (ret < 0)
