@@ -21,8 +21,12 @@
 #   TRACK_OPTS        templatetrack's extra properties
 #   METRES_PER_PIXEL  the ground size of a pixel (> 0): vehicle sizes in
 #                     metres, and speeds where templatetrack has them
+#                     (default on the bundled clip 0.084375, its scale;
+#                     none on an INPUT)
 #   LINES             count lines "x1,y1,x2,y2;..." (image pixels), where
 #                     templatetrack has them: counts per line and direction
+#                     (default on the bundled clip one across each arm of
+#                     its intersection; none on an INPUT)
 # A setting that does not parse, or a number out of its property's range, is
 # an error (exit status 2) before anything runs.
 # Results, in OUTDIR: annotated.mkv, tracks.txt, stats.csv, summary.json
@@ -106,6 +110,15 @@ else
       --frames $frames --fps $fps --seed 1 --video - --truth "$truth" ||
       { echo "main.sh: could not generate the input clip" >&2; exit 1; }
   fi
+fi
+
+# On the bundled clip, unless set: its ground scale (scenegen draws 54 m
+# across the 640-pixel frame) and a count line across each of the
+# intersection's four arms (west, north, east, south).
+if [ -n "$truth" ]; then
+  METRES_PER_PIXEL=${METRES_PER_PIXEL-0.084375}
+  LINES=${LINES-"200,105,200,315;285,50,395,50;480,140,480,320;260,420,375,420"}
+  export METRES_PER_PIXEL LINES
 fi
 
 out=${OUTDIR:-$build/main-out}

@@ -173,6 +173,7 @@ def plot(rows, head, path):
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
+        from matplotlib.ticker import MaxNLocator
     except ImportError:
         print("summary.py: warning: no matplotlib (python3-matplotlib), "
               "counts.png not drawn", file=sys.stderr)
@@ -194,6 +195,8 @@ def plot(rows, head, path):
             if col in head:
                 b.step(x, [number(r[col], col, int) or 0 for r in rows],
                        where="post", label="line %d %s" % (k, sign))
+    for ax in (a, b):
+        ax.yaxis.set_major_locator(MaxNLocator(integer=True))
     b.set_ylabel("cumulative count")
     b.set_xlabel(xlabel)
     b.grid(True, alpha=0.3)
