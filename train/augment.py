@@ -13,8 +13,8 @@ STRIDE = 4
 # cars come out 12-90 pixels long.
 SCALE_RANGE = (0.35, 1.8)
 # Sampling weight of each kind of training image.
-KIND_WEIGHTS = {"kit-mos": 0.25, "kit-munichstreet": 0.25, "minsk-dji0013": 0.25,
-                "minsk-photo": 0.25}
+KIND_WEIGHTS = {"kit-mos": 0.2, "kit-munichstreet": 0.2, "minsk-dji0005": 0.2,
+                "minsk-dji0013": 0.2, "minsk-photo": 0.2}
 
 
 class Image:
@@ -44,7 +44,7 @@ class Sampler:
         self.rng = np.random.default_rng(seed)
         kinds = sorted({im.kind for im in images})
         self.by_kind = {k: [im for im in images if im.kind == k] for k in kinds}
-        wts = np.array([KIND_WEIGHTS.get(k, 0.25) for k in kinds], np.float64)
+        wts = np.array([KIND_WEIGHTS.get(k, 0.2) for k in kinds], np.float64)
         self.kinds = kinds
         self.kind_p = wts / wts.sum()
 

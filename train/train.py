@@ -1,18 +1,22 @@
 """Trains the vehicle detector from scratch on the training images of
-train/split.txt (aerial-cars-dev less its held-out images; minsk-dji0005 is
-held out whole) and writes a checkpoint.
+train/split.txt (aerial-cars-dev and minsk-dji0005 less their held-out
+images) and writes a checkpoint.
 
     python train/train.py --out /work/train-out/vehicles.pt [--steps N] [--seed S]
 
-Deterministic: a fixed seed for numpy and torch, one thread (--threads;
-on this 2-core machine shared with other work a step cost 0.22 CPU seconds
-with one thread and 1.34 with two, the second thread mostly waiting),
-torch.use_deterministic_algorithms(True), samples made in the main process
-in a fixed order.
+Deterministic: a fixed seed for numpy and torch, one torch thread
+(--threads; on this 2-core machine shared with other work a step cost 0.22
+CPU seconds with one thread and 1.34 with two, the second thread mostly
+waiting), torch.use_deterministic_algorithms(True).  The samples are made by
+one sampler in a fixed order, either in the main process (--workers 0) or in
+one worker process (--workers 1, the default) that makes the next batches
+while the net trains on this one: the same batches in the same order either
+way, so the same weights.
 """
 import argparse
 import json
 import math
+import multiprocessing
 import os
 import resource
 import sys
@@ -38,7 +42,7 @@ def focal_loss(logit, hm):
     return -(pos_loss.sum() + neg_loss.sum()) / n
 
 
-def batch(sampler, n, size):
+def batch_np(sampler, n, size):
     imgs, hms, offs, lszs, wts = [], [], [], [], []
     for _ in range(n):
         img, boxes = sampler.sample()
@@ -48,26 +52,65 @@ def batch(sampler, n, size):
         offs.append(off)
         lszs.append(lsz)
         wts.append(wt[None])
-    x = torch.from_numpy(np.stack(imgs)).float().div_(255.0)
-    return (x, torch.from_numpy(np.stack(hms)), torch.from_numpy(np.stack(offs)),
-            torch.from_numpy(np.stack(lszs)), torch.from_numpy(np.stack(wts)))
+    return np.stack(imgs), np.stack(hms), np.stack(offs), np.stack(lszs), np.stack(wts)
+
+
+def to_torch(b):
+    x = torch.from_numpy(b[0]).float().div_(255.0)
+    return (x,) + tuple(torch.from_numpy(v) for v in b[1:])
+
+
+def produce(sampler, n, size, steps, queue):
+    """The worker process: every batch of the run, in order."""
+    cv2.setNumThreads(1)
+    for _ in range(steps):
+        queue.put(batch_np(sampler, n, size))
+
+
+def batches(sampler, n, size, steps, workers):
+    """The run's batches in order, made here or by one worker process (the
+    same sampler state either way: the worker is forked from this one)."""
+    if workers == 0:
+        for _ in range(steps):
+            yield to_torch(batch_np(sampler, n, size))
+        return
+    ctx = multiprocessing.get_context("fork")
+    queue = ctx.Queue(maxsize=6)
+    proc = ctx.Process(target=produce, args=(sampler, n, size, steps, queue), daemon=True)
+    proc.start()
+    try:
+        for _ in range(steps):
+            yield to_torch(queue.get())
+    finally:
+        proc.join(timeout=10)
+        if proc.is_alive():
+            proc.terminate()
+            proc.join()
 
 
 def cpu_seconds():
-    r = resource.getrusage(resource.RUSAGE_SELF)
-    return r.ru_utime + r.ru_stime
+    """CPU seconds of this process and of its finished worker."""
+    t = 0.0
+    for who in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN):
+        r = resource.getrusage(who)
+        t += r.ru_utime + r.ru_stime
+    return t
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", required=True, help="checkpoint to write (.pt)")
     ap.add_argument("--data", default=None, help="the shared data folder")
-    ap.add_argument("--steps", type=int, default=2800)
+    ap.add_argument("--steps", type=int, default=7000)
     ap.add_argument("--batch", type=int, default=16)
     ap.add_argument("--size", type=int, default=192, help="training crop side")
     ap.add_argument("--lr", type=float, default=4e-3)
     ap.add_argument("--seed", type=int, default=20261217)
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--workers", type=int, default=1, choices=(0, 1),
+                    help="sampler processes beside the training one")
+    ap.add_argument("--width", type=int, nargs=3, default=(32, 64, 96),
+                    metavar=("C4", "C8", "C16"), help="channels at strides 4, 8, 16")
     a = ap.parse_args()
 
     t_wall, t_cpu = time.time(), cpu_seconds()
@@ -86,7 +129,8 @@ def main():
         for k in sorted({im.kind for im in images}))), flush=True)
     sampler = augment.Sampler(images, a.size, a.seed)
 
-    net = VehicleNet().to(memory_format=torch.channels_last)
+    arch = {"c4": a.width[0], "c8": a.width[1], "c16": a.width[2]}
+    net = VehicleNet(**arch).to(memory_format=torch.channels_last)
     decay = [p for n, p in net.named_parameters() if p.ndim > 1]
     no_decay = [p for n, p in net.named_parameters() if p.ndim <= 1]
     opt = torch.optim.AdamW([{"params": decay, "weight_decay": 5e-4},
@@ -102,10 +146,10 @@ def main():
     net.train()
     log = []
     run = None
-    for step in range(a.steps):
+    for step, (x, hm, off, lsz, wt) in enumerate(
+            batches(sampler, a.batch, a.size, a.steps, a.workers)):
         for g in opt.param_groups:
             g["lr"] = lr_at(step)
-        x, hm, off, lsz, wt = batch(sampler, a.batch, a.size)
         logit, poff, plsz = net(x.contiguous(memory_format=torch.channels_last))
         l_hm = focal_loss(logit, hm)
         wsum = wt.sum().clamp(min=1.0)
@@ -128,11 +172,12 @@ def main():
 
     net.eval()
     info = {"steps": a.steps, "batch": a.batch, "size": a.size, "lr": a.lr, "seed": a.seed,
-            "threads": a.threads, "wall_s": round(time.time() - t_wall, 1),
+            "threads": a.threads, "workers": a.workers, "arch": arch,
+            "wall_s": round(time.time() - t_wall, 1),
             "cpu_s": round(cpu_seconds() - t_cpu, 1), "torch": torch.__version__,
             "training_images": [im.name for im in images]}
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
-    torch.save({"model": net.state_dict(), "arch": {}, "info": info, "log": log}, a.out)
+    torch.save({"model": net.state_dict(), "arch": arch, "info": info, "log": log}, a.out)
     print(json.dumps({k: v for k, v in info.items() if k != "training_images"}), flush=True)
 
 
