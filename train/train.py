@@ -101,7 +101,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", required=True, help="checkpoint to write (.pt)")
     ap.add_argument("--data", default=None, help="the shared data folder")
-    ap.add_argument("--steps", type=int, default=7000)
+    ap.add_argument("--steps", type=int, default=4500)
     ap.add_argument("--batch", type=int, default=16)
     ap.add_argument("--size", type=int, default=192, help="training crop side")
     ap.add_argument("--lr", type=float, default=4e-3)
