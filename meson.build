@@ -66,7 +66,18 @@ endif
 
 cmocka_dep = dependency('cmocka', required : get_option('tests'))
 
-subdir('bench')
+# The test fixtures and offline tools (tools/: scenegen, evaluate, hover,
+# experiments), and the benchmarks (bench/, which build on tools/).
+have_tools = get_option('tools').allowed()
+if have_tools
+  subdir('tools')
+else
+  message('-Dtools=disabled: the tests and the example that use tools/ ' +
+    '(scenegen, eval, hover, tracker, associate, click) are left out')
+endif
+if get_option('bench').allowed()
+  subdir('bench')
+endif
 subdir('examples')
 if get_option('fuzz').enabled()
   subdir('fuzz')
@@ -80,5 +91,7 @@ summary({
   'OpenCV oracle / peer' : opencv_dep.found(),
   'OpenCV DNN (vehicledetect)' : lt_dnn_dep.found(),
   'tests' : cmocka_dep.found(),
+  'tools (fixtures, scenegen, evaluate)' : have_tools,
+  'benchmarks' : get_option('bench').allowed(),
   'GStreamer plugin' : gst_found,
 }, section : 'libtrack')

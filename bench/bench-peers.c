@@ -1,7 +1,7 @@
 /* bench-peers: one input through several single-target trackers, each in
  * its own GStreamer pipeline, timed against a decode-only baseline, with
  * every tracker's output turned into MOTChallenge tracks for
- * bench/evaluate (bench/peers.sh runs it and prints the tables).
+ * tools/evaluate (bench/peers.sh runs it and prints the tables).
  *
  *   bench-peers --source DESC --out DIR [--frames N] [--reps R]
  *               --run 'NAME|FORMAT|ELEMENT' [--run ...]

@@ -9,7 +9,7 @@
  * streaming thread, buffer wrapping, caps, the sink), and the peak
  * resident memory of each run.
  *
- * Frames: 24 frames of bench/scene.c's traffic scenario (default
+ * Frames: 24 frames of tools/scene.c's traffic scenario (default
  * configuration) at each size, rendered before any timing and held in
  * memory; each run pushes them in a loop, wrapped without copying.
  * vehicleextract uses a size filter of 16 x 16 pixels per 640 of width
@@ -318,7 +318,7 @@ main(int argc, char **argv)
     printf("CPU: %s; the process pinned to CPU 0 (sched_setaffinity), one "
            "streaming thread (appsrc's; no queue) plus the pushing thread on "
            "that core; other processes may have shared the machine.  Frames: "
-           "%d of bench/scene.c's traffic scenario held in memory and pushed "
+           "%d of tools/scene.c's traffic scenario held in memory and pushed "
            "in a loop, %.1f s timed per run after %d frames of warm-up; each "
            "run in a process of its own.  Baseline: appsrc ! fakesink "
            "sync=false with the same frames.  Targets: vehicles in view on "

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """ByteTrack (the supervision package's) fed the detections that
 bench/mot-detections wrote, frame by frame, its tracks written as
-MOTChallenge text for bench/evaluate (bench/mot-peers.sh runs it, in the
+MOTChallenge text for tools/evaluate (bench/mot-peers.sh runs it, in the
 venv of bench/requirements-peers.txt).
 
   bytetrack-peer.py --detections DETS.txt --frames N --out TRACKS.txt

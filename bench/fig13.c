@@ -5,7 +5,7 @@
  *   appsrc ! vehicleextract min-width=16 min-height=16 !
  *   templatetrack mode=auto stats-location=... ! fakesink sync=false
  *
- * on bench/scene.c's traffic scenario at 640 x 480, 300 frames at 30 fps,
+ * on tools/scene.c's traffic scenario at 640 x 480, 300 frames at 30 fps,
  * seed 1 (the main job's clip, scripts/main.sh, with its size filter),
  * rendered in-process before anything runs and pushed from memory, so no
  * decoder takes part; the main job's H.264 round trip is left out too.
@@ -18,7 +18,7 @@
  * Actual: the vehicles in view in scenegen's truth (a box meeting the
  * image, even under a tree).  Estimated: the in_view column of
  * templatetrack's stats (its active tracks).  Count accuracy: eval.h's
- * eval_count_accuracy, the paper's definition, as bench/evaluate computes
+ * eval_count_accuracy, the paper's definition, as tools/evaluate computes
  * it (min-visible 0; fig13 also writes the truth and the stats, so
  * `evaluate --truth T --stats S --tracks S` can check it).
  *
@@ -37,7 +37,7 @@
  * Writes DIR (default fig13-out)/fig13.csv (mixed) and fig13-saturated.csv,
  * one line per frame (frame,actual,estimated,us,cpu_us), with the truth
  * (*-truth.txt) and templatetrack's stats (*-stats.csv) beside them, then
- * runs bench/plot.py fig13 to draw fig13.png and fig13-saturated.png;
+ * runs tools/plot.py fig13 to draw fig13.png and fig13-saturated.png;
  * prints a markdown table (accuracy; median, 99th percentile and largest
  * time per frame).  Without --palette, both.  Environment: GST_PLUGIN_PATH
  * defaults to the build's gst-plugin/, GST_REGISTRY to a file in the
@@ -59,7 +59,7 @@
 #include "scene.h"
 
 #ifndef FIG13_PLOT_SCRIPT
-#define FIG13_PLOT_SCRIPT "bench/plot.py"
+#define FIG13_PLOT_SCRIPT "tools/plot.py"
 #endif
 
 #define WIDTH 640
@@ -415,7 +415,7 @@ main(int argc, char **argv)
     printf("## Figure 13: vehicles in view and time per frame\n\n");
     printf("appsrc ! vehicleextract min-width=%d min-height=%d ! "
            "templatetrack mode=auto stats-location=... ! fakesink "
-           "sync=false, on bench/scene.c's traffic scenario, %dx%d, %d "
+           "sync=false, on tools/scene.c's traffic scenario, %dx%d, %d "
            "frames at %d fps, seed 1, rendered before the run and pushed "
            "from memory.  CPU: %s.  Load average before: %s.  Time per "
            "frame: from the buffer entering vehicleextract to its leaving "

@@ -1,13 +1,13 @@
 #!/usr/bin/env python3
 """HOTA of tracks against ground truth by TrackEval (the PyPI package of
-Luiten et al.'s reference implementation), as an oracle for bench/evaluate's
-own (bench/eval.c): bench/mot-peers.sh runs it on every row and reports
+Luiten et al.'s reference implementation), as an oracle for tools/evaluate's
+own (tools/eval.c): bench/mot-peers.sh runs it on every row and reports
 whether the two agree.
 
   hota-trackeval.py TRUTH FORMAT TRACKS FRAMES
 
 TRUTH in FORMAT scenegen or mot, TRACKS MOTChallenge text, both
-frame,id,left,top,width,height,...; every truth box counts (bench/evaluate
+frame,id,left,top,width,height,...; every truth box counts (tools/evaluate
 with --min-visible 0).  The similarity is the IoU of the boxes as written.
 Prints "HOTA DetA AssA LocA", each the mean over TrackEval's 19 alphas.
 """

@@ -2,14 +2,14 @@
 # Multi-target tracking side by side with a peer fed the same detections
 # (issue 11's Measure): templatetrack in auto mode and ByteTrack (the
 # supervision package's, bench/bytetrack-peer.py) on the detections of one
-# detector run, scored by bench/evaluate: MOTA, IDF1, HOTA (DetA, AssA),
+# detector run, scored by tools/evaluate: MOTA, IDF1, HOTA (DetA, AssA),
 # identity switches and count accuracy.  Prints Markdown tables.
 #
 #   bench/mot-peers.sh [BUILD_DIR [OUT_DIR]]
 #
 # BUILD_DIR  a meson build with -Dbench=enabled -Dgst=enabled (default
-#            build-bench): bench/scenegen, bench/evaluate,
-#            bench/mot-detections, gst-plugin/, and bench/hover for the
+#            build-bench): tools/scenegen, tools/evaluate,
+#            bench/mot-detections, gst-plugin/, and tools/hover for the
 #            hover sequences.
 # OUT_DIR    default BUILD_DIR/mot-peers: clips, truths, detections,
 #            tracks.  Nothing is written into the repository or the data.
@@ -31,7 +31,7 @@
 #                 aerial-cars-dev/DJI_0013-0036.jpg and
 #                 aerial-cars-dev/MOS81.png, all three held out from the
 #                 detector's training (train/split.txt).
-#   HOVER_ARGS    bench/hover options, default "--width 640 --height 480
+#   HOVER_ARGS    tools/hover options, default "--width 640 --height 480
 #                 --frames 300 --seed 1".
 #   LT_DATA       the shared data (else ../shared/data, /work/shared/data);
 #                 absent: the hover sequences are skipped with a message.
@@ -63,13 +63,13 @@ tracker=${TRACKER:-templatetrack mode=auto}
 hover_args=${HOVER_ARGS:---width 640 --height 480 --frames 300 --seed 1}
 venv=${LT_PEERS_VENV:-${HOME:-/tmp}/.cache/libtrack/peers-venv}
 
-lt_bench_setup mot-peers "$build" "$out" bench/scenegen bench/evaluate \
+lt_bench_setup mot-peers "$build" "$out" tools/scenegen tools/evaluate \
     bench/mot-detections || exit 1
 if ! gst-inspect-1.0 templatetrack >/dev/null 2>&1; then
     echo "mot-peers: templatetrack not found in $build/gst-plugin" >&2
     exit 1
 fi
-evaluate=$build/bench/evaluate
+evaluate=$build/tools/evaluate
 rc=0
 
 # The peer's venv: made, and filled from the pinned requirements, when it
@@ -174,7 +174,7 @@ te_differ=0
 for palette in saturated mixed; do
     name=traffic-$palette
     if [ ! -s "$out/$name.rgb" ]; then
-        "$build/bench/scenegen" --width 640 --height 480 --frames 300 \
+        "$build/tools/scenegen" --width 640 --height 480 --frames 300 \
             --seed 1 --scenario traffic --palette "$palette" \
             --video "$out/$name.rgb" --truth "$out/$name-truth.txt" \
             >/dev/null
@@ -187,9 +187,9 @@ if [ ! -d "$data" ]; then
     echo
     echo "mot-peers: no shared data at $data (set LT_DATA): the hover" \
          "sequences skipped"
-elif [ ! -x "$build/bench/hover" ]; then
+elif [ ! -x "$build/tools/hover" ]; then
     echo
-    echo "mot-peers: $build has no bench/hover (needs libpng and libjpeg:" \
+    echo "mot-peers: $build has no tools/hover (needs libpng and libjpeg:" \
          "scripts/deps.sh bench): the hover sequences skipped"
     rc=1
 else
@@ -207,10 +207,10 @@ aerial-cars-dev/MOS81.png"
         fi
         name=hover-$(basename "$img" | sed 's/\.[^.]*$//')
         # shellcheck disable=SC2086
-        if ! "$build/bench/hover" --image "$data/$img" $hover_args \
+        if ! "$build/tools/hover" --image "$data/$img" $hover_args \
             --video "$out/$name.rgb" --truth "$out/$name-truth.txt" \
             >"$out/$name-hover.log" 2>&1; then
-            echo "mot-peers: bench/hover failed on $img, see" \
+            echo "mot-peers: tools/hover failed on $img, see" \
                  "$out/$name-hover.log" >&2
             rc=1
             continue

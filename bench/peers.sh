@@ -4,13 +4,13 @@
 # MOSSE, CSRT, MedianFlow) and templatematch, on the same input in the same
 # run: each tracker's milliseconds per frame above a decode-only baseline,
 # its ratio to templatetrack's, and its precision at 20 px and success AUC
-# from bench/evaluate.  Prints Markdown tables.
+# from tools/evaluate.  Prints Markdown tables.
 #
 #   bench/peers.sh [BUILD_DIR [OUT_DIR]]
 #
 # BUILD_DIR  a meson build with -Dbench=enabled -Dgst=enabled (bench/run's:
 #            default build-bench next to bench/); it needs bench/bench-peers,
-#            bench/scenegen, bench/evaluate and gst-plugin/.
+#            tools/scenegen, tools/evaluate and gst-plugin/.
 # OUT_DIR    default BUILD_DIR/peers: the clips, truths, templates, every
 #            tracker's tracks (NAME.txt) and timings (timing.csv) per input.
 #            Nothing is written into the repository or the data.
@@ -20,7 +20,7 @@
 # LT_DATA the shared data (default ../shared/data; absent: uav123-truck4 is
 # skipped with a message).
 #
-# Inputs: bench/scenegen's scenarios with one designated car (seed 1,
+# Inputs: tools/scenegen's scenarios with one designated car (seed 1,
 # default settings), each at 640x480 and 1280x720, cut to the frames in
 # which the car is wholly in view (so that it can be designated on the
 # first): "uturn", the red car of the paper's figure 7 turning in the
@@ -64,8 +64,8 @@ frames=${PEERS_FRAMES:-300}
 cpu=${PEERS_CPU:-$(($(nproc) - 1))}
 data=$(lt_data_dir "$repo")
 
-lt_bench_setup peers "$build" "$out" bench/bench-peers bench/scenegen \
-    bench/evaluate || exit 1
+lt_bench_setup peers "$build" "$out" bench/bench-peers tools/scenegen \
+    tools/evaluate || exit 1
 for e in templatetrack cvtracker templatematch; do
     if ! gst-inspect-1.0 "$e" >/dev/null 2>&1; then
         echo "peers: GStreamer element $e not found (templatetrack: build" \
@@ -81,7 +81,7 @@ echo "CPU: $(awk -F': ' '/^model name/ { print $2; exit }' /proc/cpuinfo)," \
 echo "Load average at the start: $(cut -d' ' -f1-3 /proc/loadavg)"
 
 # measure NAME LABEL SOURCE WIDTH HEIGHT FRAMES TRUTH FORMAT TARGET
-#   TRUTH in FORMAT (scenegen or uav123) is what bench/evaluate scores
+#   TRUTH in FORMAT (scenegen or uav123) is what tools/evaluate scores
 #   against; TARGET is the designated target's box, one x,y,w,h line per
 #   frame from frame 1 (for the designation and the first miss).
 measure() {
@@ -130,8 +130,8 @@ measure() {
     for t in $(awk -F, 'NR > 1 && $6 != "" && $1 != "identity" { print $1 }' \
                "$dir/timing.csv")
     do
-        { "$build/bench/evaluate" --csv-header
-          "$build/bench/evaluate" --truth "$truth" --truth-format "$fmt" \
+        { "$build/tools/evaluate" --csv-header
+          "$build/tools/evaluate" --truth "$truth" --truth-format "$fmt" \
               --tracks "$dir/$t.txt" --frames "$nf" --target 1 --track 1 \
               --csv; } |
             awk -F, -v OFS=, -v t="$t" -v miss="$(lt_first_miss "$target" \
@@ -211,7 +211,7 @@ for scenario in uturn single; do
         name=$scenario-$size
         clip=$out/$name.rgb
         truth=$out/$name-truth.txt
-        "$build/bench/scenegen" --scenario "$scenario" --width "$w" \
+        "$build/tools/scenegen" --scenario "$scenario" --width "$w" \
             --height "$h" --frames "$frames" --seed 1 \
             --video "$out/$name-all.rgb" --truth "$out/$name-all-truth.txt"
         # The clip is the frames in which the target is wholly in view

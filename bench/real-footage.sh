@@ -6,7 +6,7 @@
 #
 # BUILD_DIR  a configured and built meson build (default: build-real next
 #            to this script's parent); it needs gst-plugin/ and
-#            bench/evaluate.
+#            tools/evaluate.
 # DATA_DIR   the shared data (default: $LT_DATA, else ../shared/data
 #            relative to the repository, else /work/shared/data).  Absent:
 #            the script says so and exits 0 (nothing to measure).
@@ -16,7 +16,7 @@
 #
 # uav123-truck4: the truck is designated on frame 1 at the centre of its
 #   first truth box and tracked through the 421 frames by templatetrack in
-#   manual mode; bench/evaluate scores the track (precision at 20 px,
+#   manual mode; tools/evaluate scores the track (precision at 20 px,
 #   success AUC, RMS centre error).  Template sizes: the default (0, which
 #   is 32 at 1280 wide) is the primary figure; 16 and 8 are a sweep.
 #
@@ -48,10 +48,10 @@ if [ ! -d "$data/uav123-truck4" ] && [ ! -d "$data/minsk-dji0005" ]; then
          "DATA_DIR): skipped"
     exit 0
 fi
-evaluate=$build/bench/evaluate
+evaluate=$build/tools/evaluate
 plugin=$build/gst-plugin
 if [ ! -x "$evaluate" ] || [ ! -d "$plugin" ]; then
-    echo "real-footage: $build has no bench/evaluate or gst-plugin/;" \
+    echo "real-footage: $build has no tools/evaluate or gst-plugin/;" \
          "build it first (meson setup $build && ninja -C $build)" >&2
     exit 1
 fi

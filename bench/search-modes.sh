@@ -1,6 +1,6 @@
 #!/bin/sh
 # What templatetrack's two choices beyond the paper change, measured on
-# bench/scenegen's clips (deterministic, seed 1): the search mode (full,
+# tools/scenegen's clips (deterministic, seed 1): the search mode (full,
 # the paper's, against predictive) and the expiry (max-coast) of targets
 # taken from vehicles (5 against the default 30 frames; before issue 11, 0
 # meant never, now it ends a track on its first frame without a match).
@@ -9,8 +9,8 @@
 #   bench/search-modes.sh [BUILD_DIR [OUT_DIR]]
 #
 # BUILD_DIR  a meson build with -Dbench=enabled -Dgst=enabled (default
-#            build-bench); it needs bench/scenegen, bench/evaluate,
-#            bench/experiments and gst-plugin/.
+#            build-bench); it needs tools/scenegen, tools/evaluate,
+#            tools/experiments and gst-plugin/.
 # OUT_DIR    default BUILD_DIR/search-modes: the clips, truths, tracks and
 #            statistics.  Nothing is written into the repository.
 #
@@ -37,20 +37,20 @@ repo=$(dirname "$here")
 build=${1:-$repo/build-bench}
 out=${2:-$build/search-modes}
 
-lt_bench_setup search-modes "$build" "$out" bench/scenegen bench/evaluate \
-    bench/experiments || exit 1
+lt_bench_setup search-modes "$build" "$out" tools/scenegen tools/evaluate \
+    tools/experiments || exit 1
 if ! gst-inspect-1.0 templatetrack >/dev/null 2>&1; then
     echo "search-modes: templatetrack not found in $build/gst-plugin" >&2
     exit 1
 fi
-evaluate=$build/bench/evaluate
+evaluate=$build/tools/evaluate
 
 # clip NAME WIDTH HEIGHT SCENEGEN-ARGS...: NAME.rgb and NAME-truth.txt.
 clip() {
     name=$1 w=$2 h=$3
     shift 3
     if [ ! -s "$out/$name.rgb" ]; then
-        "$build/bench/scenegen" --width "$w" --height "$h" --frames 300 \
+        "$build/tools/scenegen" --width "$w" --height "$h" --frames 300 \
             --seed 1 "$@" --video "$out/$name.rgb" \
             --truth "$out/$name-truth.txt" >/dev/null
     fi
@@ -74,7 +74,7 @@ echo
 echo "### Figure 7's seeds and the limits, both search modes"
 echo
 for mode in full predictive; do
-    "$build/bench/experiments" --out "$out/experiments-$mode" --no-plot \
+    "$build/tools/experiments" --out "$out/experiments-$mode" --no-plot \
         --search "$mode" > "$out/experiments-$mode.md"
 done
 echo "RMS centre error in px of the u-turn car (frames followed), from" \

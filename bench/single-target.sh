@@ -20,13 +20,13 @@
 #   y + h / 2 rounded down (templatetrack's targets takes whole pixels).
 #
 # lt_bench_setup WHO BUILD OUT TOOL...
-#   Checks that BUILD has every bench TOOL (e.g. bench/evaluate), saying
+#   Checks that BUILD has every bench TOOL (e.g. tools/evaluate), saying
 #   how to build it and returning 1 if one is missing; then points
 #   GStreamer at BUILD's plugin with a registry in OUT (made if needed),
 #   exported.  WHO names the script in messages.
 #
 # lt_columns EVALUATE CSV-LINE NAME...
-#   The named columns of one line of EVALUATE --csv (bench/evaluate), found
+#   The named columns of one line of EVALUATE --csv (tools/evaluate), found
 #   in its --csv-header, space-separated.
 #
 # lt_first_miss TRUTH TRACKS [FROM]

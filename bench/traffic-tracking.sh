@@ -1,11 +1,11 @@
 #!/bin/sh
-# Tracking by detection on bench/scenegen's traffic (issue 11): the main
+# Tracking by detection on tools/scenegen's traffic (issue 11): the main
 # job's clip (scenario traffic, 640x480, 300 frames, seed 1) with the
 # default (mixed) and the saturated paints, through
 #   vehicleextract min-width=16 min-height=16 [SIZES] ! templatetrack mode=auto
 # with vehicleextract's default size limits and with vehicle-sized ones
 # (max-width=100 max-height=100: the saturated roofs, pools and lawns it
-# also extracts are larger), scored by bench/evaluate at 20 px: count
+# also extracts are larger), scored by tools/evaluate at 20 px: count
 # accuracy, MOTA, IDF1, misses, false positives, identity switches, ids.
 # Prints a Markdown table.
 #
@@ -21,9 +21,9 @@ repo=$(dirname "$here")
 build=${1:-$repo/build-bench}
 out=${2:-$build/traffic-tracking}
 
-lt_bench_setup traffic-tracking "$build" "$out" bench/scenegen \
-    bench/evaluate || exit 1
-evaluate=$build/bench/evaluate
+lt_bench_setup traffic-tracking "$build" "$out" tools/scenegen \
+    tools/evaluate || exit 1
+evaluate=$build/tools/evaluate
 
 # column CSV-LINE NAME...: evaluate --csv's columns by name.
 columns() {
@@ -43,7 +43,7 @@ echo "|---|---|---:|---:|---:|---:|---:|---:|---:|"
 for palette in mixed saturated; do
     name=traffic-$palette
     if [ ! -s "$out/$name.rgb" ]; then
-        "$build/bench/scenegen" --width 640 --height 480 --frames 300 \
+        "$build/tools/scenegen" --width 640 --height 480 --frames 300 \
             --seed 1 --scenario traffic --palette "$palette" \
             --video "$out/$name.rgb" --truth "$out/$name-truth.txt" \
             >/dev/null

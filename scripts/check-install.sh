@@ -46,6 +46,6 @@ mkdir -p "$work/sub/subprojects"
 cp "$top/tests/consumer/meson.build" "$top/tests/consumer/consumer.c" "$work/sub/"
 ln -s "$top" "$work/sub/subprojects/libtrack"
 meson setup "$work/sub/build" "$work/sub" -Dlibtrack:tests=disabled \
-  -Dlibtrack:opencv=disabled -Dlibtrack:bench=disabled >/dev/null
+  -Dlibtrack:opencv=disabled -Dlibtrack:bench=disabled -Dlibtrack:tools=disabled >/dev/null
 meson compile -C "$work/sub/build" >/dev/null
 "$work/sub/build/consumer"

@@ -15,8 +15,8 @@
 #          sources from which test-roi builds a decimal-comma locale),
 #          mosquitto, libmosquitto-dev, libjson-glib-dev and openssl
 #          (trackpublish and its test against a real broker with TLS)
-#   bench  OpenCV (the benchmarks' peer), matplotlib for bench/plot.py,
-#          libpng and libjpeg (bench/hover reads the photographs),
+#   bench  OpenCV (the benchmarks' peer), matplotlib for tools/plot.py,
+#          libpng and libjpeg (tools/hover reads the photographs),
 #          python3-venv (bench/mot-peers.sh's venv for the peer tracker),
 #          mosquitto (the broker of bench/mqtt.sh)
 #   gst    GStreamer 1.22 development files, base and good plugins, the

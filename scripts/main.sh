@@ -1,7 +1,7 @@
 #!/bin/sh
 # libtrack's main job: installs the Debian packages that are missing, builds
 # libtrack and its GStreamer plugin (release), generates the bundled input
-# (a 10 s aerial traffic clip that bench/scenegen draws, kept in the build
+# (a 10 s aerial traffic clip that tools/scenegen draws, kept in the build
 # directory), and runs pipelines/file-track.sh on it: vehicles found by
 # their colour are tracked, and the annotated video, the tracks and the
 # traffic statistics are written.  A line a second shows the progress; a
@@ -67,7 +67,7 @@ if [ $# -ge 1 ]; then
   input=$1
   FRAMES=""
 else
-  scenegen=$build/bench/scenegen
+  scenegen=$build/tools/scenegen
   input=$build/main-input/aerial-${width}x${height}-$frames.mkv
   truth=$build/main-input/aerial-${width}x${height}-$frames-truth.txt
   FRAMES=$frames

@@ -15,12 +15,10 @@ c_tests = {
   'sad-simd' : [files('test-sad-simd.c'), 'simd'],
   # the kernel table: every set's entries and fallbacks, the active one
   'kernels' : [files('test-kernels.c'), 'unit'],
-  # template update and the multi-target tracker
+  # template update
   'template' : [files('test-template.c'), 'unit'],
-  'tracker' : [files('test-tracker.c'), 'unit'],
-  # boxes and the gated assignment; tracking by detection
+  # boxes and the gated assignment
   'assign' : [files('test-assign.c'), 'unit'],
-  'associate' : [files('test-associate.c'), 'unit'],
   # extraction: saturation, mask, morphology, labelling, size filter
   'extract' : [files('test-extract.c'), 'unit'],
   'extract-simd' : [files('test-extract-simd.c'), 'simd'],
@@ -42,38 +40,53 @@ c_tests = {
 
 foreach name, t : c_tests
   exe = executable('test-' + name, t[0],
-    include_directories : synth_inc,
-    link_with : [lt_test_lib, synth_lib],
+    link_with : lt_test_lib,
     dependencies : test_deps)
   test(name, exe, suite : t[1], timeout : 300)
 endforeach
 
-# The synthetic aerial scene (bench/scene.c) and its CLI, bench/scenegen.
-test('scenegen', executable('test-scenegen', 'test-scenegen.c',
-    include_directories : synth_inc,
-    link_with : scene_lib,
-    dependencies : [cmocka_dep, m_dep]),
-  # A cross build's scenegen cannot be spawned here: its CLI test skips.
-  args : meson.is_cross_build() ? [] : [scenegen_exe],
-  suite : 'unit', timeout : 300)
+if have_tools
+  # The multi-target tracker, and tracking by detection, on tools/synth.c's
+  # frames.
+  synth_tests = {
+    'tracker' : [files('test-tracker.c'), 'unit'],
+    'associate' : [files('test-associate.c'), 'unit'],
+  }
+  foreach name, t : synth_tests
+    exe = executable('test-' + name, t[0],
+      include_directories : tools_inc,
+      link_with : [lt_test_lib, synth_lib],
+      dependencies : test_deps)
+    test(name, exe, suite : t[1], timeout : 300)
+  endforeach
 
-# The evaluation measures (bench/eval.c).
-test('eval', executable('test-eval', 'test-eval.c',
-    include_directories : synth_inc,
-    link_with : eval_lib,
-    dependencies : [cmocka_dep, m_dep]),
-  suite : 'unit')
+  # The synthetic aerial scene (tools/scene.c) and its CLI, tools/scenegen.
+  test('scenegen', executable('test-scenegen', 'test-scenegen.c',
+      include_directories : tools_inc,
+      link_with : scene_lib,
+      dependencies : [cmocka_dep, m_dep]),
+    # A cross build's scenegen cannot be spawned here: its CLI test skips.
+    args : meson.is_cross_build() ? [] : [scenegen_exe],
+    suite : 'unit', timeout : 300)
 
-# bench/hover's geometry (bench/hover-geom.c), and its CLI on a photograph
-# that the test draws (a PNG: libpng), when it is built and can run here.
-test('hover', executable('test-hover', 'test-hover.c',
-    include_directories : synth_inc,
-    c_args : hover_cli.length() > 0 ? ['-DTEST_HOVER_CLI'] : [],
-    link_with : hover_lib,
-    dependencies : [cmocka_dep, m_dep] +
-      (hover_cli.length() > 0 ? [hover_png_dep] : [])),
-  args : meson.is_cross_build() ? [] : hover_cli,
-  suite : 'unit')
+  # The evaluation measures (tools/eval.c).
+  test('eval', executable('test-eval', 'test-eval.c',
+      include_directories : tools_inc,
+      link_with : eval_lib,
+      dependencies : [cmocka_dep, m_dep]),
+    suite : 'unit')
+
+  # tools/hover's geometry (tools/hover-geom.c), and its CLI on a photograph
+  # that the test draws (a PNG: libpng), when it is built and can run here.
+  test('hover', executable('test-hover', 'test-hover.c',
+      include_directories : tools_inc,
+      c_args : hover_cli.length() > 0 ? ['-DTEST_HOVER_CLI'] : [],
+      link_with : hover_lib,
+      dependencies : [cmocka_dep, m_dep] +
+        (hover_cli.length() > 0 ? [hover_png_dep] : [])),
+    args : meson.is_cross_build() ? [] : hover_cli,
+    suite : 'unit')
+endif
 
 # The Maestro's USB backend through the real libusb, against Maestros that
 # umockdev emulates in the test's process.  umockdev-wrapper preloads

@@ -1,4 +1,4 @@
-/* Tests of the evaluation measures (bench/eval.c) on hand-built cases whose
+/* Tests of the evaluation measures (tools/eval.c) on hand-built cases whose
  * answers are worked out in the comments. */
 #include <math.h>
 #include <setjmp.h>

@@ -1,4 +1,4 @@
-/* Tests of bench/hover's geometry (bench/hover-geom.c): labels carried into
+/* Tests of tools/hover's geometry (tools/hover-geom.c): labels carried into
  * the view for known poses, the motion's bounds, the label reader and the
  * refused names.  The expected boxes are worked out in the comments. */
 #include <math.h>
@@ -401,7 +401,7 @@ test_cli(void **state)
 #else
     (void)state;
     (void)hover_path;
-    fprintf(stderr, "test_cli: bench/hover not built (no libpng/libjpeg): "
+    fprintf(stderr, "test_cli: tools/hover not built (no libpng/libjpeg): "
             "skipped\n");
     skip();
 #endif

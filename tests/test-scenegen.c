@@ -1,5 +1,5 @@
-/* Tests of the synthetic aerial scene (bench/scene.h) and its CLI
- * (bench/scenegen, whose path is the first argument): byte-identical output
+/* Tests of the synthetic aerial scene (tools/scene.h) and its CLI
+ * (tools/scenegen, whose path is the first argument): byte-identical output
  * for the same arguments (library and CLI), the frame count, ids stable and
  * handed out in order of appearance, truth consistent with the pixels
  * (colours at the centres, the body inside its box), the saturated

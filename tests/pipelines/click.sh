@@ -1,6 +1,6 @@
 #!/bin/sh
 # The click, for real, as a user makes it: pipelines/camera-track.sh shows
-# an aerial clip of a red car driving across the view (bench/scenegen's
+# an aerial clip of a red car driving across the view (tools/scenegen's
 # "single" scenario) in an ximagesink window of an Xvfb display, at its
 # native 640x480; xdotool finds the window and left-clicks on the car; the
 # X server sends the button press to ximagesink, which sends it upstream as

@@ -42,9 +42,15 @@ pipeline_tests = {
   'example-track-app-py' : ['gst', 'run-example.sh',
     ['track-app.py', meson.project_source_root() / 'examples' / 'track-app.py',
      track_app_exe.full_path()]],
-  # the clicks on bench/scenegen's car
-  'click' : ['display', 'click.sh', [scenegen_exe.full_path()]],
 }
+# the clicks on tools/scenegen's car
+pipeline_depends = [gst_plugin, track_app_exe]
+if have_tools
+  pipeline_tests += {
+    'click' : ['display', 'click.sh', [scenegen_exe.full_path()]],
+  }
+  pipeline_depends += scenegen_exe
+endif
 
 # Cross-built, the plugin is not for this machine's gst-launch-1.0; nor is
 # a sanitized one without a shared ASan runtime to preload (clang's).
@@ -69,6 +75,6 @@ foreach name, t : pipeline_tests
   endif
   test(name, sh, args : [files(t[1])] + t[2],
     env : env, suite : t[0],
-    depends : [gst_plugin, track_app_exe, scenegen_exe],
+    depends : pipeline_depends,
     timeout : 120)
 endforeach

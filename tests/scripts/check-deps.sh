@@ -29,7 +29,7 @@ fail() {
 # Every install goes through deps.sh (so that this test sees every list):
 # no apt-get or apt install in a command (not in a comment or a message).
 bad=$(cd "$top" && grep -rlE '^[^#"'\'']*\<apt(-get)? +([^|;&#"]* )?install\>' \
-  scripts pipelines .ci bench tests 2>/dev/null |
+  scripts pipelines .ci bench tools tests 2>/dev/null |
   grep -vx 'scripts/deps.sh' | grep -vx 'tests/scripts/check-deps.sh' || true)
 [ -z "$bad" ] || fail "packages installed other than by scripts/deps.sh in: $bad"
 

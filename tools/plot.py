@@ -1,8 +1,8 @@
 #!/usr/bin/python3
-"""Draws the PNGs of bench/experiments and bench/fig13 from their CSVs.
+"""Draws the PNGs of tools/experiments and bench/fig13 from their CSVs.
 
-    /usr/bin/python3 bench/plot.py DIR
-    /usr/bin/python3 bench/plot.py fig13 CSV PNG [TITLE]
+    /usr/bin/python3 tools/plot.py DIR
+    /usr/bin/python3 tools/plot.py fig13 CSV PNG [TITLE]
 
 DIR/fig7-error.csv -> DIR/fig7-error.png (centre error over time for the
 characteristic alphas, the paper's figure 7); DIR/fig7-alpha.csv ->

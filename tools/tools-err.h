@@ -1,7 +1,7 @@
-/* The error-message helper of bench's small libraries (eval.c,
+/* The error-message helper of the small libraries in tools/ (eval.c,
  * hover-geom.c): printf into a caller's buffer, nothing if there is none. */
-#ifndef LT_BENCH_ERR_H
-#define LT_BENCH_ERR_H
+#ifndef LT_TOOLS_ERR_H
+#define LT_TOOLS_ERR_H
 
 #include <stdarg.h>
 #include <stddef.h>

@@ -1,4 +1,4 @@
-/* experiments: the paper's experiments reproduced on bench/scene.h's
+/* experiments: the paper's experiments reproduced on tools/scene.h's
  * synthetic clips, with libtrack's tracker, printed as markdown tables.
  *
  *   experiments [--out DIR] [--no-plot] [--fig7-only]
@@ -37,7 +37,7 @@
  *
  * CSVs go to DIR (default experiments-out): fig7-alpha.csv (the table),
  * fig7-error.csv (error over time for alpha 0.005, 0.025, 0.155, 0.5 and
- * 0.995), jitter.csv, occlusion.csv; then bench/plot.py, run with
+ * 0.995), jitter.csv, occlusion.csv; then tools/plot.py, run with
  * /usr/bin/python3 if it is there, makes fig7-error.png, fig7-rms.png and
  * limits.png (skipped with a message if it is absent or lacks
  * matplotlib).  --fig7-only skips the limit sweeps (which take about two
@@ -58,7 +58,7 @@
 #include "scene.h"
 
 #ifndef EXP_PLOT_SCRIPT
-#define EXP_PLOT_SCRIPT "bench/plot.py"
+#define EXP_PLOT_SCRIPT "tools/plot.py"
 #endif
 
 #define WIDTH 640

@@ -1,4 +1,4 @@
-/* The geometry of bench/hover: a virtual camera hovering over a labelled
+/* The geometry of tools/hover: a virtual camera hovering over a labelled
  * photograph, and the labels carried into its view.  Plain C and libm, so
  * that tests call it directly (tests/test-hover.c).
  *

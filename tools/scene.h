@@ -1,5 +1,5 @@
 /* A deterministic synthetic aerial traffic scene: the model behind
- * bench/scenegen (an independent generator: it uses nothing of libtrack).
+ * tools/scenegen (an independent generator: it uses nothing of libtrack).
  *
  * The world is laid out in metres, x east and y south, the intersection's
  * centre at the origin: an east-west main road (two lanes each way, |y| <=
@@ -69,7 +69,7 @@
  * matches libtrack's templatetrack, whose box left = x - N / 2 around a
  * template centred on pixel x.)
  *
- * Ground truth, as bench/scenegen writes it (MOTChallenge style, one line
+ * Ground truth, as tools/scenegen writes it (MOTChallenge style, one line
  * per vehicle in view per frame, no header, sorted by frame then id):
  *
  *   frame,id,left,top,width,height,visible,cx,cy,colour_class

@@ -7,7 +7,7 @@
  *
  * --truth       ground truth; several files (UAV123's split sequences,
  *               e.g. truck4_1.txt truck4_2.txt) continue one another's
- *               frames.  Format default scenegen (bench/scenegen --truth).
+ *               frames.  Format default scenegen (tools/scenegen --truth).
  * --tracks      tracker output, MOTChallenge text as templatetrack's
  *               tracks-location writes it.
  * --stats       templatetrack's stats-location CSV: the count accuracy

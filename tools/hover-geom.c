@@ -1,4 +1,4 @@
-/* The geometry of bench/hover (see hover-geom.h). */
+/* The geometry of tools/hover (see hover-geom.h). */
 #include "hover-geom.h"
 
 #include <ctype.h>
@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bench-err.h"
+#include "tools-err.h"
 
 #define PI 3.14159265358979323846
 

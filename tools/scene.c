@@ -1,4 +1,4 @@
-/* The synthetic aerial traffic scene behind bench/scenegen (see scene.h):
+/* The synthetic aerial traffic scene behind tools/scenegen (see scene.h):
  * the road network and its traffic, the drone's camera, the world raster and
  * the per-frame rendering.  Only sqrt and floor come from libm; everything
  * else (sine, cosine, arc tangent, noise, randomness) is computed here, so

@@ -1,5 +1,5 @@
 /* Tracking evaluation: readers for tracks, ground truth and the
- * templatetrack statistics, and the measures bench/evaluate prints (count
+ * templatetrack statistics, and the measures tools/evaluate prints (count
  * accuracy, CLEAR-MOT, IDF1 and HOTA, single-target precision and
  * success), as a small library so that tests call them directly.  Plain C
  * and libm: no libtrack, no OpenCV.
@@ -12,7 +12,7 @@
  * Formats (eval_read), one record a line, fields separated by commas:
  *
  *   EVAL_SCENEGEN  frame,id,left,top,width,height,visible,cx,cy,colour
- *                  (bench/scenegen's truth, scene.h): the centre is cx,cy
+ *                  (tools/scenegen's truth, scene.h): the centre is cx,cy
  *                  (the body's, unclipped), the box is the clipped one
  *   EVAL_MOT       frame,id,left,top,width,height[,conf,class,visibility]
  *                  (MOTChallenge ground truth; visibility, the 9th field,

@@ -1,5 +1,5 @@
 /* scenegen: writes a synthetic aerial traffic clip and its ground truth
- * (the scene model is bench/scene.h).
+ * (the scene model is tools/scene.h).
  *
  *   scenegen [--width 640] [--height 480] [--frames 300] [--fps 30]
  *            [--seed 1] [--scenario traffic|uturn|single]

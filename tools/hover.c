@@ -9,7 +9,7 @@
  * --image     a PNG or JPEG photograph; --labels its YOLO labels (default
  *             the image's name with .txt), "class cx cy w h" normalised.
  * --video     the frames, packed RGB (3 bytes a pixel), one after another
- *             with no header, as bench/scenegen writes them (read it with
+ *             with no header, as tools/scenegen writes them (read it with
  *             filesrc blocksize=W*H*3 ! rawvideoparse format=rgb width=W
  *             height=H framerate=30/1).
  * --truth     MOTChallenge ground truth, one line per label in view:

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bench-err.h"
+#include "tools-err.h"
 
 #define MAX_FIELDS 32
 /* NaN as a double (NAN is a float). */
