@@ -13,17 +13,21 @@ tools_inc = include_directories('.')
 # The synthetic aerial traffic scene and its CLI (tools/scenegen): no
 # libtrack, no OpenCV (the main job's input clip, the tests, the
 # evaluation).  No contracted multiply-adds, so the bytes do not depend on
-# the target's FMA.
-scene_lib = static_library('lt-scene', 'scene.c',
+# the target's FMA.  scene.c holds the configuration and the API, the
+# model's parts are scene-*.c (private header scene-private.h).
+scene_lib = static_library('lt-scene', 'scene.c', 'scene-num.c',
+  'scene-road.c', 'scene-lots.c', 'scene-paint.c', 'scene-warp.c',
   c_args : cc.get_supported_arguments(['-ffp-contract=off']),
   dependencies : m_dep)
 scenegen_exe = executable('scenegen', 'scenegen.c',
   link_with : scene_lib,
   dependencies : m_dep)
 
-# Tracks against ground truth (tools/evaluate; the measures in eval.c,
-# which the tests call directly).
-eval_lib = static_library('lt-eval', 'eval.c', dependencies : m_dep)
+# Tracks against ground truth (tools/evaluate; the readers in
+# eval-read.c and the measures in eval-measure.c, which the tests call
+# directly).
+eval_lib = static_library('lt-eval', 'eval-read.c', 'eval-measure.c',
+  dependencies : m_dep)
 evaluate_exe = executable('evaluate', 'evaluate.c',
   link_with : eval_lib,
   dependencies : m_dep)
