@@ -72,7 +72,8 @@ typedef struct {
     double us_per_degree;   /* > 0 and finite */
     int direction;          /* +1: the pulse grows with the angle;
                                -1: it shrinks (a servo mounted reversed) */
-    int min_us, max_us;     /* 1 <= min_us <= max_us <= LT_SERVO_MAX_PULSE_US */
+    int min_us, max_us;     /* 1 <= min_us <= max_us <=
+                               LT_SERVO_MAX_PULSE_US */
 } lt_servo_map;
 
 /* The defaults above: 1500 us neutral, 10 us per degree, direction +1,

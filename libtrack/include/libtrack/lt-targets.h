@@ -40,7 +40,8 @@ extern "C" {
  * it, is text[start] .. text[start + length - 1]; it is what to show a
  * person when it is malformed. */
 typedef struct {
-    int x, y;           /* the point, pixels, 0..INT_MAX; set when well formed */
+    int x, y;           /* the point, pixels, 0..INT_MAX; set when well
+                         * formed */
     size_t start;       /* offset of the item's text in the list */
     size_t length;      /* its length in bytes, >= 1 */
 } lt_target_item;
@@ -48,9 +49,10 @@ typedef struct {
 /* Reads the next item of a targets list.  Items are separated by ';';
  * spaces (' ', \t, \n, \f, \r) around an item, around each number and
  * before the ',' are ignored (and \v just before a number, as strtoll()
- * skips it), and items that are empty or only spaces are skipped.  An item is well formed when it is two decimal numbers with an
- * optional sign, "x,y", each between 0 and INT_MAX ("-0" is 0, leading
- * zeros are allowed), and nothing else.
+ * skips it), and items that are empty or only spaces are skipped.  An item
+ * is well formed when it is two decimal numbers with an optional sign,
+ * "x,y", each between 0 and INT_MAX ("-0" is 0, leading zeros are
+ * allowed), and nothing else.
  *
  * *pos is the offset at which to read (0 for the first item, at most
  * strlen(text)); it is moved past the item and its ';'.  Returns 1 for a

@@ -56,15 +56,16 @@ typedef struct {
     uint8_t *pixels;    /* n * n values, the 8-bit rounding of acc */
 } lt_template;
 
-/* Allocates a template of n x n (1 <= n <= 255).  *out is owned by the caller
- * and freed with lt_template_free(). */
+/* Allocates a template of n x n (1 <= n <= 255).  *out is owned by the
+ * caller and freed with lt_template_free(). */
 LT_API int lt_template_new(int n, lt_template **out);
 LT_API void lt_template_free(lt_template *t);
 
 /* Copies the n x n patch of frame (GRAY8) whose top-left corner is (x, y)
  * into t (both the fixed-point and the 8-bit form).  The patch must lie in
  * the frame. */
-LT_API int lt_template_set(lt_template *t, const lt_image *frame, int x, int y);
+LT_API int lt_template_set(lt_template *t, const lt_image *frame, int x,
+                           int y);
 
 /* T = a * patch + (1 - a) * T for the patch of frame at top-left (x, y);
  * a in [0, 1].  In fixed point: acc += round(A * (256 * p - acc) / 65536)
@@ -85,11 +86,12 @@ LT_API int lt_template_update(lt_template *t, const lt_image *frame, int x,
  * the target's recent matches: SAD * 8 <= 2 * E + 16 * N_t^2, E being 8
  * times an average of its usual SADs (8 SAD on its first update, then
  * E = E - E / 8 + SAD after each update whose match passes that test),
- * that is within twice the usual and two grey levels a pixel.  Otherwise, and on a target's first update, the
- * full window is searched as in LT_SEARCH_FULL.  A camera jolt or a lost
- * match so costs one full search; steady motion costs a sixteenth of it,
- * and a look-alike elsewhere in the full window does not steal a target
- * that is still where it was predicted. */
+ * that is within twice the usual and two grey levels a pixel.  Otherwise,
+ * and on a target's first update, the full window is searched as in
+ * LT_SEARCH_FULL.  A camera jolt or a lost match so costs one full search;
+ * steady motion costs a sixteenth of it, and a look-alike elsewhere in the
+ * full window does not steal a target that is still where it was
+ * predicted. */
 typedef enum {
     LT_SEARCH_FULL = 0,
     LT_SEARCH_PREDICTIVE
@@ -211,9 +213,9 @@ LT_API int lt_tracker_set_max_coast(lt_tracker *tr, int max_coast);
  * result is exactly that of tracking the converted frame at a fraction of
  * the conversion's cost.
  *
- * Adds a target centred on (x, y) of frame, cutting its template there.  Returns its id (>= 1), or LT_ERROR_FULL,
- * LT_ERROR_RANGE (the template would not fit in the frame there),
- * LT_ERROR_MISMATCH (frame size), ... */
+ * Adds a target centred on (x, y) of frame, cutting its template there.
+ * Returns its id (>= 1), or LT_ERROR_FULL, LT_ERROR_RANGE (the template
+ * would not fit in the frame there), LT_ERROR_MISMATCH (frame size), ... */
 LT_API int lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y);
 
 /* A designated target as lt_tracker_add() adds it, but at any point (x, y)
@@ -221,9 +223,9 @@ LT_API int lt_tracker_add(lt_tracker *tr, const lt_image *frame, int x, int y);
  * inwards (see Edges above).  id is 0 for the next id, or one that
  * lt_tracker_reserve_id() gave (or any id below lt_tracker_next_id() that
  * no active target has: a caller handing out ids before this tracker
- * existed, with first_id past them).  box, if not NULL,
- * is the vehicle's box (clipped to the frame; it must overlap it), else
- * the template's square centred on (x, y).  Returns the id, or
+ * existed, with first_id past them).  box, if not NULL, is the vehicle's
+ * box (clipped to the frame; it must overlap it), else the template's
+ * square centred on (x, y).  Returns the id, or
  * LT_ERROR_RANGE (point outside the frame, id not reserved or in use, box
  * not in the frame), LT_ERROR_FULL, ... */
 LT_API int lt_tracker_add_target(lt_tracker *tr, const lt_image *frame,
@@ -253,7 +255,8 @@ typedef struct {
 /* 0 if d can be used in a width x height frame, else LT_ERROR_RANGE with
  * lt_last_error() saying why (NaN, negative or huge box, a box outside
  * the frame, a confidence outside 0..1), or LT_ERROR_NULL. */
-LT_API int lt_tracker_detection_check(const lt_tracker_detection *d, int width, int height);
+LT_API int lt_tracker_detection_check(const lt_tracker_detection *d,
+                                      int width, int height);
 
 /* What lt_tracker_associate() did. */
 typedef struct {
@@ -334,13 +337,16 @@ LT_API int lt_tracker_clear(lt_tracker *tr);
 LT_API int lt_tracker_find_nearest(const lt_tracker *tr, int x, int y,
                                    int max_dist);
 
-/* Tracks every target into frame (see lt_tracker_add() for its format).  Targets that
- * end are reported through the callback, if set, before it returns.
- * Returns the number of active targets. */
+/* Called with each target that ends, with why, and the user_data given to
+ * lt_tracker_set_end_callback() (cb NULL: none is called). */
 typedef void (*lt_end_callback)(const lt_track *track, lt_end_reason reason,
                                 void *user_data);
 LT_API int lt_tracker_set_end_callback(lt_tracker *tr, lt_end_callback cb,
                                        void *user_data);
+
+/* Tracks every target into frame (see lt_tracker_add() for its format).
+ * Targets that end are reported through the end callback, if set, before
+ * it returns.  Returns the number of active targets. */
 LT_API int lt_tracker_update(lt_tracker *tr, const lt_image *frame);
 
 /* Active targets, in the order they were added (oldest first), tentative
