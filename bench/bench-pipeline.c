@@ -20,8 +20,8 @@
  * frame where templates fit, so with 10 and 50 targets most are on road,
  * roofs and lawns rather than on vehicles.  The tracker's cost does not
  * depend on what a template shows: every target searches its whole window
- * (templatetrack's defaults: template 16 x max(1, (W + 320) / 640), window
- * W / 10).  max-score is 0, so no track is dropped for a poor match; one
+ * (templatetrack's defaults, lt_default_template_size() and
+ * lt_default_search_size(): 16 and 64 at 640 x 480).  max-score is 0, so no track is dropped for a poor match; one
  * whose template reaches the frame's edge is, so the table gives the
  * fewest tracks seen in any timed frame.
  *
@@ -57,6 +57,7 @@
 
 #include <gst/gst.h>
 #include <gst/video/video.h>
+#include <libtrack/lt-sad.h>
 
 #include "bench-common.h"
 #include "scene.h"
@@ -254,8 +255,8 @@ static int
 place_targets(int w, int h, const scene_box *boxes, int n_boxes, int n,
               char *out, size_t outlen)
 {
-    int nt = 16 * ((w + 320) / 640 > 1 ? (w + 320) / 640 : 1);
-    int search = w / 10;
+    int nt = lt_default_template_size(w, h);
+    int search = lt_default_search_size(w, h);
     /* The template, the search window and a few pixels of motion inside
      * the frame, so that no track starts at the edge (and is dropped). */
     int margin = (search > nt ? search : nt) / 2 + nt / 2 + 4;

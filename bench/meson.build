@@ -25,7 +25,8 @@ if gst_found and bench_gstapp_dep.found() and have_tools
         meson.current_build_dir() / 'registry-bench-pipeline.bin')],
     include_directories : tools_inc,
     link_with : scene_lib,
-    dependencies : [gst_dep, bench_gstapp_dep, gstvideo_dep, m_dep])
+    dependencies : [gst_dep, bench_gstapp_dep, gstvideo_dep, libtrack_dep,
+      m_dep])
 endif
 
 # --- bench-peers (bench/peers.sh) -----------------------------------------

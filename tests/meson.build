@@ -64,12 +64,12 @@ if have_tools
   test('scenegen', executable('test-scenegen', 'test-scenegen.c',
       include_directories : tools_inc,
       link_with : scene_lib,
-      dependencies : [cmocka_dep, m_dep]),
+      dependencies : [libtrack_dep, cmocka_dep, m_dep]),
     # A cross build's scenegen cannot be spawned here: its CLI test skips.
     args : meson.is_cross_build() ? [] : [scenegen_exe],
     suite : 'unit', timeout : 300)
 
-  # The evaluation measures (tools/eval.c).
+  # The evaluation measures (tools/eval-measure.c).
   test('eval', executable('test-eval', 'test-eval.c',
       include_directories : tools_inc,
       link_with : eval_lib,

@@ -1,8 +1,8 @@
 # The test fixtures and the offline tools: the synthetic data the tests and
 # examples build on, the synthetic aerial scene and its CLI (scenegen), the
 # evaluator (evaluate), the hovering camera (hover) and the paper's
-# experiments.  Plain C and libm (experiments also libtrack, hover also
-# libpng and libjpeg); -Dtools=disabled leaves them out, and with them the
+# experiments.  Plain C and libm (the scene and experiments also libtrack,
+# hover also libpng and libjpeg); -Dtools=disabled leaves them out, and with them the
 # tests and the example that use them.  bench/ builds on them; nothing here
 # builds on bench/.
 
@@ -10,18 +10,19 @@
 synth_lib = static_library('lt-synth', 'synth.c')
 tools_inc = include_directories('.')
 
-# The synthetic aerial traffic scene and its CLI (tools/scenegen): no
-# libtrack, no OpenCV (the main job's input clip, the tests, the
-# evaluation).  No contracted multiply-adds, so the bytes do not depend on
-# the target's FMA.  scene.c holds the configuration and the API, the
-# model's parts are scene-*.c (private header scene-private.h).
+# The synthetic aerial traffic scene and its CLI (tools/scenegen): of
+# libtrack only its default template size, no OpenCV (the main job's input
+# clip, the tests, the evaluation).  No contracted multiply-adds, so the
+# bytes do not depend on the target's FMA.  scene.c holds the
+# configuration and the API, the model's parts are scene-*.c (private
+# header scene-private.h).
 scene_lib = static_library('lt-scene', 'scene.c', 'scene-num.c',
   'scene-road.c', 'scene-lots.c', 'scene-paint.c', 'scene-warp.c',
   c_args : cc.get_supported_arguments(['-ffp-contract=off']),
-  dependencies : m_dep)
+  dependencies : [libtrack_dep, m_dep])
 scenegen_exe = executable('scenegen', 'scenegen.c',
   link_with : scene_lib,
-  dependencies : m_dep)
+  dependencies : [libtrack_dep, m_dep])
 
 # Tracks against ground truth (tools/evaluate; the readers in
 # eval-read.c and the measures in eval-measure.c, which the tests call

@@ -8,6 +8,8 @@
 #include <stdarg.h>
 #include <stdio.h>
 
+#include <libtrack/lt-sad.h>
+
 #include "scene-private.h"
 
 /* ---------------------------------------------------------------------- */
@@ -176,17 +178,6 @@ check_config(const scene_config *c, char *err, size_t errlen)
 /* ---------------------------------------------------------------------- */
 /* Public API                                                               */
 
-static int
-default_template_size(int w, int h)
-{
-    int n = (w + 320) / 640, side = w < h ? w : h;
-
-    n = 16 * (n < 1 ? 1 : n);
-    if (n > side)
-        n = side;
-    return n > 255 ? 255 : n;
-}
-
 /* Runs the traffic from the start to frame 1. */
 static void
 traffic_to_frame1(scene *s, traffic *tr)
@@ -230,8 +221,9 @@ scene_new(const scene_config *cfg, scene **out, char *err, size_t errlen)
     if (s->cfg.drift < 0.0)
         s->cfg.drift = cfg->width / 32.0;
     s->ppm = cfg->width * cfg->vehicle_scale / 54.0;
+    /* A valid configuration's frame is not empty: never an error. */
     s->tsize = cfg->template_size ? cfg->template_size :
-        default_template_size(cfg->width, cfg->height);
+        lt_default_template_size(cfg->width, cfg->height);
     s->ci = (cfg->width - 1) / 2.0;
     s->cj = (cfg->height - 1) / 2.0;
     s->nsub = (int)ceil(30.0 / cfg->fps - 1e-9);

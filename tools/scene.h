@@ -1,5 +1,6 @@
 /* A deterministic synthetic aerial traffic scene: the model behind
- * tools/scenegen (an independent generator: it uses nothing of libtrack).
+ * tools/scenegen (an independent generator: of libtrack it uses only the
+ * default template size, lt_default_template_size()).
  *
  * The world is laid out in metres, x east and y south, the intersection's
  * centre at the origin: an east-west main road (two lanes each way, |y| <=
@@ -194,8 +195,7 @@ typedef struct {
      * and falls off as the target drives on. */
     double occlusion;
     int template_size;     /* 0: libtrack's default,
-                              16 * max(1, (width + 320) / 640) capped by
-                              the smaller side */
+                              lt_default_template_size() */
     /* Vehicle size, as the camera's altitude: pixels per metre =
      * width * vehicle_scale / 54 at zoom 1, for the whole world, so at 1 a
      * 4.5 m car is width / 12 pixels long (53 at 640) and width / 29 wide
