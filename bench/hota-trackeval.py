@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """HOTA of tracks against ground truth by TrackEval (the PyPI package of
 Luiten et al.'s reference implementation), as an oracle for tools/evaluate's
-own (tools/eval.c): bench/mot-peers.sh runs it on every row and reports
+own (tools/eval-measure.c): bench/mot-peers.sh runs it on every row and reports
 whether the two agree.
 
   hota-trackeval.py TRUTH FORMAT TRACKS FRAMES

@@ -68,6 +68,11 @@ if [ $# -ge 1 ]; then
   FRAMES=""
 else
   scenegen=$build/tools/scenegen
+  if [ ! -x "$scenegen" ]; then
+    echo "main.sh: $build has no tools/scenegen to draw the input clip" \
+      "(configured with -Dtools=disabled?); give a video file instead" >&2
+    exit 1
+  fi
   input=$build/main-input/aerial-${width}x${height}-$frames.mkv
   truth=$build/main-input/aerial-${width}x${height}-$frames-truth.txt
   FRAMES=$frames

@@ -1,5 +1,5 @@
-/* Tests of the evaluation measures (tools/eval.c) on hand-built cases whose
- * answers are worked out in the comments. */
+/* Tests of the evaluation measures (tools/eval-measure.c) on hand-built
+ * cases whose answers are worked out in the comments. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>

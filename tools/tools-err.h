@@ -1,4 +1,4 @@
-/* The error-message helper of the small libraries in tools/ (eval.c,
+/* The error-message helper of the small libraries in tools/ (eval-read.c,
  * hover-geom.c): printf into a caller's buffer, nothing if there is none. */
 #ifndef LT_TOOLS_ERR_H
 #define LT_TOOLS_ERR_H
