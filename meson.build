@@ -71,7 +71,7 @@ cmocka_dep = dependency('cmocka', required : get_option('tests'))
 have_tools = get_option('tools').allowed()
 if have_tools
   subdir('tools')
-else
+elif cmocka_dep.found()
   message('-Dtools=disabled: the tests and the example that use tools/ ' +
     '(scenegen, eval, hover, tracker, associate, click) are left out')
 endif
