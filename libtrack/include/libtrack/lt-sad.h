@@ -22,13 +22,15 @@ extern "C" {
 
 /* The rules for the defaults, from the frame width:
  * search size N_search = W / 10 (the paper: motion up to W / 20 a frame), at
- * least 2;  template size N_t = 16 * max(1, round(W / 640)): 16 at 640, 32 at
- * 1280, 48 at 1920.  A vehicle seen from a hovering drone at traffic-monitoring
- * height spans about W / 25 to W / 15 pixels, so N_t stays inside it and the
- * template holds the vehicle rather than the road around it, while 16-pixel
- * multiples fill whole SIMD registers.  Both return LT_ERROR_SIZE for a
- * width or height below 1; the template size is also capped by the frame's
- * smaller side. */
+ * least 2;  template size N_t = 16 * max(1, round(W / 640)): 16 at 640, 32
+ * at 1280, 48 at 1920.  A vehicle seen from a hovering drone at
+ * traffic-monitoring height spans about W / 25 to W / 15 pixels, so N_t
+ * stays inside it and the template holds the vehicle rather than the road
+ * around it, while 16-pixel multiples fill whole SIMD registers.  Both
+ * return LT_ERROR_SIZE for a width or height below 1; the template size is
+ * also capped by the frame's smaller side and by 255 (the largest
+ * template).  The tracker, templatetrack, tools/scenegen and
+ * bench/bench-pipeline all take the template size from here. */
 LT_API int lt_default_search_size(int width, int height);
 LT_API int lt_default_template_size(int width, int height);
 
