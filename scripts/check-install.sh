@@ -64,7 +64,7 @@ cp "$top/tests/consumer/meson.build" "$top/tests/consumer/consumer.c" \
   "$top/tests/consumer/consumer-servo.c" "$work/sub/"
 ln -s "$top" "$work/sub/subprojects/libtrack"
 meson setup "$work/sub/build" "$work/sub" -Dlibtrack:tests=disabled \
-  -Dlibtrack:opencv=disabled -Dlibtrack:bench=disabled >/dev/null
+  -Dlibtrack:opencv=disabled -Dlibtrack:bench=disabled -Dlibtrack:tools=disabled >/dev/null
 meson compile -C "$work/sub/build" >/dev/null
 "$work/sub/build/consumer"
 "$work/sub/build/consumer-servo"

@@ -1,7 +1,7 @@
 #!/bin/sh
 # libtrack's main job: installs the Debian packages that are missing, builds
 # libtrack and its GStreamer plugin (release), generates the bundled input
-# (a 10 s aerial traffic clip that bench/scenegen draws, kept in the build
+# (a 10 s aerial traffic clip that tools/scenegen draws, kept in the build
 # directory), and runs pipelines/file-track.sh on it: vehicles found by
 # their colour are tracked, and the annotated video, the tracks and the
 # traffic statistics are written, with a summary (summary.json) and a plot
@@ -97,7 +97,12 @@ if [ $# -ge 1 ]; then
   input=$1
   FRAMES=""
 else
-  scenegen=$build/bench/scenegen
+  scenegen=$build/tools/scenegen
+  if [ ! -x "$scenegen" ]; then
+    echo "main.sh: $build has no tools/scenegen to draw the input clip" \
+      "(configured with -Dtools=disabled?); give a video file instead" >&2
+    exit 1
+  fi
   input=$build/main-input/aerial-${width}x${height}-$frames.mkv
   truth=$build/main-input/aerial-${width}x${height}-$frames-truth.txt
   FRAMES=$frames
