@@ -97,6 +97,7 @@ def card(ck, onnx_path, height, width):
     card.py adds the confidence chosen on the training images and the
     held-out figures."""
     info = ck.get("info", {})
+    arch = info.get("arch", {})
     return {
         "name": "libtrack vehicles",
         "file": os.path.basename(onnx_path),
@@ -136,17 +137,21 @@ def card(ck, onnx_path, height, width):
         "training": {
             "command": "train/train.sh, which runs python train/train.py --steps %s "
                        "--batch %s --size %s --lr %s --seed %s --threads %s "
-                       "--out OUT/vehicles.pt, then train/export.py OUT/vehicles.pt "
-                       "models/vehicles.onnx" % tuple(info.get(k) for k in (
-                           "steps", "batch", "size", "lr", "seed", "threads")),
+                       "--workers %s --width %s %s %s --out OUT/vehicles.pt, then "
+                       "train/export.py OUT/vehicles.pt models/vehicles.onnx"
+                       % (tuple(info.get(k) for k in (
+                           "steps", "batch", "size", "lr", "seed", "threads",
+                           "workers"))
+                          + tuple(arch.get(k) for k in ("c4", "c8", "c16"))),
             "seed": info.get("seed"),
             "steps": info.get("steps"), "batch": info.get("batch"),
             "crop": info.get("size"), "threads": info.get("threads"),
+            "workers": info.get("workers"), "arch": arch,
             "wall_seconds": info.get("wall_s"), "cpu_seconds": info.get("cpu_s"),
             "framework": "PyTorch %s, ONNX opset 12 (TorchScript exporter)"
                          % info.get("torch"),
             "split": "train/split.txt",
-            "images": info.get("training_images"),
+            "images": sorted(info.get("training_images") or []),
             "shipped": "this model is the one trained without the held-out images"},
     }
 
