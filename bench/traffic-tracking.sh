@@ -2,10 +2,13 @@
 # Tracking by detection on bench/scenegen's traffic (issue 11): the main
 # job's clip (scenario traffic, 640x480, 300 frames, seed 1) with the
 # default (mixed) and the saturated paints, through
-#   vehicleextract min-width=16 min-height=16 [SIZES] ! templatetrack mode=auto
-# with vehicleextract's default size limits and with vehicle-sized ones
-# (max-width=100 max-height=100: the saturated roofs, pools and lawns it
-# also extracts are larger), scored by bench/evaluate at 20 px: count
+#   vehicleextract EXTRACTION ! templatetrack mode=auto
+# with EXTRACTION min-width=16 min-height=16 and vehicleextract's default
+# maximum sizes, the same with vehicle-sized ones (max-width=100
+# max-height=100: the saturated roofs, pools and lawns it also extracts
+# are larger), vehicleextract's defaults (size-rule=vehicle), and those
+# with scenegen's ground scale at 640x480 (metres-per-pixel=0.084375),
+# scored by bench/evaluate at 20 px: count
 # accuracy, MOTA, IDF1, misses, false positives, identity switches, ids.
 # Prints a Markdown table.
 #
@@ -37,7 +40,7 @@ columns() {
                   printf "%s%s", $c[w[k]], k < n ? " " : "\n" }'
 }
 
-echo "| paints | extraction sizes | count accuracy | MOTA | IDF1 | misses |" \
+echo "| paints | extraction | count accuracy | MOTA | IDF1 | misses |" \
      "false positives | identity switches | track ids (truth ids) |"
 echo "|---|---|---:|---:|---:|---:|---:|---:|---:|"
 for palette in mixed saturated; do
@@ -48,23 +51,25 @@ for palette in mixed saturated; do
             --video "$out/$name.rgb" --truth "$out/$name-truth.txt" \
             >/dev/null
     fi
-    for sizes in default vehicle; do
-        extra=""
-        [ "$sizes" = vehicle ] && extra="max-width=100 max-height=100"
-        t=$out/$name-$sizes
+    n=0
+    for extra in "min-width=16 min-height=16" \
+        "min-width=16 min-height=16 max-width=100 max-height=100" \
+        "" "metres-per-pixel=0.084375"; do
+        n=$((n + 1))
+        t=$out/$name-$n
         rm -f "$t.txt" "$t.csv"
         # shellcheck disable=SC2086
         gst-launch-1.0 -q filesrc location="$out/$name.rgb" \
             blocksize=$((640 * 480 * 3)) ! rawvideoparse format=rgb \
             width=640 height=480 framerate=30/1 ! vehicleextract \
-            min-width=16 min-height=16 $extra ! templatetrack mode=auto \
+            $extra ! templatetrack mode=auto \
             tracks-location="$t.txt" stats-location="$t.csv" ! fakesink
         set -- $(columns "$("$evaluate" --truth "$out/$name-truth.txt" \
                                 --tracks "$t.txt" --stats "$t.csv" --csv)" \
                          count_accuracy mota idf1 misses fp switches hyp_ids \
                          gt_ids)
         printf '| %s | %s | %.3f | %.3f | %.3f | %s | %s | %s | %s (%s) |\n' \
-            "$palette" "${extra:-default}" "$1" "$2" "$3" "$4" "$5" "$6" \
+            "$palette" "${extra:-defaults}" "$1" "$2" "$3" "$4" "$5" "$6" \
             "$7" "$8"
     done
 done

@@ -11,6 +11,9 @@
  * detection but garbage. */
 #define HUGE_FACTOR 4.0
 
+/* The overlap a detection needs to match a tentative target (step 2). */
+#define TENTATIVE_IOU 0.3
+
 int
 lt_tracker_detection_check(const lt_tracker_detection *d, int width, int height)
 {
@@ -67,7 +70,7 @@ static double
 pair_cost(const lt_tracker *tr, const lt_slot *sl, const lt_tracker_detection *d)
 {
     double r = tr->cfg.search_size / 2 > 0 ? tr->cfg.search_size / 2 : 1;
-    double ex, ey, e, c;
+    double ex, ey, e, c, iou;
 
     /* A coasting target's place is a prediction, the less sure the longer
      * it coasts: R grows from R to 2 R over max_coast frames. */
@@ -82,7 +85,15 @@ pair_cost(const lt_tracker *tr, const lt_slot *sl, const lt_tracker_detection *d
         return e / r - 2.0;
     if (e > r)
         return HUGE_VAL;
-    c = 1.0 - lt_box_iou(&sl->box, &d->box) + e / r;
+    iou = lt_box_iou(&sl->box, &d->box);
+    /* A tentative target is matched, as ByteTrack activates a track, only
+     * by a detection that overlaps it (IoU at least TENTATIVE_IOU): the
+     * distance gate alone, the same for a vehicle and a speck, lets a
+     * detector's recurring small false positive, whose box jumps by its
+     * own size between frames, reach k of m. */
+    if (sl->track.state == LT_TRACK_TENTATIVE && iou < TENTATIVE_IOU)
+        return HUGE_VAL;
+    c = 1.0 - iou + e / r;
     return c;
 }
 
@@ -282,8 +293,16 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
             lt_tracker_end_at(tr, k, LT_END_UNDETECTED);
             continue;
         }
-        /* Undetected and on its way out. */
-        if (t->coast > 0 && lt_tracker_heading_out(tr, sl)) {
+        /* Undetected and on its way out; or undetected at the edge for
+         * more frames than a target may be missed there before it is
+         * confirmed: a vehicle the edge cuts that the detector no longer
+         * sees has gone (a parked one slides out of a drifting view at a
+         * pixel a frame or less, its centre still in view for many
+         * frames). */
+        if ((t->coast > 0 && lt_tracker_heading_out(tr, sl)) ||
+            (!t->designated && t->state == LT_TRACK_CONFIRMED &&
+             t->coast > c->confirm_frames - c->confirm_hits &&
+             lt_tracker_box_at_edge(tr, &sl->box))) {
             lt_tracker_end_at(tr, k, LT_END_LEFT_VIEW);
             continue;
         }

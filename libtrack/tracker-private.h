@@ -98,6 +98,10 @@ void lt_tracker_end_at(lt_tracker *tr, int k, lt_end_reason reason);
  * next frame. */
 bool lt_tracker_heading_out(const lt_tracker *tr, const lt_slot *sl);
 
+/* Whether box b reaches within a pixel of the frame's edge (is cut by it,
+ * as far as a detector's box tells). */
+bool lt_tracker_box_at_edge(const lt_tracker *tr, const lt_box *b);
+
 /* Whether detection box b (clipped to the frame) can confirm a target:
  * wholly in view, or cut by the frame's edge (within a pixel of it) but no
  * larger than the largest vehicle template (max_side) on either side.  A

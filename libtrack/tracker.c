@@ -402,15 +402,19 @@ lt_tracker_velocity(const lt_tracker *tr, lt_slot *sl, double x, double y)
 }
 
 bool
-lt_tracker_box_confirms(const lt_tracker *tr, const lt_box *b)
+lt_tracker_box_at_edge(const lt_tracker *tr, const lt_box *b)
 {
     /* Within a pixel of the edge: detectors' boxes of a vehicle cut by
      * the edge end on its last pixel or one beyond. */
-    bool partial = b->x < 1.0 || b->y < 1.0 ||
-                   b->x + b->w > tr->cfg.width - 1.0 ||
-                   b->y + b->h > tr->cfg.height - 1.0;
+    return b->x < 1.0 || b->y < 1.0 || b->x + b->w > tr->cfg.width - 1.0 ||
+           b->y + b->h > tr->cfg.height - 1.0;
+}
 
-    return !partial || (b->w <= tr->max_side && b->h <= tr->max_side);
+bool
+lt_tracker_box_confirms(const lt_tracker *tr, const lt_box *b)
+{
+    return !lt_tracker_box_at_edge(tr, b) ||
+           (b->w <= tr->max_side && b->h <= tr->max_side);
 }
 
 void

@@ -428,6 +428,95 @@ test_coast_gate(void **state)
     lt_tracker_free(tr);
 }
 
+/* A tentative target is matched only by a detection overlapping it with
+ * IoU >= 0.3 (as ByteTrack activates a track): a 6x6 speck detected on
+ * every frame but 5 pixels further east each time (IoU 6/66 between
+ * frames, well within the distance gate) never reaches 3 of 5 and is
+ * never confirmed, while a vehicle moving 5 pixels a frame (IoU 19/29) is
+ * confirmed on its third detection as before. */
+static void
+test_tentative_overlap(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 30, 8);
+    int xs[1] = { 30 }, ys[1] = { 60 }, frame;
+
+    /* A first call without detections: no confirmation at once. */
+    draw(s, xs, ys, 1);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, NULL, 0, NULL), 0);
+    for (frame = 1; frame <= 8; frame++) {
+        lt_tracker_detection d[2] = {
+            det(xs[0], ys[0], PW, PH, 1.0),
+            det(95 + 5 * frame, 20, 6, 6, 1.0)
+        };
+        int n, confirmed = 0;
+
+        draw(s, xs, ys, 1);
+        lt_tracker_update(tr, &s->img);
+        n = lt_tracker_associate(tr, &s->img, d, 2, NULL);
+        for (int i = 0; i < n; i++) {
+            lt_track t;
+
+            assert_int_equal(lt_tracker_get(tr, i, &t), LT_OK);
+            if (t.state != LT_TRACK_CONFIRMED)
+                continue;
+            confirmed++;
+            assert_int_equal(t.id, 1);
+        }
+        assert_int_equal(confirmed, frame >= 3);
+        assert_int_equal(get(tr, 1).hits, frame);
+        xs[0] += 5;
+    }
+    lt_tracker_free(tr);
+}
+
+/* A parked vehicle half out of the view by the west edge and one wholly
+ * in view, both confirmed on the first frame, then no longer detected
+ * (nothing moves): the one the edge cuts coasts m - k = 2 frames and ends
+ * on the third as gone out of the view, its centre still in the frame;
+ * the other coasts on to max_coast. */
+static void
+test_edge_coast_ends(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 10, 8);
+    lt_tracker_detection d[2] = { det(0, 40, 12, PH, 1.0),
+                                  det(70, 60, PW, PH, 1.0) };
+    int xs[2] = { -12, 70 }, ys[2] = { 40, 60 }, frame;
+    ended e = { 0, 0, LT_END_REMOVED };
+
+    lt_tracker_set_end_callback(tr, on_end, &e);
+    draw(s, xs, ys, 2);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, d, 2, NULL), 2);
+    assert_int_equal(get(tr, 1).state, LT_TRACK_CONFIRMED);
+    assert_int_equal(get(tr, 2).state, LT_TRACK_CONFIRMED);
+    for (frame = 2; frame <= 3; frame++) {
+        lt_tracker_update(tr, &s->img);
+        assert_int_equal(lt_tracker_associate(tr, &s->img, NULL, 0, NULL), 2);
+    }
+    assert_int_equal(get(tr, 1).coast, 2);
+    assert_int_equal(get(tr, 1).x, 6);
+    assert_int_equal(e.calls, 0);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, NULL, 0, NULL), 1);
+    assert_int_equal(e.calls, 1);
+    assert_int_equal(e.id, 1);
+    assert_int_equal(e.reason, LT_END_LEFT_VIEW);
+    for (frame = 5; frame <= 11; frame++) {
+        lt_tracker_update(tr, &s->img);
+        assert_int_equal(lt_tracker_associate(tr, &s->img, NULL, 0, NULL), 1);
+    }
+    assert_int_equal(get(tr, 2).coast, 10);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, NULL, 0, NULL), 0);
+    assert_int_equal(e.calls, 2);
+    assert_int_equal(e.id, 2);
+    assert_int_equal(e.reason, LT_END_UNDETECTED);
+    lt_tracker_free(tr);
+}
+
 /* Ground the view cuts: a box at the frame's edge larger than the largest
  * vehicle template (4 N_t = 64 here) on a side.  Detected on every frame,
  * from the first on, such a box stays one tentative target (the first
@@ -629,6 +718,10 @@ main(void)
         cmocka_unit_test_setup_teardown(test_edges_and_counts, setup,
                                         teardown),
         cmocka_unit_test_setup_teardown(test_edge_ground, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_edge_coast_ends, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(test_tentative_overlap, setup,
+                                        teardown),
         cmocka_unit_test_setup_teardown(test_coast_gate, setup, teardown),
         cmocka_unit_test_setup_teardown(test_coast_velocity, setup,
                                         teardown),

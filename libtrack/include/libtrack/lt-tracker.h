@@ -311,7 +311,11 @@ typedef struct {
  *     coasting target whose velocity takes its centre out of the frame by
  *     the next frame ends (LT_END_LEFT_VIEW), as lt_tracker_update()
  *     ends one (a target detections follow moves at their velocity, not
- *     the search's, and is kept in the frame by the search until then).
+ *     the search's, and is kept in the frame by the search until then);
+ *     so does a confirmed, not designated target whose box is at the
+ *     frame's edge (within a pixel of it) and that has coasted more than
+ *     m - k frames: the detector no longer sees a vehicle the edge cuts
+ *     because it is leaving, however slowly.
  * A coasting target is searched for around the place its velocity
  * predicts.  st, if not NULL, is filled in.  Returns the number of active
  * targets, or LT_ERROR_NULL, LT_ERROR_MISMATCH, ... (dets may be NULL when
