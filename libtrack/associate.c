@@ -162,6 +162,7 @@ pull(lt_tracker *tr, const lt_image *frame, lt_slot *sl,
     sl->box.y = centre_y(&d->box) - h / 2;
     sl->det_conf = d->confidence;
     sl->track.hits++;
+    sl->streak = sl->track.coast == 0 ? sl->streak + 1 : 1;
     sl->track.coast = 0;
     if (lt_tracker_box_confirms(tr, &d->box))
         sl->whole = true;
@@ -293,16 +294,18 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
             lt_tracker_end_at(tr, k, LT_END_UNDETECTED);
             continue;
         }
-        /* Undetected and on its way out; or undetected at the edge for
-         * more frames than a target may be missed there before it is
-         * confirmed: a vehicle the edge cuts that the detector no longer
-         * sees has gone (a parked one slides out of a drifting view at a
-         * pixel a frame or less, its centre still in view for many
-         * frames). */
+        /* Undetected and on its way out; or, moving out at the edge,
+         * undetected for more frames than a target may be missed before
+         * it is confirmed after m frames in a row that detected it: a
+         * vehicle the edge cuts that the detector saw steadily and no
+         * longer sees has gone (a parked one slides out of a drifting view
+         * at a pixel a frame or less, its centre in view for many frames
+         * more); one it sees only now and then coasts on. */
         if ((t->coast > 0 && lt_tracker_heading_out(tr, sl)) ||
             (!t->designated && t->state == LT_TRACK_CONFIRMED &&
              t->coast > c->confirm_frames - c->confirm_hits &&
-             lt_tracker_box_at_edge(tr, &sl->box))) {
+             sl->streak >= c->confirm_frames &&
+             lt_tracker_leaving_edge(tr, sl))) {
             lt_tracker_end_at(tr, k, LT_END_LEFT_VIEW);
             continue;
         }

@@ -39,6 +39,8 @@ typedef struct {
     int hn, hh;
     bool whole;         /* some detection of it could confirm it (see
                          * lt_tracker_box_confirms()) */
+    int streak;         /* frames with detections in a row that detected
+                         * it up to its last detection */
 } lt_slot;
 
 struct lt_tracker {
@@ -101,6 +103,10 @@ bool lt_tracker_heading_out(const lt_tracker *tr, const lt_slot *sl);
 /* Whether box b reaches within a pixel of the frame's edge (is cut by it,
  * as far as a detector's box tells). */
 bool lt_tracker_box_at_edge(const lt_tracker *tr, const lt_box *b);
+
+/* Whether slot s's box is at the frame's edge (as lt_tracker_box_at_edge())
+ * and its velocity points out of the frame through that edge. */
+bool lt_tracker_leaving_edge(const lt_tracker *tr, const lt_slot *s);
 
 /* Whether detection box b (clipped to the frame) can confirm a target:
  * wholly in view, or cut by the frame's edge (within a pixel of it) but no

@@ -411,6 +411,16 @@ lt_tracker_box_at_edge(const lt_tracker *tr, const lt_box *b)
 }
 
 bool
+lt_tracker_leaving_edge(const lt_tracker *tr, const lt_slot *sl)
+{
+    const lt_box *b = &sl->box;
+
+    return (b->x < 1.0 && sl->fvx < 0) || (b->y < 1.0 && sl->fvy < 0) ||
+           (b->x + b->w > tr->cfg.width - 1.0 && sl->fvx > 0) ||
+           (b->y + b->h > tr->cfg.height - 1.0 && sl->fvy > 0);
+}
+
+bool
 lt_tracker_box_confirms(const lt_tracker *tr, const lt_box *b)
 {
     return !lt_tracker_box_at_edge(tr, b) ||
@@ -466,6 +476,7 @@ lt_tracker_start(lt_tracker *tr, const lt_image *frame, int x, int y, int id,
     sl->expiry = 0;
     sl->fvx = sl->fvy = 0;
     sl->hn = sl->hh = 0;
+    sl->streak = designated ? 0 : 1;
     if (!designated)
         lt_tracker_velocity(tr, sl, x, y);
     sl->det_conf = 1.0;

@@ -471,49 +471,57 @@ test_tentative_overlap(void **state)
     lt_tracker_free(tr);
 }
 
-/* A parked vehicle half out of the view by the west edge and one wholly
- * in view, both confirmed on the first frame, then no longer detected
- * (nothing moves): the one the edge cuts coasts m - k = 2 frames and ends
- * on the third as gone out of the view, its centre still in the frame;
- * the other coasts on to max_coast. */
+/* Three vehicles the edges cut, confirmed on the first frame: A sliding
+ * out by the west edge at a pixel a frame and detected on frames 1 to 5
+ * (m in a row), B still at the east edge, detected as long, C sliding out
+ * by the west edge at half a pixel a frame, detected only on frames 1, 3
+ * and 5.  Then
+ * none is detected: A, moving out after m detections in a row, coasts
+ * m - k = 2 frames and ends on the third as gone out of the view, its
+ * centre still in the frame; B, not moving out, and C, seen only now and
+ * then, may only be missed: they coast on to max_coast, as a vehicle in
+ * the middle would. */
 static void
 test_edge_coast_ends(void **state)
 {
     scene *s = *state;
     lt_tracker *tr = new_tracker(1, 10, 8);
-    lt_tracker_detection d[2] = { det(0, 40, 12, PH, 1.0),
-                                  det(70, 60, PW, PH, 1.0) };
-    int xs[2] = { -12, 70 }, ys[2] = { 40, 60 }, frame;
+    int xs[3] = { -4, W - 12, -4 }, ys[3] = { 40, 70, 95 }, frame;
     ended e = { 0, 0, LT_END_REMOVED };
 
     lt_tracker_set_end_callback(tr, on_end, &e);
-    draw(s, xs, ys, 2);
-    lt_tracker_update(tr, &s->img);
-    assert_int_equal(lt_tracker_associate(tr, &s->img, d, 2, NULL), 2);
-    assert_int_equal(get(tr, 1).state, LT_TRACK_CONFIRMED);
-    assert_int_equal(get(tr, 2).state, LT_TRACK_CONFIRMED);
-    for (frame = 2; frame <= 3; frame++) {
+    for (frame = 1; frame <= 16; frame++) {
+        lt_tracker_detection d[3] = { det(0, ys[0], PW + xs[0], PH, 1.0),
+                                      det(xs[1], ys[1], 12, PH, 1.0),
+                                      det(0, ys[2], PW + xs[2], PH, 1.0) };
+        int n = frame > 5 ? 0 : frame % 2 ? 3 : 2, count;
+
+        draw(s, xs, ys, 3);
         lt_tracker_update(tr, &s->img);
-        assert_int_equal(lt_tracker_associate(tr, &s->img, NULL, 0, NULL), 2);
+        count = lt_tracker_associate(tr, &s->img, d, n, NULL);
+        if (frame == 1)
+            for (int id = 1; id <= 3; id++)
+                assert_int_equal(get(tr, id).state, LT_TRACK_CONFIRMED);
+        if (frame < 8) {
+            assert_int_equal(count, 3);
+            assert_int_equal(e.calls, 0);
+        } else if (frame < 16) {
+            assert_int_equal(count, 2);
+            assert_int_equal(e.calls, 1);
+            assert_int_equal(e.id, 1);
+            assert_int_equal(e.reason, LT_END_LEFT_VIEW);
+            assert_int_equal(get(tr, 2).coast, frame - 5);
+            assert_int_equal(get(tr, 3).coast, frame - 5);
+        } else {
+            assert_int_equal(count, 0);
+            assert_int_equal(e.calls, 3);
+            assert_int_equal(e.reason, LT_END_UNDETECTED);
+        }
+        if (frame == 7)
+            assert_true(get(tr, 1).x >= 0);
+        xs[0]--;
+        xs[2] -= frame % 2;
     }
-    assert_int_equal(get(tr, 1).coast, 2);
-    assert_int_equal(get(tr, 1).x, 6);
-    assert_int_equal(e.calls, 0);
-    lt_tracker_update(tr, &s->img);
-    assert_int_equal(lt_tracker_associate(tr, &s->img, NULL, 0, NULL), 1);
-    assert_int_equal(e.calls, 1);
-    assert_int_equal(e.id, 1);
-    assert_int_equal(e.reason, LT_END_LEFT_VIEW);
-    for (frame = 5; frame <= 11; frame++) {
-        lt_tracker_update(tr, &s->img);
-        assert_int_equal(lt_tracker_associate(tr, &s->img, NULL, 0, NULL), 1);
-    }
-    assert_int_equal(get(tr, 2).coast, 10);
-    lt_tracker_update(tr, &s->img);
-    assert_int_equal(lt_tracker_associate(tr, &s->img, NULL, 0, NULL), 0);
-    assert_int_equal(e.calls, 2);
-    assert_int_equal(e.id, 2);
-    assert_int_equal(e.reason, LT_END_UNDETECTED);
     lt_tracker_free(tr);
 }
 

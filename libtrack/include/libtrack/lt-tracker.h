@@ -277,7 +277,11 @@ typedef struct {
  *     the distance between the boxes' centres, R = search_size / 2 (for a
  *     coasting target R (1 + coast / (max_coast + 1)): its place is a
  *     prediction, less sure the longer it coasts), or beyond the gate if
- *     e > R; but e / R - 2 (below any other target's)
+ *     e > R, or, for a tentative target, if IoU < 0.3 (as ByteTrack
+ *     activates a track only on an overlapping detection: a detector's
+ *     recurring speck, whose box moves by its own size between frames, is
+ *     not confirmed by the distance gate alone); but e / R - 2 (below any
+ *     other target's)
  *     when t is designated and its centre lies inside d's box, so that a
  *     detection on a designated target goes to it;
  *  3. first pass: the targets and the detections at or above
@@ -313,9 +317,12 @@ typedef struct {
  *     ends one (a target detections follow moves at their velocity, not
  *     the search's, and is kept in the frame by the search until then);
  *     so does a confirmed, not designated target whose box is at the
- *     frame's edge (within a pixel of it) and that has coasted more than
- *     m - k frames: the detector no longer sees a vehicle the edge cuts
- *     because it is leaving, however slowly.
+ *     frame's edge (within a pixel of it), whose velocity points out
+ *     through that edge, that was detected on m frames with detections
+ *     in a row up to its last detection and has since coasted more than
+ *     m - k frames: a vehicle the edge cuts that the detector saw steadily
+ *     and no longer sees is leaving, however slowly (one it saw only now
+ *     and then coasts on).
  * A coasting target is searched for around the place its velocity
  * predicts.  st, if not NULL, is filled in.  Returns the number of active
  * targets, or LT_ERROR_NULL, LT_ERROR_MISMATCH, ... (dets may be NULL when
