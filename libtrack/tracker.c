@@ -724,6 +724,19 @@ usual(const slot *sl, uint32_t sad)
                                     16 * (uint64_t)sl->tw * (uint64_t)sl->th;
 }
 
+/* LT_SEARCH_PREDICTIVE's test of its small window's match (lt-tracker.h):
+ * within a quarter more than the target's usual SAD and one grey level a
+ * pixel, SAD * 32 <= 5 * E + 32 * N_t^2 (tighter than usual()).  On a
+ * uniformly painted vehicle a camera jolt leaves the small window on the
+ * vehicle's body, where the template matches nearly as well as usual()
+ * allows, off the vehicle's features; the full search then finds them. */
+static bool
+close_to_usual(const slot *sl, uint32_t sad)
+{
+    return (uint64_t)sad * 32 <= 5 * sl->recent +
+                                     32 * (uint64_t)sl->tw * (uint64_t)sl->th;
+}
+
 /* LT_SEARCH_PREDICTIVE's small search (see lt-tracker.h) around the
  * template centre (tcx, tcy) moved by the last displacement, its patches
  * added to *candidates.  true, with *grey and *m set, if its match is
@@ -751,7 +764,7 @@ predicted(lt_tracker *tr, const lt_image *frame, const slot *sl, int tcx,
         return false;
     *candidates += m->candidates;
     if (m->dx <= -rs || m->dx >= rs || m->dy <= -rs || m->dy >= rs ||
-        !usual(sl, m->sad))
+        !close_to_usual(sl, m->sad))
         return false;
     *grey = g;
     return true;

@@ -359,6 +359,83 @@ test_predictive(void **state)
     lt_tracker_free(pred);
 }
 
+/* A uniformly painted car: grey 150 on a ground of 100, its body 72 x 24
+ * pixels from x - 48 to x + 23 and y - 12 to y + 11, a dark windscreen
+ * (grey 40) in column x and a fainter door line (grey 95) in column x - 24,
+ * both in rows y - 6 to y + 5, every pixel with noise of -3..+3 (seeded by
+ * seed). */
+static void
+draw_car(uint8_t *img, int x, int y, uint64_t seed)
+{
+    lt_rng rng;
+
+    lt_rng_seed(&rng, seed);
+    for (int r = 0; r < H; r++) {
+        for (int c = 0; c < W; c++) {
+            int v = 100;
+
+            if (c >= x - 48 && c <= x + 23 && r >= y - 12 && r <= y + 11)
+                v = r < y - 6 || r > y + 5 ? 150
+                    : c == x ? 40 : c == x - 24 ? 95 : 150;
+            img[r * W + c] = (uint8_t)(v + lt_rng_range(&rng, -3, 3));
+        }
+    }
+}
+
+/* LT_SEARCH_PREDICTIVE after a camera jolt on the car above, designated on
+ * its windscreen and driving (+3, +1) a frame: the jolt of (+25, 0) on
+ * frame 31 takes the windscreen out of the small window (+-8 around the
+ * prediction), which then holds the template's best match on the door
+ * line, 24 pixels behind it (SAD 1087 against the usual 420..580: 55 grey
+ * levels in 12 pixels more, within twice the usual and two grey levels a
+ * pixel, but not within a quarter more and one level): the full search
+ * runs and finds the windscreen, as LT_SEARCH_FULL does, on every frame.
+ * (Keeping the door line's match, the track would stay 24 pixels behind
+ * from there: the test fails so.) */
+static void
+test_predictive_jolt(void **state)
+{
+    lt_tracker_config cfg;
+    lt_tracker *full, *pred;
+    lt_image img;
+    uint8_t *buf = malloc((size_t)W * H);
+    int x = 200, y = 200;
+
+    (void)state;
+    assert_non_null(buf);
+    lt_image_init(&img, buf, W, W, H, LT_FORMAT_GRAY8);
+    lt_tracker_config_init(&cfg, W, H);
+    assert_int_equal(lt_tracker_new(&cfg, &full), LT_OK);
+    cfg.search_mode = LT_SEARCH_PREDICTIVE;
+    assert_int_equal(lt_tracker_new(&cfg, &pred), LT_OK);
+    draw_car(buf, x, y, 0);
+    assert_true(lt_tracker_add(full, &img, x, y) > 0);
+    assert_true(lt_tracker_add(pred, &img, x, y) > 0);
+    for (int k = 1; k <= 40; k++) {
+        lt_track a, b;
+
+        x += k == 31 ? 28 : 3;
+        y += 1;
+        draw_car(buf, x, y, (uint64_t)k);
+        assert_int_equal(lt_tracker_update(full, &img), 1);
+        assert_int_equal(lt_tracker_update(pred, &img), 1);
+        lt_tracker_get(full, 0, &a);
+        lt_tracker_get(pred, 0, &b);
+        assert_int_equal(a.x, x);
+        assert_int_equal(a.y, y);
+        assert_int_equal(b.x, x);
+        assert_int_equal(b.y, y);
+        /* The small window alone, but on the jolt and the frame after it
+         * (whose prediction, +28, overshoots): both windows. */
+        assert_int_equal(b.candidates, k == 1 ? 65 * 65
+                                   : k == 31 || k == 32 ? 17 * 17 + 65 * 65
+                                                        : 17 * 17);
+    }
+    lt_tracker_free(full);
+    lt_tracker_free(pred);
+    free(buf);
+}
+
 typedef struct {
     int calls;
     int id;
@@ -603,6 +680,7 @@ main(void)
         cmocka_unit_test(test_follows_random_walks),
         cmocka_unit_test(test_follows_random_walks_predictive),
         cmocka_unit_test(test_predictive),
+        cmocka_unit_test(test_predictive_jolt),
         cmocka_unit_test(test_leaves_view),
         cmocka_unit_test(test_lost),
         cmocka_unit_test(test_expiry),

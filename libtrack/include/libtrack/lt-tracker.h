@@ -82,11 +82,15 @@ LT_API int lt_template_update(lt_template *t, const lt_image *frame, int x,
  * LT_SEARCH_PREDICTIVE first searches, just as exhaustively, a small
  * window around the predicted position (the last one moved by the last
  * displacement), N_search / 4 wide (at least 9), and keeps its best match
- * only when that lies strictly inside the small window and is as good as
- * the target's recent matches: SAD * 8 <= 2 * E + 16 * N_t^2, E being 8
+ * only when that lies strictly inside the small window and is close to
+ * the target's recent matches: SAD * 32 <= 5 * E + 32 * N_t^2, E being 8
  * times an average of its usual SADs (8 SAD on its first update, then
- * E = E - E / 8 + SAD after each update whose match passes that test),
- * that is within twice the usual and two grey levels a pixel.  Otherwise,
+ * E = E - E / 8 + SAD after each update whose match is usual: SAD * 8 <=
+ * 2 * E + 16 * N_t^2, within twice the usual and two grey levels a pixel),
+ * that is within a quarter more than the usual and one grey level a pixel
+ * (after a camera jolt the small window may hold the template's match on
+ * a uniformly painted vehicle's body, off its features, within the usual
+ * test's bounds but not within these).  Otherwise,
  * and on a target's first update, the full window is searched as in
  * LT_SEARCH_FULL.  A camera jolt or a lost match so costs one full search;
  * steady motion costs a sixteenth of it, and a look-alike elsewhere in the
