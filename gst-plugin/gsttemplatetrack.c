@@ -162,7 +162,7 @@ GST_DEBUG_CATEGORY_STATIC (gst_template_track_debug);
 #define DEFAULT_SEARCH_SIZE 0
 #define DEFAULT_MAX_TARGETS 64
 #define DEFAULT_MODE GST_TEMPLATE_TRACK_MODE_BOTH
-#define DEFAULT_SEARCH GST_TEMPLATE_TRACK_SEARCH_FULL
+#define DEFAULT_SEARCH GST_TEMPLATE_TRACK_SEARCH_PREDICTIVE
 #define DEFAULT_TARGETS NULL
 #define DEFAULT_DRAW FALSE
 #define DEFAULT_TRACKS_LOCATION NULL
@@ -1374,8 +1374,9 @@ gst_template_track_class_init (GstTemplateTrackClass * klass)
           "full: every patch of the search-size window, as in the paper; "
           "predictive: first a window a quarter as wide at the place the "
           "last displacement predicts, kept when its best match lies inside "
-          "it and is as good as the target's recent ones (steady motion "
-          "costs a sixteenth), else the full window",
+          "it and is close to the target's recent ones (steady motion "
+          "costs a sixteenth), else the full window; it applies to targets "
+          "no detection follows (designated ones)",
           GST_TYPE_TEMPLATE_TRACK_SEARCH, DEFAULT_SEARCH,
           rw | GST_PARAM_MUTABLE_PLAYING));
   g_object_class_install_property (gobject_class, PROP_TARGETS,

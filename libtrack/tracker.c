@@ -23,7 +23,7 @@ lt_tracker_config_init(lt_tracker_config *cfg, int width, int height)
     cfg->alpha = LT_DEFAULT_ALPHA;
     cfg->capacity = 64;
     cfg->max_score = 0;
-    cfg->search_mode = LT_SEARCH_FULL;
+    cfg->search_mode = LT_SEARCH_PREDICTIVE;
     cfg->first_id = 1;
     cfg->confirm_hits = 3;
     cfg->confirm_frames = 5;

@@ -297,7 +297,9 @@ test_predictive(void **state)
     int xs[1] = { 200 }, ys[1] = { 150 };
 
     lt_tracker_config_init(&cfg, W, H);
-    assert_int_equal(cfg.search_mode, LT_SEARCH_FULL);
+    /* The default since issue 11. */
+    assert_int_equal(cfg.search_mode, LT_SEARCH_PREDICTIVE);
+    cfg.search_mode = LT_SEARCH_FULL;
     assert_int_equal(lt_tracker_new(&cfg, &full), LT_OK);
     cfg.search_mode = LT_SEARCH_PREDICTIVE;
     assert_int_equal(lt_tracker_new(&cfg, &pred), LT_OK);
@@ -405,6 +407,7 @@ test_predictive_jolt(void **state)
     assert_non_null(buf);
     lt_image_init(&img, buf, W, W, H, LT_FORMAT_GRAY8);
     lt_tracker_config_init(&cfg, W, H);
+    cfg.search_mode = LT_SEARCH_FULL;
     assert_int_equal(lt_tracker_new(&cfg, &full), LT_OK);
     cfg.search_mode = LT_SEARCH_PREDICTIVE;
     assert_int_equal(lt_tracker_new(&cfg, &pred), LT_OK);

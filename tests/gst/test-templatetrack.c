@@ -191,7 +191,7 @@ test_property_docs_and_defaults (void **state)
     assert_int_equal (coast, 7);
     g_object_set (e, "expiry", 30, NULL);
   }
-  assert_int_equal (search, 0);  /* full */
+  assert_int_equal (search, 1);  /* predictive, since issue 11 */
   assert_true (alpha == LT_DEFAULT_ALPHA);
   assert_true (alpha == 0.025);
   assert_true (max_score == 0.0);
@@ -737,7 +737,8 @@ test_auto_targets_expiry (void **state)
 }
 
 /* Both search modes follow a textured square driving (+3, +1) a frame
- * to the pixel, the predictive one switched on while playing. */
+ * to the pixel: full (set), predictive (the default) and full switched to
+ * predictive while playing. */
 static void
 test_search_modes (void **state)
 {
@@ -749,9 +750,9 @@ test_search_modes (void **state)
     GstHarness *h = gt_harness_new ("templatetrack", fmt, 160, 120, NULL);
     gint k;
 
-    if (r == 1)
+    if (r != 1)
       gst_util_set_object_arg (G_OBJECT (h->element), "search-mode",
-          "predictive");
+          "full");
     for (k = 0; k < 20; k++) {
       GstBuffer *out;
 

@@ -126,7 +126,7 @@ typedef struct {
 } lt_tracker_config;
 
 /* Defaults for a width x height frame: the sizes above, a = 0.025, capacity
- * 64, max_score 0, LT_SEARCH_FULL, first id 1, confirmation 3 of 5,
+ * 64, max_score 0, LT_SEARCH_PREDICTIVE, first id 1, confirmation 3 of 5,
  * max_coast 30, confidences 0.5 and 0.1. */
 LT_API void lt_tracker_config_init(lt_tracker_config *cfg, int width,
                                    int height);
