@@ -35,7 +35,8 @@
 #                      1280); again with template-size = round(sqrt(w h)),
 #                      the square of the truth box's area (the box the peers
 #                      are given); and the default template with
-#                      search-mode=predictive
+#                      search-mode=full (the paper's; the default is
+#                      predictive since issue 11)
 #   cvtracker          algorithm=... object-initial-x/y/width/height = the
 #                      box rounded to whole pixels, draw-rect=false
 #   templatematch      template= that box cut from frame 1 (videocrop !
@@ -113,7 +114,7 @@ measure() {
         --run "identity|RGB|identity" \
         --run "templatetrack|RGB|$tt" \
         --run "templatetrack-t$ts|RGB|$tt template-size=$ts" \
-        --run "templatetrack-predictive|RGB|$tt search-mode=predictive" \
+        --run "templatetrack-full|RGB|$tt search-mode=full" \
         --run "KCF|RGB|cvtracker algorithm=KCF $box draw-rect=false" \
         --run "MOSSE|RGB|cvtracker algorithm=MOSSE $box draw-rect=false" \
         --run "CSRT|RGB|cvtracker algorithm=CSRT $box draw-rect=false" \
@@ -149,10 +150,11 @@ measure() {
           hi[n] = $9; el[n] = $10
           if ($1 == "templatetrack") { ref = $6; eref = $10 } }
         END {
-            desc["templatetrack"] = "templatetrack (default template)"
+            desc["templatetrack"] = \
+                "templatetrack (default template, search-mode predictive)"
             desc["templatetrack-t" ts] = "templatetrack (template " ts ")"
-            desc["templatetrack-predictive"] = \
-                "templatetrack (default template, search-mode=predictive)"
+            desc["templatetrack-full"] = \
+                "templatetrack (default template, search-mode=full)"
             printf "\n| tracker | input | ms/frame above baseline (CPU," \
                    " median; min..max) | ms/frame in the element (CPU) |" \
                    " ratio to templatetrack (in the element) |" \
