@@ -18,7 +18,8 @@
 #   bench  OpenCV (the benchmarks' peer), matplotlib for tools/plot.py,
 #          libpng and libjpeg (tools/hover reads the photographs),
 #          python3-venv (bench/mot-peers.sh's venv for the peer tracker),
-#          mosquitto (the broker of bench/mqtt.sh)
+#          mosquitto (the broker of bench/mqtt.sh), gstreamer1.0-opencv
+#          (cvtracker and templatematch, bench/peers.sh's peers)
 #   gst    GStreamer 1.22 development files, base and good plugins, the
 #          gst-launch-1.0 / gst-inspect-1.0 tools (the plugin and its tests);
 #          for pipelines/: x264enc (ugly) and avdec_h264 (libav) for H.264,
@@ -56,7 +57,7 @@ for group in "$@"; do
   case "$group" in
     build) pkgs="$pkgs gcc libc6-dev meson ninja-build pkg-config libusb-1.0-0-dev" ;;
     test) pkgs="$pkgs g++ libcmocka-dev libopencv-dev libusb-1.0-0-dev libumockdev-dev umockdev xvfb xdotool valgrind python3-onnx python3-opencv locales mosquitto libmosquitto-dev libjson-glib-dev openssl" ;;
-    bench) pkgs="$pkgs g++ libopencv-dev python3-matplotlib libpng-dev libjpeg62-turbo-dev python3-venv mosquitto" ;;
+    bench) pkgs="$pkgs g++ libopencv-dev python3-matplotlib libpng-dev libjpeg62-turbo-dev python3-venv mosquitto gstreamer1.0-opencv" ;;
     gst) pkgs="$pkgs libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-tools"
       pkgs="$pkgs gstreamer1.0-plugins-ugly gstreamer1.0-libav gstreamer1.0-x gstreamer1.0-plugins-base-apps python3-gi python3-gst-1.0"
       pkgs="$pkgs libmosquitto-dev libjson-glib-dev mosquitto python3-matplotlib" ;;
