@@ -45,9 +45,20 @@ scripts/check-install.sh "$out/native" "$out/install-check"
 
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer"
 setup "$out/asan" -Db_sanitize=address,undefined -Db_lundef=false
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  meson test -C "$out/asan" --print-errorlogs
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export ASAN_OPTIONS UBSAN_OPTIONS
+if ! meson test -C "$out/asan" --print-errorlogs; then
+  # A test whose only failure is a crash of LeakSanitizer's own tracer at
+  # exit (seen once in the fresh root, in vehicledetect's test, all its
+  # cases passed) runs once more; any other failure fails here.
+  again=$(/usr/bin/python3 scripts/lsan-retry.py "$out/asan")
+  for t in $again; do
+    echo "WARNING: $t: LeakSanitizer's tracer crashed, not the test; running it again"
+    meson test -C "$out/asan" --no-rebuild --print-errorlogs "$t"
+  done
+fi
+unset ASAN_OPTIONS UBSAN_OPTIONS
 
 echo "== ThreadSanitizer: the pipeline while other threads change it"
 if [ ! -f "$out/tsan/build.ninja" ]; then
