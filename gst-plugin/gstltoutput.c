@@ -28,7 +28,8 @@ gst_lt_write_mot (GstLtFile * f, guint64 frame, const lt_track * tracks,
     gchar conf[G_ASCII_DTOSTR_BUF_SIZE];
     gint left, top, w, h;
 
-    gst_lt_box_pixels (&t->box, &left, &top, &w, &h);
+    /* The whole vehicle's box: beyond the frame where its edge cuts it. */
+    gst_lt_box_pixels (&t->extent, &left, &top, &w, &h);
     /* g_ascii_formatd: a '.' whatever the locale. */
     g_ascii_formatd (conf, sizeof conf, "%.3f", t->confidence);
     gst_lt_file_printf (f, "%" G_GUINT64_FORMAT
@@ -157,7 +158,7 @@ gst_lt_tracks_message (guint64 frame, GstClockTime pts,
     GstStructure *ts;
     gint left, top, w, h;
 
-    gst_lt_box_pixels (&t->box, &left, &top, &w, &h);
+    gst_lt_box_pixels (&t->extent, &left, &top, &w, &h);
     ts = gst_structure_new ("track",
         "id", G_TYPE_INT, t->id, "x", G_TYPE_INT, t->x,
         "y", G_TYPE_INT, t->y, "score", G_TYPE_DOUBLE, t->score,

@@ -71,21 +71,26 @@ pair_cost(const lt_tracker *tr, const lt_slot *sl, const lt_tracker_detection *d
 {
     double r = tr->cfg.search_size / 2 > 0 ? tr->cfg.search_size / 2 : 1;
     double ex, ey, e, c, iou;
+    lt_box v;
 
     /* A coasting target's place is a prediction, the less sure the longer
      * it coasts: R grows from R to 2 R over max_coast frames. */
     if (sl->track.coast > 0)
         r *= 1.0 + (double)sl->track.coast /
                        ((double)tr->cfg.max_coast + 1.0);
-    ex = centre_x(&sl->box) - centre_x(&d->box);
-    ey = centre_y(&sl->box) - centre_y(&d->box);
+    /* What of it is in view against the detection (clipped too): the
+     * box of a vehicle the edge cuts reaches beyond it. */
+    if (lt_box_clip(&sl->box, tr->cfg.width, tr->cfg.height, &v) == 0)
+        v = sl->track.box;
+    ex = centre_x(&v) - centre_x(&d->box);
+    ey = centre_y(&v) - centre_y(&d->box);
     e = sqrt(ex * ex + ey * ey);
     /* A designated target inside the box: below any other target. */
     if (sl->track.designated && point_in(&d->box, sl->track.x, sl->track.y))
         return e / r - 2.0;
     if (e > r)
         return HUGE_VAL;
-    iou = lt_box_iou(&sl->box, &d->box);
+    iou = lt_box_iou(&v, &d->box);
     /* A tentative target is matched, as ByteTrack activates a track, only
      * by a detection that overlaps it (IoU at least TENTATIVE_IOU): the
      * distance gate alone, the same for a vehicle and a speck, lets a
@@ -140,8 +145,17 @@ pull(lt_tracker *tr, const lt_image *frame, lt_slot *sl,
      const lt_tracker_detection *d, bool good)
 {
     const lt_tracker_config *c = &tr->cfg;
-    int x = (int)floor(centre_x(&d->box)), y = (int)floor(centre_y(&d->box));
-    double w = 0.5 * (sl->box.w + d->box.w), h = 0.5 * (sl->box.h + d->box.h);
+    lt_box e;
+    int x, y;
+    double w, h;
+
+    /* A vehicle the frame's edge cuts keeps the size it had in view; its
+     * centre (the template's) is what of it is in view. */
+    lt_tracker_extend(tr, sl, &d->box, &e);
+    x = (int)floor(centre_x(&d->box));
+    y = (int)floor(centre_y(&d->box));
+    w = 0.5 * (sl->box.w + e.w);
+    h = 0.5 * (sl->box.h + e.h);
 
     x = x < 0 ? 0 : x >= frame->width ? frame->width - 1 : x;
     y = y < 0 ? 0 : y >= frame->height ? frame->height - 1 : y;
@@ -158,8 +172,9 @@ pull(lt_tracker *tr, const lt_image *frame, lt_slot *sl,
     sl->track.y = y;
     sl->box.w = w;
     sl->box.h = h;
-    sl->box.x = centre_x(&d->box) - w / 2;
-    sl->box.y = centre_y(&d->box) - h / 2;
+    sl->box.x = centre_x(&e) - w / 2;
+    sl->box.y = centre_y(&e) - h / 2;
+    lt_tracker_learn_size(tr, sl, &d->box, &sl->box);
     sl->det_conf = d->confidence;
     sl->track.hits++;
     sl->streak = sl->track.coast == 0 ? sl->streak + 1 : 1;
@@ -294,7 +309,9 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
             lt_tracker_end_at(tr, k, LT_END_UNDETECTED);
             continue;
         }
-        /* Undetected and on its way out; or, moving out at the edge,
+        /* Its centre (that of the whole vehicle, beyond the edge that
+         * cuts it) out of the frame; undetected and on its way out; or,
+         * moving out at the edge,
          * undetected for more frames than a target may be missed before
          * it is confirmed after m frames in a row that detected it: a
          * vehicle the edge cuts that the detector saw steadily and no

@@ -41,6 +41,11 @@ typedef struct {
                          * lt_tracker_box_confirms()) */
     int streak;         /* frames with detections in a row that detected
                          * it up to its last detection */
+    /* The vehicle's width and height as its detections wholly in view
+     * across that axis gave them (see lt_tracker_extend()); sized_w,
+     * sized_h: known. */
+    double full_w, full_h;
+    bool sized_w, sized_h;
 } lt_slot;
 
 struct lt_tracker {
@@ -119,6 +124,18 @@ bool lt_tracker_box_confirms(const lt_tracker *tr, const lt_box *b);
  * and sets its velocity from its detections (see tracker.c). */
 void lt_tracker_velocity(const lt_tracker *tr, lt_slot *s, double x,
                          double y);
+
+/* The vehicle's box from detection box d (clipped to the frame): d, except
+ * on an axis where the frame's edge cuts d on one side and slot s knows the
+ * vehicle's size across it larger than d's: then that size, its inner side
+ * where d's is. */
+void lt_tracker_extend(const lt_tracker *tr, const lt_slot *s,
+                       const lt_box *d, lt_box *out);
+
+/* Learns slot s's size from box b (its box after detection box d): on each
+ * axis on which the frame's edge does not cut d. */
+void lt_tracker_learn_size(const lt_tracker *tr, lt_slot *s,
+                           const lt_box *d, const lt_box *b);
 
 /* Recomputes the reported box and confidence of a slot. */
 void lt_tracker_refresh(const lt_tracker *tr, lt_slot *s);

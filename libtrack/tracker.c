@@ -401,13 +401,25 @@ lt_tracker_velocity(const lt_tracker *tr, lt_slot *sl, double x, double y)
     }
 }
 
+/* The sides of the frame within a pixel of which box b ends, on one axis:
+ * lo (west, north) and hi (east, south). */
+static void
+cut_sides(double b0, double bn, int side, bool *lo, bool *hi)
+{
+    *lo = b0 < 1.0;
+    *hi = b0 + bn > side - 1.0;
+}
+
 bool
 lt_tracker_box_at_edge(const lt_tracker *tr, const lt_box *b)
 {
+    bool w, e, n, s;
+
     /* Within a pixel of the edge: detectors' boxes of a vehicle cut by
      * the edge end on its last pixel or one beyond. */
-    return b->x < 1.0 || b->y < 1.0 || b->x + b->w > tr->cfg.width - 1.0 ||
-           b->y + b->h > tr->cfg.height - 1.0;
+    cut_sides(b->x, b->w, tr->cfg.width, &w, &e);
+    cut_sides(b->y, b->h, tr->cfg.height, &n, &s);
+    return w || e || n || s;
 }
 
 bool
@@ -418,6 +430,51 @@ lt_tracker_leaving_edge(const lt_tracker *tr, const lt_slot *sl)
     return (b->x < 1.0 && sl->fvx < 0) || (b->y < 1.0 && sl->fvy < 0) ||
            (b->x + b->w > tr->cfg.width - 1.0 && sl->fvx > 0) ||
            (b->y + b->h > tr->cfg.height - 1.0 && sl->fvy > 0);
+}
+
+/* One axis of lt_tracker_extend(). */
+static void
+extend_axis(double d0, double dn, int side, bool sized, double full,
+            double *o0, double *on)
+{
+    bool lo, hi;
+
+    *o0 = d0;
+    *on = dn;
+    cut_sides(d0, dn, side, &lo, &hi);
+    if (!sized || lo == hi || !(dn < full))
+        return;
+    *on = full;
+    if (lo)
+        *o0 = d0 + dn - full;
+}
+
+void
+lt_tracker_extend(const lt_tracker *tr, const lt_slot *sl, const lt_box *d,
+                  lt_box *out)
+{
+    extend_axis(d->x, d->w, tr->cfg.width, sl->sized_w, sl->full_w, &out->x,
+                &out->w);
+    extend_axis(d->y, d->h, tr->cfg.height, sl->sized_h, sl->full_h,
+                &out->y, &out->h);
+}
+
+void
+lt_tracker_learn_size(const lt_tracker *tr, lt_slot *sl, const lt_box *d,
+                      const lt_box *b)
+{
+    bool lo, hi;
+
+    cut_sides(d->x, d->w, tr->cfg.width, &lo, &hi);
+    if (!lo && !hi) {
+        sl->full_w = b->w;
+        sl->sized_w = true;
+    }
+    cut_sides(d->y, d->h, tr->cfg.height, &lo, &hi);
+    if (!lo && !hi) {
+        sl->full_h = b->h;
+        sl->sized_h = true;
+    }
 }
 
 bool
@@ -433,6 +490,7 @@ lt_tracker_refresh(const lt_tracker *tr, lt_slot *sl)
     lt_track *t = &sl->track;
     double s = 1.0 - t->score / 32.0, c;
 
+    t->extent = sl->box;
     if (lt_box_clip(&sl->box, tr->cfg.width, tr->cfg.height, &t->box) == 0) {
         /* Nothing of the box is in view: the centre's pixel stands in. */
         t->box.x = t->x;
@@ -485,8 +543,10 @@ lt_tracker_start(lt_tracker *tr, const lt_image *frame, int x, int y, int id,
     sl->age = designated || !sl->whole ? 0 : 1;
     if (!designated && sl->whole && sl->track.hits >= tr->cfg.confirm_hits)
         sl->track.state = LT_TRACK_CONFIRMED;
+    sl->sized_w = sl->sized_h = false;
     if (box) {
         sl->box = *box;
+        lt_tracker_learn_size(tr, sl, box, box);
     } else {
         sl->box.x = x - n / 2;
         sl->box.y = y - n / 2;

@@ -351,6 +351,55 @@ test_edges_and_counts(void **state)
     lt_tracker_free(tr);
 }
 
+/* The box of a vehicle the frame's edge cuts: A, 24 x 16 and seen wholly
+ * in view, drives out by the west edge at 4 pixels a frame, detected as
+ * its visible box; its extent keeps the 24 columns it had in view, its
+ * inner (east) side where the detection's is, beyond the frame, while its
+ * reported box, and its centre (the template's), are what is in view.  B,
+ * entering by the east edge, has no size to keep until it is whole: its
+ * extent is its box. */
+static void
+test_edge_extent(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 30, 8);
+    int frame;
+
+    for (frame = 1; frame <= 14; frame++) {
+        int xs[2] = { 40 - 4 * (frame - 1), W - 2 * frame }, ys[2] = { 40,
+                                                                         80 };
+        double w1 = W - xs[1] < PW ? W - xs[1] : PW;
+        lt_tracker_detection d[2];
+        double x0 = xs[0] < 0 ? 0 : xs[0];
+        lt_track a, b;
+
+        draw(s, xs, ys, 2);
+        lt_tracker_update(tr, &s->img);
+        d[0] = det(x0, 40, xs[0] + PW - x0, PH, 1.0);
+        d[1] = det(xs[1], 80, w1, PH, 1.0);
+        lt_tracker_associate(tr, &s->img, d, 2, NULL);
+        assert_int_equal(lt_tracker_count(tr), 2);
+        a = get(tr, 1);
+        b = get(tr, 2);
+        assert_box(&a, x0, 40, xs[0] + PW - x0, PH);
+        assert_true(fabs(a.extent.x - xs[0]) < 1e-9);
+        assert_true(fabs(a.extent.w - PW) < 1e-9);
+        assert_true(fabs(a.extent.y - 40) < 1e-9);
+        assert_true(fabs(a.extent.h - PH) < 1e-9);
+        assert_int_equal(a.x, (int)floor(x0 + (xs[0] + PW - x0) / 2));
+        assert_true(memcmp(&b.extent, &b.box, sizeof b.box) == 0);
+    }
+    /* Frame 14: 12 columns of A in view, its whole box's centre at 0,
+     * its own at 6. */
+    {
+        lt_track a = get(tr, 1);
+
+        assert_true(fabs(a.extent.x + 12) < 1e-9);
+        assert_int_equal(a.x, 6);
+    }
+    lt_tracker_free(tr);
+}
+
 /* A coasting target's velocity is its detections' over up to 8 frames,
  * not the last frame's: a vehicle moving 3 pixels a frame east, whose
  * last box before it is hidden is 2 pixels too high (a box edge's
@@ -726,6 +775,7 @@ main(void)
         cmocka_unit_test_setup_teardown(test_edges_and_counts, setup,
                                         teardown),
         cmocka_unit_test_setup_teardown(test_edge_ground, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_edge_extent, setup, teardown),
         cmocka_unit_test_setup_teardown(test_edge_coast_ends, setup,
                                         teardown),
         cmocka_unit_test_setup_teardown(test_tentative_overlap, setup,

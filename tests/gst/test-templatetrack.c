@@ -951,8 +951,9 @@ test_leaving_view (void **state)
   assert_int_equal (g_strv_length (lines), 8);
   assert_string_equal (lines[0], "1,1,54,24,16,16,1.000,-1,-1,-1");
   assert_string_equal (lines[6], "7,1,78,24,16,16,1.000,-1,-1,-1");
-  /* Its box clipped to the frame; the overlap matches exactly. */
-  assert_string_equal (lines[7], "8,1,82,24,14,16,1.000,-1,-1,-1");
+  /* Its whole box, beyond the frame by 2 columns (the tracks file's box
+   * is not clipped); the overlap matches exactly. */
+  assert_string_equal (lines[7], "8,1,82,24,16,16,1.000,-1,-1,-1");
   g_strfreev (lines);
   /* From (62, 32), its box 24 rows from the nearest edge, farther than
    * search / 2 = 4 (designated mid-image, not seen entering), to the east
@@ -1024,12 +1025,13 @@ test_vehicle_files (void **state)
   assert_string_equal (lines[4], "5,1,1,20,22,24,0.800,-1,-1,-1");
   assert_string_equal (lines[10], "11,1,18,20,24,24,0.800,-1,-1,-1");
   /* Frame 34: 9 columns left in view (the vehicle's centre left at
-   * frame 33).  On frame 35 the search puts its centre at 94, and the
+   * frame 33), its box the whole vehicle's, 24 wide from x = 87 as it was
+   * in view, 15 columns of it beyond the frame.  On frame 35 the search puts its centre at 94, and the
    * detections' velocity over the last 8 frames, (91 - 75) / 8 = 2 a
    * frame (the visible box's centre moves at 3, then 1.5 as it leaves),
    * would take it out by the next frame: it ends there.  (Before the
    * 8-frame velocity, one frame's 1.5 kept it for frame 35.) */
-  assert_string_equal (lines[33], "34,1,86,20,10,24,0.800,-1,-1,-1");
+  assert_string_equal (lines[33], "34,1,87,20,24,24,0.800,-1,-1,-1");
   for (k = 0; k < n; k++) {
     gchar *prefix = g_strdup_printf ("%d,1,", k + 1);
 

@@ -30,7 +30,11 @@
  * Vehicles.  Each target has a box, the vehicle's (lt_track.box): the
  * template's square for a point given by a person, the detection's for a
  * target a detector started, moved with the target and pulled to the
- * detections lt_tracker_associate() assigns to it (see there).
+ * detections lt_tracker_associate() assigns to it (see there).  Its
+ * extent (lt_track.extent) is the whole vehicle's box: the same, but where
+ * the frame's edge cuts a vehicle whose size is known from its detections
+ * wholly in view (a vehicle leaving), which keeps that size beyond the
+ * frame; lt_track.box is the extent clipped to the frame.
  *
  * Ids count up from cfg.first_id (1 by default) and are never reused by
  * one tracker; a tracker made anew for a stream can go on from the last
@@ -176,6 +180,10 @@ typedef struct {
     int coast;           /* frames with detections since the last one
                           * associated with it (0: matched in the last) */
     void *user;          /* lt_tracker_set_user(); NULL at first */
+    lt_box extent;       /* the vehicle's whole box, not clipped: where the
+                          * frame's edge cuts a vehicle whose size its
+                          * detections wholly in view gave, that size, so
+                          * that it reaches beyond the frame; else box */
 } lt_track;
 
 /* Why a target ended. */
@@ -281,7 +289,8 @@ typedef struct {
  *     most confident (ties: the first given), and those below
  *     low_confidence are dropped;
  *  2. cost of target t and detection d: 1 - IoU(t.box, d.box) + e / R, e
- *     the distance between the boxes' centres, R = search_size / 2 (for a
+ *     the distance between the boxes' centres (t.box: clipped to the frame,
+ *     as d's is), R = search_size / 2 (for a
  *     coasting target R (1 + coast / (max_coast + 1)): its place is a
  *     prediction, less sure the longer it coasts), or beyond the gate if
  *     e > R, or, for a tentative target, if IoU < 0.3 (as ByteTrack
@@ -295,8 +304,12 @@ typedef struct {
  *     high_confidence, assigned one to one by lt_assigner with gate 1.5;
  *     second pass: the targets left and the other detections, gate 1.0;
  *  4. a matched target is pulled to its detection: its centre becomes the
- *     box's centre (rounded down), its box that centre with the mean of
- *     the old and the detection's sizes, and, when the match is good (first
+ *     box's centre (rounded down); its extent gets the centre of the
+ *     detection's box and the mean of the old size and that box's, where
+ *     the box is first extended on an axis on which the frame's edge cuts
+ *     it on one side only and the target's size across it (its extent's
+ *     after its last detection the edge did not cut on that axis) is
+ *     larger: to that size, its inner side kept; when the match is good (first
  *     pass and IoU >= 0.3), its template is cut anew there; hits + 1, coast
  *     0, and a tentative target detected k times within its first m frames
  *     with detections is confirmed; but a target only ever detected as a
