@@ -27,8 +27,9 @@
 #     pipelines/camera-pantilt.sh
 set -eu
 . "$(dirname "$0")/common.sh"
-need_elements vehicleextract templatetrack pantiltsink
+need_elements templatetrack pantiltsink
 shared_settings
+need_elements "$DETECTOR"
 
 CAMERA=${CAMERA:-/dev/video0}
 SRC=${SRC:-v4l2src device=$CAMERA}
@@ -44,7 +45,7 @@ set -- "$@" $TRACK_ARGS ! tee name=t \
   t. ! queue ! pantiltsink device="$DEVICE" target-id="$TARGET_ID"
 [ -n "${LOG:-}" ] && set -- "$@" log-location="$LOG"
 # shellcheck disable=SC2086
-set -- $SRC ! videoconvert ! vehicleextract $EXTRACT_ARGS ! "$@" \
+set -- $SRC ! videoconvert ! "$DETECTOR" $DETECT_ARGS ! "$@" \
   ${PANTILT_OPTS:-}
-print_settings
+print_settings "$DETECTOR"
 launch "$@"

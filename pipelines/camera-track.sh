@@ -23,8 +23,9 @@
 #     background-color=0xff808080" pipelines/camera-track.sh
 set -eu
 . "$(dirname "$0")/common.sh"
-need_elements vehicleextract templatetrack
+need_elements templatetrack
 shared_settings
+need_elements "$DETECTOR"
 
 CAMERA=${CAMERA:-/dev/video0}
 SRC=${SRC:-v4l2src device=$CAMERA}
@@ -34,7 +35,7 @@ set -- templatetrack draw=true
 [ -n "${TRACKS:-}" ] && set -- "$@" tracks-location="$TRACKS"
 [ -n "${STATS:-}" ] && set -- "$@" stats-location="$STATS"
 # shellcheck disable=SC2086
-set -- $SRC ! videoconvert ! vehicleextract $EXTRACT_ARGS ! \
+set -- $SRC ! videoconvert ! "$DETECTOR" $DETECT_ARGS ! \
   "$@" $TRACK_ARGS ! videoconvert ! $SINK
-print_settings
+print_settings "$DETECTOR"
 launch "$@"

@@ -15,6 +15,12 @@
 #                    shorter side to a third of the frame, or 1.2 m to 20 m
 #                    with METRES_PER_PIXEL), e.g. "size-rule=paper" for the
 #                    paper's W/10 to W/3, or "min-width=16 min-height=16"
+#   DETECTOR         the detector of the scripts that find vehicles by
+#                    themselves: vehicleextract (the paper's colour method,
+#                    the default) or vehicledetect (the learned detector,
+#                    where it was built: it finds the white, grey and black
+#                    cars too, and not the red roofs)
+#   DETECT_OPTS      extra vehicledetect properties, e.g. "interval=2"
 #   TRACK_OPTS       extra templatetrack properties, e.g. "mode=manual"
 #   PANTILT_OPTS     extra pantiltsink properties, e.g. "step=2"
 #   METRES_PER_PIXEL the ground size of a pixel, a number > 0: vehicleextract's
@@ -23,7 +29,8 @@
 #   LINES            count lines for templatetrack, "x1,y1,x2,y2;..." in
 #                    image pixels (where it has lines); default none
 #   LAUNCH_OPTS      extra gst-launch-1.0 options, e.g. "-v"
-# A number in EXTRACT_OPTS, TRACK_OPTS or PANTILT_OPTS outside its
+# A DETECTOR that is neither, a number in EXTRACT_OPTS, DETECT_OPTS,
+# TRACK_OPTS or PANTILT_OPTS outside its
 # property's range, a METRES_PER_PIXEL or LINES that does not parse, is an
 # error (exit status 2) before anything runs; an unknown property or a
 # value that is no value of its type, gst-launch-1.0's own error (exit
@@ -68,6 +75,7 @@ need_elements() {
     fi
     case "$e" in
       vehicleextract) check_props EXTRACT_OPTS "$e" ${EXTRACT_OPTS:-} ;;
+      vehicledetect) check_props DETECT_OPTS "$e" ${DETECT_OPTS:-} ;;
       templatetrack) check_props TRACK_OPTS "$e" ${TRACK_OPTS:-} ;;
       pantiltsink) check_props PANTILT_OPTS "$e" ${PANTILT_OPTS:-} ;;
     esac
@@ -75,12 +83,23 @@ need_elements() {
 }
 
 # The settings every script shares, checked (exit status 2 when one does
-# not parse), as the properties they give: EXTRACT_ARGS for vehicleextract
-# and TRACK_ARGS for templatetrack (the *_OPTS last, so that they win).
+# not parse), as the properties they give: DETECTOR, and DETECT_ARGS its
+# properties (EXTRACT_ARGS for vehicleextract, DETECT_OPTS for
+# vehicledetect), and TRACK_ARGS for templatetrack (the *_OPTS last, so
+# that they win).
 # A setting templatetrack has no property for (a plugin older than lines
 # and speeds) is an error naming it.
 shared_settings() {
   me_=$(basename "$0")
+  DETECTOR=${DETECTOR:-vehicleextract}
+  case "$DETECTOR" in
+    vehicleextract | vehicledetect) ;;
+    *)
+      echo "$me_: DETECTOR=$DETECTOR is neither vehicleextract nor" \
+        "vehicledetect" >&2
+      exit 2
+      ;;
+  esac
   EXTRACT_ARGS=${EXTRACT_OPTS:-}
   TRACK_ARGS=""
   if [ -n "${METRES_PER_PIXEL:-}" ]; then
@@ -136,6 +155,11 @@ shared_settings() {
     TRACK_ARGS="${TRACK_ARGS:+$TRACK_ARGS }lines=\"$lines_\""
   fi
   [ -n "${TRACK_OPTS:-}" ] && TRACK_ARGS="${TRACK_ARGS:+$TRACK_ARGS }$TRACK_OPTS"
+  if [ "$DETECTOR" = vehicledetect ]; then
+    DETECT_ARGS=${DETECT_OPTS:-}
+  else
+    DETECT_ARGS=$EXTRACT_ARGS
+  fi
   return 0
 }
 
@@ -158,6 +182,8 @@ print_settings() {
       *" min-"* | *" max-"*) sizes_="$sizes_, but for the bounds given" ;;
     esac
     det_="vehicleextract${EXTRACT_ARGS:+ $EXTRACT_ARGS} (boxes: $sizes_)"
+  elif [ "$det_" = vehicledetect ]; then
+    det_="vehicledetect${DETECT_ARGS:+ $DETECT_ARGS} (the learned detector)"
   fi
   echo "$(basename "$0"): detector: $det_" >&2
   echo "$(basename "$0"): tracker: templatetrack${TRACK_ARGS:+ $TRACK_ARGS}" >&2

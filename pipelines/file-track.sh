@@ -1,12 +1,13 @@
 #!/bin/sh
 # Pipeline 2, a video file -> an annotated video file, the tracks and the
 # traffic statistics (the README's main job, scripts/main.sh, runs it on a
-# clip the project generates).  Vehicles found by vehicleextract become
-# targets of templatetrack, which draws them into the picture and writes
+# clip the project generates).  Vehicles found by vehicleextract (or, with
+# DETECTOR=vehicledetect, by the learned detector) become targets of
+# templatetrack, which draws them into the picture and writes
 # every track of every frame (MOTChallenge text) and the traffic measures
 # of every frame (CSV); the picture is encoded again, H.264 in Matroska.
 #
-#   filesrc -> decodebin -> videoconvert -> vehicleextract
+#   filesrc -> decodebin -> videoconvert -> vehicleextract|vehicledetect
 #     -> templatetrack draw=true tracks-location stats-location
 #     -> videoconvert -> x264enc -> matroskamux -> filesink
 #
@@ -34,8 +35,9 @@
 # PROGRESS=1, the progress filter passes them on to stderr.
 set -eu
 . "$(dirname "$0")/common.sh"
-need_elements vehicleextract templatetrack
+need_elements templatetrack
 shared_settings
+need_elements "$DETECTOR"
 
 IN=${1:-${IN:-}}
 OUTDIR=${2:-${OUTDIR:-libtrack-out}}
@@ -99,9 +101,9 @@ if [ -n "${SRC:-}" ]; then
 else
   set -- filesrc location="$IN" ! decodebin
 fi
-set -- "$@" ! videoconvert ! vehicleextract
+set -- "$@" ! videoconvert ! "$DETECTOR"
 # shellcheck disable=SC2086
-[ -n "$EXTRACT_ARGS" ] && set -- "$@" $EXTRACT_ARGS
+[ -n "$DETECT_ARGS" ] && set -- "$@" $DETECT_ARGS
 [ "$PROGRESS" = 1 ] && set -- "$@" ! progressreport update-freq=1 silent=true
 set -- "$@" ! templatetrack draw=true tracks-location="$tracks_tmp" \
   stats-location="$stats_tmp"
@@ -113,7 +115,7 @@ set -- "$@" ! templatetrack draw=true tracks-location="$tracks_tmp" \
 set -- "$@" ! videoconvert ! video/x-raw,format=I420 ! $ENC ! $MUX ! \
   filesink location="$out_tmp"
 
-print_settings
+print_settings "$DETECTOR"
 if [ "$PROGRESS" != 1 ]; then
   st=0
   run_launch "$@" || st=$?

@@ -25,8 +25,9 @@
 #     background-color=0xff808080 is-live=true" pipelines/rtp-drone.sh
 set -eu
 . "$(dirname "$0")/common.sh"
-need_elements vehicleextract templatetrack rtph264pay udpsink
+need_elements templatetrack rtph264pay udpsink
 shared_settings
+need_elements "$DETECTOR"
 
 CAMERA=${CAMERA:-/dev/video0}
 SRC=${SRC:-v4l2src device=$CAMERA}
@@ -42,8 +43,8 @@ need_elements "${ENC%% *}"
 set -- templatetrack draw=true
 [ -n "${TRACKS:-}" ] && set -- "$@" tracks-location="$TRACKS"
 # shellcheck disable=SC2086
-set -- $SRC ! videoconvert ! vehicleextract $EXTRACT_ARGS ! "$@" \
+set -- $SRC ! videoconvert ! "$DETECTOR" $DETECT_ARGS ! "$@" \
   $TRACK_ARGS ! videoconvert ! video/x-raw,format=I420 ! $ENC ! \
   rtph264pay config-interval=1 pt=96 ! udpsink host="$HOST" port="$PORT"
-print_settings
+print_settings "$DETECTOR"
 launch "$@"

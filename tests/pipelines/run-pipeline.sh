@@ -102,6 +102,26 @@ run_file_track() {
   check_stats "$d/out/stats.csv" 60
   n=$(count_frames "$d/out/annotated.mkv" 640 480)
   [ "$n" -eq 60 ] || fail "annotated.mkv: $n frames, expected 60"
+  # The learned detector in its place, where it was built: the same files,
+  # every frame (it need not see a vehicle in the ball).
+  if gst-inspect-1.0 vehicledetect >/dev/null 2>&1; then
+    st=0
+    DETECTOR=vehicledetect DETECT_OPTS=interval=1 \
+      "$pipelines_dir/file-track.sh" "$d/input.mkv" "$d/out-detect" \
+      >"$d/log-detect" 2>"$d/err-detect" || st=$?
+    ok "$st" "file-track.sh DETECTOR=vehicledetect" "$d/log-detect" "$d/err-detect"
+    want="file-track.sh: detector: vehicledetect interval=1 (the learned detector)"
+    grep -qxF "$want" "$d/err-detect" || { cat "$d/err-detect"; fail "file-track.sh: no '$want' on stderr"; }
+    grep -q ' ! vehicledetect interval=1 ! templatetrack ' "$d/err-detect" ||
+      fail "file-track.sh DETECTOR=vehicledetect: no vehicledetect in its pipeline"
+    check_nonempty "$d/out-detect/annotated.mkv" "$d/out-detect/stats.csv"
+    [ -f "$d/out-detect/tracks.txt" ] || fail "no $d/out-detect/tracks.txt"
+    check_stats "$d/out-detect/stats.csv" 60
+    n=$(count_frames "$d/out-detect/annotated.mkv" 640 480)
+    [ "$n" -eq 60 ] || fail "annotated.mkv (vehicledetect): $n frames, expected 60"
+  else
+    echo "no vehicledetect (built without OpenCV's dnn module): its run skipped"
+  fi
 }
 
 # ball_clip FILE FRAMES: the ball, H.264 in Matroska.
@@ -231,6 +251,19 @@ run_messages() {
     grep -q '^gst-launch-1.0' "$d/$script.err" && fail "$script.sh $var=$opt ran its pipeline"
     echo "$script.sh $var=$opt: exit 2"
   done
+  # vehicledetect's properties are checked when it is the detector.
+  if gst-inspect-1.0 vehicledetect >/dev/null 2>&1; then
+    st=0
+    DETECTOR=vehicledetect DETECT_OPTS=interval=-5 \
+      "$pipelines_dir/file-track.sh" "$d/input.mkv" "$d/out" \
+      >"$d/detect.out" 2>"$d/detect.err" || st=$?
+    [ "$st" -eq 2 ] || { cat "$d/detect.err"; fail "file-track.sh DETECT_OPTS=interval=-5 exited $st, not 2"; }
+    want="file-track.sh: DETECT_OPTS: interval=-5 is out of range: vehicledetect's property interval is an unsigned integer from 0 to 2147483647"
+    grep -qxF "$want" "$d/detect.err" || { cat "$d/detect.err"; fail "file-track.sh: no '$want'"; }
+    echo "file-track.sh DETECT_OPTS=interval=-5: exit 2"
+  else
+    echo "no vehicledetect (built without OpenCV's dnn module): DETECT_OPTS not checked"
+  fi
   same_files "$d/out" "$d"
   # Settings that do not parse: exit 2, naming them, before any pipeline;
   # through main.sh too.
@@ -238,7 +271,8 @@ run_messages() {
     "file-track METRES_PER_PIXEL=0.1x METRES_PER_PIXEL=0.1x is not a number above 0 and at most 1000 (the ground size of a pixel, in metres)" \
     "rtp-drone LINES=1,2,3 LINES=1,2,3: \"1,2,3\" is not x1,y1,x2,y2 (LINES is \"x1,y1,x2,y2;...\", image pixels)" \
     "camera-pantilt LINES=0,0,9,9;4,4,4,4 LINES=0,0,9,9;4,4,4,4: \"4,4,4,4\" has zero length (LINES is \"x1,y1,x2,y2;...\", image pixels)" \
-    "file-track LINES=; LINES=;: no line (LINES is \"x1,y1,x2,y2;...\", image pixels)"; do
+    "file-track LINES=; LINES=;: no line (LINES is \"x1,y1,x2,y2;...\", image pixels)" \
+    "camera-track DETECTOR=extract DETECTOR=extract is neither vehicleextract nor vehicledetect"; do
     set -- $c
     script=$1 setting=$2
     shift 2
