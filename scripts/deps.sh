@@ -15,7 +15,8 @@
 #          sources from which test-roi builds a decimal-comma locale),
 #          mosquitto, libmosquitto-dev, libjson-glib-dev and openssl
 #          (trackpublish and its test against a real broker with TLS)
-#   bench  OpenCV (the benchmarks' peer), matplotlib for tools/plot.py,
+#   bench  OpenCV (the benchmarks' peer), python3 (bench/check-results.py,
+#          bench/run's last step), matplotlib for tools/plot.py,
 #          libpng and libjpeg (tools/hover reads the photographs),
 #          python3-venv (bench/mot-peers.sh's venv for the peer tracker),
 #          mosquitto (the broker of bench/mqtt.sh), gstreamer1.0-opencv
@@ -57,7 +58,7 @@ for group in "$@"; do
   case "$group" in
     build) pkgs="$pkgs gcc libc6-dev meson ninja-build pkg-config libusb-1.0-0-dev" ;;
     test) pkgs="$pkgs g++ libcmocka-dev libopencv-dev libusb-1.0-0-dev libumockdev-dev umockdev xvfb xdotool valgrind python3-onnx python3-opencv locales mosquitto libmosquitto-dev libjson-glib-dev openssl" ;;
-    bench) pkgs="$pkgs g++ libopencv-dev python3-matplotlib libpng-dev libjpeg62-turbo-dev python3-venv mosquitto gstreamer1.0-opencv" ;;
+    bench) pkgs="$pkgs g++ libopencv-dev python3 python3-matplotlib libpng-dev libjpeg62-turbo-dev python3-venv mosquitto gstreamer1.0-opencv" ;;
     gst) pkgs="$pkgs libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-tools"
       pkgs="$pkgs gstreamer1.0-plugins-ugly gstreamer1.0-libav gstreamer1.0-x gstreamer1.0-plugins-base-apps python3-gi python3-gst-1.0"
       pkgs="$pkgs libmosquitto-dev libjson-glib-dev mosquitto python3-matplotlib" ;;
