@@ -26,19 +26,20 @@ extern "C" {
  * the code, lt_last_error() a message that names the offending argument. */
 typedef enum {
     LT_OK = 0,
-    LT_ERROR_NULL = -1,         /* a required pointer argument is NULL */
-    LT_ERROR_SIZE = -2,         /* a width, height or size is out of range */
-    LT_ERROR_STRIDE = -3,       /* a stride is smaller than one row of pixels */
-    LT_ERROR_RANGE = -4,        /* a parameter or coordinate is out of its range */
-    LT_ERROR_FORMAT = -5,       /* an unknown or unsupported pixel format */
-    LT_ERROR_NO_MEMORY = -6,    /* an allocation failed */
-    LT_ERROR_FULL = -7,         /* no free slot (tracker capacity reached) */
-    LT_ERROR_NOT_FOUND = -8,    /* no such target id */
-    LT_ERROR_NOT_SUPPORTED = -9,/* the CPU or build lacks a requested feature */
-    LT_ERROR_MISMATCH = -10,    /* a frame does not match the configured size */
-    LT_ERROR_IO = -11,          /* input/output error (devices) */
-    LT_ERROR_NO_DEVICE = -12,   /* a device is absent or went away */
-    LT_ERROR_PARSE = -13        /* malformed text input */
+    LT_ERROR_NULL = -1,      /* a required pointer argument is NULL */
+    LT_ERROR_SIZE = -2,      /* a width, height or size is out of range */
+    LT_ERROR_STRIDE = -3,    /* a stride is smaller than one row of pixels */
+    LT_ERROR_RANGE = -4,     /* a parameter or coordinate is out of range */
+    LT_ERROR_FORMAT = -5,    /* an unknown or unsupported pixel format */
+    LT_ERROR_NO_MEMORY = -6, /* an allocation failed */
+    LT_ERROR_FULL = -7,      /* no free slot (tracker capacity reached) */
+    LT_ERROR_NOT_FOUND = -8, /* no such target id */
+    LT_ERROR_NOT_SUPPORTED = -9, /* the CPU or build lacks a requested
+                                    feature */
+    LT_ERROR_MISMATCH = -10, /* a frame does not match the configured size */
+    LT_ERROR_IO = -11,       /* input/output error (devices) */
+    LT_ERROR_NO_DEVICE = -12, /* a device is absent or went away */
+    LT_ERROR_PARSE = -13     /* malformed text input */
 } lt_error;
 
 /* A fixed English text for an error code, never NULL. */

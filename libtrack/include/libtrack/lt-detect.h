@@ -55,7 +55,8 @@ LT_API const char *lt_layout_name(lt_layout layout);
 #define LT_DETECT_MAX_CLASSES 64
 typedef struct {
     lt_layout layout;        /* LT_LAYOUT_AUTO by default */
-    float confidence;        /* keep detections with confidence >= this, [0, 1] */
+    float confidence;        /* keep detections with confidence >= this,
+                                in [0, 1] */
     int n_classes;           /* how many ids in classes[]; 0 = every class */
     int classes[LT_DETECT_MAX_CLASSES]; /* class ids that are vehicles */
 } lt_decode_config;
@@ -64,9 +65,10 @@ typedef struct {
 LT_API void lt_decode_config_init(lt_decode_config *cfg);
 
 /* Parses "0,2,3" (class ids, >= 0, comma separated, blanks allowed) into
- * cfg's classes.  An empty or blank string means every class.  LT_ERROR_PARSE for a
- * malformed list (cfg unchanged; lt_last_error() names the entry),
- * LT_ERROR_RANGE for more than LT_DETECT_MAX_CLASSES ids. */
+ * cfg's classes.  An empty or blank string means every class.
+ * LT_ERROR_PARSE for a malformed list (cfg unchanged; lt_last_error()
+ * names the entry), LT_ERROR_RANGE for more than LT_DETECT_MAX_CLASSES
+ * ids. */
 LT_API int lt_decode_parse_classes(lt_decode_config *cfg, const char *text);
 
 /* Which layout a tensor of these dims has, and its class count C.  The

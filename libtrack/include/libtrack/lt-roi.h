@@ -4,10 +4,11 @@
  * vertices by blanks, the two coordinates of a vertex by a comma with no
  * blank inside the vertex (decimal numbers as strtod reads them in the C
  * locale, whatever the process's locale: sign, digits, a '.', an
- * exponent; no hex, inf or nan; at most 1e9 in size).  A point is inside the region when it is
- * inside any of its polygons (even-odd rule; a point exactly on an edge
- * counts as inside).  An empty region (no polygon) contains every point:
- * it is the "no restriction" of an element whose roi property is empty.
+ * exponent; no hex, inf or nan; at most 1e9 in size).  A point is inside
+ * the region when it is inside any of its polygons (even-odd rule; a point
+ * exactly on an edge counts as inside).  An empty region (no polygon)
+ * contains every point: it is the "no restriction" of an element whose
+ * roi property is empty.
  */
 #ifndef LIBTRACK_LT_ROI_H
 #define LIBTRACK_LT_ROI_H

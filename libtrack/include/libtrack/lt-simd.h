@@ -34,7 +34,8 @@ LT_API int lt_simd_available(lt_simd simd);
 /* The kernel set in use.  It is chosen on first use: the one named by the
  * environment variable LIBTRACK_SIMD (c, sse2, avx2, avx512, neon) if set,
  * else the fastest available.  A LIBTRACK_SIMD naming a set that is not
- * available is refused with a message on stderr, and the C kernels are used. */
+ * available is refused with a message on stderr, and the C kernels are
+ * used. */
 LT_API lt_simd lt_simd_active(void);
 
 /* Selects a kernel set for the whole process (benchmarks and tests).
