@@ -43,10 +43,14 @@ lt_last_error(void)
 }
 
 int
-lt_fail(int code, const char *fmt, ...)
+lt_set_error(int code, const char *fmt, ...)
 {
     va_list ap;
 
+    if (!fmt) {
+        last_error[0] = '\0';
+        return code;
+    }
     va_start(ap, fmt);
     vsnprintf(last_error, sizeof last_error, fmt, ap);
     va_end(ap);

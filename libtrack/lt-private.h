@@ -9,21 +9,18 @@
 #include "lt-config.h"
 
 #if defined(__GNUC__)
-#define LT_PRINTF(f, a) __attribute__((format(printf, f, a)))
 #define LT_LIKELY(x) __builtin_expect(!!(x), 1)
 #define LT_UNLIKELY(x) __builtin_expect(!!(x), 0)
 #else
-#define LT_PRINTF(f, a)
 #define LT_LIKELY(x) (x)
 #define LT_UNLIKELY(x) (x)
 #endif
 
-/* Records a message for lt_last_error() on this thread and returns code,
- * so that a check reads: return lt_fail(LT_ERROR_NULL, "%s: frame is NULL",
- * __func__);  Exported from libtrack.so, though in no installed header,
- * for libtrack-servo (built from this tree at the same version), whose
- * errors then reach the same lt_last_error(). */
-LT_API int lt_fail(int code, const char *fmt, ...) LT_PRINTF(2, 3);
+/* The modules' short name for the public lt_set_error() (lt-common.h),
+ * so that a check reads: return lt_fail(LT_ERROR_NULL, "%s: frame is
+ * NULL", __func__);  libtrack-servo, which includes this header, reaches
+ * the same lt_last_error() through it. */
+#define lt_fail lt_set_error
 
 /* Checks a view as lt_image_check() does, naming fn and what in the
  * message; want is the required format, or -1 for any RGB-family format. */

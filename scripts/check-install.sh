@@ -38,7 +38,14 @@ for lib in "$so" "$servo_so"; do
     echo "$bad" >&2
     exit 1
   fi
-  echo "   $(basename "$lib") exports $(nm -D --defined-only "$lib" | awk '$2 ~ /T/' | wc -l) functions, all lt_*"
+  # ... and each is declared in an installed header: no undocumented ABI.
+  for sym in $(nm -D --defined-only "$lib" | awk '$2 ~ /[TDBR]/ {print $3}'); do
+    if ! grep -qw -- "$sym" "$root"/include/libtrack/*.h; then
+      echo "$(basename "$lib") exports $sym, which no installed header declares" >&2
+      exit 1
+    fi
+  done
+  echo "   $(basename "$lib") exports $(nm -D --defined-only "$lib" | awk '$2 ~ /T/' | wc -l) functions, all lt_* and in the installed headers"
 done
 
 # The compute library does no device I/O: no libusb, no servo symbol.

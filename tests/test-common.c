@@ -26,6 +26,34 @@ test_strerror(void **state)
     assert_string_equal(lt_version(), "0.1.0");
 }
 
+/* lt_set_error(): the message lt_last_error() gives, formatted and cut to
+ * 255 bytes, the code returned unchanged, "" for a NULL format, and one
+ * message per thread (a later one replaces it). */
+static void
+test_set_error(void **state)
+{
+    char longer[400];
+    /* Through a pointer, which has no format attribute, for the NULL. */
+    int (*set)(int, const char *, ...) = lt_set_error;
+
+    (void)state;
+    assert_int_equal(lt_set_error(LT_ERROR_RANGE, "my_fn: n %d is %s", -3,
+                                  "negative"), LT_ERROR_RANGE);
+    assert_string_equal(lt_last_error(), "my_fn: n -3 is negative");
+    assert_int_equal(lt_set_error(-77, "%s", "other"), -77);
+    assert_string_equal(lt_last_error(), "other");
+    memset(longer, 'a', sizeof longer - 1);
+    longer[sizeof longer - 1] = '\0';
+    assert_int_equal(lt_set_error(LT_ERROR_IO, "%s", longer), LT_ERROR_IO);
+    assert_int_equal((int)strlen(lt_last_error()), 255);
+    assert_memory_equal(lt_last_error(), longer, 255);
+    assert_int_equal(set(LT_ERROR_NULL, NULL), LT_ERROR_NULL);
+    assert_string_equal(lt_last_error(), "");
+    /* libtrack's own checks write the same message. */
+    assert_int_equal(lt_image_check(NULL), LT_ERROR_NULL);
+    assert_true(strstr(lt_last_error(), "lt_image_check") != NULL);
+}
+
 static void
 test_formats(void **state)
 {
@@ -146,6 +174,7 @@ main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_strerror),
+        cmocka_unit_test(test_set_error),
         cmocka_unit_test(test_formats),
         cmocka_unit_test(test_image_check),
         cmocka_unit_test(test_to_gray),

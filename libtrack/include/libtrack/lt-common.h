@@ -21,6 +21,13 @@ extern "C" {
 #define LT_API
 #endif
 
+/* Lets the compiler check a printf-style format against its arguments. */
+#if defined(__GNUC__)
+#define LT_FORMAT_PRINTF(f, a) __attribute__((format(printf, f, a)))
+#else
+#define LT_FORMAT_PRINTF(f, a)
+#endif
+
 /* Every public function returns 0 (or a count, or an id) on success and one
  * of these negative codes on failure.  lt_strerror() gives a fixed text for
  * the code, lt_last_error() a message that names the offending argument. */
@@ -50,6 +57,15 @@ LT_API const char *lt_strerror(int code);
  * a row of 16 bytes"); "" if none.  Valid until the thread's next libtrack
  * call that fails. */
 LT_API const char *lt_last_error(void);
+
+/* Records the message that lt_last_error() gives next on the calling
+ * thread, formatted as printf() formats (cut to 255 bytes; "" for a NULL
+ * fmt), and returns code unchanged.  libtrack's own checks use it, and so
+ * can a library built on libtrack (libtrack-servo does) or an application
+ * that wants its errors read where libtrack's are:
+ *     return lt_set_error(LT_ERROR_RANGE, "my_fn: n %d is negative", n); */
+LT_API int lt_set_error(int code, const char *fmt, ...)
+    LT_FORMAT_PRINTF(2, 3);
 
 /* Pixel formats.  GRAY8 is one byte a pixel: a grey image or one plane (the
  * luma plane) of a planar or semi-planar YUV frame.  The packed RGB family
