@@ -69,7 +69,7 @@ static void check_map_pulse(fz_reader *r)
     FZ_CHECK(units >= 1 && units <= 1000 && angle == angle,
              "accepted units %d, angle %g", units, angle);
     FZ_CHECK(m.min_us >= 1 && m.min_us <= m.max_us &&
-                 m.max_us <= LT_SERVO_MAX_PULSE_US,
+                 m.max_us <= LT_PANTILT_SERVO_MAX_PULSE_US,
              "accepted servo range %d..%d", m.min_us, m.max_us);
     FZ_CHECK((int64_t)rc >= (int64_t)m.min_us * units &&
                  (int64_t)rc <= (int64_t)m.max_us * units,

@@ -132,10 +132,10 @@ GST_DEBUG_CATEGORY_STATIC (gst_pan_tilt_sink_debug);
 #define DEFAULT_PAN_MAX LT_DEFAULT_PANTILT_PAN_LIMIT
 #define DEFAULT_TILT_MIN (-LT_DEFAULT_PANTILT_TILT_LIMIT)
 #define DEFAULT_TILT_MAX LT_DEFAULT_PANTILT_TILT_LIMIT
-#define DEFAULT_MIN_PULSE LT_DEFAULT_SERVO_MIN_US
-#define DEFAULT_MAX_PULSE LT_DEFAULT_SERVO_MAX_US
-#define DEFAULT_NEUTRAL LT_DEFAULT_SERVO_NEUTRAL_US
-#define DEFAULT_US_PER_DEGREE LT_DEFAULT_SERVO_US_PER_DEGREE
+#define DEFAULT_MIN_PULSE LT_DEFAULT_PANTILT_SERVO_MIN_US
+#define DEFAULT_MAX_PULSE LT_DEFAULT_PANTILT_SERVO_MAX_US
+#define DEFAULT_NEUTRAL LT_DEFAULT_PANTILT_SERVO_NEUTRAL_US
+#define DEFAULT_US_PER_DEGREE LT_DEFAULT_PANTILT_SERVO_US_PER_DEGREE
 #define DEFAULT_INVERT FALSE
 #define DEFAULT_SPEED -1
 #define DEFAULT_ACCELERATION -1
@@ -1000,17 +1000,17 @@ gst_pan_tilt_sink_finalize (GObject * object)
         g_param_spec_int (axis "-min-pulse", Name " minimum pulse", \
             "Shortest pulse the " axis " servo is sent, microseconds; " \
             "limits the " axis " angle too", \
-            1, LT_SERVO_MAX_PULSE_US, DEFAULT_MIN_PULSE, flags)); \
+            1, LT_PANTILT_SERVO_MAX_PULSE_US, DEFAULT_MIN_PULSE, flags)); \
     g_object_class_install_property (klass, (base) + SERVO_MAX_PULSE, \
         g_param_spec_int (axis "-max-pulse", Name " maximum pulse", \
             "Longest pulse the " axis " servo is sent, microseconds; " \
             "limits the " axis " angle too", \
-            1, LT_SERVO_MAX_PULSE_US, DEFAULT_MAX_PULSE, flags)); \
+            1, LT_PANTILT_SERVO_MAX_PULSE_US, DEFAULT_MAX_PULSE, flags)); \
     g_object_class_install_property (klass, (base) + SERVO_NEUTRAL, \
         g_param_spec_int (axis "-neutral", Name " neutral pulse", \
             "Pulse of the " axis " servo at angle 0 (home), microseconds, " \
             "from " axis "-min-pulse to " axis "-max-pulse", \
-            1, LT_SERVO_MAX_PULSE_US, DEFAULT_NEUTRAL, flags)); \
+            1, LT_PANTILT_SERVO_MAX_PULSE_US, DEFAULT_NEUTRAL, flags)); \
     g_object_class_install_property (klass, (base) + SERVO_US_PER_DEGREE, \
         g_param_spec_double (axis "-us-per-degree", \
             Name " microseconds per degree", \

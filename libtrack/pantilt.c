@@ -18,11 +18,11 @@ lt_pantilt_servo_init(lt_pantilt_servo *servo)
 {
     if (!servo)
         return;
-    servo->neutral_us = LT_DEFAULT_SERVO_NEUTRAL_US;
-    servo->us_per_degree = LT_DEFAULT_SERVO_US_PER_DEGREE;
+    servo->neutral_us = LT_DEFAULT_PANTILT_SERVO_NEUTRAL_US;
+    servo->us_per_degree = LT_DEFAULT_PANTILT_SERVO_US_PER_DEGREE;
     servo->direction = 1;
-    servo->min_us = LT_DEFAULT_SERVO_MIN_US;
-    servo->max_us = LT_DEFAULT_SERVO_MAX_US;
+    servo->min_us = LT_DEFAULT_PANTILT_SERVO_MIN_US;
+    servo->max_us = LT_DEFAULT_PANTILT_SERVO_MAX_US;
 }
 
 void
@@ -51,14 +51,14 @@ check_servo(const char *fn, const char *what, const lt_pantilt_servo *s)
 {
     if (!s)
         return lt_fail(LT_ERROR_NULL, "%s: %s is NULL", fn, what);
-    if (s->min_us < 1 || s->min_us > LT_SERVO_MAX_PULSE_US)
+    if (s->min_us < 1 || s->min_us > LT_PANTILT_SERVO_MAX_PULSE_US)
         return lt_fail(LT_ERROR_RANGE, "%s: %s.min_us %d is outside 1..%d",
-                       fn, what, s->min_us, LT_SERVO_MAX_PULSE_US);
-    if (s->max_us < s->min_us || s->max_us > LT_SERVO_MAX_PULSE_US)
+                       fn, what, s->min_us, LT_PANTILT_SERVO_MAX_PULSE_US);
+    if (s->max_us < s->min_us || s->max_us > LT_PANTILT_SERVO_MAX_PULSE_US)
         return lt_fail(LT_ERROR_RANGE, "%s: %s.max_us %d is outside "
                        "min_us..%d (%d..%d)", fn, what, s->max_us,
-                       LT_SERVO_MAX_PULSE_US, s->min_us,
-                       LT_SERVO_MAX_PULSE_US);
+                       LT_PANTILT_SERVO_MAX_PULSE_US, s->min_us,
+                       LT_PANTILT_SERVO_MAX_PULSE_US);
     if (s->neutral_us < s->min_us || s->neutral_us > s->max_us)
         return lt_fail(LT_ERROR_RANGE, "%s: %s.neutral_us %d is outside "
                        "min_us..max_us (%d..%d)", fn, what, s->neutral_us,

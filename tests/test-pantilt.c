@@ -448,8 +448,8 @@ test_servo_pulse(void **state)
 static void
 random_servo(lt_rng *r, lt_pantilt_servo *s)
 {
-    s->min_us = lt_rng_range(r, 1, LT_SERVO_MAX_PULSE_US);
-    s->max_us = lt_rng_range(r, s->min_us, LT_SERVO_MAX_PULSE_US);
+    s->min_us = lt_rng_range(r, 1, LT_PANTILT_SERVO_MAX_PULSE_US);
+    s->max_us = lt_rng_range(r, s->min_us, LT_PANTILT_SERVO_MAX_PULSE_US);
     s->neutral_us = lt_rng_range(r, s->min_us, s->max_us);
     /* 1e-3 .. 1e3 us per degree, log-uniform. */
     s->us_per_degree = pow(10.0, lt_rng_range(r, -3000, 3000) / 1000.0);
@@ -641,9 +641,9 @@ test_config_checks(void **state)
     cfg.tilt_max = 0.0;
     cfg.pan_servo.min_us = 1;
     cfg.pan_servo.neutral_us = 1;
-    cfg.pan_servo.max_us = LT_SERVO_MAX_PULSE_US;
+    cfg.pan_servo.max_us = LT_PANTILT_SERVO_MAX_PULSE_US;
     cfg.tilt_servo.min_us = cfg.tilt_servo.max_us =
-        cfg.tilt_servo.neutral_us = LT_SERVO_MAX_PULSE_US;
+        cfg.tilt_servo.neutral_us = LT_PANTILT_SERVO_MAX_PULSE_US;
     cfg.tilt_servo.direction = -1;
     assert_int_equal(lt_pantilt_new(&cfg, &pt), LT_OK);
     lt_pantilt_free(pt);

@@ -46,10 +46,10 @@ extern "C" {
  * (+-50 degrees over the nominal range) is a middle value to calibrate
  * per servo.  Pulses outside 1000..2000 us are accepted by many servos but
  * may drive them into their end stops, so they are not the default. */
-#define LT_DEFAULT_SERVO_NEUTRAL_US 1500
-#define LT_DEFAULT_SERVO_US_PER_DEGREE 10.0
-#define LT_DEFAULT_SERVO_MIN_US 1000
-#define LT_DEFAULT_SERVO_MAX_US 2000
+#define LT_DEFAULT_PANTILT_SERVO_NEUTRAL_US 1500
+#define LT_DEFAULT_PANTILT_SERVO_US_PER_DEGREE 10.0
+#define LT_DEFAULT_PANTILT_SERVO_MIN_US 1000
+#define LT_DEFAULT_PANTILT_SERVO_MAX_US 2000
 
 /* Default mechanical limits: what the default servos reach.  Pan +-50
  * degrees is the whole travel of the default pulse range (500 us either
@@ -64,7 +64,7 @@ extern "C" {
 
 /* The longest pulse accepted in a configuration: one 20 ms frame of the
  * 50 Hz RC servo signal. */
-#define LT_SERVO_MAX_PULSE_US 20000
+#define LT_PANTILT_SERVO_MAX_PULSE_US 20000
 
 /* One servo's mapping from angle to pulse width. */
 typedef struct {
@@ -73,7 +73,7 @@ typedef struct {
     int direction;          /* +1: the pulse grows with the angle;
                                -1: it shrinks (a servo mounted reversed) */
     int min_us, max_us;     /* 1 <= min_us <= max_us <=
-                               LT_SERVO_MAX_PULSE_US */
+                               LT_PANTILT_SERVO_MAX_PULSE_US */
 } lt_pantilt_servo;
 
 /* The defaults above: 1500 us neutral, 10 us per degree, direction +1,
