@@ -230,6 +230,8 @@ gt_count_messages (GstBus * bus, GstMessageType types, gchar ** first_text)
         gst_message_parse_error (msg, &err, &dbg);
       else if (GST_MESSAGE_TYPE (msg) == GST_MESSAGE_WARNING)
         gst_message_parse_warning (msg, &err, &dbg);
+      else if (GST_MESSAGE_TYPE (msg) == GST_MESSAGE_INFO)
+        gst_message_parse_info (msg, &err, &dbg);
       if (err) {
         *first_text = g_strdup (err->message);
         g_error_free (err);

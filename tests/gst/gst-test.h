@@ -66,8 +66,8 @@ GstBus *gt_bus (GstElement * element);
 /* The next element message called name already on the bus, or NULL. */
 GstMessage *gt_pop_element (GstBus * bus, const gchar * name);
 /* The number of messages of the given type(s) on the bus (popped); the
- * text of the first error or warning among them in *first_text if that is
- * NULL (g_free it). */
+ * text of the first error, warning or info among them in *first_text if
+ * that is NULL (g_free it). */
 gint gt_count_messages (GstBus * bus, GstMessageType types,
     gchar ** first_text);
 

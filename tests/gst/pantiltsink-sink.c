@@ -105,29 +105,9 @@ push (Sink * s, GstBuffer * buf)
 gint
 pop_messages (GstBus * bus, GstMessageType type, gchar ** text)
 {
-  GstMessage *msg;
-  gint n = 0;
-
   if (text)
     *text = NULL;
-  while ((msg = gst_bus_pop_filtered (bus, type))) {
-    GError *err = NULL;
-    gchar *dbg = NULL;
-
-    if (type == GST_MESSAGE_ERROR)
-      gst_message_parse_error (msg, &err, &dbg);
-    else if (type == GST_MESSAGE_WARNING)
-      gst_message_parse_warning (msg, &err, &dbg);
-    else if (type == GST_MESSAGE_INFO)
-      gst_message_parse_info (msg, &err, &dbg);
-    if (text && !*text && err)
-      *text = g_strdup (err->message);
-    g_clear_error (&err);
-    g_free (dbg);
-    gst_message_unref (msg);
-    n++;
-  }
-  return n;
+  return gt_count_messages (bus, type, text);
 }
 
 void

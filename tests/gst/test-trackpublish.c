@@ -440,30 +440,11 @@ static guint
 count_type (GstBus * bus, GstMessageType type, const gchar * part)
 {
   gchar *text = NULL;
-  GstMessage *msg;
-  guint n = 0;
-
-  while ((msg = gst_bus_pop_filtered (bus, type))) {
-    GError *err = NULL;
-    gchar *dbg = NULL;
-
-    if (type == GST_MESSAGE_ERROR)
-      gst_message_parse_error (msg, &err, &dbg);
-    else if (type == GST_MESSAGE_WARNING)
-      gst_message_parse_warning (msg, &err, &dbg);
-    else
-      gst_message_parse_info (msg, &err, &dbg);
-    if (!text)
-      text = g_strdup (err->message);
-    g_error_free (err);
-    g_free (dbg);
-    gst_message_unref (msg);
-    n++;
-  }
+  guint n = (guint) gt_count_messages (bus, type, &text);
 
   if (part && n) {
-    if (!strstr (text, part))
-      fail_msg ("\"%s\" does not say \"%s\"", text, part);
+    if (!text || !strstr (text, part))
+      fail_msg ("\"%s\" does not say \"%s\"", text ? text : "", part);
   }
   g_free (text);
   return n;
