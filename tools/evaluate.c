@@ -47,6 +47,7 @@
 #include <string.h>
 
 #include "eval.h"
+#include "tools-opt.h"
 
 #define MAX_TRUTH 16
 
@@ -67,39 +68,6 @@ usage(FILE *f)
           "[--track ID]\n"
           "                [--min-visible 0] [--frames N] [--csv] "
           "[--csv-header]\n", f);
-}
-
-static bool
-number(const char *opt, const char *arg, double lo, double hi, double *out)
-{
-    char *end;
-
-    errno = 0;
-    *out = strtod(arg, &end);
-    if (*arg == '\0' || *end != '\0' || errno != 0 || !(*out >= lo) ||
-        !(*out <= hi)) {
-        fprintf(stderr, "evaluate: %s needs a number in %g..%g, not '%s'\n",
-                opt, lo, hi, arg);
-        return false;
-    }
-    return true;
-}
-
-static bool
-integer(const char *opt, const char *arg, long lo, long hi, int *out)
-{
-    char *end;
-    long v;
-
-    errno = 0;
-    v = strtol(arg, &end, 10);
-    if (*arg == '\0' || *end != '\0' || errno != 0 || v < lo || v > hi) {
-        fprintf(stderr, "evaluate: %s needs an integer in %ld..%ld, not "
-                "'%s'\n", opt, lo, hi, arg);
-        return false;
-    }
-    *out = (int)v;
-    return true;
 }
 
 /* Reads one file with eval_read; false with a message. */
@@ -171,12 +139,10 @@ main(int argc, char **argv)
             puts(csv_header);
             return 0;
         }
-        if (i + 1 >= argc) {
-            fprintf(stderr, "evaluate: %s needs a value\n", o);
+        if ((a = opt_value("evaluate", argc, argv, &i)) == NULL) {
             usage(stderr);
             return 2;
         }
-        a = argv[++i];
         if (strcmp(o, "--truth") == 0) {
             if (n_truth == MAX_TRUTH) {
                 fprintf(stderr, "evaluate: at most %d --truth files\n",
@@ -196,21 +162,24 @@ main(int argc, char **argv)
         } else if (strcmp(o, "--stats") == 0) {
             stats_path = a;
         } else if (strcmp(o, "--threshold") == 0) {
-            if (!number(o, a, 1e-6, 1e6, &d))
+            if (!opt_number("evaluate", o, a, 1e-6, 1e6, &d))
                 return 2;
             p.threshold = d;
         } else if (strcmp(o, "--min-visible") == 0) {
-            if (!number(o, a, 0, 1, &d))
+            if (!opt_number("evaluate", o, a, 0, 1, &d))
                 return 2;
             p.min_visible = d;
         } else if (strcmp(o, "--target") == 0) {
-            if (!integer(o, a, 0, 2147483647L, &target))
+            if (!opt_integer("evaluate", o, a, 0, 2147483647L,
+                             &target))
                 return 2;
         } else if (strcmp(o, "--track") == 0) {
-            if (!integer(o, a, 0, 2147483647L, &track))
+            if (!opt_integer("evaluate", o, a, 0, 2147483647L,
+                             &track))
                 return 2;
         } else if (strcmp(o, "--frames") == 0) {
-            if (!integer(o, a, 1, 100000000L, &frames))
+            if (!opt_integer("evaluate", o, a, 1, 100000000L,
+                             &frames))
                 return 2;
         } else {
             fprintf(stderr, "evaluate: unknown option '%s'\n", o);

@@ -51,6 +51,7 @@
 #include <png.h>
 
 #include "hover-geom.h"
+#include "tools-opt.h"
 
 #define PI 3.14159265358979323846
 
@@ -266,22 +267,6 @@ draw_box(uint8_t *rgb, int w, int h, const hover_box *b)
         }
 }
 
-static bool
-number(const char *opt, const char *arg, double lo, double hi, double *out)
-{
-    char *end;
-
-    errno = 0;
-    *out = strtod(arg, &end);
-    if (*arg == '\0' || *end != '\0' || errno != 0 || !(*out >= lo) ||
-        !(*out <= hi)) {
-        fprintf(stderr, "hover: %s needs a number in %g..%g, not '%s'\n", opt,
-                lo, hi, arg);
-        return false;
-    }
-    return true;
-}
-
 int
 main(int argc, char **argv)
 {
@@ -307,12 +292,10 @@ main(int argc, char **argv)
             usage(stdout);
             return 0;
         }
-        if (i + 1 >= argc) {
-            fprintf(stderr, "hover: %s needs a value\n", o);
+        if ((a = opt_value("hover", argc, argv, &i)) == NULL) {
             usage(stderr);
             return 2;
         }
-        a = argv[++i];
         if (strcmp(o, "--image") == 0) {
             image_path = a;
         } else if (strcmp(o, "--labels") == 0) {
@@ -322,7 +305,8 @@ main(int argc, char **argv)
         } else if (strcmp(o, "--truth") == 0) {
             truth_path = a;
         } else if (strcmp(o, "--snapshot") == 0) {
-            if (i + 1 >= argc || !number(o, a, 1, 1e7, &d)) {
+            if (i + 1 >= argc ||
+                !opt_number("hover", o, a, 1, 1e7, &d)) {
                 fprintf(stderr, "hover: --snapshot needs FRAME and a PNG "
                         "path\n");
                 return 2;
@@ -330,35 +314,35 @@ main(int argc, char **argv)
             snap_frame = (int)d;
             snap_path = argv[++i];
         } else if (strcmp(o, "--frames") == 0) {
-            if (!number(o, a, 1, 1e6, &d))
+            if (!opt_number("hover", o, a, 1, 1e6, &d))
                 return 2;
             m.frames = (int)d;
         } else if (strcmp(o, "--width") == 0) {
-            if (!number(o, a, 16, 8192, &d))
+            if (!opt_number("hover", o, a, 16, 8192, &d))
                 return 2;
             m.width = (int)d;
         } else if (strcmp(o, "--height") == 0) {
-            if (!number(o, a, 16, 8192, &d))
+            if (!opt_number("hover", o, a, 16, 8192, &d))
                 return 2;
             m.height = (int)d;
         } else if (strcmp(o, "--seed") == 0) {
-            if (!number(o, a, 0, 4294967295.0, &d))
+            if (!opt_number("hover", o, a, 0, 4294967295.0, &d))
                 return 2;
             m.seed = (uint64_t)d;
         } else if (strcmp(o, "--rotation") == 0) {
-            if (!number(o, a, 0, 45, &d))
+            if (!opt_number("hover", o, a, 0, 45, &d))
                 return 2;
             m.rotation = d * PI / 180;
         } else if (strcmp(o, "--zoom") == 0) {
-            if (!number(o, a, 0, 0.49, &d))
+            if (!opt_number("hover", o, a, 0, 0.49, &d))
                 return 2;
             m.zoom = d;
         } else if (strcmp(o, "--cover") == 0) {
-            if (!number(o, a, 0.01, 1, &d))
+            if (!opt_number("hover", o, a, 0.01, 1, &d))
                 return 2;
             m.cover = d;
         } else if (strcmp(o, "--drift") == 0) {
-            if (!number(o, a, 0, 1, &d))
+            if (!opt_number("hover", o, a, 0, 1, &d))
                 return 2;
             m.drift = d;
         } else {
