@@ -279,6 +279,26 @@ frame_maxima(const eval_seq *truth, const eval_seq *tracks, int frames,
     }
 }
 
+/* What both measures start from: the distinct ids of truth and of tracks
+ * (sorted, *ntid and *nhid of them) and the most boxes of each in any of
+ * frames 1..frames.  false when out of memory, with *tids and *hids NULL. */
+static bool
+ids_and_maxima(const eval_seq *truth, const eval_seq *tracks, int frames,
+               int **tids, int *ntid, int **hids, int *nhid, size_t *maxt,
+               size_t *maxh)
+{
+    *tids = distinct_ids(truth, ntid);
+    *hids = distinct_ids(tracks, nhid);
+    if (*tids == NULL || *hids == NULL) {
+        free(*tids);
+        free(*hids);
+        *tids = *hids = NULL;
+        return false;
+    }
+    frame_maxima(truth, tracks, frames, maxt, maxh);
+    return true;
+}
+
 /* CLEAR-MOT and IDF1; with target_hits (one per distinct track id, in
  * *hyp_ids_out order), also how often each track matched target_id. */
 static int
@@ -297,11 +317,9 @@ clear_run(const eval_seq *truth, const eval_seq *tracks, int frames,
     const double thr = p->threshold;
 
     memset(out, 0, sizeof(*out));
-    tids = distinct_ids(truth, &ntid);
-    hids = distinct_ids(tracks, &nhid);
-    if (tids == NULL || hids == NULL)
+    if (!ids_and_maxima(truth, tracks, frames, &tids, &ntid, &hids, &nhid,
+                        &maxt, &maxh))
         goto out;
-    frame_maxima(truth, tracks, frames, &maxt, &maxh);
     last = malloc(((size_t)ntid + 1) * sizeof(*last));
     crow = malloc((maxt + 1) * sizeof(*crow));
     irow = malloc((maxt + 1) * sizeof(*irow));
@@ -676,11 +694,9 @@ eval_hota(const eval_seq *truth, const eval_seq *tracks, int frames,
         out == NULL)
         return -1;
     memset(out, 0, sizeof(*out));
-    tids = distinct_ids(truth, &ntid);
-    hids = distinct_ids(tracks, &nhid);
-    if (tids == NULL || hids == NULL)
+    if (!ids_and_maxima(truth, tracks, frames, &tids, &ntid, &hids, &nhid,
+                        &maxt, &maxh))
         goto out;
-    frame_maxima(truth, tracks, frames, &maxt, &maxh);
     nid = (size_t)ntid * nhid;
     w.gi = malloc((maxt + 1) * sizeof(*w.gi));
     w.all_pair = malloc((maxt + 1) * sizeof(*w.all_pair));

@@ -192,6 +192,20 @@ parse_int(char *s, long lo, long hi, int *out)
     return true;
 }
 
+/* b's box from x, y, w, h (xywh[0..3]): its centre the box's, fully
+ * visible. */
+static void
+box_from_xywh(eval_box *b, const double *xywh)
+{
+    b->left = xywh[0];
+    b->top = xywh[1];
+    b->width = xywh[2];
+    b->height = xywh[3];
+    b->cx = xywh[0] + xywh[2] / 2;
+    b->cy = xywh[1] + xywh[3] / 2;
+    b->visible = 1;
+}
+
 /* One line of a MOT-like format into b; false with a message. */
 static bool
 parse_mot_line(char *line, eval_format fmt, eval_box *b, char *why,
@@ -235,13 +249,7 @@ parse_mot_line(char *line, eval_format fmt, eval_box *b, char *why,
         snprintf(why, whylen, "width and height must not be negative");
         return false;
     }
-    b->left = v[2];
-    b->top = v[3];
-    b->width = v[4];
-    b->height = v[5];
-    b->cx = v[2] + v[4] / 2;
-    b->cy = v[3] + v[5] / 2;
-    b->visible = 1;
+    box_from_xywh(b, v + 2);
     if (fmt == EVAL_SCENEGEN) {
         if (v[6] < 0 || v[6] > 1) {
             snprintf(why, whylen, "visible must be in 0..1, not %g", v[6]);
@@ -290,13 +298,7 @@ parse_uav_line(char *line, eval_box *b, bool *present, char *why,
     }
     *present = !nan && v[2] > 0 && v[3] > 0;
     b->id = 1;
-    b->left = v[0];
-    b->top = v[1];
-    b->width = v[2];
-    b->height = v[3];
-    b->cx = v[0] + v[2] / 2;
-    b->cy = v[1] + v[3] / 2;
-    b->visible = 1;
+    box_from_xywh(b, v);
     return true;
 }
 
