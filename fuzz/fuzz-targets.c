@@ -57,6 +57,33 @@ static bool ref_point(const char *s, int *x, int *y)
     return true;
 }
 
+/* The reference's next ';'-separated piece of text[0..len) from *a: *b
+ * its end (the ';' or len), [*s, *e) its bounds with spaces stripped, and,
+ * when it is not blank, a copy in item (MAX_TEXT + 1 bytes); *a moves past
+ * the ';'.  Returns false for a blank piece. */
+static bool ref_piece(const char *text, size_t len, size_t *a, size_t *b,
+                      size_t *s, size_t *e, char *item)
+{
+    size_t end = *a, from = *a, to;
+
+    while (end < len && text[end] != ';')
+        end++;
+    to = end;
+    while (from < to && ref_space(text[from]))
+        from++;
+    while (to > from && ref_space(text[to - 1]))
+        to--;
+    *a = end + 1;
+    *b = end;
+    *s = from;
+    *e = to;
+    if (from == to)
+        return false;
+    memcpy(item, text + from, to - from);
+    item[to - from] = '\0';
+    return true;
+}
+
 static void fuzz_list(const char *text, size_t len)
 {
     static char item[MAX_TEXT + 1];
@@ -67,23 +94,12 @@ static void fuzz_list(const char *text, size_t len)
     /* The reference walks the ';'-separated pieces; lt_targets_next must
      * give one result per piece that is not blank, in order. */
     while (a <= len) {
-        size_t b = a, s, e;
+        size_t b, s, e;
         int rx = -1, ry = -1;
         bool good;
 
-        while (b < len && text[b] != ';')
-            b++;
-        s = a;
-        e = b;
-        while (s < e && ref_space(text[s]))
-            s++;
-        while (e > s && ref_space(text[e - 1]))
-            e--;
-        a = b + 1;
-        if (s == e)
+        if (!ref_piece(text, len, &a, &b, &s, &e, item))
             continue;
-        memcpy(item, text + s, e - s);
-        item[e - s] = '\0';
         good = ref_point(item, &rx, &ry);
 
         memset(&it, 0xa5, sizeof it);
@@ -120,23 +136,12 @@ static void fuzz_lines(const char *text, size_t len)
     int ret;
 
     while (a <= len) {
-        size_t b = a, s, e, c;
+        size_t b, s, e, c;
         int v[4] = { -1, -1, -1, -1 }, commas = 0;
         bool good = false;
 
-        while (b < len && text[b] != ';')
-            b++;
-        s = a;
-        e = b;
-        while (s < e && ref_space(text[s]))
-            s++;
-        while (e > s && ref_space(text[e - 1]))
-            e--;
-        a = b + 1;
-        if (s == e)
+        if (!ref_piece(text, len, &a, &b, &s, &e, item))
             continue;
-        memcpy(item, text + s, e - s);
-        item[e - s] = '\0';
         for (c = 0; item[c] && commas < 2; c++)
             commas += item[c] == ',';
         if (commas == 2) {
