@@ -25,7 +25,8 @@
  * whose template reaches the frame's edge is, so the table gives the
  * fewest tracks seen in any timed frame.
  *
- * One core: the process is pinned to CPU 0 with sched_setaffinity before
+ * One core: the process is pinned to the first CPU it may run on (CPU 0,
+ * or the first of those taskset gave it) with sched_setaffinity before
  * anything starts, so the pushing thread and appsrc's streaming thread (the
  * pipeline's only one: no queue) share that core.  Each run is a child
  * process of its own (fork), so that its VmHWM (from /proc/self/status
@@ -44,6 +45,7 @@
  * GST_REGISTRY to a file in the build's bench/; LIBTRACK_SIMD forces a
  * kernel set as everywhere else. */
 #define _GNU_SOURCE
+#include <errno.h>
 #include <math.h>
 #include <sched.h>
 #include <stdbool.h>
@@ -300,6 +302,7 @@ main(int argc, char **argv)
     double seconds = argc > 1 ? atof(argv[1]) : 2.0;
     static scene_box boxes[MAX_VEHICLES];
     cpu_set_t cpus;
+    int cpu = 0;
     bool all_ok = true;
 
     if (argc > 2 || !(seconds > 0 && seconds <= 600)) {
@@ -307,16 +310,23 @@ main(int argc, char **argv)
         return 2;
     }
     bench_gst_env();
+    /* The first CPU this process may run on (CPU 0 unless it was started
+     * under taskset or a cpuset): a run confined to other cores stays
+     * there. */
+    if (sched_getaffinity(0, sizeof cpus, &cpus) == 0)
+        while (cpu < CPU_SETSIZE - 1 && !CPU_ISSET(cpu, &cpus))
+            cpu++;
     CPU_ZERO(&cpus);
-    CPU_SET(0, &cpus);
+    CPU_SET(cpu, &cpus);
     if (sched_setaffinity(0, sizeof cpus, &cpus) != 0) {
-        perror("bench-pipeline: sched_setaffinity(CPU 0)");
+        fprintf(stderr, "bench-pipeline: sched_setaffinity(CPU %d): %s\n",
+                cpu, strerror(errno));
         return 1;
     }
 
     printf("## Whole pipeline on one core: appsrc ! vehicleextract ! "
            "templatetrack mode=manual ! fakesink sync=false\n\n");
-    printf("CPU: %s; the process pinned to CPU 0 (sched_setaffinity), one "
+    printf("CPU: %s; the process pinned to CPU %d (sched_setaffinity), one "
            "streaming thread (appsrc's; no queue) plus the pushing thread on "
            "that core; other processes may have shared the machine.  Frames: "
            "%d of tools/scene.c's traffic scenario held in memory and pushed "
@@ -325,7 +335,7 @@ main(int argc, char **argv)
            "sync=false with the same frames.  Targets: vehicles in view on "
            "the first frame first, then a grid where templates fit (most of "
            "10 and 50 are not on vehicles).\n\n",
-           bench_cpu_name(), N_FRAMES, seconds, WARMUP);
+           bench_cpu_name(), cpu, N_FRAMES, seconds, WARMUP);
     printf("| resolution | targets | on vehicles | tracked (min) | fps | "
            "ms/frame | ms/frame above baseline | CPU ms/frame | CPU ms/frame "
            "above baseline | VmHWM (MiB) | VmHWM above baseline (MiB) | "

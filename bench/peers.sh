@@ -62,7 +62,9 @@ build=${1:-$repo/build-bench}
 out=${2:-$build/peers}
 reps=${PEERS_REPS:-5}
 frames=${PEERS_FRAMES:-300}
-cpu=${PEERS_CPU:-$(($(nproc) - 1))}
+# The last core this process may run on (nproc counts only those: under
+# taskset -c 1, nproc - 1 would be core 0, outside the set).
+cpu=${PEERS_CPU:-$(taskset -pc $$ | sed 's/.*[ ,-]//')}
 data=$(lt_data_dir "$repo")
 
 lt_bench_setup peers "$build" "$out" bench/bench-peers tools/scenegen \
