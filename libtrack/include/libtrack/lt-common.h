@@ -21,24 +21,32 @@ extern "C" {
 #define LT_API
 #endif
 
+/* Lets the compiler check a printf-style format against its arguments. */
+#if defined(__GNUC__)
+#define LT_FORMAT_PRINTF(f, a) __attribute__((format(printf, f, a)))
+#else
+#define LT_FORMAT_PRINTF(f, a)
+#endif
+
 /* Every public function returns 0 (or a count, or an id) on success and one
  * of these negative codes on failure.  lt_strerror() gives a fixed text for
  * the code, lt_last_error() a message that names the offending argument. */
 typedef enum {
     LT_OK = 0,
-    LT_ERROR_NULL = -1,         /* a required pointer argument is NULL */
-    LT_ERROR_SIZE = -2,         /* a width, height or size is out of range */
-    LT_ERROR_STRIDE = -3,       /* a stride is smaller than one row of pixels */
-    LT_ERROR_RANGE = -4,        /* a parameter or coordinate is out of its range */
-    LT_ERROR_FORMAT = -5,       /* an unknown or unsupported pixel format */
-    LT_ERROR_NO_MEMORY = -6,    /* an allocation failed */
-    LT_ERROR_FULL = -7,         /* no free slot (tracker capacity reached) */
-    LT_ERROR_NOT_FOUND = -8,    /* no such target id */
-    LT_ERROR_NOT_SUPPORTED = -9,/* the CPU or build lacks a requested feature */
-    LT_ERROR_MISMATCH = -10,    /* a frame does not match the configured size */
-    LT_ERROR_IO = -11,          /* input/output error (devices) */
-    LT_ERROR_NO_DEVICE = -12,   /* a device is absent or went away */
-    LT_ERROR_PARSE = -13        /* malformed text input */
+    LT_ERROR_NULL = -1,      /* a required pointer argument is NULL */
+    LT_ERROR_SIZE = -2,      /* a width, height or size is out of range */
+    LT_ERROR_STRIDE = -3,    /* a stride is smaller than one row of pixels */
+    LT_ERROR_RANGE = -4,     /* a parameter or coordinate is out of range */
+    LT_ERROR_FORMAT = -5,    /* an unknown or unsupported pixel format */
+    LT_ERROR_NO_MEMORY = -6, /* an allocation failed */
+    LT_ERROR_FULL = -7,      /* no free slot (tracker capacity reached) */
+    LT_ERROR_NOT_FOUND = -8, /* no such target id */
+    LT_ERROR_NOT_SUPPORTED = -9, /* the CPU or build lacks a requested
+                                    feature */
+    LT_ERROR_MISMATCH = -10, /* a frame does not match the configured size */
+    LT_ERROR_IO = -11,       /* input/output error (devices) */
+    LT_ERROR_NO_DEVICE = -12, /* a device is absent or went away */
+    LT_ERROR_PARSE = -13     /* malformed text input */
 } lt_error;
 
 /* A fixed English text for an error code, never NULL. */
@@ -49,6 +57,15 @@ LT_API const char *lt_strerror(int code);
  * a row of 16 bytes"); "" if none.  Valid until the thread's next libtrack
  * call that fails. */
 LT_API const char *lt_last_error(void);
+
+/* Records the message that lt_last_error() gives next on the calling
+ * thread, formatted as printf() formats (cut to 255 bytes; "" for a NULL
+ * fmt), and returns code unchanged.  libtrack's own checks use it, and so
+ * can a library built on libtrack (libtrack-servo does) or an application
+ * that wants its errors read where libtrack's are:
+ *     return lt_set_error(LT_ERROR_RANGE, "my_fn: n %d is negative", n); */
+LT_API int lt_set_error(int code, const char *fmt, ...)
+    LT_FORMAT_PRINTF(2, 3);
 
 /* Pixel formats.  GRAY8 is one byte a pixel: a grey image or one plane (the
  * luma plane) of a planar or semi-planar YUV frame.  The packed RGB family
