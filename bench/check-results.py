@@ -277,6 +277,14 @@ ROWS = [
          for what, col, peer in (("MOTA", "MOTA", False),
                                  ("IDF1", "IDF1", False),
                                  ("ByteTrack IDF1", "IDF1", True))]),
+    Row("scenegen traffic with vehicledetect, default (mixed) paints; "
+        "saturated paints (MOTA / count accuracy)",
+        N + r" / " + N + r"; " + N + r" / " + N,
+        [Figure("%s %s" % (palette, what), D, "mot-peers-vehicledetect",
+                mot("traffic-" + palette, col, False))
+         for palette in ("mixed", "saturated")
+         for what, col in (("MOTA", "MOTA"),
+                           ("count accuracy", "count accuracy"))]),
     Row("scenegen traffic, saturated paints (MOTA / count accuracy; aims "
         "0.9 / 0.95): vehicleextract min-width=16 min-height=16; "
         "metres-per-pixel=0.084375",

@@ -13,8 +13,10 @@ STRIDE = 4
 # cars come out 12-90 pixels long.
 SCALE_RANGE = (0.35, 1.8)
 # Sampling weight of each kind of training image.
+# scenegen, the drawn vehicles of the project's synthetic clips
+# (train/scenegen.py), as one kind more.
 KIND_WEIGHTS = {"kit-mos": 0.2, "kit-munichstreet": 0.2, "minsk-dji0005": 0.2,
-                "minsk-dji0013": 0.2, "minsk-photo": 0.2}
+                "minsk-dji0013": 0.2, "minsk-photo": 0.2, "scenegen": 0.2}
 
 
 class Image:
@@ -33,8 +35,9 @@ class Image:
                                           interpolation=cv2.INTER_AREA))
 
 
-def load_training_images(data_dir=None, split=None):
-    return [Image(*t) for t in data.list_images(data_dir, "train", split)]
+def load_training_images(data_dir=None, split=None, synthetic=None):
+    return [Image(*t) for t in data.list_images(data_dir, "train", split,
+                                                 synthetic)]
 
 
 class Sampler:

@@ -34,6 +34,8 @@ def forbidden(name):
 
 def kind_of(name):
     """The kind of source an image is, from its file name."""
+    if name.startswith("scenegen-"):
+        return "scenegen"
     if name.startswith("MunichStreet"):
         return "kit-munichstreet"
     if name.startswith("MOS"):
@@ -89,14 +91,18 @@ def read_labels(txt, width, height):
     return np.array(boxes, np.float32).reshape(-1, 4)
 
 
-def list_images(data_dir=None, which="train", split=None):
+def list_images(data_dir=None, which="train", split=None, synthetic=None):
     """(folder, name, image path, label path) of the training or held-out
-    images, sorted, the forbidden files never listed."""
+    images, sorted, the forbidden files never listed; with synthetic (a
+    folder of train/scenegen.py), its images too, all of them training
+    images."""
     data_dir = data_dir or DEFAULT_DATA
     held = read_split(split)
     out = []
-    for folder in FOLDERS:
-        d = os.path.join(data_dir, folder)
+    folders = [(f, os.path.join(data_dir, f)) for f in FOLDERS]
+    if synthetic and which in ("train", "all"):
+        folders.append(("scenegen", synthetic))
+    for folder, d in folders:
         if not os.path.isdir(d):
             continue
         for name in sorted(os.listdir(d)):

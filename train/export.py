@@ -98,6 +98,9 @@ def card(ck, onnx_path, height, width):
     held-out figures."""
     info = ck.get("info", {})
     arch = info.get("arch", {})
+    # Trained on train/scenegen.py's frames too (their names say so).
+    synthetic = any(n.startswith("scenegen-")
+                    for n in info.get("training_images") or [])
     return {
         "name": "libtrack vehicles",
         "file": os.path.basename(onnx_path),
@@ -135,14 +138,18 @@ def card(ck, onnx_path, height, width):
             "nms_iou": 0.5,
             "nms_ios": 1.0},
         "training": {
-            "command": "train/train.sh, which runs python train/train.py --steps %s "
+            "command": "train/train.sh, which runs %spython train/train.py --steps %s "
                        "--batch %s --size %s --lr %s --seed %s --threads %s "
-                       "--workers %s --width %s %s %s --out OUT/vehicles.pt, then "
+                       "--workers %s --width %s %s %s%s --out OUT/vehicles.pt, then "
                        "train/export.py OUT/vehicles.pt models/vehicles.onnx"
-                       % (tuple(info.get(k) for k in (
-                           "steps", "batch", "size", "lr", "seed", "threads",
-                           "workers"))
-                          + tuple(arch.get(k) for k in ("c4", "c8", "c16"))),
+                       % ((("python train/scenegen.py --scenegen "
+                            "BUILD/tools/scenegen --out OUT/scenegen, then "
+                            if synthetic else ""),)
+                          + tuple(info.get(k) for k in (
+                              "steps", "batch", "size", "lr", "seed", "threads",
+                              "workers"))
+                          + tuple(arch.get(k) for k in ("c4", "c8", "c16"))
+                          + ((" --synthetic OUT/scenegen" if synthetic else ""),)),
             "seed": info.get("seed"),
             "steps": info.get("steps"), "batch": info.get("batch"),
             "crop": info.get("size"), "threads": info.get("threads"),

@@ -1,8 +1,10 @@
 """Trains the vehicle detector from scratch on the training images of
 train/split.txt (aerial-cars-dev and minsk-dji0005 less their held-out
-images) and writes a checkpoint.
+images), and with --synthetic on train/scenegen.py's frames too, and writes a
+checkpoint.
 
-    python train/train.py --out /work/train-out/vehicles.pt [--steps N] [--seed S]
+    python train/train.py --out /work/train-out/vehicles.pt [--synthetic DIR]
+        [--steps N] [--seed S]
 
 Deterministic: a fixed seed for numpy and torch, one torch thread
 (--threads; on this 2-core machine shared with other work a step cost 0.22
@@ -101,6 +103,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", required=True, help="checkpoint to write (.pt)")
     ap.add_argument("--data", default=None, help="the shared data folder")
+    ap.add_argument("--synthetic", default=None,
+                    help="a folder of train/scenegen.py's images, trained on too")
     ap.add_argument("--steps", type=int, default=4500)
     ap.add_argument("--batch", type=int, default=16)
     ap.add_argument("--size", type=int, default=192, help="training crop side")
@@ -121,7 +125,7 @@ def main():
     torch.use_deterministic_algorithms(True)
     cv2.setNumThreads(1)
 
-    images = augment.load_training_images(a.data)
+    images = augment.load_training_images(a.data, synthetic=a.synthetic)
     if not images:
         sys.exit("no training images under %s" % (a.data or "../shared/data"))
     print("training images: %d (%s)" % (len(images), ", ".join(

@@ -2,8 +2,9 @@
 # Trains the project's vehicle detector from scratch and exports it:
 #   train/train.sh [OUT_DIR]
 # Creates a virtual environment (VENV, default /work/venv-train; outside the
-# repository) with train/requirements.txt, trains on ../shared/data (DATA to
-# override) with the fixed seed, exports models/vehicles.onnx and its check
+# repository) with train/requirements.txt, renders the synthetic frames of
+# train/scenegen.py, trains on them and ../shared/data (DATA to override)
+# with the fixed seed, exports models/vehicles.onnx and its check
 # reference, checks it in Debian's OpenCV (python3-opencv) when present, and
 # evaluates it on the held-out images of train/split.txt.
 set -eu
@@ -23,8 +24,25 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 "$venv/bin/pip" install --quiet -r "$here/requirements.txt"
 mkdir -p "$out"
+# The synthetic frames: tools/scenegen of a build of this checkout (SCENEGEN
+# to give one), libtrack and tools only.
+scenegen=${SCENEGEN:-}
+if [ -z "$scenegen" ]; then
+    b=$out/build-tools
+    if [ ! -f "$b/build.ninja" ]; then
+        meson setup "$b" "$repo" -Dtools=enabled -Dgst=disabled \
+            -Dbench=disabled -Dtests=disabled -Dopencv=disabled \
+            -Dusb=disabled >/dev/null
+    fi
+    ninja -C "$b" tools/scenegen >/dev/null
+    scenegen=$b/tools/scenegen
+fi
+rm -rf "$out/scenegen"
+"$venv/bin/python" "$here/scenegen.py" --scenegen "$scenegen" \
+    --out "$out/scenegen"
 /usr/bin/time -v "$venv/bin/python" "$here/train.py" --data "$data" \
-    --out "$out/vehicles.pt" 2>&1 | tee "$out/train.log"
+    --synthetic "$out/scenegen" --out "$out/vehicles.pt" 2>&1 |
+    tee "$out/train.log"
 "$venv/bin/python" "$here/export.py" "$out/vehicles.pt" "$repo/models/vehicles.onnx"
 if /usr/bin/python3 -c 'import cv2' 2>/dev/null; then
     m=$repo/models/vehicles.onnx
