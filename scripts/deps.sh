@@ -31,6 +31,8 @@
 #          trackpublish (MQTT, JSON), mosquitto for its example;
 #          python3-matplotlib for the main job's summary.json and
 #          counts.png (scripts/summary.py)
+#   dnn    OpenCV's development files (its DNN module) and a C++ compiler:
+#          vehicledetect, the learned detector of the main job
 #   fuzz   clang, its libFuzzer and sanitizer runtimes, llvm-symbolizer
 #          (.ci/fuzz)
 #   aarch64  the cross compiler with the arm64 C library it links against
@@ -42,7 +44,7 @@
 # all it needs; tests/scripts checks each group against an empty system.
 set -eu
 
-groups="build test bench gst fuzz aarch64 fresh"
+groups="build test bench gst dnn fuzz aarch64 fresh"
 if [ "${1:-}" = --groups ]; then
   echo "$groups"
   exit 0
@@ -62,6 +64,7 @@ for group in "$@"; do
     gst) pkgs="$pkgs libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-tools"
       pkgs="$pkgs gstreamer1.0-plugins-ugly gstreamer1.0-libav gstreamer1.0-x gstreamer1.0-plugins-base-apps python3-gi python3-gst-1.0"
       pkgs="$pkgs libmosquitto-dev libjson-glib-dev mosquitto python3-matplotlib" ;;
+    dnn) pkgs="$pkgs g++ libopencv-dev" ;;
     fuzz) pkgs="$pkgs clang libclang-rt-14-dev llvm-14" ;;
     fresh) pkgs="$pkgs mmdebstrap git" ;;
     aarch64) pkgs="$pkgs gcc-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user meson ninja-build pkg-config libcmocka-dev:arm64" ;;

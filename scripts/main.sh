@@ -3,7 +3,8 @@
 # libtrack and its GStreamer plugin (release), generates the bundled input
 # (a 10 s aerial traffic clip that tools/scenegen draws, kept in the build
 # directory), and runs pipelines/file-track.sh on it: vehicles found by
-# their colour are tracked, and the annotated video, the tracks and the
+# the learned detector (vehicledetect) are tracked, and the annotated
+# video, the tracks and the
 # traffic statistics are written, with a summary (summary.json) and a plot
 # of the counts over time (counts.png).  A line a second shows the
 # progress; at the end it prints what it used, what was found and where
@@ -14,6 +15,11 @@
 # Environment:
 #   LIBTRACK_BUILD    the build directory (default ./build)
 #   OUTDIR            where the results go (default $LIBTRACK_BUILD/main-out)
+#   DETECTOR          vehicledetect (the default, where the build has it:
+#                     OpenCV's DNN module, which this script installs) or
+#                     vehicleextract (the paper's colour method, which sees
+#                     only the strongly coloured vehicles)
+#   DETECT_OPTS       vehicledetect's extra properties (e.g. "interval=2")
 #   EXTRACT_OPTS      vehicleextract's extra properties (default none: its
 #                     size-rule=vehicle, boxes from 1/64 of the frame's
 #                     shorter side to a third of the frame; "size-rule=paper"
@@ -48,7 +54,7 @@ case "${1:-}" in
     ;;
 esac
 [ $# -le 1 ] || { echo "usage: scripts/main.sh [INPUT]   (--help)" >&2; exit 2; }
-scripts/deps.sh build gst
+scripts/deps.sh build gst dnn
 
 build=${LIBTRACK_BUILD:-$top/build}
 if [ ! -f "$build/build.ninja" ]; then
@@ -65,6 +71,20 @@ fi
 GST_PLUGIN_PATH=$build/gst-plugin
 LIBTRACK_BUILD=$build
 export GST_PLUGIN_PATH LIBTRACK_BUILD
+# The learned detector unless told otherwise; a build without it (set up
+# before OpenCV was installed, or without its DNN module) falls back to the
+# colour method, saying so.
+if [ -z "${DETECTOR:-}" ]; then
+  if gst-inspect-1.0 vehicledetect >/dev/null 2>&1; then
+    DETECTOR=vehicledetect
+  else
+    DETECTOR=vehicleextract
+    echo "main.sh: note: $build has no vehicledetect (OpenCV's DNN module" \
+      "was not found when it was set up: meson setup --reconfigure $build);" \
+      "vehicleextract, the colour method, finds the vehicles instead" >&2
+  fi
+fi
+export DETECTOR
 
 width=640
 height=480

@@ -420,8 +420,25 @@ run_summary() {
     skip "no x264enc (gstreamer1.0-plugins-ugly)"
   d=$(work_dir summary)
   ball_clip "$d/input.mkv" 40
+  # main.sh's detector is the learned one where the build has it, else the
+  # colour method, saying so.
   st=0
-  LIBTRACK_BUILD=$LT_BUILD_DIR OUTDIR=$d/out TRACK_OPTS="$BALL_TRACK_OPTS" \
+  LIBTRACK_BUILD=$LT_BUILD_DIR OUTDIR=$d/default "$top_dir/scripts/main.sh" \
+    "$d/input.mkv" >"$d/default.out" 2>"$d/default.err" || st=$?
+  ok "$st" "main.sh on the ball, its default detector" "$d/default.out" "$d/default.err"
+  if gst-inspect-1.0 vehicledetect >/dev/null 2>&1; then
+    want="file-track.sh: detector: vehicledetect (the learned detector)"
+  else
+    want="file-track.sh: detector: vehicleextract (boxes: from 1/64 of the shorter side to W/3 x H/3)"
+    grep -q "^main.sh: note: .* has no vehicledetect" "$d/default.err" ||
+      { cat "$d/default.err"; fail "main.sh: no note that vehicledetect is missing"; }
+  fi
+  grep -qxF "$want" "$d/default.err" || { cat "$d/default.err"; fail "main.sh: no '$want'"; }
+  echo "main.sh's default: ${want#*detector: }"
+  # The summary against the CSVs, with the colour method, which finds the
+  # red ball (the learned detector sees no vehicle in it).
+  st=0
+  DETECTOR=vehicleextract LIBTRACK_BUILD=$LT_BUILD_DIR OUTDIR=$d/out TRACK_OPTS="$BALL_TRACK_OPTS" \
     "$top_dir/scripts/main.sh" "$d/input.mkv" >"$d/main.out" 2>"$d/main.err" ||
     st=$?
   ok "$st" "main.sh on the ball" "$d/main.out" "$d/main.err"
@@ -443,7 +460,7 @@ run_summary() {
   echo "summary.json: $(wc -l <"$d/json.txt") fields, as the CSVs say"
 
   st=0
-  LIBTRACK_BUILD=$LT_BUILD_DIR OUTDIR=$d/lines LINES="0,300,640,300; 320,0,320,480" \
+  DETECTOR=vehicleextract LIBTRACK_BUILD=$LT_BUILD_DIR OUTDIR=$d/lines LINES="0,300,640,300; 320,0,320,480" \
     TRACK_OPTS="$BALL_TRACK_OPTS" \
     "$top_dir/scripts/main.sh" "$d/input.mkv" >"$d/lines.out" 2>"$d/lines.err" ||
     st=$?
