@@ -115,7 +115,8 @@
  * * #GstTemplateTrack:tracks-location, a MOTChallenge text file,
  *   `frame,id,left,top,width,height,confidence,-1,-1,-1`, the box in
  *   whole 0-based pixels (its edges rounded to the nearest pixel
- *   boundary);
+ *   boundary): the whole vehicle's, beyond the frame where its edge cuts
+ *   a vehicle seen whole before (the ROI metas carry it clipped);
  * * #GstTemplateTrack:stats-location, a CSV file, a row per frame:
  *   `frame,pts,in_view,total,flow_per_minute,od_N_N,...,od_W_W,unknown`,
  *   then `line1_pos,line1_neg,...` and `line1_kmh,...` per count line.
