@@ -304,8 +304,8 @@ ROWS = [
         not_measured="scenegen --vehicle-scale 0.45 is not a bench/run "
                      "step (docs/results.md, issue 12 section)"),
     Row("cvtracker KCF's cost / templatetrack's, one target",
-        N + r"-" + N + r"x by input and setting.*?" + N + r"-" + N +
-        r"x on a loaded one after it.*?uav123-truck4: " + N + r"-" + N +
+        N + r"-" + N + r"x by input and setting.*?synthetic inputs: " + N +
+        r"-" + N + r"x in the element.*?uav123-truck4: " + N + r"-" + N +
         r"x",
         [Figure("least, every input and setting", T, "peers",
                 kcf("all", min)),

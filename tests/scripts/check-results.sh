@@ -40,7 +40,7 @@ cat >"$d/README.md" <<'EOF'
 | scenegen traffic with vehicledetect, default (mixed) paints; saturated paints (MOTA / count accuracy) | 0.797 / 0.889; 0.863 / 0.912 | `mot-peers.sh` |
 | scenegen traffic, saturated paints (MOTA / count accuracy; aims 0.9 / 0.95): vehicleextract min-width=16 min-height=16; metres-per-pixel=0.084375 | 0.876 / 0.951; 0.898 / 0.946 | `traffic-tracking.sh` |
 | vehicleextract's default sizes on cars W/27 long (MOTA: default / 16-pixel minimum / paper's rule) | 0.715 / -0.037 / 0 | docs/results.md |
-| cvtracker KCF's cost / templatetrack's, one target | 3.4-372x by input and setting; the default 121-372x on a quiet machine, 80-241x on a loaded one after it, on the synthetic inputs (not on uav123-truck4: 6-12x) | `bench/peers.sh` |
+| cvtracker KCF's cost / templatetrack's, one target | 3.4-372x by input and setting, on a quiet machine; the default on the synthetic inputs: 100-241x in the element, 84-87x above the baseline; uav123-truck4: 6-12x | `bench/peers.sh` |
 
 ## Layout
 EOF
