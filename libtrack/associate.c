@@ -70,27 +70,26 @@ static double
 pair_cost(const lt_tracker *tr, const lt_slot *sl, const lt_tracker_detection *d)
 {
     double r = tr->cfg.search_size / 2 > 0 ? tr->cfg.search_size / 2 : 1;
+    /* What of it is in view (its reported box, the extent clipped to the
+     * frame) against the detection, clipped too: the extent of a vehicle
+     * the edge cuts reaches beyond it. */
+    const lt_box *v = &sl->track.box;
     double ex, ey, e, c, iou;
-    lt_box v;
 
     /* A coasting target's place is a prediction, the less sure the longer
      * it coasts: R grows from R to 2 R over max_coast frames. */
     if (sl->track.coast > 0)
         r *= 1.0 + (double)sl->track.coast /
                        ((double)tr->cfg.max_coast + 1.0);
-    /* What of it is in view against the detection (clipped too): the
-     * box of a vehicle the edge cuts reaches beyond it. */
-    if (lt_box_clip(&sl->box, tr->cfg.width, tr->cfg.height, &v) == 0)
-        v = sl->track.box;
-    ex = centre_x(&v) - centre_x(&d->box);
-    ey = centre_y(&v) - centre_y(&d->box);
+    ex = centre_x(v) - centre_x(&d->box);
+    ey = centre_y(v) - centre_y(&d->box);
     e = sqrt(ex * ex + ey * ey);
     /* A designated target inside the box: below any other target. */
     if (sl->track.designated && point_in(&d->box, sl->track.x, sl->track.y))
         return e / r - 2.0;
     if (e > r)
         return HUGE_VAL;
-    iou = lt_box_iou(&v, &d->box);
+    iou = lt_box_iou(v, &d->box);
     /* A tentative target is matched, as ByteTrack activates a track, only
      * by a detection that overlaps it (IoU at least TENTATIVE_IOU): the
      * distance gate alone, the same for a vehicle and a speck, lets a
@@ -309,9 +308,7 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
             lt_tracker_end_at(tr, k, LT_END_UNDETECTED);
             continue;
         }
-        /* Its centre (that of the whole vehicle, beyond the edge that
-         * cuts it) out of the frame; undetected and on its way out; or,
-         * moving out at the edge,
+        /* Undetected and on its way out; or, moving out at the edge,
          * undetected for more frames than a target may be missed before
          * it is confirmed after m frames in a row that detected it: a
          * vehicle the edge cuts that the detector saw steadily and no

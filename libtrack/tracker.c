@@ -426,10 +426,12 @@ bool
 lt_tracker_leaving_edge(const lt_tracker *tr, const lt_slot *sl)
 {
     const lt_box *b = &sl->box;
+    bool w, e, n, s;
 
-    return (b->x < 1.0 && sl->fvx < 0) || (b->y < 1.0 && sl->fvy < 0) ||
-           (b->x + b->w > tr->cfg.width - 1.0 && sl->fvx > 0) ||
-           (b->y + b->h > tr->cfg.height - 1.0 && sl->fvy > 0);
+    cut_sides(b->x, b->w, tr->cfg.width, &w, &e);
+    cut_sides(b->y, b->h, tr->cfg.height, &n, &s);
+    return (w && sl->fvx < 0) || (n && sl->fvy < 0) || (e && sl->fvx > 0) ||
+           (s && sl->fvy > 0);
 }
 
 /* One axis of lt_tracker_extend(). */

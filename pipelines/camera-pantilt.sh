@@ -47,5 +47,5 @@ set -- "$@" $TRACK_ARGS ! tee name=t \
 # shellcheck disable=SC2086
 set -- $SRC ! videoconvert ! "$DETECTOR" $DETECT_ARGS ! "$@" \
   ${PANTILT_OPTS:-}
-print_settings "$DETECTOR"
+print_settings
 launch "$@"

@@ -37,5 +37,5 @@ set -- templatetrack draw=true
 # shellcheck disable=SC2086
 set -- $SRC ! videoconvert ! "$DETECTOR" $DETECT_ARGS ! \
   "$@" $TRACK_ARGS ! videoconvert ! $SINK
-print_settings "$DETECTOR"
+print_settings
 launch "$@"

@@ -168,10 +168,11 @@ has_property() {
   gst-inspect-1.0 "$1" 2>/dev/null | grep -q "^  $2 *: "
 }
 
-# print_settings [DETECTOR]: what the run uses, on stderr before its
-# pipeline: the detector and its options, the tracker's, the lines.
+# print_settings: what the run uses, on stderr before its pipeline: the
+# detector (shared_settings' DETECTOR) and its options, the tracker's, the
+# lines.
 print_settings() {
-  det_=${1:-vehicleextract}
+  det_=$DETECTOR
   if [ "$det_" = vehicleextract ]; then
     case " ${EXTRACT_ARGS:-} " in
       *" size-rule=paper "*) sizes_="the paper's W/10 x H/10 to W/3 x H/3" ;;

@@ -115,7 +115,7 @@ set -- "$@" ! templatetrack draw=true tracks-location="$tracks_tmp" \
 set -- "$@" ! videoconvert ! video/x-raw,format=I420 ! $ENC ! $MUX ! \
   filesink location="$out_tmp"
 
-print_settings "$DETECTOR"
+print_settings
 if [ "$PROGRESS" != 1 ]; then
   st=0
   run_launch "$@" || st=$?

@@ -46,5 +46,5 @@ set -- templatetrack draw=true
 set -- $SRC ! videoconvert ! "$DETECTOR" $DETECT_ARGS ! "$@" \
   $TRACK_ARGS ! videoconvert ! video/x-raw,format=I420 ! $ENC ! \
   rtph264pay config-interval=1 pt=96 ! udpsink host="$HOST" port="$PORT"
-print_settings "$DETECTOR"
+print_settings
 launch "$@"
