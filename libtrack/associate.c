@@ -319,7 +319,10 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
             (!t->designated && t->state == LT_TRACK_CONFIRMED &&
              t->coast > c->confirm_frames - c->confirm_hits &&
              sl->streak >= c->confirm_frames &&
-             lt_tracker_leaving_edge(tr, sl))) {
+             lt_tracker_leaving_edge(tr, sl)) ||
+            (!t->designated && t->state == LT_TRACK_CONFIRMED &&
+             t->coast > c->confirm_frames - c->confirm_hits &&
+             lt_tracker_centre_out(tr, sl))) {
             lt_tracker_end_at(tr, k, LT_END_LEFT_VIEW);
             continue;
         }

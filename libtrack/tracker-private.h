@@ -113,6 +113,12 @@ bool lt_tracker_box_at_edge(const lt_tracker *tr, const lt_box *b);
  * and its velocity points out of the frame through that edge. */
 bool lt_tracker_leaving_edge(const lt_tracker *tr, const lt_slot *s);
 
+/* Whether the frame's edge cuts slot s's box across an axis on which no
+ * detection wholly in view gave its size, so little of it that a vehicle of
+ * the scene's usual size (the confirmed targets' whose size is known) would
+ * have its centre out of view. */
+bool lt_tracker_centre_out(const lt_tracker *tr, const lt_slot *s);
+
 /* Whether detection box b (clipped to the frame) can confirm a target:
  * wholly in view, or cut by the frame's edge (within a pixel of it) but no
  * larger than the largest vehicle template (max_side) on either side.  A

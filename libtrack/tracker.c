@@ -434,6 +434,61 @@ lt_tracker_leaving_edge(const lt_tracker *tr, const lt_slot *sl)
            (s && sl->fvy > 0);
 }
 
+/* Whether, across one axis that the edge cuts (visible: what of the box is
+ * in view on it; other: its size on the other axis, other_cut: cut there
+ * too), a vehicle of the scene's usual long and short sides would have its
+ * centre out of view: lying along the axis when the other side is nearer
+ * the short one. */
+static bool
+centre_out_axis(double visible, double other, bool other_cut, double lng,
+                double shrt)
+{
+    double full = !other_cut && other < 0.5 * (lng + shrt) ? lng : shrt;
+
+    return visible < 0.5 * full;
+}
+
+bool
+lt_tracker_centre_out(const lt_tracker *tr, const lt_slot *sl)
+{
+    const lt_box *b = &sl->box;
+    bool w, e, n, s, cx, cy;
+    double lng = 0, shrt = 0;
+    int sized = 0;
+
+    cut_sides(b->x, b->w, tr->cfg.width, &w, &e);
+    cut_sides(b->y, b->h, tr->cfg.height, &n, &s);
+    cx = (w || e) && !sl->sized_w;
+    cy = (n || s) && !sl->sized_h;
+    /* Its size known: its extent's centre says. */
+    if ((w || e) && sl->sized_w &&
+        (b->x + 0.5 * b->w < 0 || b->x + 0.5 * b->w >= tr->cfg.width))
+        return true;
+    if ((n || s) && sl->sized_h &&
+        (b->y + 0.5 * b->h < 0 || b->y + 0.5 * b->h >= tr->cfg.height))
+        return true;
+    if (!cx && !cy)
+        return false;
+    /* The scene's usual vehicle: the mean sides of the confirmed targets
+     * whose whole size is known. */
+    for (int k = 0; k < tr->count; k++) {
+        const lt_slot *o = &tr->slots[tr->order[k]];
+
+        if (o == sl || !o->sized_w || !o->sized_h ||
+            o->track.state != LT_TRACK_CONFIRMED)
+            continue;
+        lng += o->full_w > o->full_h ? o->full_w : o->full_h;
+        shrt += o->full_w > o->full_h ? o->full_h : o->full_w;
+        sized++;
+    }
+    if (sized < 2)
+        return false;
+    lng /= sized;
+    shrt /= sized;
+    return (cx && centre_out_axis(b->w, b->h, n || s, lng, shrt)) ||
+           (cy && centre_out_axis(b->h, b->w, w || e, lng, shrt));
+}
+
 /* One axis of lt_tracker_extend(). */
 static void
 extend_axis(double d0, double dn, int side, bool sized, double full,

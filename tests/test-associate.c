@@ -5,6 +5,7 @@
  * that never restart, designated targets' priority, and bad detections. */
 #include <math.h>
 #include <setjmp.h>
+#include <stdbool.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -574,6 +575,94 @@ test_edge_coast_ends(void **state)
     lt_tracker_free(tr);
 }
 
+/* A vehicle that the edge cuts and that was never wholly in view: A and B,
+ * wholly in view and detected on every frame, give the scene's usual
+ * vehicle (long side 24, short 16).  C, at the east edge, 16 high (nearer
+ * the short side: it lies along x, 24 long), shows 10 columns, less than
+ * half of 24: its centre would be out of view.  D, at the west edge, shows
+ * 14, more than half.  Both are detected on frames 1-5 only, and neither
+ * moves.  C coasts m - k = 2 frames and ends on the third as gone out of
+ * the view; D coasts on to max_coast, as a vehicle in the middle would. */
+static void
+test_edge_centre_out(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 10, 8);
+    int xs[4] = { 30, 60, W - 10, -10 }, ys[4] = { 20, 50, 80, 100 }, frame;
+    ended e = { 0, 0, LT_END_REMOVED };
+
+    lt_tracker_set_end_callback(tr, on_end, &e);
+    for (frame = 1; frame <= 16; frame++) {
+        lt_tracker_detection d[4] = { det(xs[0], ys[0], PW, PH, 1.0),
+                                      det(xs[1], ys[1], PW, PH, 1.0),
+                                      det(xs[2], ys[2], 10, PH, 1.0),
+                                      det(0, ys[3], PW + xs[3], PH, 1.0) };
+        int count;
+
+        draw(s, xs, ys, 4);
+        lt_tracker_update(tr, &s->img);
+        count = lt_tracker_associate(tr, &s->img, d, frame <= 5 ? 4 : 2,
+                                     NULL);
+        if (frame == 1)
+            for (int id = 1; id <= 4; id++)
+                assert_int_equal(get(tr, id).state, LT_TRACK_CONFIRMED);
+        if (frame < 8) {
+            assert_int_equal(count, 4);
+            assert_int_equal(e.calls, 0);
+        } else if (frame < 16) {
+            assert_int_equal(count, 3);
+            assert_int_equal(e.calls, 1);
+            assert_int_equal(e.id, 3);
+            assert_int_equal(e.reason, LT_END_LEFT_VIEW);
+            assert_int_equal(get(tr, 4).coast, frame - 5);
+        } else {
+            assert_int_equal(count, 2);
+            assert_int_equal(e.calls, 2);
+            assert_int_equal(e.id, 4);
+            assert_int_equal(e.reason, LT_END_UNDETECTED);
+        }
+    }
+    lt_tracker_free(tr);
+}
+
+/* A vehicle whose whole size is known, moving east out of the view at a
+ * pixel a frame, detected on two frames of every three (never m in a row):
+ * wholly in view on frame 1 (24 wide), its box cut by the east edge from
+ * frame 11.  On frame 23, its last detection, its whole box's centre
+ * reaches the edge's column (x 148 + 12 = 160), out of view, while the
+ * centre of what is in view is at 154: it coasts m - k = 2 frames and ends
+ * on the third, frame 26, as gone out of the view (not 7 frames later,
+ * when that centre would leave). */
+static void
+test_edge_extent_centre_out(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 10, 8);
+    int xs[1] = { W - 34 }, ys[1] = { 50 }, frame;
+    ended e = { 0, 0, LT_END_REMOVED };
+
+    lt_tracker_set_end_callback(tr, on_end, &e);
+    for (frame = 1; frame <= 26; frame++) {
+        double w = W - xs[0] < PW ? W - xs[0] : PW;
+        lt_tracker_detection d = det(xs[0], ys[0], w, PH, 1.0);
+        bool seen = frame <= 23 && frame % 3 != 0;
+
+        draw(s, xs, ys, 1);
+        lt_tracker_update(tr, &s->img);
+        lt_tracker_associate(tr, &s->img, &d, seen ? 1 : 0, NULL);
+        if (frame < 26) {
+            assert_int_equal(e.calls, 0);
+            assert_int_equal(get(tr, 1).coast, frame <= 23 ? !seen
+                                                           : frame - 23);
+        } else {
+            assert_int_equal(e.calls, 1);
+            assert_int_equal(e.reason, LT_END_LEFT_VIEW);
+        }
+        xs[0]++;
+    }
+    lt_tracker_free(tr);
+}
+
 /* Ground the view cuts: a box at the frame's edge larger than the largest
  * vehicle template (4 N_t = 64 here) on a side.  Detected on every frame,
  * from the first on, such a box stays one tentative target (the first
@@ -777,6 +866,10 @@ main(void)
         cmocka_unit_test_setup_teardown(test_edge_ground, setup, teardown),
         cmocka_unit_test_setup_teardown(test_edge_extent, setup, teardown),
         cmocka_unit_test_setup_teardown(test_edge_coast_ends, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(test_edge_centre_out, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(test_edge_extent_centre_out, setup,
                                         teardown),
         cmocka_unit_test_setup_teardown(test_tentative_overlap, setup,
                                         teardown),
