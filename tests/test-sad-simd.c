@@ -4,8 +4,9 @@
  * random heights (and the large and vehicle-shaped ones), odd widths,
  * padded strides, source and template buffers that end (or start) at an
  * inaccessible page, saturated inputs that would overflow 16-bit partial
- * sums, windows at every border of a frame, and whole searches, square and
- * rectangular, that must agree between every set. */
+ * sums, maps 15 to 33 columns wide of every height up to 19, windows at
+ * every border of a frame, and whole searches, square and rectangular,
+ * that must agree between every set. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stdbool.h>
@@ -240,6 +241,61 @@ test_every_width(void **state)
                 run_case(k, &c, &rng);
             }
         }
+    }
+}
+
+/* Maps 16 to 31 columns wide (the predictive search's small window is 17,
+ * the AVX2 kernel's paired groups), every height 1..19 (both group
+ * heights, odd and even), template widths around the multiples of 4 the
+ * tracker cuts and the widths that leave no whole group, with random
+ * heights, page-end buffers on either side, and saturated inputs of
+ * tall templates for the 16-bit sums. */
+static void
+test_narrow_maps(void **state)
+{
+    static const int tws[] = { 3, 4, 8, 12, 15, 16, 20, 24, 32, 44, 64, 128 };
+
+    (void)state;
+    if (!sets_available())
+        skip();
+    for (size_t s = 0; s < NSETS; s++) {
+        lt_sad_map_fn k = sad_kernel(simd_sets[s]);
+        lt_rng rng;
+        long compared = 0;
+
+        if (!lt_simd_available(simd_sets[s]))
+            continue;
+        lt_rng_seed(&rng, 7000 + s);
+        for (size_t ti = 0; ti < sizeof tws / sizeof tws[0]; ti++) {
+            for (int cols = 15; cols <= 33; cols++) {
+                for (int rows = 1; rows <= 19; rows++) {
+                    sad_case c = { 0 };
+                    int i = cols + rows;
+
+                    c.n = tws[ti];
+                    c.th = tws[ti] == 16 && i % 2 ? 16
+                                                  : lt_rng_range(&rng, 1, 40);
+                    c.cols = cols;
+                    c.rows = rows;
+                    c.ss = cols + c.n - 1 + (i % 3 ? 0 : lt_rng_range(&rng, 1,
+                                                                      9));
+                    c.ts = c.n + (i % 4 == 1 ? lt_rng_range(&rng, 1, 5) : 0);
+                    c.ms = cols + (i % 2 ? 0 : lt_rng_range(&rng, 1, 3));
+                    c.fill = i % 7 == 0 ? FILL_LOW_CONTRAST : FILL_RANDOM;
+                    c.at_start = i % 2 == 1;
+                    compared += run_case(k, &c, &rng);
+                }
+            }
+            for (int f = FILL_SRC_MAX; f <= FILL_TMPL_MAX; f++) {
+                sad_case c = { tws[ti], 17, 9, 0, tws[ti], 17,
+                               (enum fill)f, f == FILL_TMPL_MAX, 255 };
+
+                c.ss = c.cols + c.n - 1 + 1;
+                compared += run_case(k, &c, &rng);
+            }
+        }
+        print_message("%s: %ld narrow-map candidates compared\n",
+                      lt_simd_name(simd_sets[s]), compared);
     }
 }
 
@@ -508,6 +564,7 @@ main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_size),
         cmocka_unit_test(test_every_width),
+        cmocka_unit_test(test_narrow_maps),
         cmocka_unit_test(test_saturated),
         cmocka_unit_test(test_frame_borders),
         cmocka_unit_test(test_search_agrees),
