@@ -19,7 +19,7 @@ static const lt_kernels kernels_c = {
     .sad_map = lt_sad_map_c,
     .satmask_row = lt_satmask_row_c,
     .saturation_row = lt_saturation_row_c,
-    .luma_row = lt_luma_row_c,
+    .luma_rect = lt_luma_rect_c,
 };
 
 /* The saturation image (lt_saturation(), the debug output) has only the C
@@ -31,7 +31,7 @@ static const lt_kernels kernels_sse2 = {
     .sad_map = lt_sad_map_sse2,
     .satmask_row = lt_satmask_row_sse2,
     .saturation_row = lt_saturation_row_c,
-    .luma_row = lt_luma_row_sse2,
+    .luma_rect = lt_luma_rect_sse2,
 };
 #endif
 
@@ -41,7 +41,7 @@ static const lt_kernels kernels_avx2 = {
     .sad_map = lt_sad_map_avx2,
     .satmask_row = lt_satmask_row_avx2,
     .saturation_row = lt_saturation_row_c,
-    .luma_row = lt_luma_row_avx2,
+    .luma_rect = lt_luma_rect_avx2,
 };
 #endif
 
@@ -53,7 +53,7 @@ static const lt_kernels kernels_avx512 = {
     .saturation_row = lt_saturation_row_c,
     /* AVX2's: luma is bound by its 3- and 4-byte pixel loads, which wider
      * registers do not speed up. */
-    .luma_row = lt_luma_row_avx2,
+    .luma_rect = lt_luma_rect_avx2,
 };
 #endif
 
@@ -63,7 +63,7 @@ static const lt_kernels kernels_neon = {
     .sad_map = lt_sad_map_neon,
     .satmask_row = lt_satmask_row_neon,
     .saturation_row = lt_saturation_row_c,
-    .luma_row = lt_luma_row_neon,
+    .luma_rect = lt_luma_rect_neon,
 };
 #endif
 

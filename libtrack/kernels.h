@@ -27,7 +27,7 @@ typedef struct {
     lt_sad_map_fn sad_map;
     lt_satmask_fn satmask_row;       /* saturation test, to a bit row */
     lt_saturation_fn saturation_row; /* saturation image, one byte a pixel */
-    lt_luma_fn luma_row;             /* RGB-family row to grey */
+    lt_luma_fn luma_rect;            /* RGB-family rectangle to grey */
 } lt_kernels;
 
 /* The table of the active set (lt_simd_active()); never NULL. */

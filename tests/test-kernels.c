@@ -51,7 +51,7 @@ test_tables(void **state)
         assert_non_null(k->sad_map);
         assert_non_null(k->satmask_row);
         assert_non_null(k->saturation_row);
-        assert_non_null(k->luma_row);
+        assert_non_null(k->luma_rect);
         /* No SIMD saturation image yet: C in every set. */
         assert_ptr_equal(k->saturation_row, lt_saturation_row_c);
     }
@@ -66,30 +66,30 @@ test_entries(void **state)
     (void)state;
     assert_ptr_equal(k->sad_map, lt_sad_map_c);
     assert_ptr_equal(k->satmask_row, lt_satmask_row_c);
-    assert_ptr_equal(k->luma_row, lt_luma_row_c);
+    assert_ptr_equal(k->luma_rect, lt_luma_rect_c);
 #if LT_HAVE_SSE2
     k = lt_kernels_of(LT_SIMD_SSE2);
     assert_ptr_equal(k->sad_map, lt_sad_map_sse2);
     assert_ptr_equal(k->satmask_row, lt_satmask_row_sse2);
-    assert_ptr_equal(k->luma_row, lt_luma_row_sse2);
+    assert_ptr_equal(k->luma_rect, lt_luma_rect_sse2);
 #endif
 #if LT_HAVE_AVX2
     k = lt_kernels_of(LT_SIMD_AVX2);
     assert_ptr_equal(k->sad_map, lt_sad_map_avx2);
     assert_ptr_equal(k->satmask_row, lt_satmask_row_avx2);
-    assert_ptr_equal(k->luma_row, lt_luma_row_avx2);
+    assert_ptr_equal(k->luma_rect, lt_luma_rect_avx2);
 #endif
 #if LT_HAVE_AVX512
     k = lt_kernels_of(LT_SIMD_AVX512);
     assert_ptr_equal(k->sad_map, lt_sad_map_avx512);
     assert_ptr_equal(k->satmask_row, lt_satmask_row_avx512);
-    assert_ptr_equal(k->luma_row, lt_luma_row_avx2);
+    assert_ptr_equal(k->luma_rect, lt_luma_rect_avx2);
 #endif
 #if LT_HAVE_NEON
     k = lt_kernels_of(LT_SIMD_NEON);
     assert_ptr_equal(k->sad_map, lt_sad_map_neon);
     assert_ptr_equal(k->satmask_row, lt_satmask_row_neon);
-    assert_ptr_equal(k->luma_row, lt_luma_row_neon);
+    assert_ptr_equal(k->luma_rect, lt_luma_rect_neon);
 #endif
 }
 

@@ -1,6 +1,5 @@
 /* libtrack: grey images from RGB-family ones (lt_image_to_gray(), and the
- * rectangles the tracker converts), row by row with the active set's luma
- * kernel. */
+ * rectangles the tracker converts), with the active set's luma kernel. */
 #include <string.h>
 
 #include "kernels.h"
@@ -9,12 +8,11 @@ void
 lt_rgb_to_gray_rect(const lt_image *src, int x0, int y0, int w, int h,
                     uint8_t *dst, int dst_stride)
 {
-    lt_luma_fn row = lt_kernels_active()->luma_row;
     int bpp = lt_format_bpp(src->format);
 
-    for (int y = y0; y < y0 + h; y++)
-        row(src->data + (size_t)y * src->stride + (size_t)x0 * bpp, w,
-            src->format, dst + (size_t)y * dst_stride + x0);
+    lt_kernels_active()->luma_rect(
+        src->data + (size_t)y0 * src->stride + (size_t)x0 * bpp, src->stride,
+        w, h, src->format, dst + (size_t)y0 * dst_stride + x0, dst_stride);
 }
 
 int

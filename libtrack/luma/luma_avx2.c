@@ -1,6 +1,7 @@
 /* libtrack: the AVX2 luma kernel: the SSE2 kernel's arithmetic on eight
  * pixels a vector (vphaddd pairs the partial sums within each 128-bit
- * lane); 3-byte pixels are spread to 32-bit lanes with vpshufb. */
+ * lane); 3-byte pixels are spread to 32-bit lanes with vpshufb, from loads
+ * of exactly their bytes. */
 #include <immintrin.h>
 #include <string.h>
 
@@ -47,19 +48,16 @@ store8(uint8_t *dst, __m256i y)
     memcpy(dst + 4, &hi, 4);
 }
 
-void
-lt_luma_row_avx2(const uint8_t *src, int width, lt_format fmt, uint8_t *dst)
+/* One row; the pixels past the last whole group are the eight that end
+ * the row, done again over some of the group before (a row of 8 pixels or
+ * more; a shorter one is C's). */
+static inline void
+row(const uint8_t *src, int width, const lt_luma_layout *l, __m256i weights,
+    uint8_t *dst)
 {
-    int w[4], x = 0;
-    __m256i weights;
+    int x = 0;
 
-    lt_luma_weights(fmt, w);
-    weights = _mm256_setr_epi16(
-        (short)w[0], (short)w[1], (short)w[2], (short)w[3], (short)w[0],
-        (short)w[1], (short)w[2], (short)w[3], (short)w[0], (short)w[1],
-        (short)w[2], (short)w[3], (short)w[0], (short)w[1], (short)w[2],
-        (short)w[3]);
-    if (lt_format_bpp(fmt) == 4) {
+    if (l->bpp == 4) {
         for (; x + 32 <= width; x += 32) {
             __m256i y[4];
 
@@ -69,21 +67,47 @@ lt_luma_row_avx2(const uint8_t *src, int width, lt_format fmt, uint8_t *dst)
                              weights);
             store32(dst + x, y);
         }
-        for (; x + 8 <= width; x += 8)
-            store8(dst + x, luma8(_mm256_loadu_si256(
-                                      (const __m256i *)(const void *)(src + 4 * x)),
-                                  weights));
+        for (; width >= 8 && x < width; x += 8) {
+            int at = x + 8 <= width ? x : width - 8;
+
+            store8(dst + at, luma8(_mm256_loadu_si256(
+                                       (const __m256i *)(const void *)(src + 4 * at)),
+                                   weights));
+        }
     } else {
-        /* A group of 8 at x reads bytes 3 x .. 3 x + 27. */
-        for (; 3 * x + 3 * 24 + 28 <= 3 * width; x += 32) {
+        for (; x + 32 <= width; x += 32) {
             __m256i y[4];
 
             for (int k = 0; k < 4; k++)
-                y[k] = luma8(lt_expand3_avx2(src + 3 * (x + 8 * k)), weights);
+                y[k] = luma8(lt_expand3_exact_avx2(src + 3 * (x + 8 * k)),
+                             weights);
             store32(dst + x, y);
         }
-        for (; 3 * x + 28 <= 3 * width; x += 8)
-            store8(dst + x, luma8(lt_expand3_avx2(src + 3 * x), weights));
+        for (; width >= 8 && x < width; x += 8) {
+            int at = x + 8 <= width ? x : width - 8;
+
+            store8(dst + at, luma8(lt_expand3_exact_avx2(src + 3 * at),
+                                   weights));
+        }
     }
-    lt_luma_tail(src, x, width, fmt, dst);
+    lt_luma_tail(src, x, width, l, dst);
+}
+
+void
+lt_luma_rect_avx2(const uint8_t *src, ptrdiff_t src_stride, int width,
+                  int height, lt_format fmt, uint8_t *dst,
+                  ptrdiff_t dst_stride)
+{
+    lt_luma_layout l;
+    const int *w = l.w;
+    __m256i weights;
+
+    lt_luma_layout_of(fmt, &l);
+    weights = _mm256_setr_epi16(
+        (short)w[0], (short)w[1], (short)w[2], (short)w[3], (short)w[0],
+        (short)w[1], (short)w[2], (short)w[3], (short)w[0], (short)w[1],
+        (short)w[2], (short)w[3], (short)w[0], (short)w[1], (short)w[2],
+        (short)w[3]);
+    for (int y = 0; y < height; y++)
+        row(src + y * src_stride, width, &l, weights, dst + y * dst_stride);
 }

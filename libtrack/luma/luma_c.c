@@ -1,33 +1,37 @@
 /* libtrack: the C luma kernel, the reference for its SIMD twins, and the
- * scalar pieces they share (the weights, the tail). */
+ * scalar pieces they share (the layout, the tail). */
 #include "luma-private.h"
 
 void
-lt_luma_weights(lt_format fmt, int w[4])
+lt_luma_layout_of(lt_format fmt, lt_luma_layout *l)
 {
-    int ro = 0, go = 0, bo = 0;
-
-    lt_format_rgb_offsets(fmt, &ro, &go, &bo);
-    w[0] = w[1] = w[2] = w[3] = 0;
-    w[ro] = 77;
-    w[go] = 150;
-    w[bo] = 29;
+    l->ro = l->go = l->bo = 0;
+    lt_format_rgb_offsets(fmt, &l->ro, &l->go, &l->bo);
+    l->bpp = lt_format_bpp(fmt);
+    l->w[0] = l->w[1] = l->w[2] = l->w[3] = 0;
+    l->w[l->ro] = 77;
+    l->w[l->go] = 150;
+    l->w[l->bo] = 29;
 }
 
 void
-lt_luma_tail(const uint8_t *src, int x0, int width, lt_format fmt,
+lt_luma_tail(const uint8_t *src, int x0, int width, const lt_luma_layout *l,
              uint8_t *dst)
 {
-    int bpp = lt_format_bpp(fmt), ro = 0, go = 0, bo = 0;
+    int bpp = l->bpp, ro = l->ro, go = l->go, bo = l->bo;
     const uint8_t *s = src + (size_t)x0 * bpp;
 
-    lt_format_rgb_offsets(fmt, &ro, &go, &bo);
     for (int x = x0; x < width; x++, s += bpp)
         dst[x] = (uint8_t)((77 * s[ro] + 150 * s[go] + 29 * s[bo] + 128) >> 8);
 }
 
 void
-lt_luma_row_c(const uint8_t *src, int width, lt_format fmt, uint8_t *dst)
+lt_luma_rect_c(const uint8_t *src, ptrdiff_t src_stride, int width,
+               int height, lt_format fmt, uint8_t *dst, ptrdiff_t dst_stride)
 {
-    lt_luma_tail(src, 0, width, fmt, dst);
+    lt_luma_layout l;
+
+    lt_luma_layout_of(fmt, &l);
+    for (int y = 0; y < height; y++)
+        lt_luma_tail(src + y * src_stride, 0, width, &l, dst + y * dst_stride);
 }

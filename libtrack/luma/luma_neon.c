@@ -18,24 +18,37 @@ luma16(uint8x16_t r, uint8x16_t g, uint8x16_t b)
     return vcombine_u8(vrshrn_n_u16(lo, 8), vrshrn_n_u16(hi, 8));
 }
 
-void
-lt_luma_row_neon(const uint8_t *src, int width, lt_format fmt, uint8_t *dst)
+static inline void
+row(const uint8_t *src, int width, const lt_luma_layout *l, uint8_t *dst)
 {
-    int ro = 0, go = 0, bo = 0, x = 0;
+    int x = 0;
 
-    lt_format_rgb_offsets(fmt, &ro, &go, &bo);
-    if (lt_format_bpp(fmt) == 4) {
+    if (l->bpp == 4) {
         for (; x + 16 <= width; x += 16) {
             uint8x16x4_t v = vld4q_u8(src + 4 * x);
 
-            vst1q_u8(dst + x, luma16(v.val[ro], v.val[go], v.val[bo]));
+            vst1q_u8(dst + x, luma16(v.val[l->ro], v.val[l->go],
+                                     v.val[l->bo]));
         }
     } else {
         for (; x + 16 <= width; x += 16) {
             uint8x16x3_t v = vld3q_u8(src + 3 * x);
 
-            vst1q_u8(dst + x, luma16(v.val[ro], v.val[go], v.val[bo]));
+            vst1q_u8(dst + x, luma16(v.val[l->ro], v.val[l->go],
+                                     v.val[l->bo]));
         }
     }
-    lt_luma_tail(src, x, width, fmt, dst);
+    lt_luma_tail(src, x, width, l, dst);
+}
+
+void
+lt_luma_rect_neon(const uint8_t *src, ptrdiff_t src_stride, int width,
+                  int height, lt_format fmt, uint8_t *dst,
+                  ptrdiff_t dst_stride)
+{
+    lt_luma_layout l;
+
+    lt_luma_layout_of(fmt, &l);
+    for (int y = 0; y < height; y++)
+        row(src + y * src_stride, width, &l, dst + y * dst_stride);
 }

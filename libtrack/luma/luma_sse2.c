@@ -42,17 +42,16 @@ store4(uint8_t *dst, __m128i y)
     memcpy(dst, &v, 4);
 }
 
-void
-lt_luma_row_sse2(const uint8_t *src, int width, lt_format fmt, uint8_t *dst)
+/* One row; the pixels past the last whole group are the four that end
+ * the row, done again over some of the group before (a row of 4 pixels or
+ * more; a shorter one is C's). */
+static inline void
+row(const uint8_t *src, int width, const lt_luma_layout *l, __m128i weights,
+    uint8_t *dst)
 {
-    int w[4], x = 0;
-    __m128i weights;
+    int x = 0;
 
-    lt_luma_weights(fmt, w);
-    weights = _mm_setr_epi16((short)w[0], (short)w[1], (short)w[2],
-                             (short)w[3], (short)w[0], (short)w[1],
-                             (short)w[2], (short)w[3]);
-    if (lt_format_bpp(fmt) == 4) {
+    if (l->bpp == 4) {
         for (; x + 16 <= width; x += 16) {
             const __m128i *p = (const __m128i *)(const void *)(src + 4 * x);
             __m128i y[4];
@@ -61,10 +60,13 @@ lt_luma_row_sse2(const uint8_t *src, int width, lt_format fmt, uint8_t *dst)
                 y[k] = luma4(_mm_loadu_si128(p + k), weights);
             store16(dst + x, y[0], y[1], y[2], y[3]);
         }
-        for (; x + 4 <= width; x += 4)
-            store4(dst + x, luma4(_mm_loadu_si128(
-                                      (const __m128i *)(const void *)(src + 4 * x)),
-                                  weights));
+        for (; width >= 4 && x < width; x += 4) {
+            int at = x + 4 <= width ? x : width - 4;
+
+            store4(dst + at, luma4(_mm_loadu_si128(
+                                       (const __m128i *)(const void *)(src + 4 * at)),
+                                   weights));
+        }
     } else {
         /* Each load reads 16 bytes for 12: the group's last one, at
          * 3 (x + 12), must end inside the row. */
@@ -77,6 +79,29 @@ lt_luma_row_sse2(const uint8_t *src, int width, lt_format fmt, uint8_t *dst)
         }
         for (; 3 * x + 16 <= 3 * width; x += 4)
             store4(dst + x, luma4(lt_expand3_sse2(src + 3 * x), weights));
+        for (; width >= 4 && x < width; x += 4) {
+            int at = x + 4 <= width ? x : width - 4;
+
+            store4(dst + at, luma4(lt_expand3_exact_sse2(src + 3 * at),
+                                   weights));
+        }
     }
-    lt_luma_tail(src, x, width, fmt, dst);
+    lt_luma_tail(src, x, width, l, dst);
+}
+
+void
+lt_luma_rect_sse2(const uint8_t *src, ptrdiff_t src_stride, int width,
+                  int height, lt_format fmt, uint8_t *dst,
+                  ptrdiff_t dst_stride)
+{
+    lt_luma_layout l;
+    const int *w = l.w;
+    __m128i weights;
+
+    lt_luma_layout_of(fmt, &l);
+    weights = _mm_setr_epi16((short)w[0], (short)w[1], (short)w[2],
+                             (short)w[3], (short)w[0], (short)w[1],
+                             (short)w[2], (short)w[3]);
+    for (int y = 0; y < height; y++)
+        row(src + y * src_stride, width, &l, weights, dst + y * dst_stride);
 }
