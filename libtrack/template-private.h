@@ -17,6 +17,8 @@ void lt_template_set_patch(lt_template *t, const uint8_t *src,
 /* The same for a tw x th template (rows tw apart) at acc and pixels. */
 void lt_template_set_rect(uint16_t *acc, uint8_t *pixels, int tw, int th,
                           const uint8_t *src, ptrdiff_t stride);
+/* a_q16 is 0..65536 (lt_alpha_q16() of a in [0, 1]), acc's values
+ * 0..65280 (256 times a pixel, and blends of them). */
 void lt_template_blend_rect(uint16_t *acc, uint8_t *pixels, int tw, int th,
                             const uint8_t *src, ptrdiff_t stride,
                             int32_t a_q16);

@@ -87,11 +87,15 @@ lt_template_blend_rect(uint16_t *acc0, uint8_t *pixels, int tw, int th,
         uint8_t *pix = pixels + y * tw;
 
         for (int x = 0; x < tw; x++) {
-            /* |d| <= 65535 * 65536 < 2^32: needs 64 bits. */
-            int64_t d = (int64_t)a_q16 * ((int32_t)(s[x] << 8) - acc[x]);
-            int32_t step = d >= 0 ? (int32_t)((d + 32768) >> 16)
-                                  : -(int32_t)((-d + 32768) >> 16);
-            int32_t v = acc[x] + step;
+            /* round(a * diff), halves away from zero, as the sign of diff
+             * times round(a * |diff|): a_q16 <= 65536 and |diff| <= 65280,
+             * so a * |diff| + 32768 < 2^32 is exact in 32 bits unsigned
+             * (and the loop vectorises). */
+            int32_t diff = (int32_t)(s[x] << 8) - acc[x];
+            int32_t neg = -(int32_t)(diff < 0);
+            uint32_t mag = (uint32_t)((diff ^ neg) - neg);
+            uint32_t q = ((uint32_t)a_q16 * mag + 32768u) >> 16;
+            int32_t v = acc[x] + (((int32_t)q ^ neg) - neg);
 
             /* Between acc and 256 * p: always within 0..65280. */
             acc[x] = (uint16_t)v;

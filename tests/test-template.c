@@ -10,6 +10,8 @@
 
 #include <libtrack/libtrack.h>
 
+#include "template-private.h"
+
 #define FW 40
 #define FH 30
 
@@ -165,6 +167,51 @@ test_small_a_still_moves(void **state)
     lt_template_free(t);
 }
 
+/* The update's arithmetic, as its definition reads: d = a * (256 p - acc)
+ * in 64 bits, rounded to 1/65536, halves away from zero. */
+static uint16_t
+blend_oracle(uint16_t acc, uint8_t p, int32_t a_q16)
+{
+    int64_t d = (int64_t)a_q16 * ((int32_t)(p << 8) - acc);
+    int64_t step = d >= 0 ? (d + 32768) >> 16 : -((-d + 32768) >> 16);
+
+    return (uint16_t)(acc + step);
+}
+
+/* lt_template_blend_rect() against the 64-bit definition for every
+ * accumulator value 0..65280 and every pixel, at the extreme rates and a
+ * few others (the accumulators of a 256-wide template row, one value a
+ * row, against a row of every pixel value). */
+static void
+test_blend_every_value(void **state)
+{
+    static const int32_t rates[] = { 0, 1, 2, 3277, 6554, 32768, 43691,
+                                     65535, 65536 };
+    static uint16_t acc[256], want[256];
+    static uint8_t pix[256], src[256];
+
+    (void)state;
+    for (int x = 0; x < 256; x++)
+        src[x] = (uint8_t)x;
+    for (size_t r = 0; r < sizeof rates / sizeof rates[0]; r++) {
+        for (int32_t v = 0; v <= 65280; v++) {
+            for (int x = 0; x < 256; x++) {
+                acc[x] = (uint16_t)v;
+                want[x] = blend_oracle((uint16_t)v, src[x], rates[r]);
+            }
+            lt_template_blend_rect(acc, pix, 256, 1, src, 256, rates[r]);
+            for (int x = 0; x < 256; x++) {
+                if (acc[x] != want[x])
+                    fail_msg("a_q16 %d, acc %d, pixel %d: %d, not %d",
+                             rates[r], v, x, acc[x], want[x]);
+                if (pix[x] != (want[x] + 128) >> 8)
+                    fail_msg("a_q16 %d, acc %d, pixel %d: grey %d, not %d",
+                             rates[r], v, x, pix[x], (want[x] + 128) >> 8);
+            }
+        }
+    }
+}
+
 int
 main(void)
 {
@@ -174,6 +221,7 @@ main(void)
         cmocka_unit_test(test_update_exact_values),
         cmocka_unit_test(test_update_limits_of_a),
         cmocka_unit_test(test_small_a_still_moves),
+        cmocka_unit_test(test_blend_every_value),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);
