@@ -61,25 +61,57 @@ gst_lt_add_vehicle_meta (GstBuffer * buffer, const lt_blob * blob, gint index)
       blob->height, blob->cx, blob->cy, blob->area, index, -1.0);
 }
 
+/* The names the per-frame metas use, as quarks made once: a name given
+ * as a string is looked up in GLib's quark table, under its global lock,
+ * on every call, several times a track and frame. */
+typedef struct
+{
+  GQuark track, track_params, id, x, y, score, confidence;
+  GQuark in_view, total, flow, lines;
+} MetaQuarks;
+
+static const MetaQuarks *
+meta_quarks (void)
+{
+  static MetaQuarks q;
+  static gsize done = 0;
+
+  if (g_once_init_enter (&done)) {
+    q.track = g_quark_from_static_string (GST_LT_ROI_TRACK);
+    q.track_params = g_quark_from_static_string (GST_LT_TRACK_PARAMS);
+    q.id = g_quark_from_static_string ("id");
+    q.x = g_quark_from_static_string ("x");
+    q.y = g_quark_from_static_string ("y");
+    q.score = g_quark_from_static_string ("score");
+    q.confidence = g_quark_from_static_string ("confidence");
+    q.in_view = g_quark_from_static_string ("in-view");
+    q.total = g_quark_from_static_string ("total");
+    q.flow = g_quark_from_static_string ("flow");
+    q.lines = g_quark_from_static_string ("lines");
+    g_once_init_leave (&done, 1);
+  }
+  return &q;
+}
+
 GstVideoRegionOfInterestMeta *
 gst_lt_add_track_meta (GstBuffer * buffer, gint id, gint x, gint y,
     gint left, gint top, gint width, gint height, gdouble score,
     gdouble confidence)
 {
+  const MetaQuarks *q = meta_quarks ();
   GstVideoRegionOfInterestMeta *meta;
 
   /* libtrack clips a track's box to the frame, so it never has negative
    * coordinates; MAX only guards the unsigned fields. */
-  meta = gst_buffer_add_video_region_of_interest_meta (buffer,
-      GST_LT_ROI_TRACK, MAX (left, 0), MAX (top, 0), MAX (width, 1),
-      MAX (height, 1));
+  meta = gst_buffer_add_video_region_of_interest_meta_id (buffer, q->track,
+      MAX (left, 0), MAX (top, 0), MAX (width, 1), MAX (height, 1));
   meta->id = id;
   meta->parent_id = -1;
   gst_video_region_of_interest_meta_add_param (meta,
-      gst_structure_new (GST_LT_TRACK_PARAMS,
-          "id", G_TYPE_INT, id, "x", G_TYPE_INT, x, "y", G_TYPE_INT, y,
-          "score", G_TYPE_DOUBLE, score,
-          "confidence", G_TYPE_DOUBLE, confidence, NULL));
+      gst_structure_new_id (q->track_params,
+          q->id, G_TYPE_INT, id, q->x, G_TYPE_INT, x, q->y, G_TYPE_INT, y,
+          q->score, G_TYPE_DOUBLE, score,
+          q->confidence, G_TYPE_DOUBLE, confidence, NULL));
   return meta;
 }
 
@@ -164,9 +196,11 @@ gst_lt_caps_limit_size (GstCaps * caps, GstCaps * filter, gint min_width,
   return ret;
 }
 
-void
-gst_lt_traffic_meta_register (void)
+/* The meta's info, registered on the first call (any thread). */
+static const GstMetaInfo *
+traffic_meta_info (void)
 {
+  static const GstMetaInfo *info;
   static gsize done = 0;
 
   if (g_once_init_enter (&done)) {
@@ -175,24 +209,38 @@ gst_lt_traffic_meta_register (void)
      * copied). */
     static const gchar *tags[] = { NULL };
 
-    if (!gst_meta_get_info (GST_LT_TRAFFIC_META))
-      gst_meta_register_custom (GST_LT_TRAFFIC_META, tags, NULL, NULL, NULL);
+    info = gst_meta_get_info (GST_LT_TRAFFIC_META);
+    if (!info)
+      info = gst_meta_register_custom (GST_LT_TRAFFIC_META, tags, NULL, NULL,
+          NULL);
     g_once_init_leave (&done, 1);
   }
+  return info;
+}
+
+void
+gst_lt_traffic_meta_register (void)
+{
+  traffic_meta_info ();
 }
 
 GstStructure *
 gst_lt_add_traffic_meta (GstBuffer * buffer, gint in_view, gint64 total,
-    gdouble flow)
+    gdouble flow, GValue * lines)
 {
+  const MetaQuarks *q = meta_quarks ();
   GstCustomMeta *meta;
   GstStructure *s;
 
-  gst_lt_traffic_meta_register ();
-  meta = gst_buffer_add_custom_meta (buffer, GST_LT_TRAFFIC_META);
+  /* What gst_buffer_add_custom_meta () does, without looking the info up
+   * by its name every time. */
+  meta = (GstCustomMeta *) gst_buffer_add_meta (buffer, traffic_meta_info (),
+      NULL);
   s = gst_custom_meta_get_structure (meta);
-  gst_structure_set (s, "in-view", G_TYPE_INT, in_view,
-      "total", G_TYPE_INT64, total, "flow", G_TYPE_DOUBLE, flow, NULL);
+  gst_structure_id_set (s, q->in_view, G_TYPE_INT, in_view,
+      q->total, G_TYPE_INT64, total, q->flow, G_TYPE_DOUBLE, flow, NULL);
+  if (lines)
+    gst_structure_id_take_value (s, q->lines, lines);
   return s;
 }
 

@@ -108,10 +108,10 @@ gboolean gst_lt_vehicle_detections (GstBuffer * buffer, const lt_roi * roi,
 /* Registers the meta (once; any thread). */
 void gst_lt_traffic_meta_register (void);
 
-/* Attaches the meta with those fields; its structure (owned by the meta)
- * for more. */
+/* Attaches the meta with those fields, and lines if not NULL (taken, and
+ * unset); its structure (owned by the meta) for more. */
 GstStructure *gst_lt_add_traffic_meta (GstBuffer * buffer, gint in_view,
-    gint64 total, gdouble flow);
+    gint64 total, gdouble flow, GValue * lines);
 
 /* The meta's structure on buffer (owned by the meta), or NULL. */
 const GstStructure *gst_lt_get_traffic_meta (GstBuffer * buffer);

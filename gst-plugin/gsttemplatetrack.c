@@ -814,7 +814,6 @@ static void
 add_metas (GstTemplateTrack * self, GstBuffer * buffer, gint count,
     const lt_traffic_stats * st)
 {
-  GstStructure *s;
   GValue lines = G_VALUE_INIT;
   gint i;
 
@@ -835,10 +834,9 @@ add_metas (GstTemplateTrack * self, GstBuffer * buffer, gint count,
           NULL);
     }
   }
-  s = gst_lt_add_traffic_meta (buffer, st->in_view, st->total,
-      st->flow_per_minute);
   gst_lt_lines_value (self->traffic, &lines);
-  gst_structure_take_value (s, "lines", &lines);
+  gst_lt_add_traffic_meta (buffer, st->in_view, st->total,
+      st->flow_per_minute, &lines);
 }
 
 /* The lines property, item by item (lt_traffic_lines_next): a malformed
