@@ -457,6 +457,62 @@ test_tie_rule(void **state)
     free(s.frame);
 }
 
+/* Windows of many candidate blocks (wider than a block's 256 columns,
+ * taller than its rows) over frames of two grey levels, where thousands of
+ * candidates share the smallest SAD: the winner, found block by block,
+ * must be the plain search's under every kernel set, whatever block it
+ * lies in; and the predictive search's 17 x 17 window (search 16). */
+static void
+test_block_ties(void **state)
+{
+    static const struct {
+        int tw, th, sw, sh, cx, cy;
+    } cases[] = {
+        { 8, 8, 600, 200, 300, 60 },   /* 2 x several blocks, clipped */
+        { 4, 6, 520, 30, 290, 40 },    /* 3 column blocks */
+        { 16, 16, 16, 16, 200, 50 },   /* the small window */
+        { 12, 5, 300, 118, 150, 59 },
+    };
+    enum { W = 600, H = 120 };
+    uint8_t *f = malloc((size_t)W * H), t[16 * 16];
+    lt_rng rng;
+    lt_image img;
+
+    (void)state;
+    assert_non_null(f);
+    lt_rng_seed(&rng, 4242);
+    lt_image_init(&img, f, W, W, H, LT_FORMAT_GRAY8);
+    for (int fill = 0; fill < 3; fill++) {
+        for (size_t i = 0; i < (size_t)W * H; i++)
+            f[i] = (uint8_t)(fill == 0 ? 100
+                             : 100 + lt_rng_range(&rng, 0, fill));
+        for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+            int tw = cases[c].tw, th = cases[c].th;
+            lt_match ref;
+
+            for (int i = 0; i < tw * th; i++)
+                t[i] = (uint8_t)(100 + lt_rng_range(&rng, 0, fill ? 1 : 0));
+            ref = ref_search_rect(f, W, W, H, t, tw, tw, th, cases[c].cx,
+                                  cases[c].cy, cases[c].sw, cases[c].sh);
+            for (size_t k = 0; k < NSETS; k++) {
+                lt_match m;
+
+                if (!lt_simd_available(all_sets[k]))
+                    continue;
+                lt_simd_select(all_sets[k]);
+                assert_int_equal(lt_sad_search_rect(&img, t, tw, tw, th,
+                                                    cases[c].cx, cases[c].cy,
+                                                    cases[c].sw, cases[c].sh,
+                                                    &m),
+                                 LT_OK);
+                assert_match_equal(&m, &ref);
+            }
+        }
+    }
+    lt_simd_select(LT_SIMD_AUTO);
+    free(f);
+}
+
 /* Templates of the given shapes against windows at and past every border
  * of frames whose first byte follows and whose last byte precedes an
  * inaccessible page: every kernel set must read only the frame and agree
@@ -879,6 +935,7 @@ main(void)
         cmocka_unit_test(test_simd_select),
         cmocka_unit_test(test_planted),
         cmocka_unit_test(test_tie_rule),
+        cmocka_unit_test(test_block_ties),
         cmocka_unit_test(test_clipping),
         cmocka_unit_test(test_padded_stride),
         cmocka_unit_test(test_rect_args),

@@ -161,7 +161,8 @@ better(uint32_t sad, int dx, int dy, const lt_match *best)
 /* The smallest of v[0 .. count - 1].  A SAD is below 2^24, so signed lanes
  * do; vector extensions let GCC and Clang use whatever SIMD the target
  * has without per-set code, which matters: a search compares tens of
- * thousands of candidates and this runs over every one. */
+ * thousands of candidates and this runs over every one (a block's map at
+ * once: its rows follow one another). */
 static uint32_t
 row_min(const uint32_t *v, int count)
 {
@@ -190,6 +191,35 @@ row_min(const uint32_t *v, int count)
     for (; i < count; i++)
         m = (int32_t)v[i] < m ? (int32_t)v[i] : m;
     return (uint32_t)m;
+}
+
+/* The index of the first of v[from .. count - 1] equal to m, or count;
+ * eight at a time, as row_min() (the equal ones are few). */
+static int
+next_equal(const uint32_t *v, int count, uint32_t m, int from)
+{
+    int i = from;
+
+#if defined(__GNUC__)
+    typedef int32_t v4i __attribute__((vector_size(16)));
+    typedef int64_t v2l __attribute__((vector_size(16)));
+    v4i mv = { (int32_t)m, (int32_t)m, (int32_t)m, (int32_t)m };
+
+    for (; i + 8 <= count; i += 8) {
+        v4i a, b;
+        v2l any;
+
+        memcpy(&a, v + i, sizeof a);
+        memcpy(&b, v + i + 4, sizeof b);
+        any = (v2l)((a == mv) | (b == mv));
+        if (any[0] | any[1])
+            break;
+    }
+#endif
+    for (; i < count; i++)
+        if (v[i] == m)
+            return i;
+    return count;
 }
 
 /* The search of both public functions; fn names the one called, whose
@@ -269,29 +299,28 @@ search_rect(const char *fn, bool square, const lt_image *frame,
         for (int by = y_lo; by <= y_hi; by += block_rows) {
             int rows = y_hi - by + 1 < block_rows ? y_hi - by + 1 : block_rows;
 
+            int n = cols * rows;
+            uint32_t m;
+
             kernel(frame->data + (ptrdiff_t)by * frame->stride + bx,
                    frame->stride, tmpl, tmpl_stride, tw, th, cols, rows, map,
                    cols);
-            for (int j = 0; j < rows; j++) {
-                const uint32_t *row = map + j * cols;
-                uint32_t m = row_min(row, cols);
-                int dy = by + j + hy - cy;
+            /* Only the block's smallest SAD can improve on the best, and
+             * only if it is no worse: the candidates that have it are
+             * compared (the order is total, so the winner does not depend
+             * on the order they are visited in). */
+            m = row_min(map, n);
+            for (int k = m <= best.sad ? next_equal(map, n, m, 0) : n; k < n;
+                 k = next_equal(map, n, m, k + 1)) {
+                int dx = bx + k % cols + hx - cx, dy = by + k / cols + hy - cy;
 
-                /* Only a row's smallest SAD can improve on the best, and
-                 * only if it is no worse; most rows are skipped whole. */
-                if (m > best.sad)
-                    continue;
-                for (int i = 0; i < cols; i++) {
-                    int dx = bx + i + hx - cx;
-
-                    if (row[i] == m && better(m, dx, dy, &best)) {
-                        best.sad = m;
-                        best.dx = dx;
-                        best.dy = dy;
-                    }
+                if (better(m, dx, dy, &best)) {
+                    best.sad = m;
+                    best.dx = dx;
+                    best.dy = dy;
                 }
             }
-            best.candidates += cols * rows;
+            best.candidates += n;
         }
     }
     best.x = cx + best.dx;
