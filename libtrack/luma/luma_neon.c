@@ -38,7 +38,8 @@ row(const uint8_t *src, int width, const lt_luma_layout *l, uint8_t *dst)
                                      v.val[l->bo]));
         }
     }
-    lt_luma_tail(src, x, width, l, dst);
+    if (x < width)
+        lt_luma_tail(src, x, width, l, dst);
 }
 
 void

@@ -86,7 +86,8 @@ row(const uint8_t *src, int width, const lt_luma_layout *l, __m128i weights,
                                    weights));
         }
     }
-    lt_luma_tail(src, x, width, l, dst);
+    if (x < width)
+        lt_luma_tail(src, x, width, l, dst);
 }
 
 void

@@ -103,20 +103,22 @@ block(const uint8_t *src, ptrdiff_t step, ptrdiff_t ss, const uint8_t *tmpl,
     ptrdiff_t reach = 16 * (full + partial) + (count - 1) * step;
     __m128i mask = loadu(ones_zeros + 16 - tw % 16);
     __m128i acc[8];
+    /* The template rows before the first whose loads could pass end (the
+     * last few source rows only) take plain loads. */
+    ptrdiff_t room = end - src - reach;
+    int plain = room < 0 ? 0
+                : ss <= 0 || room / ss >= th ? th : (int)(room / ss) + 1;
+    int y = 0;
 
     LT_UNROLL
     for (int i = 0; i < count; i++)
         acc[i] = _mm_setzero_si128();
-    for (int y = 0; y < th; y++) {
-        const uint8_t *s = src + y * ss;
-        const uint8_t *t = tmpl + y * ts;
-        const uint8_t *tail = partial ? tails + 16 * y : NULL;
-
-        if (LT_LIKELY(end - s >= reach))
-            row_acc(acc, count, s, step, t, full, tail, mask, end, false);
-        else
-            row_acc(acc, count, s, step, t, full, tail, mask, end, true);
-    }
+    for (; y < plain; y++)
+        row_acc(acc, count, src + y * ss, step, tmpl + y * ts, full,
+                partial ? tails + 16 * y : NULL, mask, end, false);
+    for (; y < th; y++)
+        row_acc(acc, count, src + y * ss, step, tmpl + y * ts, full,
+                partial ? tails + 16 * y : NULL, mask, end, true);
     if (count == 8 && ostep == 1) {
         _mm_storeu_si128((__m128i *)(void *)out,
                          hsum4(acc[0], acc[1], acc[2], acc[3]));
