@@ -847,6 +847,52 @@ predicted(lt_tracker *tr, const lt_image *frame, const slot *sl, int tcx,
     return true;
 }
 
+/* The best of an edge search so far (search_clipped()). */
+typedef struct {
+    bool found;
+    uint64_t sad, count;
+    int64_t d2;
+    int dx, dy;
+    int candidates;
+} clipped_best;
+
+/* Offers the position (dx, dy), whose overlap of count pixels has the
+ * given SAD: it wins if its mean absolute difference is smaller (compared
+ * exactly), then if it is nearer the centre, then if its dy, then its dx,
+ * is smaller.  A total order: the winner does not depend on the order the
+ * positions are offered in. */
+static void
+offer(clipped_best *b, uint64_t sad, uint64_t count, int dx, int dy)
+{
+    int64_t d2 = (int64_t)dx * dx + (int64_t)dy * dy;
+
+    b->candidates++;
+    if (b->found) {
+        uint64_t mine = sad * b->count, theirs = b->sad * count;
+
+        if (mine > theirs ||
+            (mine == theirs &&
+             (d2 > b->d2 ||
+              (d2 == b->d2 && (dy > b->dy || (dy == b->dy && dx > b->dx))))))
+            return;
+    }
+    b->found = true;
+    b->sad = sad;
+    b->count = count;
+    b->d2 = d2;
+    b->dx = dx;
+    b->dy = dy;
+}
+
+/* The overlap with the frame's [0, side) of a template side n wide whose
+ * first pixel is at t: its pixels [*lo, *hi) of the template. */
+static void
+overlap(int64_t t, int n, int side, int64_t *lo, int64_t *hi)
+{
+    *lo = t < 0 ? -t : 0;
+    *hi = t + n > side ? side - t : n;
+}
+
 /* The search of a window that crosses the frame's edge (see Edges in
  * lt-tracker.h): template centres (cx + dx, cy + dy), |dx|, |dy| <= r,
  * where at least ceil(n / 2) of the template's columns and rows are in the
@@ -855,87 +901,104 @@ predicted(lt_tracker *tr, const lt_image *frame, const slot *sl, int tcx,
  * count_a), ties to the offset nearest the centre, then the smaller dy,
  * then the smaller dx.  m->sad is the winner's SAD scaled to n * n pixels
  * (rounded down).  The one place that compares a template partly outside
- * the frame; false if no position has enough overlap. */
+ * the frame; false if no position has enough overlap.
+ *
+ * The offsets whose patch is wholly in the frame, [fx0, fx1] x [fy0, fy1],
+ * go to lt_sad_map_rect() (the SIMD kernels) all at once; then, through
+ * map again, each column offset cut by a side edge over those rows (its
+ * overlap, the same for all of them, as a template of its own), each row
+ * offset cut by the top or bottom edge over those columns, and the corner
+ * offsets one by one. */
 static bool
 search_clipped(const lt_image *g, const uint8_t *tmpl, int tw, int th, int cx,
                int cy, int r, uint32_t *map, lt_match *m)
 {
-    int need_w = (tw + 1) / 2, need_h = (th + 1) / 2, candidates = 0;
-    uint64_t best_sad = 0, best_count = 0;
-    int64_t best_d2 = 0;
-    int bdx = 0, bdy = 0;
-    bool found = false;
-    /* The offsets whose patch is wholly in the frame go to lt_sad_map()
-     * (the SIMD kernels), all at once; the others are compared here. */
+    int need_w = (tw + 1) / 2, need_h = (th + 1) / 2;
+    clipped_best b = { false, 0, 0, 0, 0, 0, 0 };
     int64_t fx0 = (int64_t)tw / 2 - cx;
     int64_t fx1 = (int64_t)g->width - tw + tw / 2 - cx;
     int64_t fy0 = (int64_t)th / 2 - cy;
     int64_t fy1 = (int64_t)g->height - th + th / 2 - cy;
-    int stride;
+    int64_t x0, x1, y0, y1;
 
     fx0 = fx0 < -r ? -r : fx0;
     fy0 = fy0 < -r ? -r : fy0;
     fx1 = fx1 > r ? r : fx1;
     fy1 = fy1 > r ? r : fy1;
-    /* At most the window's and the frame's width: what map holds. */
-    stride = fx1 >= fx0 ? (int)(fx1 - fx0 + 1) : 1;
-    if (fx0 <= fx1 && fy0 <= fy1 &&
-        lt_sad_map_rect(g, tmpl, tw, tw, th, (int)(cx + fx0 - tw / 2),
-                   (int)(cy + fy0 - th / 2), (int)(fx1 - fx0 + 1),
-                   (int)(fy1 - fy0 + 1), map, stride) < 0)
-        fx0 = fx1 + 1; /* cannot happen: those patches are inside */
+    /* At most the window's and the frame's side on each axis: what map
+     * holds, and so also one column or row of them. */
+    if (fx0 <= fx1 && fy0 <= fy1) {
+        int cols = (int)(fx1 - fx0 + 1), rows = (int)(fy1 - fy0 + 1);
 
+        if (lt_sad_map_rect(g, tmpl, tw, tw, th, (int)(cx + fx0 - tw / 2),
+                            (int)(cy + fy0 - th / 2), cols, rows, map,
+                            cols) == LT_OK)
+            for (int j = 0; j < rows; j++)
+                for (int i = 0; i < cols; i++)
+                    offer(&b, map[j * cols + i], (uint64_t)tw * th,
+                          (int)fx0 + i, (int)fy0 + j);
+        else
+            fx0 = fx1 + 1; /* cannot happen: those patches are inside */
+    }
+    for (int dx = -r; dx <= r; dx++) {
+        int64_t tx = (int64_t)cx + dx - tw / 2;
+
+        if (dx >= fx0 && dx <= fx1)
+            continue;
+        overlap(tx, tw, g->width, &x0, &x1);
+        if (x1 - x0 < need_w || fy0 > fy1)
+            continue;
+        /* Cut by a side edge, over the rows wholly in the frame. */
+        if (lt_sad_map_rect(g, tmpl + x0, tw, (int)(x1 - x0), th,
+                            (int)(tx + x0), (int)(cy + fy0 - th / 2), 1,
+                            (int)(fy1 - fy0 + 1), map, 1) < 0)
+            continue; /* cannot happen: the overlaps are inside */
+        for (int64_t dy = fy0; dy <= fy1; dy++)
+            offer(&b, map[dy - fy0], (uint64_t)((x1 - x0) * th), dx,
+                  (int)dy);
+    }
     for (int dy = -r; dy <= r; dy++) {
         int64_t ty = (int64_t)cy + dy - th / 2;
-        int64_t y0 = ty < 0 ? -ty : 0;
-        int64_t y1 = ty + th > g->height ? g->height - ty : th;
 
+        if (dy >= fy0 && dy <= fy1)
+            continue;
+        overlap(ty, th, g->height, &y0, &y1);
         if (y1 - y0 < need_h)
             continue;
+        /* Cut by the top or bottom edge, over the columns wholly in the
+         * frame. */
+        if (fx0 <= fx1 &&
+            lt_sad_map_rect(g, tmpl + y0 * tw, tw, tw, (int)(y1 - y0),
+                            (int)(cx + fx0 - tw / 2), (int)(ty + y0),
+                            (int)(fx1 - fx0 + 1), 1, map,
+                            (int)(fx1 - fx0 + 1)) == LT_OK)
+            for (int64_t dx = fx0; dx <= fx1; dx++)
+                offer(&b, map[dx - fx0], (uint64_t)(tw * (y1 - y0)),
+                      (int)dx, dy);
+        /* The corners: cut both ways, one by one. */
         for (int dx = -r; dx <= r; dx++) {
             int64_t tx = (int64_t)cx + dx - tw / 2;
-            int64_t x0 = tx < 0 ? -tx : 0;
-            int64_t x1 = tx + tw > g->width ? g->width - tx : tw;
-            uint64_t sad = 0, count;
-            int64_t d2;
+            uint32_t one;
 
-            if (x1 - x0 < need_w)
+            if (dx >= fx0 && dx <= fx1)
                 continue;
-            if (dx >= fx0 && dx <= fx1 && dy >= fy0 && dy <= fy1) {
-                sad = map[(dy - fy0) * stride + (dx - fx0)];
-            } else {
-                /* The overlap alone, as a template of its own: one patch,
-                 * through the same kernels. */
-                uint32_t one;
-
-                if (lt_sad_map_rect(g, tmpl + y0 * tw + x0, tw, (int)(x1 - x0),
-                                    (int)(y1 - y0), (int)(tx + x0),
-                                    (int)(ty + y0), 1, 1, &one, 1) < 0)
-                    continue; /* cannot happen: the overlap is inside */
-                sad = one;
-            }
-            count = (uint64_t)((x1 - x0) * (y1 - y0));
-            candidates++;
-            d2 = (int64_t)dx * dx + (int64_t)dy * dy;
-            if (!found || sad * best_count < best_sad * count ||
-                (sad * best_count == best_sad * count && d2 < best_d2)) {
-                found = true;
-                best_sad = sad;
-                best_count = count;
-                best_d2 = d2;
-                bdx = dx;
-                bdy = dy;
-            }
+            overlap(tx, tw, g->width, &x0, &x1);
+            if (x1 - x0 < need_w ||
+                lt_sad_map_rect(g, tmpl + y0 * tw + x0, tw, (int)(x1 - x0),
+                                (int)(y1 - y0), (int)(tx + x0),
+                                (int)(ty + y0), 1, 1, &one, 1) < 0)
+                continue;
+            offer(&b, one, (uint64_t)((x1 - x0) * (y1 - y0)), dx, dy);
         }
     }
-    if (!found)
+    if (!b.found)
         return false;
-    m->dx = bdx;
-    m->dy = bdy;
-    m->x = cx + bdx;
-    m->y = cy + bdy;
-    m->sad = (uint32_t)(best_sad * (uint64_t)tw * (uint64_t)th / best_count);
-    m->candidates = candidates;
+    m->dx = b.dx;
+    m->dy = b.dy;
+    m->x = cx + b.dx;
+    m->y = cy + b.dy;
+    m->sad = (uint32_t)(b.sad * (uint64_t)tw * (uint64_t)th / b.count);
+    m->candidates = b.candidates;
     return true;
 }
 

@@ -1,6 +1,7 @@
 /* Tests of the multi-target tracker: configuration, adding and removing
  * targets, following textured patches along known paths, abandoning those
- * that leave the view, and ids that are never reused. */
+ * that leave the view, the search of windows that cross the frame's edge
+ * against a plain one, and ids that are never reused. */
 #include <limits.h>
 #include <math.h>
 #include <setjmp.h>
@@ -673,6 +674,194 @@ test_rgb_whole(void **state)
     rgb_matches_grey(*state, 60);
 }
 
+/* The edge search written out plainly (lt-tracker.h's Edges): every
+ * template centre (cx + dx, cy + dy), |dx|, |dy| <= r, with at least
+ * ceil(n / 2) of the template's columns and rows in the frame, its SAD
+ * over the overlap by two loops; the least mean absolute difference
+ * (compared exactly), then the nearest, the smaller dy, the smaller dx.
+ * Returns the positions compared; *sad is the winner's scaled to n * n. */
+static int
+ref_edge_search(const uint8_t *f, const uint8_t *t, int n, int cx, int cy,
+                int r, int *bx, int *by, uint32_t *sad)
+{
+    uint64_t bs = 0, bc = 0;
+    long bd2 = 0;
+    int bdx = 0, bdy = 0, found = 0;
+
+    for (int dy = -r; dy <= r; dy++) {
+        for (int dx = -r; dx <= r; dx++) {
+            int tx = cx + dx - n / 2, ty = cy + dy - n / 2, cols = 0, rows = 0;
+            uint64_t s = 0, c;
+            long d2 = (long)dx * dx + (long)dy * dy;
+
+            for (int x = 0; x < n; x++)
+                cols += tx + x >= 0 && tx + x < W;
+            for (int y = 0; y < n; y++)
+                rows += ty + y >= 0 && ty + y < H;
+            if (cols < (n + 1) / 2 || rows < (n + 1) / 2)
+                continue;
+            for (int y = 0; y < n; y++)
+                for (int x = 0; x < n; x++)
+                    if (tx + x >= 0 && tx + x < W && ty + y >= 0 &&
+                        ty + y < H)
+                        s += (uint64_t)abs(f[(ty + y) * W + tx + x] -
+                                           t[y * n + x]);
+            c = (uint64_t)cols * rows;
+            if (found && (s * bc > bs * c ||
+                          (s * bc == bs * c &&
+                           (d2 > bd2 ||
+                            (d2 == bd2 && (dy > bdy ||
+                                           (dy == bdy && dx > bdx))))))) {
+                found++;
+                continue;
+            }
+            found++;
+            bs = s;
+            bc = c;
+            bd2 = d2;
+            bdx = dx;
+            bdy = dy;
+        }
+    }
+    *bx = cx + bdx;
+    *by = cy + bdy;
+    *sad = found ? (uint32_t)(bs * (uint64_t)n * n / bc) : 0;
+    return found;
+}
+
+typedef struct {
+    int calls;
+    lt_track last;
+} edge_end;
+
+static void
+on_edge_end(const lt_track *t, lt_end_reason reason, void *data)
+{
+    edge_end *e = data;
+
+    (void)reason;
+    e->calls++;
+    e->last = *t;
+}
+
+/* A target designated near every edge and corner (and in the middle) of a
+ * frame, searched on the next: its new centre, SAD and candidates are the
+ * plain edge search's, for frames that move by a few pixels with noise,
+ * for frames of two grey levels where many positions tie, and for spikes
+ * that leave four offsets equally good at the same distance (dy, then dx,
+ * decide); a square template of 16 in the default 64 window and of 15 in
+ * a 41 one. */
+static void
+test_edge_search(void **state)
+{
+    static const int near[] = { 8, 9, 10, 15, 24, 31, 40, 41, 47, 60 };
+    static const struct {
+        int n, search;
+    } cfgs[] = { { 16, 64 }, { 15, 41 } };
+    uint8_t *a = malloc(W * H), *b = malloc(W * H);
+    uint8_t tmpl[16 * 16];
+    int compared = 0;
+    lt_rng rng;
+
+    (void)state;
+    assert_non_null(a);
+    assert_non_null(b);
+    lt_rng_seed(&rng, 911);
+    for (size_t ci = 0; ci < sizeof cfgs / sizeof cfgs[0]; ci++) {
+        int n = cfgs[ci].n, r = cfgs[ci].search / 2;
+
+        for (int trial = 0; trial < 60; trial++) {
+            int two = trial % 3 == 2, sx = lt_rng_range(&rng, -6, 6);
+            int sy = lt_rng_range(&rng, -6, 6);
+            int xi = lt_rng_range(&rng, 0, 9), yi = lt_rng_range(&rng, 0, 9);
+            int x = trial % 4 < 2 ? near[xi] : W - 1 - near[xi];
+            int y = trial % 2 ? near[yi] : H - 1 - near[yi];
+            int ex, ey, cand;
+            uint32_t esad;
+            lt_tracker_config cfg;
+            lt_tracker *tr;
+            lt_image ia, ib;
+            lt_track got;
+            edge_end e = { 0, { 0 } };
+
+            if (trial % 10 == 9)
+                x = W / 2;
+            lt_rng_fill(&rng, a, W * H);
+            if (two)
+                for (int i = 0; i < W * H; i++)
+                    a[i] = (uint8_t)(100 + (a[i] & 1));
+            for (int yy = 0; yy < H; yy++)
+                for (int xx = 0; xx < W; xx++) {
+                    int ux = xx - sx, uy = yy - sy;
+                    int v = ux >= 0 && ux < W && uy >= 0 && uy < H
+                                ? a[uy * W + ux]
+                                : 100;
+
+                    if (!two)
+                        v += lt_rng_range(&rng, -2, 2);
+                    b[yy * W + xx] = (uint8_t)(v < 0 ? 0 : v > 255 ? 255 : v);
+                }
+            if (trial % 3 == 1) {
+                /* A spike on flat ground, and in the next frame four at
+                 * k pixels from it each way: four equally good offsets
+                 * at the same distance (those the edge leaves whole),
+                 * which dy, then dx, decide. */
+                int k = lt_rng_range(&rng, 3, 12);
+                const int d[4][2] = { { k, 0 }, { -k, 0 }, { 0, k },
+                                      { 0, -k } };
+
+                memset(a, 100, W * H);
+                memset(b, 100, W * H);
+                a[y * W + x] = 200;
+                for (int i = 0; i < 4; i++) {
+                    int px = x + d[i][0], py = y + d[i][1];
+
+                    if (px >= 0 && px < W && py >= 0 && py < H)
+                        b[py * W + px] = 200;
+                }
+            }
+            lt_image_init(&ia, a, W, W, H, LT_FORMAT_GRAY8);
+            lt_image_init(&ib, b, W, W, H, LT_FORMAT_GRAY8);
+            lt_tracker_config_init(&cfg, W, H);
+            cfg.template_size = n;
+            cfg.search_size = cfgs[ci].search;
+            cfg.capacity = 1;
+            assert_int_equal(lt_tracker_new(&cfg, &tr), LT_OK);
+            assert_int_equal(lt_tracker_set_end_callback(tr, on_edge_end, &e),
+                             LT_OK);
+            /* x, y at least n / 2 inside: the template is cut there. */
+            assert_int_equal(lt_tracker_add(tr, &ia, x, y), 1);
+            for (int yy = 0; yy < n; yy++)
+                memcpy(tmpl + yy * n, a + (y - n / 2 + yy) * W + x - n / 2,
+                       (size_t)n);
+            cand = ref_edge_search(b, tmpl, n, x, y, r, &ex, &ey, &esad);
+            assert_true(lt_tracker_update(tr, &ib) >= 0);
+            if (lt_tracker_count(tr) == 1)
+                assert_int_equal(lt_tracker_get(tr, 0, &got), LT_OK);
+            else {
+                assert_int_equal(e.calls, 1);
+                got = e.last;
+            }
+            if (cand == 0) {
+                ex = x;
+                ey = y;
+            }
+            if (got.x != ex || got.y != ey || got.sad != esad ||
+                got.candidates != cand)
+                fail_msg("n %d, at (%d,%d) moved (%d,%d)%s: (%d,%d) sad %u "
+                         "of %d candidates, the plain search (%d,%d) sad %u "
+                         "of %d", n, x, y, sx, sy, two ? ", two levels" : "",
+                         got.x, got.y, got.sad, got.candidates, ex, ey, esad,
+                         cand);
+            compared += cand;
+            lt_tracker_free(tr);
+        }
+    }
+    print_message("%d positions compared\n", compared);
+    free(a);
+    free(b);
+}
+
 int
 main(void)
 {
@@ -685,6 +874,7 @@ main(void)
         cmocka_unit_test(test_predictive),
         cmocka_unit_test(test_predictive_jolt),
         cmocka_unit_test(test_leaves_view),
+        cmocka_unit_test(test_edge_search),
         cmocka_unit_test(test_lost),
         cmocka_unit_test(test_expiry),
         cmocka_unit_test(test_rgb_windows),
