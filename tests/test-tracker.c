@@ -445,6 +445,7 @@ typedef struct {
     int id;
     lt_end_reason reason;
     int x;
+    lt_track last;  /* the whole track as it ended */
 } ended;
 
 static void
@@ -456,6 +457,7 @@ on_end(const lt_track *t, lt_end_reason reason, void *data)
     e->id = t->id;
     e->reason = reason;
     e->x = t->x;
+    e->last = *t;
 }
 
 /* A patch driving west out of the view is followed while its centre is in
@@ -469,7 +471,7 @@ test_leaves_view(void **state)
     scene *s = *state;
     lt_tracker_config cfg;
     lt_tracker *tr;
-    ended e = { 0, 0, LT_END_REMOVED, 0 };
+    ended e = { 0, 0, LT_END_REMOVED, 0, { 0 } };
     int xs[1] = { 100 }, ys[1] = { 240 }, k, id;
 
     lt_tracker_config_init(&cfg, W, H);
@@ -507,7 +509,7 @@ test_lost(void **state)
     scene *s = *state;
     lt_tracker_config cfg;
     lt_tracker *tr;
-    ended e = { 0, 0, LT_END_REMOVED, 0 };
+    ended e = { 0, 0, LT_END_REMOVED, 0, { 0 } };
     int xs[1] = { 320 }, ys[1] = { 240 };
 
     lt_tracker_config_init(&cfg, W, H);
@@ -537,7 +539,7 @@ test_expiry(void **state)
     lt_tracker_config cfg;
     lt_tracker *tr;
     lt_track t;
-    ended e = { 0, 0, LT_END_REMOVED, 0 };
+    ended e = { 0, 0, LT_END_REMOVED, 0, { 0 } };
     int xs[2] = { 200, 400 }, ys[2] = { 240, 240 }, k, a, b;
 
     lt_tracker_config_init(&cfg, W, H);
@@ -729,21 +731,6 @@ ref_edge_search(const uint8_t *f, const uint8_t *t, int n, int cx, int cy,
     return found;
 }
 
-typedef struct {
-    int calls;
-    lt_track last;
-} edge_end;
-
-static void
-on_edge_end(const lt_track *t, lt_end_reason reason, void *data)
-{
-    edge_end *e = data;
-
-    (void)reason;
-    e->calls++;
-    e->last = *t;
-}
-
 /* A target designated near every edge and corner (and in the middle) of a
  * frame, searched on the next: its new centre, SAD and candidates are the
  * plain edge search's, for frames that move by a few pixels with noise,
@@ -782,7 +769,7 @@ test_edge_search(void **state)
             lt_tracker *tr;
             lt_image ia, ib;
             lt_track got;
-            edge_end e = { 0, { 0 } };
+            ended e = { 0, 0, LT_END_REMOVED, 0, { 0 } };
 
             if (trial % 10 == 9)
                 x = W / 2;
@@ -827,7 +814,7 @@ test_edge_search(void **state)
             cfg.search_size = cfgs[ci].search;
             cfg.capacity = 1;
             assert_int_equal(lt_tracker_new(&cfg, &tr), LT_OK);
-            assert_int_equal(lt_tracker_set_end_callback(tr, on_edge_end, &e),
+            assert_int_equal(lt_tracker_set_end_callback(tr, on_end, &e),
                              LT_OK);
             /* x, y at least n / 2 inside: the template is cut there. */
             assert_int_equal(lt_tracker_add(tr, &ia, x, y), 1);

@@ -227,33 +227,19 @@ group(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl, ptrdiff_t ts,
     }
 }
 
-static void
-group_rows(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl,
-           ptrdiff_t ts, int tw, int th, uint32_t *out, ptrdiff_t ms)
-{
-    group(src, ss, tmpl, ts, tw, th, ROWS, false, out, ms);
-}
-
-static void
-group_row(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl,
-          ptrdiff_t ts, int tw, int th, uint32_t *out, ptrdiff_t ms)
-{
-    group(src, ss, tmpl, ts, tw, th, 1, false, out, ms);
-}
-
-static void
-paired_rows(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl,
-            ptrdiff_t ts, int tw, int th, uint32_t *out, ptrdiff_t ms)
-{
-    group(src, ss, tmpl, ts, tw, th, ROWS, true, out, ms);
-}
-
-static void
-paired_row(const uint8_t *src, ptrdiff_t ss, const uint8_t *tmpl,
-           ptrdiff_t ts, int tw, int th, uint32_t *out, ptrdiff_t ms)
-{
-    group(src, ss, tmpl, ts, tw, th, 1, true, out, ms);
-}
+/* group() with its candidate rows (pairs) and layout fixed, one function
+ * each. */
+#define GROUP_FN(name, nr, paired)                                          \
+    static void name(const uint8_t *src, ptrdiff_t ss,                      \
+                     const uint8_t *tmpl, ptrdiff_t ts, int tw, int th,     \
+                     uint32_t *out, ptrdiff_t ms)                           \
+    {                                                                       \
+        group(src, ss, tmpl, ts, tw, th, nr, paired, out, ms);              \
+    }
+GROUP_FN(group_rows, ROWS, false)
+GROUP_FN(group_row, 1, false)
+GROUP_FN(paired_rows, ROWS, true)
+GROUP_FN(paired_row, 1, true)
 
 /* How many of cols columns groups of width columns may do: those whose
  * loads (8-byte steps over the nq quads, then 8 more and a load of load
