@@ -25,7 +25,7 @@
 
 typedef struct {
     uint8_t ground[W * H], frame[W * H];
-    uint8_t patch[3][PW * PH];
+    uint8_t patch[4][PW * PH];
     lt_image img;
 } scene;
 
@@ -40,7 +40,7 @@ setup(void **state)
     scene *s = calloc(1, sizeof *s);
 
     synth_texture(s->ground, W, W, H, 10, 60, 160, 8, 7);
-    for (int i = 0; i < 3; i++)
+    for (int i = 0; i < 4; i++)
         synth_texture(s->patch[i], PW, PW, PH, 4, 10, 245, 12, 50 + i);
     lt_image_init(&s->img, s->frame, W, W, H, LT_FORMAT_GRAY8);
     *state = s;
