@@ -308,21 +308,20 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
             lt_tracker_end_at(tr, k, LT_END_UNDETECTED);
             continue;
         }
-        /* Undetected and on its way out; or, moving out at the edge,
-         * undetected for more frames than a target may be missed before
-         * it is confirmed after m frames in a row that detected it: a
-         * vehicle the edge cuts that the detector saw steadily and no
-         * longer sees has gone (a parked one slides out of a drifting view
-         * at a pixel a frame or less, its centre in view for many frames
-         * more); one it sees only now and then coasts on. */
+        /* Undetected and on its way out; or, at the edge, undetected for
+         * more frames than a target may be missed before it is confirmed,
+         * and either moving out after m frames in a row that detected it
+         * (a vehicle the detector saw steadily and no longer sees has
+         * gone; a parked one slides out of a drifting view at a pixel a
+         * frame or less, its centre in view for many frames more; one it
+         * sees only now and then coasts on) or with its centre judged out
+         * of view (lt_tracker_centre_out()). */
         if ((t->coast > 0 && lt_tracker_heading_out(tr, sl)) ||
             (!t->designated && t->state == LT_TRACK_CONFIRMED &&
              t->coast > c->confirm_frames - c->confirm_hits &&
-             sl->streak >= c->confirm_frames &&
-             lt_tracker_leaving_edge(tr, sl)) ||
-            (!t->designated && t->state == LT_TRACK_CONFIRMED &&
-             t->coast > c->confirm_frames - c->confirm_hits &&
-             lt_tracker_centre_out(tr, sl))) {
+             ((sl->streak >= c->confirm_frames &&
+               lt_tracker_leaving_edge(tr, sl)) ||
+              lt_tracker_centre_out(tr, sl)))) {
             lt_tracker_end_at(tr, k, LT_END_LEFT_VIEW);
             continue;
         }

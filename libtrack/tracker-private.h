@@ -113,10 +113,11 @@ bool lt_tracker_box_at_edge(const lt_tracker *tr, const lt_box *b);
  * and its velocity points out of the frame through that edge. */
 bool lt_tracker_leaving_edge(const lt_tracker *tr, const lt_slot *s);
 
-/* Whether the frame's edge cuts slot s's box across an axis on which no
- * detection wholly in view gave its size, so little of it that a vehicle of
- * the scene's usual size (the confirmed targets' whose size is known) would
- * have its centre out of view. */
+/* Whether slot s's box is cut by the frame's edge with its centre judged
+ * out of view: on an axis where its size is known, its extent's centre is
+ * out; on one where it is not, so little of it is in view that a vehicle of
+ * the scene's usual sides (the mean of at least two other confirmed
+ * targets' whose size is known) would have its centre out. */
 bool lt_tracker_centre_out(const lt_tracker *tr, const lt_slot *s);
 
 /* Whether detection box b (clipped to the frame) can confirm a target:
