@@ -10,7 +10,8 @@
  * ! fakesink"); every buffer reaching ltdets's sink pad is a frame,
  * counted from 1, and each of its GstVideoRegionOfInterestMeta of type
  * "vehicle" (vehicleextract's, and any detector's that templatetrack
- * takes) is a line
+ * takes) or "vehicle-low" (vehicledetect's low-confidence band, which
+ * templatetrack's second pass takes) is a line
  *
  *   frame,-1,left,top,width,height,confidence,-1,-1,-1
  *
@@ -52,13 +53,14 @@ on_buffer(GstPad *pad, GstPadProbeInfo *info, gpointer data)
     GstVideoRegionOfInterestMeta *meta;
     gpointer state = NULL;
     GQuark vehicle = g_quark_from_static_string("vehicle");
+    GQuark low = g_quark_from_static_string("vehicle-low");
 
     (void)pad;
     d->frames++;
     while ((meta = (GstVideoRegionOfInterestMeta *)
             gst_buffer_iterate_meta_filtered(buf, &state,
                 GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE)) != NULL) {
-        if (meta->roi_type != vehicle)
+        if (meta->roi_type != vehicle && meta->roi_type != low)
             continue;
         fprintf(d->out, "%" G_GUINT64_FORMAT ",-1,%.1f,%.1f,%u,%u,%.4f,-1,-1,"
                 "-1\n", d->frames, meta->x - 0.5, meta->y - 0.5, meta->w,

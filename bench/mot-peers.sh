@@ -25,6 +25,12 @@
 #                 half the median short side of frame 1's truth boxes, max
 #                 = twice the largest long side).
 #   TRACKER       default "templatetrack mode=auto".
+#   BYTETRACK_ARGS options for bench/bytetrack-peer.py (default none:
+#                 ByteTrack's own defaults), e.g. "--activation 0.45", so
+#                 that it starts tracks, as templatetrack does, only from
+#                 vehicledetect's vehicles (its activation + 0.1) and not
+#                 from the low-confidence band ("vehicle-low" metas, which
+#                 the detections file carries with the vehicles).
 #   HOVER_LIST    a file of photographs for the hover sequences, one a
 #                 line, relative to the data directory (comments with #).
 #                 Default: minsk-dji0005/DJI_0005-0018.jpg,
@@ -145,9 +151,10 @@ sequence() {
     frames=$(sed -n 's/^frames \([0-9]*\) .*/\1/p' "$t-dets.log")
     row "$name" "$tracker" "$truth" "$fmt" "$t-tracks.txt" "$t-stats.csv"
     if [ "$peer_ok" -eq 1 ]; then
+        # shellcheck disable=SC2086
         if "$venv/bin/python" "$here/bytetrack-peer.py" --detections \
             "$t-dets.txt" --frames "$frames" --out "$t-bytetrack.txt" \
-            >"$t-bytetrack.log" 2>&1; then
+            ${BYTETRACK_ARGS:-} >"$t-bytetrack.log" 2>&1; then
             row "$name" "ByteTrack (supervision $pin)" "$truth" "$fmt" \
                 "$t-bytetrack.txt"
         else

@@ -512,6 +512,7 @@ void lt_dnn_card_read(const char *model_path, lt_dnn_card *card)
     if (!card)
         return;
     card->confidence = 0.25;
+    card->low_confidence = -1.0;
     card->nms_iou = 0.45;
     card->nms_ios = 0.8;
     card->tile_overlap = 48;
@@ -537,6 +538,7 @@ void lt_dnn_card_read(const char *model_path, lt_dnn_card *card)
     card->found = 1;
     double overlap = card->tile_overlap, pad = card->pad_value;
     card_number(json, "confidence", 0.0, 1.0, &card->confidence);
+    card_number(json, "low_confidence", 0.0, 1.0, &card->low_confidence);
     card_number(json, "nms_iou", 0.0, 1.0, &card->nms_iou);
     card_number(json, "nms_ios", 0.0, 1.0, &card->nms_ios);
     card_number(json, "tile_overlap", 0.0, 4096.0, &overlap);

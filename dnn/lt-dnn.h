@@ -96,11 +96,16 @@ int lt_dnn_detect(lt_dnn *dnn, const lt_image *frame,
 
 /* How a model is meant to be fed, from the JSON file beside it (its
  * "model card": MODEL.json for MODEL.onnx), each field the first number
- * found after its key ("confidence", "nms_iou", "nms_ios", "tile_overlap",
- * "scale", "pad_value"), anywhere in the file; a key that is absent, or
- * whose value is not a number in range, keeps the fallback. */
+ * found after its key ("confidence", "low_confidence", "nms_iou",
+ * "nms_ios", "tile_overlap", "scale", "pad_value"), anywhere in the file; a
+ * key that is absent, or whose value is not a number in range, keeps the
+ * fallback. */
 typedef struct {
     double confidence;   /* 0.25 */
+    /* -1: none.  Detections from this up to confidence are the detector's
+     * unsure ones, for a tracker's second pass (vehicledetect's
+     * low-confidence). */
+    double low_confidence;
     double nms_iou;      /* 0.45 */
     double nms_ios;      /* 0.8: across tiles */
     int tile_overlap;    /* 48 */

@@ -1,6 +1,7 @@
 /* libFuzzer target: tracking by detection fed random detections (NaN,
  * negative, huge and out-of-frame boxes, confidences outside 0..1, more
- * than the capacity), designated targets anywhere, removals, frames with
+ * than the capacity; some given as low ones, second pass only), designated
+ * targets anywhere, removals, frames with
  * and without detections, on a small random frame; and lt_assigner on
  * random matrices.  Nothing may crash or read outside the frame (ASan);
  * the tracker must stay consistent: at most capacity targets, distinct
@@ -141,14 +142,26 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             dets[i].confidence = fz_double(&r, -0.2, 1.2);
         }
         {
+            /* The last n_low of them, half the time, as low ones. */
+            int n_low = fz_range(&r, 0, 1) ? fz_range(&r, 0, n) : 0;
+            int count0 = lt_tracker_count(tr), next0 = lt_tracker_next_id(tr);
             lt_assoc_stats st;
-            int ret = lt_tracker_associate(tr, &img, dets, n, &st);
+            int ret = lt_tracker_associate_split(tr, &img, dets, n - n_low,
+                                                 dets + (n - n_low), n_low,
+                                                 &st);
 
             FZ_CHECK(ret >= 0, "associate: %s", lt_last_error());
             FZ_CHECK(st.ignored >= 0 && st.dropped >= 0 &&
                          st.ignored + st.matched + st.matched_low <= n,
                      "stats %d %d %d of %d", st.ignored, st.matched,
                      st.matched_low, n);
+            /* Low ones never start a target. */
+            FZ_CHECK(st.started <= n - n_low &&
+                         lt_tracker_next_id(tr) - next0 == st.started &&
+                         ret == count0 + st.started - st.ended,
+                     "started %d of %d first-pass detections, ids %d -> %d, "
+                     "count %d -> %d, ended %d", st.started, n - n_low, next0,
+                     lt_tracker_next_id(tr), count0, ret, st.ended);
         }
         check_tracker(tr, w, h, cfg.capacity);
     }

@@ -2,13 +2,15 @@
  * metadata, through GstHarness and the plugin as built here.  Each input
  * sets up a templatetrack (frame size, format, mode, max-targets, template
  * and search sizes) and pushes one to three frames, each carrying up to 32
- * ROI metas made from the input: "vehicle", "track" and other types, boxes
+ * ROI metas made from the input: "vehicle", "vehicle-low", "track" and
+ * other types, boxes
  * anywhere (overflowing guint sums, empty, outside the frame) and
  * libtrack/vehicle parameters that are right, NaN, outside the box or of
  * the wrong types.  Checks on every output buffer: the "vehicle" metas are
  * all kept; the "track" metas are no more than max-targets, with distinct
  * ids of at least 1, boxes inside the frame and centres in view; a track
- * that is new in this frame comes on a frame with vehicle metas, and in
+ * that is new in this frame comes on a frame with "vehicle" metas (never
+ * from "vehicle-low" ones alone), and in
  * mode manual there is none.  A failed push is allowed only on the first frame
  * (settings the tracker refuses for this frame size).  GLib criticals
  * abort. */
@@ -50,7 +52,7 @@ static void add_metas(fz_reader *r, GstBuffer *buf, int w, int h,
                       int *n_vehicles)
 {
     static const char *const types[] = {
-        "vehicle", "vehicle", "vehicle", "vehicle", "vehicle", "track",
+        "vehicle", "vehicle", "vehicle", "vehicle", "vehicle-low", "track",
         "person", "vehicle",
     };
     int n = fz_range(r, 0, MAX_METAS);

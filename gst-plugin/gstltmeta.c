@@ -34,15 +34,15 @@ gst_lt_image_from_frame (lt_image * img, const GstVideoFrame * frame,
 }
 
 GstVideoRegionOfInterestMeta *
-gst_lt_add_vehicle_meta_full (GstBuffer * buffer, gint x, gint y, gint w,
-    gint h, gdouble cx, gdouble cy, gint area, gint index,
-    gdouble confidence)
+gst_lt_add_vehicle_meta_full (GstBuffer * buffer, const gchar * roi_type,
+    gint x, gint y, gint w, gint h, gdouble cx, gdouble cy, gint area,
+    gint index, gdouble confidence)
 {
   GstVideoRegionOfInterestMeta *meta;
   GstStructure *s;
 
-  meta = gst_buffer_add_video_region_of_interest_meta (buffer,
-      GST_LT_ROI_VEHICLE, x, y, w, h);
+  meta = gst_buffer_add_video_region_of_interest_meta (buffer, roi_type, x,
+      y, w, h);
   meta->id = index;
   meta->parent_id = -1;
   s = gst_structure_new (GST_LT_VEHICLE_PARAMS,
@@ -57,8 +57,9 @@ gst_lt_add_vehicle_meta_full (GstBuffer * buffer, gint x, gint y, gint w,
 GstVideoRegionOfInterestMeta *
 gst_lt_add_vehicle_meta (GstBuffer * buffer, const lt_blob * blob, gint index)
 {
-  return gst_lt_add_vehicle_meta_full (buffer, blob->x, blob->y, blob->width,
-      blob->height, blob->cx, blob->cy, blob->area, index, -1.0);
+  return gst_lt_add_vehicle_meta_full (buffer, GST_LT_ROI_VEHICLE, blob->x,
+      blob->y, blob->width, blob->height, blob->cx, blob->cy, blob->area,
+      index, -1.0);
 }
 
 /* The names the per-frame metas use, as quarks made once: a name given
@@ -256,19 +257,27 @@ gst_lt_get_traffic_meta (GstBuffer * buffer)
 
 gboolean
 gst_lt_vehicle_detections (GstBuffer * buffer, const lt_roi * roi,
-    gint width, gint height, GArray * dets, GstElement * element)
+    gint width, gint height, GArray * dets, GArray * low,
+    GstElement * element)
 {
   gpointer state = NULL;
   GstMeta *meta;
 
   g_array_set_size (dets, 0);
+  if (low)
+    g_array_set_size (low, 0);
   while ((meta = gst_buffer_iterate_meta_filtered (buffer, &state,
               GST_VIDEO_REGION_OF_INTEREST_META_API_TYPE))) {
     GstVideoRegionOfInterestMeta *v = (GstVideoRegionOfInterestMeta *) meta;
     GstStructure *s;
+    GArray *to;
     lt_tracker_detection d;
 
-    if (!gst_lt_meta_is (v, GST_LT_ROI_VEHICLE))
+    if (gst_lt_meta_is (v, GST_LT_ROI_VEHICLE))
+      to = dets;
+    else if (low && gst_lt_meta_is (v, GST_LT_ROI_VEHICLE_LOW))
+      to = low;
+    else
       continue;
     /* Outside the regions of interest: not a vehicle of ours. */
     if (roi) {
@@ -289,11 +298,12 @@ gst_lt_vehicle_detections (GstBuffer * buffer, const lt_roi * roi,
     if (s)
       gst_structure_get_double (s, "confidence", &d.confidence);
     if (lt_tracker_detection_check (&d, width, height) < 0) {
-      GST_DEBUG_OBJECT (element, "vehicle %ux%u at (%u, %u) ignored: %s",
-          v->w, v->h, v->x, v->y, lt_last_error ());
+      GST_DEBUG_OBJECT (element, "%s %ux%u at (%u, %u) ignored: %s",
+          g_quark_to_string (v->roi_type), v->w, v->h, v->x, v->y,
+          lt_last_error ());
       continue;
     }
-    g_array_append_val (dets, d);
+    g_array_append_val (to, d);
   }
-  return dets->len > 0;
+  return dets->len > 0 || (low && low->len > 0);
 }

@@ -8,6 +8,11 @@
  *     "libtrack/vehicle" with cx, cy (G_TYPE_DOUBLE, centre of gravity in
  *     frame pixels) and area (G_TYPE_INT, pixels), plus confidence
  *     (G_TYPE_DOUBLE, 0..1) from vehicledetect;
+ *   - roi_type "vehicle-low" (vehicledetect's low-confidence band): a box
+ *     the detector scored below its own threshold, with the parameters of
+ *     a "vehicle" one; not a vehicle for counting or drawing, but a
+ *     tracker's second pass may use it to keep a target it already has
+ *     (ByteTrack's low-score boxes);
  *   - roi_type "track" (templatetrack): the tracked vehicle's box,
  *     meta->id the track id, one parameter structure "libtrack/track"
  *     with id (G_TYPE_INT), x, y (G_TYPE_INT, the tracked centre), score
@@ -26,6 +31,7 @@
 G_BEGIN_DECLS
 
 #define GST_LT_ROI_VEHICLE "vehicle"
+#define GST_LT_ROI_VEHICLE_LOW "vehicle-low"
 #define GST_LT_ROI_TRACK "track"
 #define GST_LT_VEHICLE_PARAMS "libtrack/vehicle"
 #define GST_LT_TRACK_PARAMS "libtrack/track"
@@ -59,11 +65,12 @@ void gst_lt_image_from_frame (lt_image * img, const GstVideoFrame * frame,
 
 GstVideoRegionOfInterestMeta *gst_lt_add_vehicle_meta (GstBuffer * buffer,
     const lt_blob * blob, gint index);
-/* The same from its parts; confidence >= 0 (vehicledetect's) is added to
+/* The same from its parts, of roi_type GST_LT_ROI_VEHICLE or
+ * GST_LT_ROI_VEHICLE_LOW; confidence >= 0 (vehicledetect's) is added to
  * the parameters as "confidence" (G_TYPE_DOUBLE), < 0 leaves it out. */
 GstVideoRegionOfInterestMeta *gst_lt_add_vehicle_meta_full (GstBuffer *
-    buffer, gint x, gint y, gint w, gint h, gdouble cx, gdouble cy,
-    gint area, gint index, gdouble confidence);
+    buffer, const gchar * roi_type, gint x, gint y, gint w, gint h,
+    gdouble cx, gdouble cy, gint area, gint index, gdouble confidence);
 
 /* A track's meta: its centre (x, y), its box in whole pixels, its score
  * and confidence. */
@@ -86,13 +93,16 @@ gboolean gst_lt_track_meta_get (GstVideoRegionOfInterestMeta * meta,
     gint * id, gint * x, gint * y, gdouble * score);
 
 /* The "vehicle" metas of buffer as tracker detections, in dets (an
- * lt_tracker_detection GArray, emptied first): those whose centre lies in
+ * lt_tracker_detection GArray, emptied first), and the "vehicle-low" ones
+ * in low (the same; NULL: they are skipped): those whose centre lies in
  * roi (all when roi is NULL) and that lt_tracker_detection_check() takes
  * in a width x height frame (others are logged on element and skipped),
  * with the "confidence" double of their libtrack/vehicle parameters when
- * given (vehicleextract's have none: 1).  FALSE if there are none. */
+ * given (vehicleextract's have none: 1).  FALSE if there are none of
+ * either kind. */
 gboolean gst_lt_vehicle_detections (GstBuffer * buffer, const lt_roi * roi,
-    gint width, gint height, GArray * dets, GstElement * element);
+    gint width, gint height, GArray * dets, GArray * low,
+    GstElement * element);
 
 /* Frame-level traffic measures, a GstCustomMeta named "LtTrafficMeta"
  * (templatetrack attaches one per buffer; trackpublish reads it).  Its

@@ -44,7 +44,9 @@
  * vehicleextract (or any detector; a "confidence" double in the
  * libtrack/vehicle parameters is used when present, else 1) are assigned
  * one to one to the tracks (Hungarian method, by box overlap and centre
- * distance, gated; a second pass for detections of confidence below 0.5),
+ * distance, gated; a second pass for detections of confidence below 0.5
+ * and for the "vehicle-low" metas of vehicledetect's low-confidence band,
+ * which keep a track but never start one),
  * a matched track is pulled to its vehicle's box and its template cut anew
  * there, and a vehicle no track takes starts a tentative track, even while
  * partly in view at an edge.  A tentative track is reported, drawn and
@@ -283,6 +285,8 @@ struct _GstTemplateTrack
   gdouble *speeds;              /* their speeds, km/h, NaN if unknown */
   gdouble traffic_scale;        /* metres per pixel given to traffic */
   GArray *dets;                 /* lt_tracker_detection: this frame's vehicles */
+  GArray *low;                  /* lt_tracker_detection: its "vehicle-low"
+                                 * boxes, second pass only */
   guint tracker_max_coast;
   lt_format format;             /* of the frames: GRAY8 for YUV's luma */
   gint n, search;               /* template and search size in force */
@@ -362,6 +366,7 @@ gst_template_track_init (GstTemplateTrack * self)
   self->confirm_frames = DEFAULT_CONFIRM_FRAMES;
   self->sparse_detections = DEFAULT_SPARSE_DETECTIONS;
   self->dets = g_array_new (FALSE, FALSE, sizeof (lt_tracker_detection));
+  self->low = g_array_new (FALSE, FALSE, sizeof (lt_tracker_detection));
   self->search_mode = DEFAULT_SEARCH;
   self->template_size = DEFAULT_TEMPLATE_SIZE;
   self->search_size = DEFAULT_SEARCH_SIZE;
@@ -763,15 +768,18 @@ associate_vehicles (GstTemplateTrack * self, const lt_image * img)
 {
   lt_assoc_stats st;
 
-  if (lt_tracker_associate (self->tracker, img,
+  if (lt_tracker_associate_split (self->tracker, img,
           (const lt_tracker_detection *) (gpointer) self->dets->data,
-          (gint) self->dets->len, &st) < 0) {
+          (gint) self->dets->len,
+          (const lt_tracker_detection *) (gpointer) self->low->data,
+          (gint) self->low->len, &st) < 0) {
     GST_WARNING_OBJECT (self, "lt_tracker_associate: %s", lt_last_error ());
     return;
   }
-  GST_LOG_OBJECT (self, "%u vehicles: %d matched, %d on the second pass, "
-      "%d started, %d ended, %d dropped", self->dets->len, st.matched,
-      st.matched_low, st.started, st.ended, st.dropped);
+  GST_LOG_OBJECT (self, "%u vehicles and %u low: %d matched, %d on the "
+      "second pass, %d started, %d ended, %d dropped", self->dets->len,
+      self->low->len, st.matched, st.matched_low, st.started, st.ended,
+      st.dropped);
 }
 
 /* ---- output ---- */
@@ -978,7 +986,8 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
    * sparse-detections is off (vehicleextract's every frame). */
   if (mode != GST_TEMPLATE_TRACK_MODE_MANUAL &&
       (gst_lt_vehicle_detections (buffer, self->roi, self->width,
-              self->height, self->dets, GST_ELEMENT (self)) || !sparse))
+              self->height, self->dets, self->low,
+              GST_ELEMENT (self)) || !sparse))
     associate_vehicles (self, &img);
 
   /* Only confirmed tracks are reported, drawn and counted. */
@@ -1278,6 +1287,7 @@ gst_template_track_finalize (GObject * object)
   g_free (self->speeds);
   g_free (self->lines_text);
   g_array_unref (self->dets);
+  g_array_unref (self->low);
   g_free (self->targets);
   g_free (self->tracks_location);
   g_free (self->stats_location);

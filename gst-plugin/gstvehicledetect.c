@@ -30,12 +30,13 @@
  * lying mostly inside a more confident one is dropped too), then through
  * #GstVehicleDetect:roi on their centres.
  *
- * Settings left at -1 (confidence, nms-iou, tile-overlap) and scale 0 take
- * the model's own, from the JSON file beside it (MODEL.json for
- * MODEL.onnx; the first number found for the keys confidence, nms_iou,
- * nms_ios, tile_overlap, scale and pad_value, the grey 0..255 of the
- * letterbox's padding), else 0.25, 0.45, 0.8, 48, the frame-size rule and
- * black.
+ * Settings left at -1 (confidence, low-confidence, nms-iou, tile-overlap)
+ * and scale 0 take the model's own, from the JSON file beside it
+ * (MODEL.json for MODEL.onnx; the first number found for the keys
+ * confidence, low_confidence, nms_iou, nms_ios, tile_overlap, scale and
+ * pad_value, the grey 0..255 of the letterbox's padding), else 0.25, no
+ * low band, 0.45, 0.8, 48, the frame-size rule and black.  The project's
+ * model has confidence 0.55 and low_confidence 0.3.
  *
  * Each detection is attached to the buffer as a
  * #GstVideoRegionOfInterestMeta of type "vehicle", as vehicleextract does,
@@ -45,6 +46,16 @@
  * structure with the box's centre (cx, cy: doubles, frame pixels, a pixel's
  * centre at its integer coordinates), its area (int, pixels) and the
  * detector's confidence (double, 0..1).
+ *
+ * The detections from #GstVehicleDetect:low-confidence up to
+ * #GstVehicleDetect:confidence, the detector's unsure ones, are attached
+ * too, after the vehicles (their ids go on from the vehicles'), as metas
+ * of type "vehicle-low" with the same parameters: not vehicles for
+ * counting or drawing, but templatetrack's second pass uses them, as
+ * ByteTrack uses its low-score boxes, to keep a track it already has
+ * (a vehicle under a tree's edge, or half out of view, that the net scores
+ * lower) and never to start one.  The vehicles are the same with the band
+ * as without it: only a more confident box suppresses one.
  *
  * #GstVehicleDetect:interval runs the net on one frame in interval + 1 (the
  * first, then every interval + 1); the frames in between pass with no
@@ -61,7 +72,8 @@
  * * `tiles` (gint): how many times the net ran on the frame;
  * * `vehicles` (GstValueArray of GstStructure "vehicle"), most confident
  *   first: x, y, width, height, area (gint) and cx, cy, confidence
- *   (gdouble); the names and types of vehicleextract's messages.
+ *   (gdouble); the names and types of vehicleextract's messages;
+ * * `low-vehicles` (the same): the low-confidence band's.
  *
  * A model file that is missing, unreadable or not ONNX, and a model whose
  * output is in neither layout, are errors when the element starts, naming
@@ -90,6 +102,7 @@ GST_DEBUG_CATEGORY_STATIC (gst_vehicle_detect_debug);
 /* -1 (scale: 0): the model's own, from the JSON file beside it
  * (lt_dnn_card_read), else libtrack-dnn's fallbacks. */
 #define DEFAULT_CONFIDENCE -1.0
+#define DEFAULT_LOW_CONFIDENCE -1.0
 #define DEFAULT_SCALE 0.0
 #define DEFAULT_NMS_IOU -1.0
 #define DEFAULT_INTERVAL 0
@@ -111,6 +124,7 @@ enum
   PROP_0,
   PROP_MODEL,
   PROP_CONFIDENCE,
+  PROP_LOW_CONFIDENCE,
   PROP_NMS_IOU,
   PROP_INTERVAL,
   PROP_INPUT_SIZE,
@@ -131,6 +145,7 @@ struct _GstVehicleDetect
   /* Properties, under the object lock. */
   gchar *model;
   gdouble confidence;
+  gdouble low_confidence;
   gdouble nms_iou;
   guint interval;
   gint input_size;
@@ -201,6 +216,7 @@ gst_vehicle_detect_init (GstVehicleDetect * self)
 {
   self->model = NULL;
   self->confidence = DEFAULT_CONFIDENCE;
+  self->low_confidence = DEFAULT_LOW_CONFIDENCE;
   self->nms_iou = DEFAULT_NMS_IOU;
   self->interval = DEFAULT_INTERVAL;
   self->input_size = DEFAULT_INPUT_SIZE;
@@ -229,6 +245,9 @@ gst_vehicle_detect_set_property (GObject * object, guint prop_id,
       break;
     case PROP_CONFIDENCE:
       self->confidence = g_value_get_double (value);
+      break;
+    case PROP_LOW_CONFIDENCE:
+      self->low_confidence = g_value_get_double (value);
       break;
     case PROP_NMS_IOU:
       self->nms_iou = g_value_get_double (value);
@@ -287,6 +306,9 @@ gst_vehicle_detect_get_property (GObject * object, guint prop_id,
       break;
     case PROP_CONFIDENCE:
       g_value_set_double (value, self->confidence);
+      break;
+    case PROP_LOW_CONFIDENCE:
+      g_value_set_double (value, self->low_confidence);
       break;
     case PROP_NMS_IOU:
       g_value_set_double (value, self->nms_iou);
@@ -533,17 +555,14 @@ to_vehicle (const lt_detection * d, Vehicle * v)
   v->confidence = d->confidence;
 }
 
+/* The n vehicles from the first as a GstValueArray of "vehicle"
+ * structures. */
 static void
-post_detections (GstVehicleDetect * self, GstBuffer * buffer,
-    const Vehicle * vehicles, gint n, gint tiles)
+vehicle_list (GValue * list, const Vehicle * vehicles, gint n)
 {
-  GstBaseTransform *trans = GST_BASE_TRANSFORM (self);
-  GstClockTime pts = GST_BUFFER_PTS (buffer);
-  GValue list = G_VALUE_INIT;
-  GstStructure *s;
   gint i;
 
-  g_value_init (&list, GST_TYPE_ARRAY);
+  g_value_init (list, GST_TYPE_ARRAY);
   for (i = 0; i < n; i++) {
     const Vehicle *v = &vehicles[i];
     GValue e = G_VALUE_INIT;
@@ -555,8 +574,21 @@ post_detections (GstVehicleDetect * self, GstBuffer * buffer,
             "cx", G_TYPE_DOUBLE, v->cx, "cy", G_TYPE_DOUBLE, v->cy,
             "area", G_TYPE_INT, v->area,
             "confidence", G_TYPE_DOUBLE, v->confidence, NULL));
-    gst_value_array_append_and_take_value (&list, &e);
+    gst_value_array_append_and_take_value (list, &e);
   }
+}
+
+static void
+post_detections (GstVehicleDetect * self, GstBuffer * buffer,
+    const Vehicle * vehicles, gint n, gint n_low, gint tiles)
+{
+  GstBaseTransform *trans = GST_BASE_TRANSFORM (self);
+  GstClockTime pts = GST_BUFFER_PTS (buffer);
+  GValue list = G_VALUE_INIT, low = G_VALUE_INIT;
+  GstStructure *s;
+
+  vehicle_list (&list, vehicles, n);
+  vehicle_list (&low, vehicles + n, n_low);
   s = gst_structure_new ("vehicledetect",
       "frame", G_TYPE_UINT64, self->frame_count,
       "pts", G_TYPE_UINT64, pts,
@@ -564,6 +596,7 @@ post_detections (GstVehicleDetect * self, GstBuffer * buffer,
       gst_segment_to_running_time (&trans->segment, GST_FORMAT_TIME, pts),
       "tiles", G_TYPE_INT, tiles, NULL);
   gst_structure_take_value (s, "vehicles", &list);
+  gst_structure_take_value (s, "low-vehicles", &low);
   gst_element_post_message (GST_ELEMENT (self),
       gst_message_new_element (GST_OBJECT (self), s));
 }
@@ -620,9 +653,9 @@ gst_vehicle_detect_transform_frame_ip (GstVideoFilter * filter,
   GstVehicleDetect *self = GST_VEHICLE_DETECT (filter);
   gint width = GST_VIDEO_FRAME_WIDTH (frame);
   gint height = GST_VIDEO_FRAME_HEIGHT (frame);
-  gdouble confidence, nms_iou, scale;
+  gdouble confidence, low_confidence, nms_iou, scale;
   GstVehicleDetectTile tile;
-  gint overlap, max_det, n_tiles, n, kept, i;
+  gint overlap, max_det, n_tiles, n, kept, n_high, i;
   guint interval;
   gboolean post;
   Vehicle *vehicles;
@@ -632,6 +665,7 @@ gst_vehicle_detect_transform_frame_ip (GstVideoFilter * filter,
 
   GST_OBJECT_LOCK (self);
   confidence = self->confidence;
+  low_confidence = self->low_confidence;
   nms_iou = self->nms_iou;
   scale = self->scale;
   tile = self->tile;
@@ -647,8 +681,16 @@ gst_vehicle_detect_transform_frame_ip (GstVideoFilter * filter,
     return GST_FLOW_OK;
 
   update_filters (self);
-  self->decode.confidence = confidence >= 0.0 ? confidence :
-      self->card.confidence;
+  if (confidence < 0.0)
+    confidence = self->card.confidence;
+  if (low_confidence < 0.0)
+    low_confidence = self->card.low_confidence;
+  /* The band below the threshold, if any: greedy non-maximum suppression
+   * lets only a more confident box suppress one, so the detections at or
+   * above confidence are the same with it as without. */
+  if (low_confidence < 0.0 || low_confidence > confidence)
+    low_confidence = confidence;
+  self->decode.confidence = (float) low_confidence;
   if (scale <= 0.0)
     scale = lt_dnn_card_scale (&self->card, width, height);
 
@@ -674,21 +716,27 @@ gst_vehicle_detect_transform_frame_ip (GstVideoFilter * filter,
     self->vehicles = g_renew (Vehicle, self->vehicles, max_det);
   }
   vehicles = self->vehicles;
-  kept = 0;
+  /* Most confident first: the vehicles, then the band's. */
+  kept = n_high = 0;
   for (i = 0; i < n && kept < max_det; i++) {
     Vehicle *v = &vehicles[kept];
+    gboolean high = dets[i].confidence >= (float) confidence;
 
     to_vehicle (&dets[i], v);
     if (lt_roi_contains (self->roi, v->cx, v->cy) != 1)
       continue;
-    gst_lt_add_vehicle_meta_full (frame->buffer, v->x, v->y, v->width,
-        v->height, v->cx, v->cy, v->area, kept, v->confidence);
+    gst_lt_add_vehicle_meta_full (frame->buffer, high ? GST_LT_ROI_VEHICLE :
+        GST_LT_ROI_VEHICLE_LOW, v->x, v->y, v->width, v->height, v->cx,
+        v->cy, v->area, kept, v->confidence);
     kept++;
+    n_high += high;
   }
   GST_LOG_OBJECT (self, "frame %" G_GUINT64_FORMAT ": %d tiles, %d boxes, "
-      "%d vehicles", self->frame_count, n_tiles, n, kept);
+      "%d vehicles, %d low", self->frame_count, n_tiles, n, n_high,
+      kept - n_high);
   if (post)
-    post_detections (self, frame->buffer, vehicles, kept, n_tiles);
+    post_detections (self, frame->buffer, vehicles, n_high, kept - n_high,
+        n_tiles);
   return GST_FLOW_OK;
 }
 
@@ -716,6 +764,13 @@ gst_vehicle_detect_class_init (GstVehicleDetectClass * klass)
           "Keep detections at least this confident (-1: the model's own, "
           "from the JSON file beside it, else 0.25)", -1.0, 1.0,
           DEFAULT_CONFIDENCE, rwp | GST_PARAM_CONTROLLABLE));
+  g_object_class_install_property (gobject_class, PROP_LOW_CONFIDENCE,
+      g_param_spec_double ("low-confidence", "Low confidence",
+          "Also attach the detections from this confidence up to confidence, "
+          "as \"vehicle-low\" metas that a tracker's second pass may use "
+          "(-1: the model's own, from the JSON file beside it, else none; "
+          "at or above confidence: none)", -1.0, 1.0,
+          DEFAULT_LOW_CONFIDENCE, rwp | GST_PARAM_CONTROLLABLE));
   g_object_class_install_property (gobject_class, PROP_NMS_IOU,
       g_param_spec_double ("nms-iou", "NMS IoU",
           "Non-maximum suppression: a box overlapping a more confident one "

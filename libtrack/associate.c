@@ -3,6 +3,7 @@
  * assigned to the targets in two passes with lt_assigner, matched targets
  * pulled to their detections, new tentative targets, confirmation k of m,
  * and the end of targets that go undetected. */
+#include <limits.h>
 #include <math.h>
 
 #include "tracker-private.h"
@@ -102,10 +103,11 @@ pair_cost(const lt_tracker *tr, const lt_slot *sl, const lt_tracker_detection *d
 }
 
 /* One pass: the targets not yet matched against the kept detections
- * [from, to) not yet used, gate g.  Sets target_det[k] and det_used for
- * the pairs made, and returns how many. */
+ * [from, to) not yet used, gate g; in the second pass (second), only the
+ * confirmed targets and the detections wholly in view.  Sets
+ * target_det[k] and det_used for the pairs made, and returns how many. */
 static int
-pass(lt_tracker *tr, int from, int to, double gate)
+pass(lt_tracker *tr, int from, int to, double gate, bool second)
 {
     int rows = 0, cols = to - from, pairs;
 
@@ -114,12 +116,18 @@ pass(lt_tracker *tr, int from, int to, double gate)
     for (int k = 0; k < tr->count; k++) {
         const lt_slot *sl = &tr->slots[tr->order[k]];
 
-        if (tr->target_det[k] >= 0)
+        if (tr->target_det[k] >= 0 ||
+            (second && sl->track.state != LT_TRACK_CONFIRMED))
             continue;
-        for (int j = 0; j < cols; j++)
+        for (int j = 0; j < cols; j++) {
+            const lt_tracker_detection *d = &tr->dets[from + j];
+
             tr->cost[(size_t)rows * cols + j] =
-                tr->det_used[from + j] ? HUGE_VAL
-                                       : pair_cost(tr, sl, &tr->dets[from + j]);
+                tr->det_used[from + j] ||
+                        (second && lt_tracker_box_at_edge(tr, &d->box))
+                    ? HUGE_VAL
+                    : pair_cost(tr, sl, d);
+        }
         tr->row_k[rows++] = k;
     }
     if (rows == 0)
@@ -200,9 +208,26 @@ taken(const lt_tracker *tr, const lt_tracker_detection *d)
     return false;
 }
 
+/* Whether detection d goes to the first pass (marked: one of the low
+ * ones, which never does). */
+static bool
+first_pass(const lt_tracker *tr, const lt_tracker_detection *d, bool marked)
+{
+    return !marked && d->confidence >= tr->cfg.high_confidence;
+}
+
 int
 lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
                      const lt_tracker_detection *dets, int n, lt_assoc_stats *st)
+{
+    return lt_tracker_associate_split(tr, frame, dets, n, NULL, 0, st);
+}
+
+int
+lt_tracker_associate_split(lt_tracker *tr, const lt_image *frame,
+                           const lt_tracker_detection *dets, int n,
+                           const lt_tracker_detection *low, int n_low,
+                           lt_assoc_stats *st)
 {
     static const char fn[] = "lt_tracker_associate";
     lt_assoc_stats s = { 0, 0, 0, 0, 0, 0 };
@@ -212,29 +237,43 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
     ret = lt_tracker_check_frame(fn, tr, frame);
     if (ret < 0)
         return ret;
-    if (n < 0)
-        return lt_fail(LT_ERROR_SIZE, "%s: n %d is negative", fn, n);
-    if (n > 0 && !dets)
-        return lt_fail(LT_ERROR_NULL, "%s: dets is NULL with n %d", fn, n);
+    if (n < 0 || n_low < 0)
+        return lt_fail(LT_ERROR_SIZE, "%s: n %d or n_low %d is negative", fn,
+                       n, n_low);
+    if ((n > 0 && !dets) || (n_low > 0 && !low))
+        return lt_fail(LT_ERROR_NULL, "%s: dets or low is NULL with n %d, "
+                       "n_low %d", fn, n, n_low);
+    if (n > INT_MAX - n_low)
+        return lt_fail(LT_ERROR_SIZE, "%s: n %d and n_low %d are too many",
+                       fn, n, n_low);
     c = &tr->cfg;
 
-    /* 1. Checked, clipped, the most confident capacity kept in order of
-     * confidence (insertion into a bounded list: stable). */
-    for (int i = 0; i < n; i++) {
-        double conf = dets[i].confidence;
+    /* 1. Checked, clipped, the most confident capacity kept, those of the
+     * first pass before the others, each in order of confidence (insertion
+     * into a bounded list: stable).  Index i < n is dets[i], else
+     * low[i - n]. */
+#define DET(i) ((i) < n ? &dets[(i)] : &low[(i) - n])
+    for (int i = 0; i < n + n_low; i++) {
+        const lt_tracker_detection *d = DET(i);
+        bool first = first_pass(tr, d, i >= n);
         int at;
 
-        if (lt_tracker_detection_check(&dets[i], frame->width, frame->height) < 0) {
+        if (lt_tracker_detection_check(d, frame->width, frame->height) < 0) {
             s.ignored++;
             continue;
         }
-        if (conf < c->low_confidence) {
+        if (d->confidence < c->low_confidence) {
             s.dropped++;
             continue;
         }
-        for (at = kept; at > 0 && dets[tr->det_index[at - 1]].confidence <
-                                      conf; at--)
-            ;
+        for (at = kept; at > 0; at--) {
+            int p = tr->det_index[at - 1];
+            bool pfirst = first_pass(tr, DET(p), p >= n);
+
+            if (pfirst > first ||
+                (pfirst == first && DET(p)->confidence >= d->confidence))
+                break;
+        }
         if (at >= c->capacity) {
             s.dropped++;
             continue;
@@ -250,19 +289,29 @@ lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
     }
     high = 0;
     for (int j = 0; j < kept; j++) {
-        tr->dets[j] = dets[tr->det_index[j]];
+        int i = tr->det_index[j];
+
+        tr->dets[j] = *DET(i);
         lt_box_clip(&tr->dets[j].box, frame->width, frame->height,
                     &tr->dets[j].box);
         tr->det_used[j] = false;
-        if (tr->dets[j].confidence >= c->high_confidence)
+        if (first_pass(tr, &tr->dets[j], i >= n))
             high = j + 1;
     }
+#undef DET
 
     /* 2, 3. Two passes. */
     for (int k = 0; k < tr->count; k++)
         tr->target_det[k] = -1;
-    s.matched = pass(tr, 0, high, 1.5);
-    s.matched_low = pass(tr, high, kept, 1.0);
+    s.matched = pass(tr, 0, high, 1.5, false);
+    /* As ByteTrack's, the unsure detections only keep targets confirmed
+     * already: matched to tentative ones, a detector's recurring unsure
+     * box on something else (a speck, a person, a roof's corner) would
+     * reach k of m.  And only those wholly in view: an unsure box the
+     * frame's edge cuts is mostly a vehicle on its way in or out with its
+     * centre out of view, which is not tracked (the first pass's boxes
+     * and the coasting rules decide there), or ground the view cuts. */
+    s.matched_low = pass(tr, high, kept, 1.0, true);
 
     /* 4. Pulled; 6. the others coast.  In order, before any target is
      * added or ended, so that target_det[k] still goes with k. */

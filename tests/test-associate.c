@@ -3,6 +3,7 @@
  * vehicles entering and leaving at the edges with the side recorded by the
  * traffic measures (and an unknown one for a track lost mid-image), ids
  * that never restart, designated targets' priority, and bad detections. */
+#include <limits.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdbool.h>
@@ -854,6 +855,126 @@ test_bad_detections(void **state)
     lt_tracker_free(tr);
 }
 
+/* lt_tracker_associate_split: a detection given as low goes to the
+ * second pass whatever its confidence, keeps the confirmed target it
+ * matches, never a tentative one nor with a box the frame's edge cuts,
+ * and never starts one; with more
+ * detections than capacity the first-pass ones are kept before any low
+ * one; arguments checked. */
+static void
+test_low_detections(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 30, 8);
+    int xs[2] = { 30, 100 }, ys[2] = { 40, 70 };
+    lt_tracker_detection d[3], low[3];
+    lt_assoc_stats st;
+    lt_track t;
+
+    draw(s, xs, ys, 2);
+    lt_tracker_update(tr, &s->img);
+    d[0] = det(30, 40, 24, 16, 1.0);
+    low[0] = det(100, 70, 24, 16, 0.9);
+    assert_int_equal(lt_tracker_associate_split(tr, &s->img, d, 1, low, 1,
+                                                &st), 1);
+    assert_int_equal(st.started, 1);
+    assert_int_equal(st.matched_low, 0);
+    assert_int_equal(lt_tracker_next_id(tr), 2);
+
+    /* The vehicle moved, seen only as a low box: matched in the second
+     * pass, pulled to it; the other one, low again, still starts
+     * nothing. */
+    xs[0] += 4;
+    ys[0] += 2;
+    draw(s, xs, ys, 2);
+    lt_tracker_update(tr, &s->img);
+    low[0] = det(34, 42, 24, 16, 0.9);
+    low[1] = det(100, 70, 24, 16, 0.95);
+    assert_int_equal(lt_tracker_associate_split(tr, &s->img, NULL, 0, low, 2,
+                                                &st), 1);
+    assert_int_equal(st.matched, 0);
+    assert_int_equal(st.matched_low, 1);
+    assert_int_equal(st.started, 0);
+    t = get(tr, 1);
+    assert_int_equal(t.x, 46);
+    assert_int_equal(t.y, 50);
+    assert_int_equal(t.hits, 2);
+    assert_int_equal(t.coast, 0);
+    assert_true(fabs(t.confidence - 0.9) < 1e-12);
+    /* A tentative target (started by a first-pass box at the second
+     * vehicle) is not matched by a low box: it coasts. */
+    d[0] = det(100, 70, 24, 16, 1.0);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate_split(tr, &s->img, d, 1, NULL, 0,
+                                                &st), 2);
+    assert_int_equal(st.started, 1);
+    assert_int_equal(get(tr, 2).state, LT_TRACK_TENTATIVE);
+    low[0] = det(34, 42, 24, 16, 0.9);
+    low[1] = det(100, 70, 24, 16, 0.95);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate_split(tr, &s->img, NULL, 0, low, 2,
+                                                &st), 2);
+    assert_int_equal(st.matched_low, 1);
+    assert_int_equal(get(tr, 1).hits, 3);
+    t = get(tr, 2);
+    assert_int_equal(t.hits, 1);
+    assert_int_equal(t.coast, 1);
+    /* Below low_confidence (0.1): dropped, as in dets. */
+    low[0] = det(34, 42, 24, 16, 0.05);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate_split(tr, &s->img, NULL, 0, low, 1,
+                                                &st), 2);
+    assert_int_equal(st.dropped, 1);
+    assert_int_equal(st.matched_low, 0);
+    assert_int_equal(get(tr, 1).coast, 1);
+    lt_tracker_free(tr);
+
+    /* Capacity 2, two low boxes more confident than the one first-pass
+     * box: that one is kept (and starts a target), one low box is
+     * dropped. */
+    tr = new_tracker(1, 30, 2);
+    lt_tracker_update(tr, &s->img);
+    low[0] = det(10, 10, 20, 20, 0.99);
+    low[1] = det(60, 80, 20, 20, 0.98);
+    d[0] = det(100, 70, 24, 16, 0.6);
+    assert_int_equal(lt_tracker_associate_split(tr, &s->img, d, 1, low, 2,
+                                                &st), 1);
+    assert_int_equal(st.dropped, 1);
+    assert_int_equal(st.started, 1);
+    assert_int_equal(get(tr, 1).x, 112);
+
+    lt_tracker_free(tr);
+
+    /* A confirmed target at the west edge: a low box there, cut by the
+     * edge, does not keep it (it coasts); one wholly in view does. */
+    tr = new_tracker(1, 30, 8);
+    lt_tracker_update(tr, &s->img);
+    d[0] = det(0, 50, 24, 16, 1.0);
+    assert_int_equal(lt_tracker_associate_split(tr, &s->img, d, 1, NULL, 0,
+                                                &st), 1);
+    assert_int_equal(get(tr, 1).state, LT_TRACK_CONFIRMED);
+    low[0] = det(0, 50, 24, 16, 0.9);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate_split(tr, &s->img, NULL, 0, low, 1,
+                                                &st), 1);
+    assert_int_equal(st.matched_low, 0);
+    assert_int_equal(get(tr, 1).coast, 1);
+    low[0] = det(2, 50, 24, 16, 0.9);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate_split(tr, &s->img, NULL, 0, low, 1,
+                                                &st), 1);
+    assert_int_equal(st.matched_low, 1);
+    assert_int_equal(get(tr, 1).coast, 0);
+
+    assert_int_equal(lt_tracker_associate_split(tr, &s->img, d, 1, NULL, 1,
+                                                &st), LT_ERROR_NULL);
+    assert_int_equal(lt_tracker_associate_split(tr, &s->img, d, 1, low, -1,
+                                                &st), LT_ERROR_SIZE);
+    assert_int_equal(lt_tracker_associate_split(tr, &s->img, d, INT_MAX, low,
+                                                2, &st), LT_ERROR_SIZE);
+    lt_tracker_free(tr);
+}
+
 int
 main(void)
 {
@@ -880,6 +1001,7 @@ main(void)
         cmocka_unit_test_setup_teardown(test_designated_priority, setup,
                                         teardown),
         cmocka_unit_test_setup_teardown(test_bad_detections, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_low_detections, setup, teardown),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -104,18 +104,22 @@ test_card(void **state)
     lt_dnn_card_read(model, &card);
     assert_int_equal(card.found, 0);
     assert_true(card.confidence == 0.25);
+    assert_true(card.low_confidence == -1.0);
     assert_true(card.nms_iou == 0.45);
     assert_true(card.nms_ios == 0.8);
     assert_int_equal(card.tile_overlap, 48);
     assert_true(card.scale == 0.0);
     assert_int_equal(card.pad_value, 0);
 
+    /* low_confidence before confidence: each key whole. */
     write_file(json, "{\"recommended\": {\"scale\": \"a text\", "
+               "\"low_confidence\": 0.125, "
                "\"tile_overlap\": 96, \"confidence\": 0.3,\n"
                "\"nms_iou\" :\t0.5, \"nms_ios\": 1.0, \"pad_value\": 114}}");
     lt_dnn_card_read(model, &card);
     assert_int_equal(card.found, 1);
     assert_true(card.confidence == 0.3);
+    assert_true(card.low_confidence == 0.125);
     assert_true(card.nms_iou == 0.5);
     assert_true(card.nms_ios == 1.0);
     assert_int_equal(card.tile_overlap, 96);
@@ -127,10 +131,12 @@ test_card(void **state)
     assert_true(lt_dnn_card_scale(NULL, 1000, 1500) == 0.5);
 
     /* Out of range or not numbers: the fallbacks. */
-    write_file(json, "{\"confidence\": 1.5, \"scale\": 0.25, "
+    write_file(json, "{\"confidence\": 1.5, \"low_confidence\": -0.5, "
+               "\"scale\": 0.25, "
                "\"pad_value\": -3, \"nms_iou\": x}");
     lt_dnn_card_read(model, &card);
     assert_true(card.confidence == 0.25);
+    assert_true(card.low_confidence == -1.0);
     assert_true(card.scale == 0.25);
     assert_true(lt_dnn_card_scale(&card, 1920, 1080) == 0.25);
     assert_int_equal(card.pad_value, 0);

@@ -135,6 +135,16 @@ def card(ck, onnx_path, height, width):
                       "over the frame" % (width, height),
             "tile_overlap": 96,
             "confidence": 0.3,
+            "low_confidence": 0.3,
+            "low_confidence_chosen": "vehicledetect's low-confidence band, "
+                                     "for templatetrack's second pass: 0.3 "
+                                     "and 0.4 measured with bench/mot-peers.sh, "
+                                     "mean MOTA over its five sequences 0.905 "
+                                     "and 0.904 (scenegen traffic and the "
+                                     "hover sequences over held-out "
+                                     "photographs); chosen on those "
+                                     "sequences, so the figures there are "
+                                     "not independent of it",
             "nms_iou": 0.5,
             "nms_ios": 1.0},
         "training": {

@@ -736,6 +736,63 @@ test_auto_targets_expiry (void **state)
   }
 }
 
+/* A "vehicle" meta with a confidence. */
+static void
+add_vehicle (GstBuffer * buf, const gchar * type, gint x, gint y, gint w,
+    gint h, gdouble confidence)
+{
+  GstVideoRegionOfInterestMeta *roi =
+      gst_buffer_add_video_region_of_interest_meta (buf, type, x, y, w, h);
+
+  gst_video_region_of_interest_meta_add_param (roi,
+      gst_structure_new ("libtrack/vehicle", "confidence", G_TYPE_DOUBLE,
+          confidence, NULL));
+}
+
+/* "vehicle-low" metas (vehicledetect's low-confidence band) keep a track
+ * that a "vehicle" started, in the second pass: it follows them, does not
+ * coast, and its confidence is theirs; they never start a track, however
+ * confident, and a frame with only such metas is a detector's verdict. */
+static void
+test_auto_targets_low (void **state)
+{
+  GstVideoFormat fmt = GST_VIDEO_FORMAT_GRAY8;
+  GstHarness *h = gt_harness_new ("templatetrack", fmt, 160, 120,
+      "max-coast", 2, NULL);
+  GstBuffer *in = scene (fmt, 160, 120, 0, 0, 0, 0), *out;
+  gint k;
+
+  (void) state;
+  add_vehicle (in, "vehicle", 40, 30, 24, 20, 0.9);
+  out = gt_run (h, in);
+  assert_int_equal (gt_roi_count (out, "track"), 1);
+  assert_track_box (out, 0, 1, 52, 40, 40, 30, 24, 20, 0.9);
+  gst_buffer_unref (out);
+  for (k = 0; k < 6; k++) {
+    in = scene (fmt, 160, 120, 0, 0, 0, 0);
+    add_vehicle (in, "vehicle-low", 40, 30, 24, 20, 0.4);
+    add_vehicle (in, "vehicle-low", 100, 60, 20, 20, 0.99);
+    out = gt_run (h, in);
+    assert_int_equal (gt_roi_count (out, "track"), 1);
+    assert_track_box (out, 0, 1, 52, 40, 40, 30, 24, 20, 0.4);
+    assert_int_equal (gt_roi_count (out, "vehicle-low"), 2);
+    gst_buffer_unref (out);
+  }
+  /* Only a low box elsewhere: a verdict without the vehicle, which coasts
+   * (its confidence falls by 1 / 3 a frame) and ends after max-coast 2. */
+  for (k = 0; k < 3; k++) {
+    in = scene (fmt, 160, 120, 0, 0, 0, 0);
+    add_vehicle (in, "vehicle-low", 100, 60, 20, 20, 0.99);
+    out = gt_run (h, in);
+    assert_int_equal (gt_roi_count (out, "track"), k < 2 ? 1 : 0);
+    if (k < 2)
+      assert_track_box (out, 0, 1, 52, 40, 40, 30, 24, 20,
+          0.4 * (1.0 - (k + 1) / 3.0));
+    gst_buffer_unref (out);
+  }
+  gst_harness_teardown (h);
+}
+
 /* Both search modes follow a textured square driving (+3, +1) a frame
  * to the pixel: full (set), predictive (the default) and full switched to
  * predictive while playing. */
@@ -1390,6 +1447,7 @@ main (void)
     cmocka_unit_test (test_auto_targets_entering),
     cmocka_unit_test (test_auto_targets_foreign_metas),
     cmocka_unit_test (test_auto_targets_expiry),
+    cmocka_unit_test (test_auto_targets_low),
     cmocka_unit_test (test_search_modes),
     cmocka_unit_test (test_messages),
     cmocka_unit_test (test_files),

@@ -57,6 +57,30 @@ make_models (void **state)
 
 #define NEED_MODELS() do { if (!models_dir) skip (); } while (0)
 
+/* A copy of models_dir's from.onnx as name.onnx, with card as the JSON
+ * beside it (name.json). */
+static void
+model_with_card (const gchar * from, const gchar * name, const gchar * card)
+{
+  gchar *src_name = g_strdup_printf ("%s.onnx", from);
+  gchar *onnx_name = g_strdup_printf ("%s.onnx", name);
+  gchar *json_name = g_strdup_printf ("%s.json", name);
+  gchar *src = model (src_name), *onnx = model (onnx_name),
+      *json = model (json_name), *data = NULL;
+  gsize len;
+
+  assert_true (g_file_get_contents (src, &data, &len, NULL));
+  assert_true (g_file_set_contents (onnx, data, len, NULL));
+  assert_true (g_file_set_contents (json, card, -1, NULL));
+  g_free (data);
+  g_free (json);
+  g_free (onnx);
+  g_free (src);
+  g_free (json_name);
+  g_free (onnx_name);
+  g_free (src_name);
+}
+
 /* A frame of one colour. */
 static GstBuffer *
 plain_frame (GstVideoFormat fmt, gint width, gint height, gint pad,
@@ -243,7 +267,7 @@ test_property_docs_and_defaults (void **state)
   GstElement *e = gst_element_factory_make ("vehicledetect", NULL);
   GParamSpec **specs;
   guint n, i, own = 0, interval;
-  gdouble conf, iou, scale;
+  gdouble conf, low, iou, scale;
   gint size, overlap, maxd, threads, tile;
   gchar *modelp, *classes, *roi;
   gboolean post, qos;
@@ -259,15 +283,17 @@ test_property_docs_and_defaults (void **state)
     assert_true (specs[i]->flags & G_PARAM_READWRITE);
   }
   g_free (specs);
-  assert_int_equal (own, 13);
+  assert_int_equal (own, 14);
   g_object_get (e, "qos", &qos, "model", &modelp, "confidence", &conf,
-      "nms-iou", &iou, "interval", &interval, "input-size", &size, "tile",
+      "low-confidence", &low, "nms-iou", &iou, "interval", &interval,
+      "input-size", &size, "tile",
       &tile, "tile-overlap", &overlap, "scale", &scale, "classes", &classes,
       "roi", &roi, "max-detections", &maxd, "threads", &threads,
       "post-messages", &post, NULL);
   assert_false (qos);
   assert_null (modelp);
   assert_true (conf == -1.0);
+  assert_true (low == -1.0);
   assert_true (iou == -1.0);
   assert_int_equal (interval, 0);
   assert_int_equal (size, 0);
@@ -614,6 +640,124 @@ test_v8_classes_and_confidence (void **state)
   gst_harness_teardown (h);
 }
 
+/* The index-th "vehicle-low" meta is the box of e, with id and
+ * confidence. */
+static void
+assert_low_meta (GstBuffer * buf, guint index, gint id, const Expect * e)
+{
+  GstVideoRegionOfInterestMeta *roi = gt_roi (buf, "vehicle-low", index);
+  GstStructure *s;
+  gdouble conf;
+
+  assert_non_null (roi);
+  assert_int_equal (roi->x, e->x);
+  assert_int_equal (roi->y, e->y);
+  assert_int_equal (roi->w, e->w);
+  assert_int_equal (roi->h, e->h);
+  assert_int_equal (roi->id, id);
+  s = gst_video_region_of_interest_meta_get_param (roi, "libtrack/vehicle");
+  assert_non_null (s);
+  assert_int_equal (gst_structure_n_fields (s), 4);
+  assert_true (gst_structure_get_double (s, "confidence", &conf));
+  assert_true (fabs (conf - e->confidence) <= 1e-6);
+}
+
+static guint
+message_low_count (const GstStructure * msg)
+{
+  const GValue *list = gst_structure_get_value (msg, "low-vehicles");
+
+  assert_non_null (list);
+  assert_true (GST_VALUE_HOLDS_ARRAY (list));
+  return gst_value_array_get_size (list);
+}
+
+/* low-confidence: the detections from it up to confidence come as
+ * "vehicle-low" metas (ids after the vehicles') and in the message's
+ * low-vehicles, the vehicles at or above confidence unchanged; none at or
+ * above confidence; the model's own from its JSON (low_confidence). */
+static void
+test_low_confidence (void **state)
+{
+  GstVideoFormat fmt = GST_VIDEO_FORMAT_RGB;
+  GstHarness *h;
+  GstBus *bus;
+  GstMessage *msg;
+  GstBuffer *out;
+  gdouble low = 0.0;
+
+  (void) state;
+  NEED_MODELS ();
+  h = detect_harness ("v8.onnx", fmt, 160, 100, "tile", 1, "confidence",
+      0.7, NULL);
+  g_object_get (h->element, "low-confidence", &low, NULL);
+  assert_true (low == -1.0);
+  /* v8.onnx has no JSON: no band. */
+  bus = gt_bus (h->element);
+  out = run (h, bus, plain_frame (fmt, 160, 100, 0, 9, 9, 9), &msg);
+  assert_int_equal (gt_roi_count (out, "vehicle"), 2);
+  assert_int_equal (gt_roi_count (out, "vehicle-low"), 0);
+  assert_int_equal (message_low_count (gst_message_get_structure (msg)), 0);
+  gst_message_unref (msg);
+  gst_buffer_unref (out);
+
+  g_object_set (h->element, "low-confidence", 0.5, NULL);
+  out = run (h, bus, plain_frame (fmt, 160, 100, 0, 9, 9, 9), &msg);
+  assert_int_equal (gt_roi_count (out, "vehicle"), 2);
+  assert_meta (out, 0, &v8_160x100[0], 1e-6);
+  assert_meta (out, 1, &v8_160x100[1], 1e-6);
+  assert_int_equal (gt_roi_count (out, "vehicle-low"), 1);
+  assert_low_meta (out, 0, 2, &v8_160x100[2]);
+  assert_int_equal (message_count (gst_message_get_structure (msg)), 2);
+  assert_message_vehicle (gst_message_get_structure (msg), 1,
+      &v8_160x100[1], 1e-6);
+  assert_int_equal (message_low_count (gst_message_get_structure (msg)), 1);
+  {
+    const GValue *l = gst_structure_get_value (gst_message_get_structure
+        (msg), "low-vehicles");
+    const GstStructure *v =
+        gst_value_get_structure (gst_value_array_get_value (l, 0));
+    gint x = 0, w = 0;
+    gdouble conf = 0;
+
+    assert_true (gst_structure_get_int (v, "x", &x));
+    assert_true (gst_structure_get_int (v, "width", &w));
+    assert_true (gst_structure_get_double (v, "confidence", &conf));
+    assert_int_equal (x, v8_160x100[2].x);
+    assert_int_equal (w, v8_160x100[2].w);
+    assert_true (fabs (conf - 0.6) < 1e-6);
+  }
+  gst_message_unref (msg);
+  gst_buffer_unref (out);
+
+  /* At or above confidence: no band. */
+  g_object_set (h->element, "low-confidence", 0.7, NULL);
+  out = run (h, bus, plain_frame (fmt, 160, 100, 0, 9, 9, 9), &msg);
+  assert_int_equal (gt_roi_count (out, "vehicle"), 2);
+  assert_int_equal (gt_roi_count (out, "vehicle-low"), 0);
+  gst_message_unref (msg);
+  gst_buffer_unref (out);
+  assert_int_equal (take_warnings (NULL), 0);
+  gst_object_unref (bus);
+  gst_harness_teardown (h);
+
+  /* The model's own: confidence 0.85, low_confidence 0.5. */
+  model_with_card ("v8", "banded", "{\"recommended\": {"
+      "\"confidence\": 0.85, \"low_confidence\": 0.5}}");
+  h = detect_harness ("banded.onnx", fmt, 160, 100, "tile", 1, NULL);
+  bus = gt_bus (h->element);
+  out = run (h, bus, plain_frame (fmt, 160, 100, 0, 9, 9, 9), &msg);
+  assert_int_equal (gt_roi_count (out, "vehicle"), 1);
+  assert_meta (out, 0, &v8_160x100[0], 1e-6);
+  assert_int_equal (gt_roi_count (out, "vehicle-low"), 2);
+  assert_low_meta (out, 0, 1, &v8_160x100[1]);
+  assert_low_meta (out, 1, 2, &v8_160x100[2]);
+  gst_message_unref (msg);
+  gst_buffer_unref (out);
+  gst_object_unref (bus);
+  gst_harness_teardown (h);
+}
+
 /* ---- interval ---- */
 
 static void
@@ -754,8 +898,6 @@ test_model_defaults (void **state)
   GstBus *bus;
   GstMessage *msg;
   GstBuffer *out;
-  gchar *data = NULL, *src, *copy, *json;
-  gsize len;
 
   (void) state;
   NEED_MODELS ();
@@ -785,13 +927,8 @@ test_model_defaults (void **state)
 
   /* A JSON beside the model: scale 1/4 (200x100 is then one tile, the
    * frame scaled by 64/200) and confidence 0.95, above the box's 0.9. */
-  src = model ("tile.onnx");
-  copy = model ("described.onnx");
-  json = model ("described.json");
-  assert_true (g_file_get_contents (src, &data, &len, NULL));
-  assert_true (g_file_set_contents (copy, data, len, NULL));
-  assert_true (g_file_set_contents (json, "{\n  \"input\": [64, 64],\n"
-          "  \"confidence\": 0.95,\n  \"scale\" : 0.25\n}\n", -1, NULL));
+  model_with_card ("tile", "described", "{\n  \"input\": [64, 64],\n"
+      "  \"confidence\": 0.95,\n  \"scale\" : 0.25\n}\n");
   h = detect_harness ("described.onnx", fmt, 200, 100, NULL);
   bus = gt_bus (h->element);
   out = run (h, bus, plain_frame (fmt, 200, 100, 0, 9, 9, 9), &msg);
@@ -807,16 +944,11 @@ test_model_defaults (void **state)
   gst_buffer_unref (out);
   gst_object_unref (bus);
   gst_harness_teardown (h);
-  g_free (json);
-  g_free (copy);
 
   /* tile_overlap and nms_iou from the JSON: test_tiles' 128x64 case. */
-  copy = model ("described2.onnx");
-  json = model ("described2.json");
-  assert_true (g_file_set_contents (copy, data, len, NULL));
-  assert_true (g_file_set_contents (json, "{\"recommended\": {\"scale\": "
-          "\"a text, not a number\", \"tile_overlap\": 32, \"nms_iou\": "
-          "0.25}}", -1, NULL));
+  model_with_card ("tile", "described2", "{\"recommended\": {\"scale\": "
+      "\"a text, not a number\", \"tile_overlap\": 32, \"nms_iou\": "
+      "0.25}}");
   h = detect_harness ("described2.onnx", fmt, 128, 64, NULL);
   bus = gt_bus (h->element);
   out = run (h, bus, plain_frame (fmt, 128, 64, 0, 9, 9, 9), &msg);
@@ -827,20 +959,10 @@ test_model_defaults (void **state)
   gst_buffer_unref (out);
   gst_object_unref (bus);
   gst_harness_teardown (h);
-  g_free (json);
-  g_free (copy);
-  g_free (data);
-  g_free (src);
 
   /* pad_value: mean.onnx's red score over a 40x30 frame padded with grey
    * 114 to 64x64. */
-  src = model ("mean.onnx");
-  copy = model ("grey.onnx");
-  json = model ("grey.json");
-  assert_true (g_file_get_contents (src, &data, &len, NULL));
-  assert_true (g_file_set_contents (copy, data, len, NULL));
-  assert_true (g_file_set_contents (json, "{\"pad_value\": 114}", -1,
-          NULL));
+  model_with_card ("mean", "grey", "{\"pad_value\": 114}");
   h = detect_harness ("grey.onnx", fmt, 40, 30, "confidence", 0.0,
       "classes", "0", NULL);
   bus = gt_bus (h->element);
@@ -858,10 +980,6 @@ test_model_defaults (void **state)
   gst_buffer_unref (out);
   gst_object_unref (bus);
   gst_harness_teardown (h);
-  g_free (data);
-  g_free (src);
-  g_free (copy);
-  g_free (json);
 }
 
 /* Frames far smaller than the net's input are padded, not refused, with
@@ -1226,6 +1344,7 @@ main (void)
     cmocka_unit_test (test_input_size),
     cmocka_unit_test (test_v5_and_classes),
     cmocka_unit_test (test_v8_classes_and_confidence),
+    cmocka_unit_test (test_low_confidence),
     cmocka_unit_test (test_interval),
     cmocka_unit_test (test_tiles),
     cmocka_unit_test (test_model_defaults),

@@ -302,7 +302,12 @@ typedef struct {
  *     detection on a designated target goes to it;
  *  3. first pass: the targets and the detections at or above
  *     high_confidence, assigned one to one by lt_assigner with gate 1.5;
- *     second pass: the targets left and the other detections, gate 1.0;
+ *     second pass: the confirmed targets left and the other detections
+ *     that are not at the frame's edge (within a pixel of it), gate 1.0
+ *     (as ByteTrack's: matched to tentative targets, a detector's
+ *     recurring unsure box on something else would reach k of m; at the
+ *     edge, an unsure box is mostly a vehicle whose centre is out of
+ *     view, or ground the view cuts);
  *  4. a matched target is pulled to its detection: its centre becomes the
  *     box's centre (rounded down); its extent gets the centre of the
  *     detection's box and the mean of the old size and that box's, where
@@ -350,6 +355,20 @@ typedef struct {
 LT_API int lt_tracker_associate(lt_tracker *tr, const lt_image *frame,
                                 const lt_tracker_detection *dets, int n,
                                 lt_assoc_stats *st);
+
+/* lt_tracker_associate() with detections of two kinds: dets as there,
+ * and low, the n_low detections that their detector reports below its
+ * own threshold (ByteTrack's low-score boxes: most are vehicles it is
+ * unsure of, some are not), which go to the second pass only, whatever
+ * their confidence, and so may keep a confirmed target (when not at the
+ * frame's edge) but never start one.  Those
+ * below low_confidence are dropped as the others are; when more than
+ * capacity are given, the first-pass detections are kept first.  low may
+ * be NULL when n_low is 0. */
+LT_API int lt_tracker_associate_split(lt_tracker *tr, const lt_image *frame,
+                                      const lt_tracker_detection *dets, int n,
+                                      const lt_tracker_detection *low,
+                                      int n_low, lt_assoc_stats *st);
 
 /* Targets found by a detector (vehicle extraction) rather than designated by
  * a person can be made to expire: once target id has an expiry of frames > 0,
