@@ -898,6 +898,7 @@ test_low_detections(void **state)
     t = get(tr, 1);
     assert_int_equal(t.x, 46);
     assert_int_equal(t.y, 50);
+    assert_box(&t, 34, 42, 24, 16);
     assert_int_equal(t.hits, 2);
     assert_int_equal(t.coast, 0);
     assert_true(fabs(t.confidence - 0.9) < 1e-12);
