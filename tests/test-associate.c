@@ -855,6 +855,15 @@ test_bad_detections(void **state)
     lt_tracker_free(tr);
 }
 
+/* One frame: updated, then associated with d and low. */
+static int
+split_step(scene *s, lt_tracker *tr, const lt_tracker_detection *d, int n,
+           const lt_tracker_detection *low, int n_low, lt_assoc_stats *st)
+{
+    lt_tracker_update(tr, &s->img);
+    return lt_tracker_associate_split(tr, &s->img, d, n, low, n_low, st);
+}
+
 /* lt_tracker_associate_split: a detection given as low goes to the
  * second pass whatever its confidence, keeps the confirmed target it
  * matches, never a tentative one nor with a box the frame's edge cuts,
@@ -872,11 +881,9 @@ test_low_detections(void **state)
     lt_track t;
 
     draw(s, xs, ys, 2);
-    lt_tracker_update(tr, &s->img);
     d[0] = det(30, 40, 24, 16, 1.0);
     low[0] = det(100, 70, 24, 16, 0.9);
-    assert_int_equal(lt_tracker_associate_split(tr, &s->img, d, 1, low, 1,
-                                                &st), 1);
+    assert_int_equal(split_step(s, tr, d, 1, low, 1, &st), 1);
     assert_int_equal(st.started, 1);
     assert_int_equal(st.matched_low, 0);
     assert_int_equal(lt_tracker_next_id(tr), 2);
@@ -887,11 +894,9 @@ test_low_detections(void **state)
     xs[0] += 4;
     ys[0] += 2;
     draw(s, xs, ys, 2);
-    lt_tracker_update(tr, &s->img);
     low[0] = det(34, 42, 24, 16, 0.9);
     low[1] = det(100, 70, 24, 16, 0.95);
-    assert_int_equal(lt_tracker_associate_split(tr, &s->img, NULL, 0, low, 2,
-                                                &st), 1);
+    assert_int_equal(split_step(s, tr, NULL, 0, low, 2, &st), 1);
     assert_int_equal(st.matched, 0);
     assert_int_equal(st.matched_low, 1);
     assert_int_equal(st.started, 0);
@@ -905,16 +910,12 @@ test_low_detections(void **state)
     /* A tentative target (started by a first-pass box at the second
      * vehicle) is not matched by a low box: it coasts. */
     d[0] = det(100, 70, 24, 16, 1.0);
-    lt_tracker_update(tr, &s->img);
-    assert_int_equal(lt_tracker_associate_split(tr, &s->img, d, 1, NULL, 0,
-                                                &st), 2);
+    assert_int_equal(split_step(s, tr, d, 1, NULL, 0, &st), 2);
     assert_int_equal(st.started, 1);
     assert_int_equal(get(tr, 2).state, LT_TRACK_TENTATIVE);
     low[0] = det(34, 42, 24, 16, 0.9);
     low[1] = det(100, 70, 24, 16, 0.95);
-    lt_tracker_update(tr, &s->img);
-    assert_int_equal(lt_tracker_associate_split(tr, &s->img, NULL, 0, low, 2,
-                                                &st), 2);
+    assert_int_equal(split_step(s, tr, NULL, 0, low, 2, &st), 2);
     assert_int_equal(st.matched_low, 1);
     assert_int_equal(get(tr, 1).hits, 3);
     t = get(tr, 2);
@@ -922,9 +923,7 @@ test_low_detections(void **state)
     assert_int_equal(t.coast, 1);
     /* Below low_confidence (0.1): dropped, as in dets. */
     low[0] = det(34, 42, 24, 16, 0.05);
-    lt_tracker_update(tr, &s->img);
-    assert_int_equal(lt_tracker_associate_split(tr, &s->img, NULL, 0, low, 1,
-                                                &st), 2);
+    assert_int_equal(split_step(s, tr, NULL, 0, low, 1, &st), 2);
     assert_int_equal(st.dropped, 1);
     assert_int_equal(st.matched_low, 0);
     assert_int_equal(get(tr, 1).coast, 1);
@@ -934,36 +933,27 @@ test_low_detections(void **state)
      * box: that one is kept (and starts a target), one low box is
      * dropped. */
     tr = new_tracker(1, 30, 2);
-    lt_tracker_update(tr, &s->img);
     low[0] = det(10, 10, 20, 20, 0.99);
     low[1] = det(60, 80, 20, 20, 0.98);
     d[0] = det(100, 70, 24, 16, 0.6);
-    assert_int_equal(lt_tracker_associate_split(tr, &s->img, d, 1, low, 2,
-                                                &st), 1);
+    assert_int_equal(split_step(s, tr, d, 1, low, 2, &st), 1);
     assert_int_equal(st.dropped, 1);
     assert_int_equal(st.started, 1);
     assert_int_equal(get(tr, 1).x, 112);
-
     lt_tracker_free(tr);
 
     /* A confirmed target at the west edge: a low box there, cut by the
      * edge, does not keep it (it coasts); one wholly in view does. */
     tr = new_tracker(1, 30, 8);
-    lt_tracker_update(tr, &s->img);
     d[0] = det(0, 50, 24, 16, 1.0);
-    assert_int_equal(lt_tracker_associate_split(tr, &s->img, d, 1, NULL, 0,
-                                                &st), 1);
+    assert_int_equal(split_step(s, tr, d, 1, NULL, 0, &st), 1);
     assert_int_equal(get(tr, 1).state, LT_TRACK_CONFIRMED);
     low[0] = det(0, 50, 24, 16, 0.9);
-    lt_tracker_update(tr, &s->img);
-    assert_int_equal(lt_tracker_associate_split(tr, &s->img, NULL, 0, low, 1,
-                                                &st), 1);
+    assert_int_equal(split_step(s, tr, NULL, 0, low, 1, &st), 1);
     assert_int_equal(st.matched_low, 0);
     assert_int_equal(get(tr, 1).coast, 1);
     low[0] = det(2, 50, 24, 16, 0.9);
-    lt_tracker_update(tr, &s->img);
-    assert_int_equal(lt_tracker_associate_split(tr, &s->img, NULL, 0, low, 1,
-                                                &st), 1);
+    assert_int_equal(split_step(s, tr, NULL, 0, low, 1, &st), 1);
     assert_int_equal(st.matched_low, 1);
     assert_int_equal(get(tr, 1).coast, 0);
 

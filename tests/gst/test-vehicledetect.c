@@ -128,12 +128,14 @@ typedef struct
   gdouble cx, cy, confidence;
 } Expect;
 
-/* The index-th "vehicle" meta is e, with vehicleextract's parameter
- * structure plus the confidence; tol is for cx, cy, confidence. */
+/* The index-th meta of type roi_type is e, with id, vehicleextract's
+ * parameter structure plus the confidence; tol is for cx, cy,
+ * confidence. */
 static void
-assert_meta (GstBuffer * buf, guint index, const Expect * e, gdouble tol)
+assert_meta_of (GstBuffer * buf, const gchar * roi_type, guint index,
+    gint id, const Expect * e, gdouble tol)
 {
-  GstVideoRegionOfInterestMeta *roi = gt_roi (buf, "vehicle", index);
+  GstVideoRegionOfInterestMeta *roi = gt_roi (buf, roi_type, index);
   GstStructure *s;
   gdouble cx, cy, conf;
   gint area;
@@ -143,7 +145,7 @@ assert_meta (GstBuffer * buf, guint index, const Expect * e, gdouble tol)
   assert_int_equal (roi->y, e->y);
   assert_int_equal (roi->w, e->w);
   assert_int_equal (roi->h, e->h);
-  assert_int_equal (roi->id, index);
+  assert_int_equal (roi->id, id);
   assert_int_equal (roi->parent_id, -1);
   s = gst_video_region_of_interest_meta_get_param (roi, "libtrack/vehicle");
   assert_non_null (s);
@@ -158,13 +160,20 @@ assert_meta (GstBuffer * buf, guint index, const Expect * e, gdouble tol)
   assert_int_equal (area, e->area);
 }
 
-/* The "vehicledetect" message's index-th vehicle is e: the fields and
- * types of vehicleextract's messages, plus confidence. */
+/* The index-th "vehicle" meta is e, its id its index. */
 static void
-assert_message_vehicle (const GstStructure * msg, guint index,
-    const Expect * e, gdouble tol)
+assert_meta (GstBuffer * buf, guint index, const Expect * e, gdouble tol)
 {
-  const GValue *list = gst_structure_get_value (msg, "vehicles");
+  assert_meta_of (buf, "vehicle", index, (gint) index, e, tol);
+}
+
+/* The index-th vehicle of the "vehicledetect" message's list field is e:
+ * the fields and types of vehicleextract's messages, plus confidence. */
+static void
+assert_message_vehicle_in (const GstStructure * msg, const gchar * field,
+    guint index, const Expect * e, gdouble tol)
+{
+  const GValue *list = gst_structure_get_value (msg, field);
   const GstStructure *v;
   gint x, y, w, h, area;
   gdouble cx, cy, conf;
@@ -195,6 +204,14 @@ assert_message_vehicle (const GstStructure * msg, guint index,
   assert_true (fabs (cx - e->cx) <= tol);
   assert_true (fabs (cy - e->cy) <= tol);
   assert_true (fabs (conf - e->confidence) <= tol);
+}
+
+/* The same in its vehicles. */
+static void
+assert_message_vehicle (const GstStructure * msg, guint index,
+    const Expect * e, gdouble tol)
+{
+  assert_message_vehicle_in (msg, "vehicles", index, e, tol);
 }
 
 static guint
@@ -640,28 +657,6 @@ test_v8_classes_and_confidence (void **state)
   gst_harness_teardown (h);
 }
 
-/* The index-th "vehicle-low" meta is the box of e, with id and
- * confidence. */
-static void
-assert_low_meta (GstBuffer * buf, guint index, gint id, const Expect * e)
-{
-  GstVideoRegionOfInterestMeta *roi = gt_roi (buf, "vehicle-low", index);
-  GstStructure *s;
-  gdouble conf;
-
-  assert_non_null (roi);
-  assert_int_equal (roi->x, e->x);
-  assert_int_equal (roi->y, e->y);
-  assert_int_equal (roi->w, e->w);
-  assert_int_equal (roi->h, e->h);
-  assert_int_equal (roi->id, id);
-  s = gst_video_region_of_interest_meta_get_param (roi, "libtrack/vehicle");
-  assert_non_null (s);
-  assert_int_equal (gst_structure_n_fields (s), 4);
-  assert_true (gst_structure_get_double (s, "confidence", &conf));
-  assert_true (fabs (conf - e->confidence) <= 1e-6);
-}
-
 static guint
 message_low_count (const GstStructure * msg)
 {
@@ -707,26 +702,13 @@ test_low_confidence (void **state)
   assert_meta (out, 0, &v8_160x100[0], 1e-6);
   assert_meta (out, 1, &v8_160x100[1], 1e-6);
   assert_int_equal (gt_roi_count (out, "vehicle-low"), 1);
-  assert_low_meta (out, 0, 2, &v8_160x100[2]);
+  assert_meta_of (out, "vehicle-low", 0, 2, &v8_160x100[2], 1e-6);
   assert_int_equal (message_count (gst_message_get_structure (msg)), 2);
   assert_message_vehicle (gst_message_get_structure (msg), 1,
       &v8_160x100[1], 1e-6);
   assert_int_equal (message_low_count (gst_message_get_structure (msg)), 1);
-  {
-    const GValue *l = gst_structure_get_value (gst_message_get_structure
-        (msg), "low-vehicles");
-    const GstStructure *v =
-        gst_value_get_structure (gst_value_array_get_value (l, 0));
-    gint x = 0, w = 0;
-    gdouble conf = 0;
-
-    assert_true (gst_structure_get_int (v, "x", &x));
-    assert_true (gst_structure_get_int (v, "width", &w));
-    assert_true (gst_structure_get_double (v, "confidence", &conf));
-    assert_int_equal (x, v8_160x100[2].x);
-    assert_int_equal (w, v8_160x100[2].w);
-    assert_true (fabs (conf - 0.6) < 1e-6);
-  }
+  assert_message_vehicle_in (gst_message_get_structure (msg),
+      "low-vehicles", 0, &v8_160x100[2], 1e-6);
   gst_message_unref (msg);
   gst_buffer_unref (out);
 
@@ -750,8 +732,8 @@ test_low_confidence (void **state)
   assert_int_equal (gt_roi_count (out, "vehicle"), 1);
   assert_meta (out, 0, &v8_160x100[0], 1e-6);
   assert_int_equal (gt_roi_count (out, "vehicle-low"), 2);
-  assert_low_meta (out, 0, 1, &v8_160x100[1]);
-  assert_low_meta (out, 1, 2, &v8_160x100[2]);
+  assert_meta_of (out, "vehicle-low", 0, 1, &v8_160x100[1], 1e-6);
+  assert_meta_of (out, "vehicle-low", 1, 2, &v8_160x100[2], 1e-6);
   gst_message_unref (msg);
   gst_buffer_unref (out);
   gst_object_unref (bus);
