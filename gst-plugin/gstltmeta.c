@@ -69,6 +69,7 @@ typedef struct
 {
   GQuark track, track_params, id, x, y, score, confidence;
   GQuark in_view, total, flow, lines;
+  GQuark vehicle, vehicle_low;
 } MetaQuarks;
 
 static const MetaQuarks *
@@ -89,6 +90,8 @@ meta_quarks (void)
     q.total = g_quark_from_static_string ("total");
     q.flow = g_quark_from_static_string ("flow");
     q.lines = g_quark_from_static_string ("lines");
+    q.vehicle = g_quark_from_static_string (GST_LT_ROI_VEHICLE);
+    q.vehicle_low = g_quark_from_static_string (GST_LT_ROI_VEHICLE_LOW);
     g_once_init_leave (&done, 1);
   }
   return &q;
@@ -260,6 +263,7 @@ gst_lt_vehicle_detections (GstBuffer * buffer, const lt_roi * roi,
     gint width, gint height, GArray * dets, GArray * low,
     GstElement * element)
 {
+  const MetaQuarks *q = meta_quarks ();
   gpointer state = NULL;
   GstMeta *meta;
 
@@ -273,9 +277,9 @@ gst_lt_vehicle_detections (GstBuffer * buffer, const lt_roi * roi,
     GArray *to;
     lt_tracker_detection d;
 
-    if (gst_lt_meta_is (v, GST_LT_ROI_VEHICLE))
+    if (v->roi_type == q->vehicle)
       to = dets;
-    else if (low && gst_lt_meta_is (v, GST_LT_ROI_VEHICLE_LOW))
+    else if (low && v->roi_type == q->vehicle_low)
       to = low;
     else
       continue;
@@ -295,8 +299,13 @@ gst_lt_vehicle_detections (GstBuffer * buffer, const lt_roi * roi,
     d.confidence = 1.0;
     s = gst_video_region_of_interest_meta_get_param (v,
         GST_LT_VEHICLE_PARAMS);
-    if (s)
-      gst_structure_get_double (s, "confidence", &d.confidence);
+    if (s) {
+      const GValue *c = gst_structure_id_get_value (s, q->confidence);
+
+      /* As gst_structure_get_double (): a double or nothing. */
+      if (c && G_VALUE_HOLDS_DOUBLE (c))
+        d.confidence = g_value_get_double (c);
+    }
     if (lt_tracker_detection_check (&d, width, height) < 0) {
       GST_DEBUG_OBJECT (element, "%s %ux%u at (%u, %u) ignored: %s",
           g_quark_to_string (v->roi_type), v->w, v->h, v->x, v->y,
