@@ -285,6 +285,19 @@ ROWS = [
          for palette in ("mixed", "saturated")
          for what, col in (("MOTA", "MOTA"),
                            ("count accuracy", "count accuracy"))]),
+    Row("the same, a vehicle counted while its centre is in view, "
+        "tools/hover's rule (`evaluate --view`; MOTA / count accuracy, "
+        "ByteTrack's MOTA on the same detections in brackets; aims 0.9 / "
+        "0.95)",
+        N + r" / " + N + r" \(" + N + r"\); " + N + r" / " + N + r" \(" +
+        N + r"\)",
+        [Figure("%s centre in view %s" % (palette, what), D,
+                "mot-peers-vehicledetect",
+                mot("traffic-%s, centre in view" % palette, col, peer))
+         for palette in ("mixed", "saturated")
+         for what, col, peer in (("MOTA", "MOTA", False),
+                                 ("count accuracy", "count accuracy", False),
+                                 ("ByteTrack MOTA", "MOTA", True))]),
     Row("scenegen traffic, saturated paints (MOTA / count accuracy; aims "
         "0.9 / 0.95): vehicleextract min-width=16 min-height=16; "
         "metres-per-pixel=0.084375",

@@ -239,6 +239,7 @@ figure(const char *dir, scene_palette palette, int n_frames, bool plot)
     eval_seq truth;
     eval_counts actual = {NULL, 0}, est = {NULL, 0};
     eval_count_result acc;
+    eval_params ep;
     time_stats wall, cpu;
     char err[256], path[4096], stats_path[4096];
     FILE *tf = NULL, *f = NULL;
@@ -316,8 +317,9 @@ figure(const char *dir, scene_palette palette, int n_frames, bool plot)
     }
     fclose(f);
     f = NULL;
+    eval_params_init(&ep);
     if (eval_counts_from_seq(&truth, n_frames, &actual) != 0 ||
-        eval_count_accuracy(&truth, &est, n_frames, 0.0, &acc) != 0) {
+        eval_count_accuracy(&truth, &est, n_frames, &ep, &acc) != 0) {
         fprintf(stderr, "fig13: cannot score the counts\n");
         goto done;
     }

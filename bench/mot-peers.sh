@@ -51,8 +51,13 @@
 # bench/mot-detections, which writes the detections passing ltdets; the
 # peer reads those.  Matching for MOTA and IDF1: centre distance <= 20 px
 # (evaluate's default); HOTA by IoU, and checked against TrackEval's on
-# every row (bench/hota-trackeval.py, in the same venv).  Count accuracy: templatetrack's from
-# its stats (in_view), ByteTrack's from its boxes per frame.  Both
+# every row (bench/hota-trackeval.py, in the same venv).  Count accuracy:
+# templatetrack's from its stats (in_view), ByteTrack's from its boxes per
+# frame.  A scenegen
+# sequence has two rows a tracker: every truth box counted (scenegen keeps
+# a vehicle while any of it is in view), and ", centre in view", scored by
+# tools/hover's rule (a vehicle counts while its centre is in the frame,
+# the rule templatetrack follows one by; evaluate --view).  Both
 # trackers' boxes are scored as they write them: templatetrack's is its
 # template, ByteTrack's the detection's.
 #
@@ -96,20 +101,23 @@ sys.exit(supervision.__version__ != '$pin')" 2>/dev/null; then
     fi
 fi
 
-# row SEQ NAME TRUTH FORMAT TRACKS [STATS]: one line of the table (its
-# variables are r_*: sh has no locals).
+# row SEQ NAME TRUTH FORMAT TRACKS [STATS [VIEW]]: one line of the table
+# (its variables are r_*: sh has no locals); VIEW WxH: evaluate --view.
 row() {
     r_seq=$1 r_name=$2 r_truth=$3 r_fmt=$4 r_tracks=$5
-    r_stats=${6:-}
+    r_stats=${6:-} r_view=${7:-}
     set -- --truth "$r_truth" --truth-format "$r_fmt" --tracks "$r_tracks" \
         --frames "$frames" --csv
     [ -z "$r_stats" ] || set -- "$@" --stats "$r_stats"
+    [ -z "$r_view" ] || set -- "$@" --view "$r_view"
     r_line=$("$evaluate" "$@") || { rc=1; return 0; }
     # TrackEval's HOTA of the same files, against evaluate's.
     if [ "$peer_ok" -eq 1 ]; then
         r_ours=$(lt_columns "$evaluate" "$r_line" hota deta assa loca)
+        # shellcheck disable=SC2086
         if r_te=$("$venv/bin/python" "$here/hota-trackeval.py" "$r_truth" \
-                  "$r_fmt" "$r_tracks" "$frames" 2>"$out/trackeval.log"); then
+                  "$r_fmt" "$r_tracks" "$frames" $r_view \
+                  2>"$out/trackeval.log"); then
             if echo "$r_ours $r_te" | awk '{ for (i = 1; i <= 4; i++)
                     if ((d = $i - $(i + 4)) > 1e-6 || d < -1e-6) exit 1 }'
             then
@@ -132,8 +140,19 @@ row() {
     printf ' %s | %s | %s | %s |\n' "$8" "$9" "${10}" "${11}"
 }
 
+# rows SEQ NAME TRUTH FORMAT TRACKS STATS: row, and for scenegen's truth
+# (which keeps a vehicle while any of it is in view) a second row scored by
+# tools/hover's rule, a vehicle counting while its centre is in the W x H
+# view (evaluate --view; templatetrack follows a vehicle while its centre
+# is in the frame).
+rows() {
+    row "$@"
+    [ "$4" != scenegen ] ||
+        row "$1, centre in view" "$2" "$3" "$4" "$5" "$6" "${w}x$h"
+}
+
 # sequence NAME CLIP W H TRUTH FORMAT DETECTOR: the pipeline, the peer and
-# both rows.
+# both trackers' rows.
 sequence() {
     name=$1 clip=$2 w=$3 h=$4 truth=$5 fmt=$6 det=$7
     t=$out/$name
@@ -149,14 +168,14 @@ sequence() {
         return 0
     fi
     frames=$(sed -n 's/^frames \([0-9]*\) .*/\1/p' "$t-dets.log")
-    row "$name" "$tracker" "$truth" "$fmt" "$t-tracks.txt" "$t-stats.csv"
+    rows "$name" "$tracker" "$truth" "$fmt" "$t-tracks.txt" "$t-stats.csv"
     if [ "$peer_ok" -eq 1 ]; then
         # shellcheck disable=SC2086
         if "$venv/bin/python" "$here/bytetrack-peer.py" --detections \
             "$t-dets.txt" --frames "$frames" --out "$t-bytetrack.txt" \
             ${BYTETRACK_ARGS:-} >"$t-bytetrack.log" 2>&1; then
-            row "$name" "ByteTrack (supervision $pin)" "$truth" "$fmt" \
-                "$t-bytetrack.txt"
+            rows "$name" "ByteTrack (supervision $pin)" "$truth" "$fmt" \
+                "$t-bytetrack.txt" ""
         else
             echo "mot-peers: $name: the peer failed, see" \
                  "$t-bytetrack.log" >&2

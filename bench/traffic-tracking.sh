@@ -9,8 +9,10 @@
 # are larger), vehicleextract's defaults (size-rule=vehicle), and those
 # with scenegen's ground scale at 640x480 (metres-per-pixel=0.084375),
 # scored by tools/evaluate at 20 px: count
-# accuracy, MOTA, IDF1, misses, false positives, identity switches, ids.
-# Prints a Markdown table.
+# accuracy, MOTA, IDF1, misses, false positives, identity switches, ids;
+# and MOTA and count accuracy again with a vehicle counted only while its
+# centre is in view (evaluate --view 640x480, tools/hover's rule: see
+# bench/mot-peers.sh).  Prints a Markdown table.
 #
 #   bench/traffic-tracking.sh [BUILD_DIR [OUT_DIR]]
 #
@@ -41,8 +43,9 @@ columns() {
 }
 
 echo "| paints | extraction | count accuracy | MOTA | IDF1 | misses |" \
-     "false positives | identity switches | track ids (truth ids) |"
-echo "|---|---|---:|---:|---:|---:|---:|---:|---:|"
+     "false positives | identity switches | track ids (truth ids) |" \
+     "MOTA, centre in view | count accuracy, centre in view |"
+echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 for palette in mixed saturated; do
     name=traffic-$palette
     if [ ! -s "$out/$name.rgb" ]; then
@@ -67,9 +70,13 @@ for palette in mixed saturated; do
         set -- $(columns "$("$evaluate" --truth "$out/$name-truth.txt" \
                                 --tracks "$t.txt" --stats "$t.csv" --csv)" \
                          count_accuracy mota idf1 misses fp switches hyp_ids \
-                         gt_ids)
-        printf '| %s | %s | %.3f | %.3f | %.3f | %s | %s | %s | %s (%s) |\n' \
+                         gt_ids) \
+            $(columns "$("$evaluate" --truth "$out/$name-truth.txt" \
+                          --tracks "$t.txt" --stats "$t.csv" --view 640x480 \
+                          --csv)" mota count_accuracy)
+        printf '| %s | %s | %.3f | %.3f | %.3f | %s | %s | %s | %s (%s) |' \
             "$palette" "${extra:-defaults}" "$1" "$2" "$3" "$4" "$5" "$6" \
             "$7" "$8"
+        printf ' %.3f | %.3f |\n' "$9" "${10}"
     done
 done

@@ -79,6 +79,8 @@ if have_tools
       include_directories : tools_inc,
       link_with : eval_lib,
       dependencies : [cmocka_dep, m_dep]),
+    # A cross build's evaluate cannot be spawned here: its CLI test skips.
+    args : meson.is_cross_build() ? [] : [evaluate_exe],
     suite : 'unit')
 
   # tools/hover's geometry (tools/hover-geom.c), and its CLI on a photograph

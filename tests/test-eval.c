@@ -1,5 +1,6 @@
 /* Tests of the evaluation measures (tools/eval-measure.c) on hand-built
- * cases whose answers are worked out in the comments. */
+ * cases whose answers are worked out in the comments, and of
+ * tools/evaluate's --view when its path is given. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -9,12 +10,16 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
 #include "eval.h"
 
 #define EPS 1e-12
+
+static const char *evaluate_path;
 
 /* Reads text as a file of format fmt into s (finished); returns the
  * eval_read / eval_seq_finish result, with the message in err. */
@@ -48,7 +53,8 @@ params(eval_params *p)
 {
     eval_params_init(p);
     assert_true(p->threshold == 20 && p->min_visible == 0 &&
-                p->precision_px == 20);
+                p->precision_px == 20 && p->view_width == 0 &&
+                p->view_height == 0);
 }
 
 static void
@@ -296,11 +302,170 @@ test_min_visible(void **state)
     assert_true(r.mota == 1 && r.idf1 == 1);
     /* Count accuracy: actual 1, tracks 2: 1 - 1 / 1 = 0. */
     assert_int_equal(eval_counts_from_seq(&h, 1, &c), 0);
-    assert_int_equal(eval_count_accuracy(&t, &c, 1, 0.5, &cr), 0);
+    assert_int_equal(eval_count_accuracy(&t, &c, 1, &p, &cr), 0);
     assert_true(cr.accuracy == 0);
     eval_counts_free(&c);
     eval_seq_free(&t);
     eval_seq_free(&h);
+}
+
+/* The view's case, scenegen truth in a 200x100 view: vehicle 1 wholly in
+ * it; vehicle 2 leaving at the top, a sixth of it in view, its body's
+ * centre at y -8, with a track on the part in view (centre 10.5 px away);
+ * vehicle 3 entering at the left, its centre at x -12, untracked; a track
+ * (9) on nothing.  Without a view all three count: one miss and one false
+ * positive.  With it, 2 and 3 are ignored and so is the track on 2: no
+ * miss, the one false positive. */
+static const char view_gt[] =
+    "1,1,40.00,40.00,20.00,20.00,1.000,50.00,50.00,grey\n"
+    "1,2,100.00,-0.50,20.00,6.00,0.130,110.00,-8.00,white\n"
+    "1,3,-0.50,60.00,9.00,20.00,0.180,-12.00,70.00,black\n";
+static const char view_tr[] = "1,4,40,40,20,20\n1,5,100,-0.5,20,6\n"
+                              "1,9,150,60,20,20\n";
+
+static void
+assert_mot_counts(const eval_mot_result *r, long gt, long matches,
+                  long misses, long fp, long ignored)
+{
+    assert_int_equal(r->gt, gt);
+    assert_int_equal(r->matches, matches);
+    assert_int_equal(r->misses, misses);
+    assert_int_equal(r->fp, fp);
+    assert_int_equal(r->ignored, ignored);
+}
+
+static void
+test_view(void **state)
+{
+    /* The view's case above; count accuracy over vehicle 1 alone. */
+    eval_seq t, h;
+    eval_params p;
+    eval_mot_result r;
+    eval_hota_result hr;
+    eval_counts c;
+    eval_count_result cr;
+
+    (void)state;
+    params(&p);
+    load(view_gt, EVAL_SCENEGEN, &t);
+    load(view_tr, EVAL_TRACKS, &h);
+    assert_int_equal(eval_clear_mot(&t, &h, 1, &p, &r), 0);
+    assert_mot_counts(&r, 3, 2, 1, 1, 0);
+    p.view_width = 200;
+    p.view_height = 100;
+    assert_int_equal(eval_clear_mot(&t, &h, 1, &p, &r), 0);
+    assert_mot_counts(&r, 1, 1, 0, 1, 1);
+    assert_int_equal(r.hyp, 2);
+    assert_true(r.mota == 0);
+    /* HOTA drops the track on vehicle 2 (IoU 1 with its clipped box). */
+    assert_int_equal(eval_hota(&t, &h, 1, &p, &hr), 0);
+    assert_int_equal(hr.gt, 1);
+    assert_int_equal(hr.hyp, 2);
+    /* Count accuracy: actual 1, three tracks: 1 - 2 / 1 = -1. */
+    assert_int_equal(eval_counts_from_seq(&h, 1, &c), 0);
+    assert_int_equal(eval_count_accuracy(&t, &c, 1, &p, &cr), 0);
+    assert_true(cr.accuracy == -1 && cr.mean_actual == 1);
+    eval_counts_free(&c);
+    /* The view's bounds: pixel centres 0..W - 1 span [-0.5, W - 0.5). */
+    {
+        eval_box b = t.box[0];
+
+        b.cx = -0.5;
+        b.cy = 99.49;
+        assert_true(eval_counted(&b, &p));
+        b.cx = 199.5;
+        assert_false(eval_counted(&b, &p));
+        b.cx = 199.49;
+        b.cy = 99.5;
+        assert_false(eval_counted(&b, &p));
+        b.cy = -0.51;
+        assert_false(eval_counted(&b, &p));
+        /* Visibility still rules as well. */
+        b.cy = 50;
+        assert_true(eval_counted(&b, &p));
+        p.min_visible = 0.5;
+        b.visible = 0.4;
+        assert_false(eval_counted(&b, &p));
+    }
+    /* A view with one side 0 is refused. */
+    p.min_visible = 0;
+    p.view_height = 0;
+    assert_int_equal(eval_clear_mot(&t, &h, 1, &p, &r), -1);
+    assert_int_equal(eval_count_accuracy(&t, &c, 1, &p, &cr), -1);
+    eval_seq_free(&t);
+    eval_seq_free(&h);
+}
+
+/* evaluate --view: the view's case through the CLI (the CSV's gt, fp,
+ * misses and view columns), and a malformed size refused with exit 2. */
+static void
+test_cli_view(void **state)
+{
+    char dir[] = "/tmp/test-eval-XXXXXX", gt[300], tr[300], cmd[2048];
+    char line[1024], head[1024];
+    const char *bad[] = { "200", "200x", "x100", "0x100", "200x100x",
+                          "-5x10", "200x1e3", "1000001x5" };
+    FILE *f;
+
+    (void)state;
+    if (!evaluate_path) {
+        fprintf(stderr, "test_cli_view: no evaluate path given (cross "
+                "build): skipped\n");
+        skip();
+    }
+    assert_non_null(mkdtemp(dir));
+    snprintf(gt, sizeof gt, "%s/gt.txt", dir);
+    snprintf(tr, sizeof tr, "%s/tr.txt", dir);
+    f = fopen(gt, "w");
+    assert_non_null(f);
+    fputs(view_gt, f);
+    fclose(f);
+    f = fopen(tr, "w");
+    assert_non_null(f);
+    fputs(view_tr, f);
+    fclose(f);
+    for (int v = 0; v < 2; v++) {
+        char *tok, *save = NULL, *save_h = NULL, *h;
+        int gtn = -1, fpn = -1, miss = -1, vw = -1, vh = -1;
+
+        snprintf(cmd, sizeof cmd, "'%s' --csv-header; '%s' --truth '%s' "
+                 "--tracks '%s' --csv%s", evaluate_path, evaluate_path, gt,
+                 tr, v ? " --view 200x100" : "");
+        f = popen(cmd, "r");
+        assert_non_null(f);
+        assert_non_null(fgets(head, sizeof head, f));
+        assert_non_null(fgets(line, sizeof line, f));
+        assert_int_equal(WEXITSTATUS(pclose(f)), 0);
+        for (tok = strtok_r(line, ",\n", &save),
+             h = strtok_r(head, ",\n", &save_h); tok && h;
+             tok = strtok_r(NULL, ",\n", &save),
+             h = strtok_r(NULL, ",\n", &save_h)) {
+            if (strcmp(h, "gt") == 0)
+                gtn = atoi(tok);
+            else if (strcmp(h, "fp") == 0)
+                fpn = atoi(tok);
+            else if (strcmp(h, "misses") == 0)
+                miss = atoi(tok);
+            else if (strcmp(h, "view_width") == 0)
+                vw = atoi(tok);
+            else if (strcmp(h, "view_height") == 0)
+                vh = atoi(tok);
+        }
+        assert_int_equal(gtn, v ? 1 : 3);
+        assert_int_equal(miss, v ? 0 : 1);
+        assert_int_equal(fpn, 1);
+        assert_int_equal(vw, v ? 200 : 0);
+        assert_int_equal(vh, v ? 100 : 0);
+    }
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        snprintf(cmd, sizeof cmd, "'%s' --truth '%s' --tracks '%s' --view "
+                 "'%s' --csv >/dev/null 2>&1", evaluate_path, gt, tr,
+                 bad[i]);
+        assert_int_equal(WEXITSTATUS(system(cmd)), 2);
+    }
+    unlink(gt);
+    unlink(tr);
+    rmdir(dir);
 }
 
 static void
@@ -319,16 +484,18 @@ test_count_accuracy(void **state)
     eval_seq t;
     eval_counts c;
     eval_count_result r;
+    eval_params p;
     char err[256];
     FILE *f = fmemopen((void *)(uintptr_t)st, strlen(st), "r");
 
     (void)state;
+    params(&p);
     load(gt, EVAL_MOT, &t);
     assert_int_equal(eval_read_stats(f, "s.csv", &c, err, sizeof(err)), 0);
     fclose(f);
     assert_int_equal(c.last_frame, 4);
     assert_int_equal(c.in_view[3], 1);
-    assert_int_equal(eval_count_accuracy(&t, &c, 5, 0, &r), 0);
+    assert_int_equal(eval_count_accuracy(&t, &c, 5, &p, &r), 0);
     assert_true(r.accuracy == 0.25);
     assert_int_equal(r.frames, 3);
     assert_int_equal(r.zero_frames, 2);
@@ -735,7 +902,7 @@ test_hota_ignored_and_empty(void **state)
 }
 
 int
-main(void)
+main(int argc, char **argv)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hungarian_beats_greedy),
@@ -745,6 +912,8 @@ main(void)
         cmocka_unit_test(test_fp_and_miss),
         cmocka_unit_test(test_frame_assignment_max_pairs),
         cmocka_unit_test(test_min_visible),
+        cmocka_unit_test(test_view),
+        cmocka_unit_test(test_cli_view),
         cmocka_unit_test(test_count_accuracy),
         cmocka_unit_test(test_precision_auc),
         cmocka_unit_test(test_target),
@@ -760,5 +929,12 @@ main(void)
         cmocka_unit_test(test_hota_ignored_and_empty),
     };
 
+    /* Without evaluate's path (a cross build, whose evaluate this machine
+     * cannot run from system()), test_cli_view is skipped. */
+    if (argc > 2) {
+        fprintf(stderr, "usage: %s [PATH-TO-EVALUATE]\n", argv[0]);
+        return 2;
+    }
+    evaluate_path = argc == 2 ? argv[1] : NULL;
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -13,29 +13,50 @@
 #define DNAN ((double)NAN)
 #define DINF ((double)INFINITY)
 
+bool
+eval_counted(const eval_box *b, const eval_params *p)
+{
+    if (b->visible < p->min_visible)
+        return false;
+    if (p->view_width <= 0 || p->view_height <= 0)
+        return true;
+    return b->cx >= -0.5 && b->cx < p->view_width - 0.5 &&
+        b->cy >= -0.5 && b->cy < p->view_height - 0.5;
+}
+
 static int
-count_visible(const eval_seq *s, int f, double min_visible)
+count_counted(const eval_seq *s, int f, const eval_params *p)
 {
     const eval_box *b;
     size_t n = eval_seq_frame(s, f, &b);
     int c = 0;
 
     for (size_t i = 0; i < n; i++)
-        c += b[i].visible >= min_visible;
+        c += eval_counted(&b[i], p);
     return c;
+}
+
+static bool
+params_ok(const eval_params *p)
+{
+    return p != NULL && p->threshold > 0 && isfinite(p->threshold) &&
+        p->min_visible >= 0 && p->min_visible <= 1 && p->precision_px >= 0 &&
+        isfinite(p->precision_px) && p->view_width >= 0 &&
+        p->view_height >= 0 && (p->view_width > 0) == (p->view_height > 0);
 }
 
 int
 eval_count_accuracy(const eval_seq *truth, const eval_counts *est,
-                    int frames, double min_visible, eval_count_result *out)
+                    int frames, const eval_params *p, eval_count_result *out)
 {
     double sum = 0, sum_a = 0, sum_e = 0;
 
-    if (truth == NULL || est == NULL || out == NULL || frames < 0)
+    if (truth == NULL || est == NULL || out == NULL || frames < 0 ||
+        !params_ok(p))
         return -1;
     memset(out, 0, sizeof(*out));
     for (int f = 1; f <= frames; f++) {
-        int a = count_visible(truth, f, min_visible);
+        int a = count_counted(truth, f, p);
         int e = f <= est->last_frame ? est->in_view[f] : -1;
 
         if (e < 0) {
@@ -64,6 +85,7 @@ eval_params_init(eval_params *p)
     p->threshold = 20;
     p->min_visible = 0;
     p->precision_px = 20;
+    p->view_width = p->view_height = 0;
 }
 
 int
@@ -347,7 +369,7 @@ clear_run(const eval_seq *truth, const eval_seq *tracks, int frames,
         for (int k = 0; k < nh; k++)
             hstate[k] = -2;
         for (int r = 0; r < nt; r++) {
-            if (tb[r].visible >= p->min_visible)
+            if (eval_counted(&tb[r], p))
                 crow[nc++] = r;
             else
                 irow[ni++] = r;
@@ -416,7 +438,7 @@ clear_run(const eval_seq *truth, const eval_seq *tracks, int frames,
         for (int r = 0; r < nt; r++) {
             int ti;
 
-            if (tb[r].visible < p->min_visible)
+            if (!eval_counted(&tb[r], p))
                 continue;
             ti = id_index(tids, ntid, tb[r].id);
             for (int k = 0; k < nh; k++)
@@ -479,14 +501,6 @@ out:
     free(idcost);
     free(idpair);
     return ret;
-}
-
-static bool
-params_ok(const eval_params *p)
-{
-    return p != NULL && p->threshold > 0 && isfinite(p->threshold) &&
-        p->min_visible >= 0 && p->min_visible <= 1 && p->precision_px >= 0 &&
-        isfinite(p->precision_px);
 }
 
 int
@@ -588,7 +602,7 @@ eval_target(const eval_seq *truth, const eval_seq *tracks, int frames,
         int r = box_with_id(tb, nt, target_id);
         int k = track_id >= 0 ? box_with_id(hb, nh, track_id) : -1;
 
-        if (r < 0 || tb[r].visible < p->min_visible)
+        if (r < 0 || !eval_counted(&tb[r], p))
             continue;
         if (k >= 0) {
             err[n] = centre_dist(&tb[r], &hb[k]);
@@ -622,8 +636,8 @@ eval_hota_alpha(int k)
 
 /* One frame as HOTA sees it: the counted truth boxes (id indices in gi),
  * the track boxes kept (hi) and their IoUs sim[r * nh + c].  Tracks
- * matched (Hungarian on the IoU, IoU >= 0.5) to truth boxes less visible
- * than min_visible are dropped, and so are those truth boxes. */
+ * matched (Hungarian on the IoU, IoU >= 0.5) to truth boxes that do not
+ * count (eval_counted()) are dropped, and so are those truth boxes. */
 typedef struct {
     int *gi, *hi, *all_pair, *keep_t;
     double *sim, *cost;
@@ -632,7 +646,7 @@ typedef struct {
 
 static int
 hota_frame_get(hota_frame *w, const eval_seq *truth, const eval_seq *tracks,
-               int f, double min_visible, const int *tids, int ntid,
+               int f, const eval_params *p, const int *tids, int ntid,
                const int *hids, int nhid)
 {
     const eval_box *tb, *hb;
@@ -644,7 +658,7 @@ hota_frame_get(hota_frame *w, const eval_seq *truth, const eval_seq *tracks,
     for (int c = 0; c < nh; c++)
         w->keep_t[c] = 1;
     for (int r = 0; r < nt; r++)
-        any_ignored |= tb[r].visible < min_visible;
+        any_ignored |= !eval_counted(&tb[r], p);
     if (any_ignored && nh > 0) {
         for (int r = 0; r < nt; r++)
             for (int c = 0; c < nh; c++) {
@@ -657,7 +671,7 @@ hota_frame_get(hota_frame *w, const eval_seq *truth, const eval_seq *tracks,
         for (int r = 0; r < nt; r++) {
             int c = w->all_pair[r];
 
-            if (c >= 0 && tb[r].visible < min_visible &&
+            if (c >= 0 && !eval_counted(&tb[r], p) &&
                 w->cost[(size_t)r * nh + c] < 0)
                 w->keep_t[c] = 0;
         }
@@ -666,7 +680,7 @@ hota_frame_get(hota_frame *w, const eval_seq *truth, const eval_seq *tracks,
         if (w->keep_t[c])
             w->hi[w->nh++] = c;
     for (int r = 0; r < nt; r++) {
-        if (tb[r].visible < min_visible)
+        if (!eval_counted(&tb[r], p))
             continue;
         for (int c = 0; c < w->nh; c++)
             w->sim[(size_t)w->nt * w->nh + c] = eval_iou(&tb[r],
@@ -718,7 +732,7 @@ eval_hota(const eval_seq *truth, const eval_seq *tracks, int frames,
 
     /* Pass 1: how much each truth id and track id overlap overall. */
     for (int f = 1; f <= frames; f++) {
-        if (hota_frame_get(&w, truth, tracks, f, p->min_visible, tids, ntid,
+        if (hota_frame_get(&w, truth, tracks, f, p, tids, ntid,
                            hids, nhid) < 0)
             goto out;
         out->gt += w.nt;
@@ -767,7 +781,7 @@ eval_hota(const eval_seq *truth, const eval_seq *tracks, int frames,
 
     /* Pass 2: per frame, the matching that maximises the aligned IoU. */
     for (int f = 1; f <= frames; f++) {
-        if (hota_frame_get(&w, truth, tracks, f, p->min_visible, tids, ntid,
+        if (hota_frame_get(&w, truth, tracks, f, p, tids, ntid,
                            hids, nhid) < 0)
             goto out;
         for (int r = 0; r < w.nt; r++)

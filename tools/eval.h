@@ -105,12 +105,12 @@ int eval_read_stats(FILE *f, const char *name, eval_counts *out, char *err,
 int eval_counts_from_seq(const eval_seq *s, int frames, eval_counts *out);
 
 /* Count accuracy (the paper's): the mean over frames 1..frames with
- * actual > 0 of 1 - |estimated - actual| / actual, actual = truth boxes
- * with visible >= min_visible.  It is not clamped: an estimate above twice
- * the actual count gives a negative term.  Frames with actual = 0 have no
- * defined term: they are left out of the mean and counted (and how many of
- * them had an estimate > 0).  A frame with no estimate (no stats row)
- * counts as estimate 0 and is counted in missing. */
+ * actual > 0 of 1 - |estimated - actual| / actual, actual = the truth
+ * boxes that count (eval_counted()).  It is not clamped: an estimate above
+ * twice the actual count gives a negative term.  Frames with actual = 0
+ * have no defined term: they are left out of the mean and counted (and
+ * how many of them had an estimate > 0).  A frame with no estimate (no
+ * stats row) counts as estimate 0 and is counted in missing. */
 typedef struct {
     double accuracy;    /* NaN if no frame has actual > 0 */
     int frames;         /* frames in the mean (actual > 0) */
@@ -120,10 +120,6 @@ typedef struct {
     double mean_actual, mean_estimated; /* over frames 1..frames */
 } eval_count_result;
 
-int eval_count_accuracy(const eval_seq *truth, const eval_counts *est,
-                        int frames, double min_visible,
-                        eval_count_result *out);
-
 typedef struct {
     /* Centre distance at or below which a truth box and a track box may
      * match, pixels (> 0). */
@@ -131,13 +127,28 @@ typedef struct {
     /* Truth boxes with visible < min_visible are ignored: they are not
      * misses, a track matched to one is not a false positive (it takes
      * part in neither count nor IDF1), and they do not count in the count
-     * accuracy.  0: everything counts. */
+     * accuracy.  0: no box is ignored for its visibility. */
     double min_visible;
     /* The single-target precision threshold, pixels (UAV123: 20). */
     double precision_px;
+    /* The view, pixels: truth boxes whose centre is outside it (cx outside
+     * [-0.5, view_width - 0.5) or cy outside [-0.5, view_height - 0.5),
+     * pixel i being centred on i) are ignored as those below min_visible
+     * are.  scenegen's truth keeps a vehicle while any of it is in view,
+     * with the centre of its whole body; tools/hover's keeps a label only
+     * while its centre is in view, which is also the rule templatetrack
+     * follows a vehicle by.  0 x 0: no view rule, every centre counts. */
+    int view_width, view_height;
 } eval_params;
 
-void eval_params_init(eval_params *p);  /* 20, 0, 20 */
+void eval_params_init(eval_params *p);  /* 20, 0, 20, 0 x 0 */
+/* Whether truth box b counts under p (visible >= min_visible and, with a
+ * view, its centre in it); one that does not is ignored. */
+bool eval_counted(const eval_box *b, const eval_params *p);
+
+int eval_count_accuracy(const eval_seq *truth, const eval_counts *est,
+                        int frames, const eval_params *p,
+                        eval_count_result *out);
 
 /* CLEAR-MOT (Bernardin and Stiefelhagen 2008) and the identity measures
  * (Ristani et al. 2016).  Per frame: each counted truth keeps the track it
@@ -182,11 +193,11 @@ int eval_clear_mot(const eval_seq *truth, const eval_seq *tracks, int frames,
  *   HOTA = sqrt(DetA * AssA)
  *   LocA = mean IoU of the TP pairs (1 when TP = 0, as TrackEval)
  * The reported HOTA, DetA, AssA and LocA are the means over the 19
- * thresholds; the per-alpha values are kept too.  Truth boxes with visible
- * < min_visible are ignored as MOTChallenge's distractors are: first every
- * truth box is matched to the tracks (Hungarian, largest IoU, pairs with
- * IoU >= 0.5), and a track matched to an ignored one is dropped from that
- * frame; then the ignored truth is dropped.  Both empty: NaN. */
+ * thresholds; the per-alpha values are kept too.  Truth boxes that do not
+ * count (eval_counted()) are ignored as MOTChallenge's distractors are:
+ * first every truth box is matched to the tracks (Hungarian, largest IoU,
+ * pairs with IoU >= 0.5), and a track matched to an ignored one is dropped
+ * from that frame; then the ignored truth is dropped.  Both empty: NaN. */
 #define EVAL_HOTA_ALPHAS 19
 
 typedef struct {

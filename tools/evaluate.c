@@ -3,7 +3,8 @@
  *   evaluate --truth PATH [--truth PATH ...]
  *            [--truth-format scenegen|mot|uav123] --tracks PATH
  *            [--stats PATH] [--threshold 20] [--target ID] [--track ID]
- *            [--min-visible 0] [--frames N] [--csv] [--csv-header]
+ *            [--min-visible 0] [--view WxH] [--frames N] [--csv]
+ *            [--csv-header]
  *
  * --truth       ground truth; several files (UAV123's split sequences,
  *               e.g. truck4_1.txt truck4_2.txt) continue one another's
@@ -27,6 +28,15 @@
  * --min-visible truth boxes less visible than this fraction are ignored
  *               (not misses; a track on one is not a false positive);
  *               default 0: every box counts.
+ * --view        the frame's size, e.g. 640x480: truth boxes whose centre
+ *               is outside it are ignored as --min-visible's are.  A
+ *               vehicle is followed while its centre is in the frame
+ *               (templatetrack), and tools/hover writes a label only then;
+ *               scenegen's truth keeps a vehicle while any of it is in
+ *               view, giving the centre of its whole body, so that with
+ *               this option it is scored by hover's rule.  (MOT and
+ *               UAV123 truth give the box's own centre, in view whenever
+ *               the box is.)  Default none: every centre counts.
  * --frames      the clip's length (default: the last frame in any input;
  *               scenegen writes no line for a frame without vehicles).
  * --csv         print one CSV line instead of the summary (--csv-header
@@ -56,7 +66,7 @@ static const char csv_header[] =
     "mean_estimated,gt,hyp,matches,misses,fp,switches,mota,motp,idf1,idp,"
     "idr,gt_ids,hyp_ids,threshold,min_visible,target_id,track_id,"
     "target_frames,target_tracked,rms,precision20,success_auc,mean_iou,"
-    "hota,deta,assa,loca,detre,detpr,assre,asspr";
+    "hota,deta,assa,loca,detre,detpr,assre,asspr,view_width,view_height";
 
 static void
 usage(FILE *f)
@@ -66,8 +76,8 @@ usage(FILE *f)
           "--tracks PATH\n"
           "                [--stats PATH] [--threshold 20] [--target 1] "
           "[--track ID]\n"
-          "                [--min-visible 0] [--frames N] [--csv] "
-          "[--csv-header]\n", f);
+          "                [--min-visible 0] [--view WxH] [--frames N] "
+          "[--csv] [--csv-header]\n", f);
 }
 
 /* Reads one file with eval_read; false with a message. */
@@ -102,6 +112,31 @@ finish(eval_seq *s, const char *name)
         return false;
     }
     return true;
+}
+
+/* --view's WxH, each side 1..1000000; false with a message. */
+static bool
+view_size(const char *arg, eval_params *p)
+{
+    const char *a = arg;
+    char *end;
+    long w, h;
+
+    errno = 0;
+    w = strtol(a, &end, 10);
+    if (end == a || *end != 'x' || errno != 0 || w < 1 || w > 1000000)
+        goto bad;
+    a = end + 1;
+    h = strtol(a, &end, 10);
+    if (end == a || *end != '\0' || errno != 0 || h < 1 || h > 1000000)
+        goto bad;
+    p->view_width = (int)w;
+    p->view_height = (int)h;
+    return true;
+bad:
+    fprintf(stderr, "evaluate: --view wants WIDTHxHEIGHT, each 1..1000000, "
+            "not '%s'\n", arg);
+    return false;
 }
 
 int
@@ -169,6 +204,9 @@ main(int argc, char **argv)
             if (!opt_number("evaluate", o, a, 0, 1, &d))
                 return 2;
             p.min_visible = d;
+        } else if (strcmp(o, "--view") == 0) {
+            if (!view_size(a, &p))
+                return 2;
         } else if (strcmp(o, "--target") == 0) {
             if (!opt_integer("evaluate", o, a, 0, 2147483647L,
                              &target))
@@ -234,8 +272,7 @@ main(int argc, char **argv)
         fprintf(stderr, "evaluate: out of memory\n");
         goto out;
     }
-    if (eval_count_accuracy(&truth, &counts, frames, p.min_visible,
-                            &cnt) < 0 ||
+    if (eval_count_accuracy(&truth, &counts, frames, &p, &cnt) < 0 ||
         eval_clear_mot(&truth, &tracks, frames, &p, &mot) < 0 ||
         eval_hota(&truth, &tracks, frames, &p, &hota) < 0 ||
         eval_target(&truth, &tracks, frames, &p, target, track, &tgt) < 0) {
@@ -246,7 +283,7 @@ main(int argc, char **argv)
     if (csv) {
         printf("%d,%.6f,%d,%d,%.4f,%.4f,%ld,%ld,%ld,%ld,%ld,%ld,%.6f,%.4f,"
                "%.6f,%.6f,%.6f,%d,%d,%g,%g,%d,%d,%d,%d,%.4f,%.6f,%.6f,%.6f,"
-               "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
+               "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d\n",
                frames, cnt.accuracy, cnt.frames, cnt.zero_frames,
                cnt.mean_actual, cnt.mean_estimated, mot.gt, mot.hyp,
                mot.matches, mot.misses, mot.fp, mot.switches, mot.mota,
@@ -254,16 +291,22 @@ main(int argc, char **argv)
                p.threshold, p.min_visible, tgt.target_id, tgt.track_id,
                tgt.frames, tgt.tracked, tgt.rms, tgt.precision, tgt.auc,
                tgt.mean_iou, hota.hota, hota.deta, hota.assa, hota.loca,
-               hota.detre, hota.detpr, hota.assre, hota.asspr);
+               hota.detre, hota.detpr, hota.assre, hota.asspr,
+               p.view_width, p.view_height);
     } else {
         printf("frames %d, truth %s (%d ids), tracks %s (%d ids)\n", frames,
                truth_path[0], mot.gt_ids, tracks_path, mot.hyp_ids);
+        printf("matching: centre distance <= %g px; ", p.threshold);
         if (p.min_visible > 0)
-            printf("matching: centre distance <= %g px; truth with visible "
-                   "< %g ignored\n\n", p.threshold, p.min_visible);
-        else
-            printf("matching: centre distance <= %g px; every truth box "
-                   "counts\n\n", p.threshold);
+            printf("truth with visible < %g ignored", p.min_visible);
+        if (p.min_visible > 0 && p.view_width > 0)
+            printf(", and ");
+        if (p.view_width > 0)
+            printf("truth with its centre outside the %dx%d view ignored",
+                   p.view_width, p.view_height);
+        if (p.min_visible <= 0 && p.view_width <= 0)
+            printf("every truth box counts");
+        printf("\n\n");
         printf("count accuracy      %.4f over %d frames (estimate: %s); "
                "%d frames with no vehicle in view left out (%d of them with "
                "an estimate > 0)%s\n",

@@ -38,6 +38,7 @@ cat >"$d/README.md" <<'EOF'
 | `vehicledetect interval=4 ! templatetrack`, 960x540, one core | 83 frames a second | `detect-eval` |
 | tracking by detection on real hover sequences (MOTA / IDF1; ByteTrack IDF1 on the same detections) | 0.93 / 0.94 (0.94), 0.93 / 0.95 (0.97), 0.85 / 0.87 (0.84) | `mot-peers.sh` |
 | scenegen traffic with vehicledetect, default (mixed) paints; saturated paints (MOTA / count accuracy) | 0.797 / 0.889; 0.863 / 0.912 | `mot-peers.sh` |
+| the same, a vehicle counted while its centre is in view, tools/hover's rule (`evaluate --view`; MOTA / count accuracy, ByteTrack's MOTA on the same detections in brackets; aims 0.9 / 0.95) | 0.846 / 0.920 (0.785); 0.931 / 0.928 (0.813) | `mot-peers.sh` |
 | scenegen traffic, saturated paints (MOTA / count accuracy; aims 0.9 / 0.95): vehicleextract min-width=16 min-height=16; metres-per-pixel=0.084375 | 0.876 / 0.951; 0.898 / 0.946 | `traffic-tracking.sh` |
 | vehicleextract's default sizes on cars W/27 long (MOTA: default / 16-pixel minimum / paper's rule) | 0.715 / -0.037 / 0 | docs/results.md |
 | cvtracker KCF's cost / templatetrack's, one target | 3.4-372x by input and setting, on a quiet machine; the default on the synthetic inputs: 100-241x in the element, 84-87x above the baseline; uav123-truck4: 6-12x | `bench/peers.sh` |
@@ -114,6 +115,10 @@ bench/run: mot-peers took 60 s
 |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|
 | traffic-saturated | templatetrack mode=auto | 0.863 | 0.867 | 0.672 | 0.663 | 0.687 | 5 | 0.912 | 337 | 154 | 19 | 27 |
 | traffic-mixed | templatetrack mode=auto | 0.797 | 0.834 | 0.616 | 0.597 | 0.648 | 5 | 0.889 | 510 | 219 | 19 | 27 |
+| traffic-mixed, centre in view | templatetrack mode=auto | 0.846 | 0.897 | 0.679 | 0.660 | 0.711 | 3 | 0.920 | 261 | 169 | 19 | 25 |
+| traffic-mixed, centre in view | ByteTrack (supervision 0.26.1) | 0.785 | 0.787 | 0.625 | 0.630 | 0.624 | 22 | 0.881 | 235 | 472 | 19 | 74 |
+| traffic-saturated, centre in view | templatetrack mode=auto | 0.931 | 0.938 | 0.737 | 0.719 | 0.760 | 2 | 0.928 | 115 | 117 | 19 | 24 |
+| traffic-saturated, centre in view | ByteTrack (supervision 0.26.1) | 0.813 | 0.689 | 0.613 | 0.670 | 0.563 | 21 | 0.869 | 146 | 467 | 19 | 83 |
 | hover-DJI_0005-0018 | templatetrack mode=auto | 0.930 | 0.938 | 0.748 | 0.743 | 0.755 | 3 | 0.941 | 136 | 82 | 16 | 20 |
 | hover-DJI_0005-0018 | ByteTrack (supervision 0.26.1) | 0.929 | 0.936 | 0.750 | 0.745 | 0.756 | 3 | 0.932 | 198 | 24 | 16 | 21 |
 | hover-DJI_0013-0036 | templatetrack mode=auto | 0.931 | 0.951 | 0.721 | 0.667 | 0.788 | 1 | 0.931 | 37 | 135 | 10 | 12 |
@@ -164,7 +169,7 @@ results 0.166 0.876 >"$d/agree.md"
 run agree
 [ "$st" -eq 0 ] || fail "figures that agree: exit $st, not 0"
 n_ok=$(grep -c '| ok' "$d/out" || true)
-[ "$n_ok" -eq 31 ] || fail "figures that agree: $n_ok lines ok, not 31"
+[ "$n_ok" -eq 37 ] || fail "figures that agree: $n_ok lines ok, not 37"
 grep -q '^|  | every kernel set.s match | deterministic | bit-exact | bit-exact | - | ok |$' \
   "$d/out" || fail "bit-exactness not ok"
 grep -q '| 13.4 | 13.5 | 1.01 | ok (within 2x) |$' "$d/out" ||
@@ -175,9 +180,9 @@ grep -q '| 13.4 | 13.5 | 1.01 | ok (within 2x) |$' "$d/out" ||
   fail "KCF's greatest ratio: $(verdict 'greatest, every input and setting')"
 grep -q '| 0.715 / -0.037 / 0 | - | - | not measured: ' "$d/out" ||
   fail "the issue 12 row not said to be unmeasured"
-grep -q '^check-results: 32 figures, 0 failed, 0 flagged (timings beyond 2x), 1 not measured$' \
+grep -q '^check-results: 38 figures, 0 failed, 0 flagged (timings beyond 2x), 1 not measured$' \
   "$d/out" || fail "summary of figures that agree"
-echo "figures that agree: exit 0, 27 ok, one row not measured"
+echo "figures that agree: exit 0, 37 ok, one row not measured"
 
 # A deterministic figure changed (the saturated 16-pixel MOTA 0.876 ->
 # 0.871): exit 1, that figure FAILs with both values, the row is named.
@@ -189,7 +194,7 @@ run changed
   fail "a changed MOTA: $(verdict 'min-width=16 min-height=16 MOTA')"
 grep -q '^check-results: scenegen traffic, saturated paints (MOTA / count accuracy; aims 0.9 / 0.95): vehicleextract min-width=16 min-height=16; metres-per-pixel=0.084375, min-width=16 min-height=16 MOTA: documented 0.876, measured 0.871: FAIL' \
   "$d/out" || fail "a changed MOTA: the row not named"
-grep -q '^check-results: 32 figures, 1 failed, 0 flagged' "$d/out" ||
+grep -q '^check-results: 38 figures, 1 failed, 0 flagged' "$d/out" ||
   fail "a changed MOTA: summary"
 echo "a changed deterministic figure: exit 1, row and both values named"
 
@@ -202,7 +207,7 @@ grep -q '| ms a frame above the baseline | timing | 0.17 | 0.510 | 3.00 | flagge
   "$d/out" || fail "a slow timing not flagged with its ratio"
 grep -q '^check-results: whole pipeline, 640x480, one target, one core, ms a frame above the baseline: documented 0.17, measured 0.510: flagged' \
   "$d/out" || fail "a slow timing: not listed below the table"
-grep -q '^check-results: 32 figures, 0 failed, 1 flagged' "$d/out" ||
+grep -q '^check-results: 38 figures, 0 failed, 1 flagged' "$d/out" ||
   fail "a slow timing: summary"
 echo "a slow timing: flagged (ratio 3.00), exit 0"
 
