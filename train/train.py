@@ -105,7 +105,7 @@ def main():
     ap.add_argument("--data", default=None, help="the shared data folder")
     ap.add_argument("--synthetic", default=None,
                     help="a folder of train/scenegen.py's images, trained on too")
-    ap.add_argument("--steps", type=int, default=4500)
+    ap.add_argument("--steps", type=int, default=9000)
     ap.add_argument("--batch", type=int, default=16)
     ap.add_argument("--size", type=int, default=192, help="training crop side")
     ap.add_argument("--lr", type=float, default=4e-3)
