@@ -102,9 +102,23 @@ pair_cost(const lt_tracker *tr, const lt_slot *sl, const lt_tracker_detection *d
     return c;
 }
 
+/* Whether detection box b, cut by the frame's edge, would leave target
+ * sl with its centre judged out of view (lt_tracker_box_centre_out() of
+ * the box its known size extends b to). */
+static bool
+edge_centre_out(const lt_tracker *tr, const lt_slot *sl, const lt_box *b)
+{
+    lt_box x;
+
+    if (!lt_tracker_box_at_edge(tr, b))
+        return false;
+    lt_tracker_extend(tr, sl, b, &x);
+    return lt_tracker_box_centre_out(tr, sl, &x);
+}
+
 /* One pass: the targets not yet matched against the kept detections
  * [from, to) not yet used, gate g; in the second pass (second), only the
- * confirmed targets and the detections wholly in view.  Sets
+ * confirmed targets, and no box that edge_centre_out() refuses.  Sets
  * target_det[k] and det_used for the pairs made, and returns how many. */
 static int
 pass(lt_tracker *tr, int from, int to, double gate, bool second)
@@ -124,7 +138,7 @@ pass(lt_tracker *tr, int from, int to, double gate, bool second)
 
             tr->cost[(size_t)rows * cols + j] =
                 tr->det_used[from + j] ||
-                        (second && lt_tracker_box_at_edge(tr, &d->box))
+                        (second && edge_centre_out(tr, sl, &d->box))
                     ? HUGE_VAL
                     : pair_cost(tr, sl, d);
         }
@@ -307,10 +321,12 @@ lt_tracker_associate_split(lt_tracker *tr, const lt_image *frame,
     /* As ByteTrack's, the unsure detections only keep targets confirmed
      * already: matched to tentative ones, a detector's recurring unsure
      * box on something else (a speck, a person, a roof's corner) would
-     * reach k of m.  And only those wholly in view: an unsure box the
-     * frame's edge cuts is mostly a vehicle on its way in or out with its
-     * centre out of view, which is not tracked (the first pass's boxes
-     * and the coasting rules decide there), or ground the view cuts. */
+     * reach k of m.  And not a box the frame's edge cuts that would leave
+     * the target's centre out of view (edge_centre_out()): that is mostly
+     * a vehicle on its way in or out, which is not tracked (the first
+     * pass's boxes and the coasting rules decide there), or ground the
+     * view cuts; a vehicle sitting at the edge, more than half in view,
+     * is kept. */
     s.matched_low = pass(tr, high, kept, 1.0, true);
 
     /* 4. Pulled; 6. the others coast.  In order, before any target is

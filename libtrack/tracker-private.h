@@ -119,6 +119,9 @@ bool lt_tracker_leaving_edge(const lt_tracker *tr, const lt_slot *s);
  * the scene's usual sides (the mean of at least two other confirmed
  * targets' whose size is known) would have its centre out. */
 bool lt_tracker_centre_out(const lt_tracker *tr, const lt_slot *s);
+/* The same judgement of box b (not clipped) as slot s's box. */
+bool lt_tracker_box_centre_out(const lt_tracker *tr, const lt_slot *s,
+                               const lt_box *b);
 
 /* Whether detection box b (clipped to the frame) can confirm a target:
  * wholly in view, or cut by the frame's edge (within a pixel of it) but no

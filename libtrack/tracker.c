@@ -451,7 +451,13 @@ centre_out_axis(double visible, double other, bool other_cut, double lng,
 bool
 lt_tracker_centre_out(const lt_tracker *tr, const lt_slot *sl)
 {
-    const lt_box *b = &sl->box;
+    return lt_tracker_box_centre_out(tr, sl, &sl->box);
+}
+
+bool
+lt_tracker_box_centre_out(const lt_tracker *tr, const lt_slot *sl,
+                          const lt_box *b)
+{
     bool w, e, n, s, cx, cy;
     double lng = 0, shrt = 0;
     int sized = 0;

@@ -864,10 +864,41 @@ split_step(scene *s, lt_tracker *tr, const lt_tracker_detection *d, int n,
     return lt_tracker_associate_split(tr, &s->img, d, n, low, n_low, st);
 }
 
+/* Whether low box lo keeps the confirmed target that boxes d (n of them,
+ * one a frame, the first starting it) have followed: matched in the
+ * second pass, its coasting reset; else it coasts, or ends (undetected
+ * and heading out). */
+static bool
+low_keeps(scene *s, const lt_tracker_detection *d, int n,
+          lt_tracker_detection lo)
+{
+    lt_tracker *tr = new_tracker(1, 30, 8);
+    lt_assoc_stats st;
+    bool kept;
+    int count;
+
+    for (int i = 0; i < n; i++) {
+        assert_int_equal(split_step(s, tr, &d[i], 1, NULL, 0, &st), 1);
+        assert_int_equal(get(tr, 1).state, LT_TRACK_CONFIRMED);
+    }
+    count = split_step(s, tr, NULL, 0, &lo, 1, &st);
+    kept = st.matched_low == 1;
+    if (kept) {
+        assert_int_equal(count, 1);
+        assert_int_equal(get(tr, 1).coast, 0);
+    } else {
+        assert_int_equal(st.matched_low, 0);
+        assert_true(count == 0 || get(tr, 1).coast == 1);
+    }
+    lt_tracker_free(tr);
+    return kept;
+}
+
 /* lt_tracker_associate_split: a detection given as low goes to the
  * second pass whatever its confidence, keeps the confirmed target it
- * matches, never a tentative one nor with a box the frame's edge cuts,
- * and never starts one; with more
+ * matches, never a tentative one nor with a box the frame's edge cuts
+ * that would leave its centre out of view, and never starts one; with
+ * more
  * detections than capacity the first-pass ones are kept before any low
  * one; arguments checked. */
 static void
@@ -942,21 +973,24 @@ test_low_detections(void **state)
     assert_int_equal(get(tr, 1).x, 112);
     lt_tracker_free(tr);
 
-    /* A confirmed target at the west edge: a low box there, cut by the
-     * edge, does not keep it (it coasts); one wholly in view does. */
+    /* A confirmed target 24 px long, seen whole at the west edge (x 2,
+     * 1), then 23 px of it: a low box the edge cuts keeps it only while
+     * the whole vehicle, its known length laid from the box's east end,
+     * has its centre in view.  11 px in view: the centre at -1, out, it
+     * coasts (here it ends, heading out); 13 px: at 1, in.  One only
+     * ever seen cut by the edge, in a scene with no vehicle of known size
+     * to judge by: its centre is not judged out, and a low box at the
+     * edge keeps it. */
+    d[0] = det(2, 50, 24, 16, 1.0);
+    d[1] = det(1, 50, 24, 16, 1.0);
+    d[2] = det(0, 50, 23, 16, 1.0);
+    assert_false(low_keeps(s, d, 3, det(0, 50, 11, 16, 0.9)));
+    assert_true(low_keeps(s, d, 3, det(0, 50, 13, 16, 0.9)));
+    d[0] = det(0, 50, 24, 16, 1.0);
+    assert_true(low_keeps(s, d, 1, det(0, 50, 24, 16, 0.9)));
     tr = new_tracker(1, 30, 8);
     d[0] = det(0, 50, 24, 16, 1.0);
-    assert_int_equal(split_step(s, tr, d, 1, NULL, 0, &st), 1);
-    assert_int_equal(get(tr, 1).state, LT_TRACK_CONFIRMED);
-    low[0] = det(0, 50, 24, 16, 0.9);
-    assert_int_equal(split_step(s, tr, NULL, 0, low, 1, &st), 1);
-    assert_int_equal(st.matched_low, 0);
-    assert_int_equal(get(tr, 1).coast, 1);
-    low[0] = det(2, 50, 24, 16, 0.9);
-    assert_int_equal(split_step(s, tr, NULL, 0, low, 1, &st), 1);
-    assert_int_equal(st.matched_low, 1);
-    assert_int_equal(get(tr, 1).coast, 0);
-
+    low[0] = d[0];
     assert_int_equal(lt_tracker_associate_split(tr, &s->img, d, 1, NULL, 1,
                                                 &st), LT_ERROR_NULL);
     assert_int_equal(lt_tracker_associate_split(tr, &s->img, d, 1, low, -1,

@@ -302,12 +302,16 @@ typedef struct {
  *     detection on a designated target goes to it;
  *  3. first pass: the targets and the detections at or above
  *     high_confidence, assigned one to one by lt_assigner with gate 1.5;
- *     second pass: the confirmed targets left and the other detections
- *     that are not at the frame's edge (within a pixel of it), gate 1.0
- *     (as ByteTrack's: matched to tentative targets, a detector's
- *     recurring unsure box on something else would reach k of m; at the
- *     edge, an unsure box is mostly a vehicle whose centre is out of
- *     view, or ground the view cuts);
+ *     second pass: the confirmed targets left and the other detections,
+ *     gate 1.0 (as ByteTrack's: matched to tentative targets, a
+ *     detector's recurring unsure box on something else would reach k of
+ *     m), but not a box at the frame's edge (within a pixel of it) that,
+ *     laid out to the target's size as in step 4, would leave its centre
+ *     judged out of view (by its known size on that axis, else by the
+ *     scene's usual vehicle, the mean sides of two or more other
+ *     confirmed targets of known size; with neither, the box may match):
+ *     such an unsure box is mostly a vehicle on its way in or out, which
+ *     is not tracked, or ground the view cuts;
  *  4. a matched target is pulled to its detection: its centre becomes the
  *     box's centre (rounded down); its extent gets the centre of the
  *     detection's box and the mean of the old size and that box's, where
