@@ -484,6 +484,10 @@ step_meets(const count_line *l, int qx, int qy, int px, int py)
     return !((da > 0 && db > 0) || (da < 0 && db < 0));
 }
 
+/* The shortest time, seconds, between a track's oldest and newest
+ * positions over which it has a speed. */
+#define MIN_SPEED_SPAN 1e-6
+
 /* The speed of o from its ring of positions, km/h; false if unknown. */
 static bool
 track_speed(const lt_traffic *tr, const open_track *o, double *kmh)
@@ -497,11 +501,18 @@ track_speed(const lt_traffic *tr, const open_track *o, double *kmh)
     oldest = (newest - (o->n_samples - 1) + LT_TRAFFIC_SPEED_SAMPLES) %
              LT_TRAFFIC_SPEED_SAMPLES;
     dt = o->sample_t[newest] - o->sample_t[oldest];
-    if (!(dt > 0.0))
+    /* Positions less than a microsecond apart (timestamps a stream
+     * repeats, or nearly) give no speed: over a span that short the
+     * quotient is noise, and over a subnormal one it overflows. */
+    if (!(dt >= MIN_SPEED_SPAN))
         return false;
     dx = (double)o->sample_x[newest] - o->sample_x[oldest];
     dy = (double)o->sample_y[newest] - o->sample_y[oldest];
     *kmh = sqrt(dx * dx + dy * dy) * tr->scale / dt * 3.6;
+    if (!isfinite(*kmh)) {
+        *kmh = 0.0;
+        return false;
+    }
     return true;
 }
 

@@ -1167,6 +1167,34 @@ test_speed(void **state)
     lt_traffic_free(tr);
 }
 
+/* Positions closer in time than a microsecond give no speed: 40 px at
+ * 0.25 m a pixel over 0.5 us would be 72,000 km/h, and over a subnormal
+ * span (the fuzzer's case) infinity.  A microsecond gives one. */
+static void
+test_speed_short_span(void **state)
+{
+    lt_traffic *tr = new_traffic(8, 60.0, 64, 64);
+    double kmh = -1.0;
+
+    (void) state;
+    assert_int_equal(lt_traffic_set_scale(tr, 0.25), LT_OK);
+    feed(tr, 1, 0.0, 200, FH, 2, 1, 10, 40, 2, 10, 60);
+    feed(tr, 2, 1e-310, 200, FH, 2, 1, 50, 40, 2, 10, 60);
+    assert_int_equal(lt_traffic_get_speed(tr, 1, &kmh), 0);
+    assert_true(kmh == 0.0);
+    feed(tr, 3, 5e-7, 200, FH, 2, 1, 90, 40, 2, 10, 60);
+    assert_int_equal(lt_traffic_get_speed(tr, 1, &kmh), 0);
+    assert_true(kmh == 0.0);
+    feed(tr, 4, 1e-6, 200, FH, 2, 1, 130, 40, 2, 10, 60);
+    assert_int_equal(lt_traffic_get_speed(tr, 1, &kmh), 1);
+    assert_true(isfinite(kmh) && fabs(kmh - 120 * 0.25 / 1e-6 * 3.6) <
+                1e-9 * kmh);
+    /* Still: 0 km/h, known. */
+    assert_int_equal(lt_traffic_get_speed(tr, 2, &kmh), 1);
+    assert_true(kmh == 0.0);
+    lt_traffic_free(tr);
+}
+
 /* The lines list and the arguments of the line and speed calls. */
 static void
 test_line_checks(void **state)
@@ -1285,6 +1313,7 @@ main(void)
         cmocka_unit_test(test_argument_checks),
         cmocka_unit_test(test_line_crossings),
         cmocka_unit_test(test_speed),
+        cmocka_unit_test(test_speed_short_span),
         cmocka_unit_test(test_line_checks),
     };
 

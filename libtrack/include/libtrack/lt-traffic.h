@@ -73,7 +73,8 @@
  *     v = |P_newest - P_oldest| * s / (t_newest - t_oldest) * 3.6 km/h,
  * the window smoothing the whole-pixel steps of a centre (a moving
  * average of the velocity over the window); unknown until the track has
- * two positions whose times differ.  A crossing counted while the track's
+ * two positions whose times differ by a microsecond or more (or if v would
+ * not be finite: an absurd scale).  A crossing counted while the track's
  * speed is known adds that speed to its line's mean.
  *
  * All memory is allocated by lt_traffic_new(); an update allocates nothing
@@ -258,7 +259,7 @@ LT_API int lt_traffic_set_scale(lt_traffic *tr, double metres_per_pixel);
 
 /* The speed of open track id (one of the last update's tracks) in km/h:
  * 1 with *kmh set when known, 0 when not (no scale, fewer than two
- * positions that differ in time; *kmh is then 0), LT_ERROR_NOT_FOUND if
+ * positions a microsecond or more apart; *kmh is then 0), LT_ERROR_NOT_FOUND if
  * no open track has that id, LT_ERROR_NULL. */
 LT_API int lt_traffic_get_speed(const lt_traffic *tr, int id, double *kmh);
 
