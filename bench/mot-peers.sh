@@ -53,11 +53,11 @@
 # (evaluate's default); HOTA by IoU, and checked against TrackEval's on
 # every row (bench/hota-trackeval.py, in the same venv).  Count accuracy:
 # templatetrack's from its stats (in_view), ByteTrack's from its boxes per
-# frame.  A scenegen
-# sequence has two rows a tracker: every truth box counted (scenegen keeps
-# a vehicle while any of it is in view), and ", centre in view", scored by
-# tools/hover's rule (a vehicle counts while its centre is in the frame,
-# the rule templatetrack follows one by; evaluate --view).  Both
+# frame.  A scenegen sequence has two rows a tracker: every truth box
+# counted (scenegen keeps a vehicle while any of it is in view), and
+# ", centre in view", scored by tools/hover's rule (a vehicle counts while
+# its centre is in the frame, the rule templatetrack follows one by;
+# evaluate --view).  Both
 # trackers' boxes are scored as they write them: templatetrack's is its
 # template, ByteTrack's the detection's.
 #
@@ -140,15 +140,15 @@ row() {
     printf ' %s | %s | %s | %s |\n' "$8" "$9" "${10}" "${11}"
 }
 
-# rows SEQ NAME TRUTH FORMAT TRACKS STATS: row, and for scenegen's truth
-# (which keeps a vehicle while any of it is in view) a second row scored by
-# tools/hover's rule, a vehicle counting while its centre is in the W x H
-# view (evaluate --view; templatetrack follows a vehicle while its centre
-# is in the frame).
+# rows SEQ NAME TRUTH FORMAT TRACKS STATS VIEW: row, and for scenegen's
+# truth (which keeps a vehicle while any of it is in view) a second row
+# scored by tools/hover's rule, a vehicle counting while its centre is in
+# the VIEW (WxH; evaluate --view; templatetrack follows a vehicle while its
+# centre is in the frame).
 rows() {
-    row "$@"
+    row "$1" "$2" "$3" "$4" "$5" "$6"
     [ "$4" != scenegen ] ||
-        row "$1, centre in view" "$2" "$3" "$4" "$5" "$6" "${w}x$h"
+        row "$1, centre in view" "$2" "$3" "$4" "$5" "$6" "$7"
 }
 
 # sequence NAME CLIP W H TRUTH FORMAT DETECTOR: the pipeline, the peer and
@@ -168,14 +168,15 @@ sequence() {
         return 0
     fi
     frames=$(sed -n 's/^frames \([0-9]*\) .*/\1/p' "$t-dets.log")
-    rows "$name" "$tracker" "$truth" "$fmt" "$t-tracks.txt" "$t-stats.csv"
+    rows "$name" "$tracker" "$truth" "$fmt" "$t-tracks.txt" "$t-stats.csv" \
+        "${w}x$h"
     if [ "$peer_ok" -eq 1 ]; then
         # shellcheck disable=SC2086
         if "$venv/bin/python" "$here/bytetrack-peer.py" --detections \
             "$t-dets.txt" --frames "$frames" --out "$t-bytetrack.txt" \
             ${BYTETRACK_ARGS:-} >"$t-bytetrack.log" 2>&1; then
             rows "$name" "ByteTrack (supervision $pin)" "$truth" "$fmt" \
-                "$t-bytetrack.txt" ""
+                "$t-bytetrack.txt" "" "${w}x$h"
         else
             echo "mot-peers: $name: the peer failed, see" \
                  "$t-bytetrack.log" >&2

@@ -135,12 +135,14 @@ pass(lt_tracker *tr, int from, int to, double gate, bool second)
             continue;
         for (int j = 0; j < cols; j++) {
             const lt_tracker_detection *d = &tr->dets[from + j];
+            double c = tr->det_used[from + j] ? HUGE_VAL
+                                              : pair_cost(tr, sl, d);
 
-            tr->cost[(size_t)rows * cols + j] =
-                tr->det_used[from + j] ||
-                        (second && edge_centre_out(tr, sl, &d->box))
-                    ? HUGE_VAL
-                    : pair_cost(tr, sl, d);
+            /* The edge rule (a pass over the targets for the scene's usual
+             * vehicle) only for pairs within the distance gate. */
+            if (second && c < HUGE_VAL && edge_centre_out(tr, sl, &d->box))
+                c = HUGE_VAL;
+            tr->cost[(size_t)rows * cols + j] = c;
         }
         tr->row_k[rows++] = k;
     }
