@@ -96,6 +96,29 @@ for arch in $(printf '%s\n' $missing | sed -n 's/^[^:]*://p' | sort -u); do
     $sudo dpkg --add-architecture "$arch"
   fi
 done
-$sudo apt-get update -qq
+# apt-get, waiting while another apt or dpkg holds its lock (on a machine
+# just booted, apt's daily timer often does): dpkg's lock by its own
+# DPkg::Lock::Timeout, the package lists' lock (which apt-get update takes,
+# and which that option does not cover in Debian 12's apt) by trying again
+# every 10 s, for up to 10 minutes in all.  Any other failure is final.
+apt_get() {
+  tries=0
+  while :; do
+    if $sudo apt-get -o DPkg::Lock::Timeout=600 "$@" 2>"$tmp_err"; then
+      cat "$tmp_err" >&2
+      return 0
+    fi
+    cat "$tmp_err" >&2
+    if ! grep -q 'Could not get lock' "$tmp_err" || [ "$tries" -ge 60 ]; then
+      return 1
+    fi
+    tries=$((tries + 1))
+    echo "deps.sh: apt is busy (its lock is held); trying again in 10 s" >&2
+    sleep 10
+  done
+}
+tmp_err=$(mktemp)
+trap 'rm -f "$tmp_err"' EXIT
+apt_get update -qq
 # shellcheck disable=SC2086
-$sudo apt-get install -y -qq --no-install-recommends $missing
+apt_get install -y -qq --no-install-recommends $missing
