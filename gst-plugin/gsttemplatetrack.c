@@ -57,7 +57,12 @@
  * at most 128, a side): the ground the view cuts (a lawn, a roof), which
  * waits, unreported, until it comes wholly into view.  A track no vehicle
  * matches coasts on the template search and its velocity for up to #GstTemplateTrack:max-coast
- * frames with detections, then ends.  A frame without any vehicle meta is
+ * frames with detections, then ends.  A confirmed track that leaves the
+ * view at a pixel a frame or slower (a parked or queued vehicle that the
+ * drifting view of a hovering camera cuts) is remembered for
+ * #GstTemplateTrack:memory frames: a vehicle detected where it left takes
+ * its id back (the total of distinct vehicles counts it once; its path
+ * in the origin-destination table ended when it left).  A frame without any vehicle meta is
  * only searched (a detector that runs every few frames), unless
  * #GstTemplateTrack:sparse-detections is FALSE: then it counts as a frame
  * in which the detector saw nothing.  Designated targets (clicks, signals, the targets property)
@@ -174,6 +179,7 @@ GST_DEBUG_CATEGORY_STATIC (gst_template_track_debug);
 /* One second at 30 fps: longer than a car takes to pass under a tree's
  * crown at traffic speed, far shorter than a stale track would stay. */
 #define DEFAULT_EXPIRY 30
+#define DEFAULT_MEMORY 150
 #define DEFAULT_CONFIRM_HITS 3
 #define DEFAULT_CONFIRM_FRAMES 5
 #define DEFAULT_SPARSE_DETECTIONS TRUE
@@ -203,6 +209,7 @@ enum
   PROP_SEARCH_MODE,
   PROP_ROI,
   PROP_MAX_COAST,
+  PROP_MEMORY,
   PROP_CONFIRM_HITS,
   PROP_CONFIRM_FRAMES,
   PROP_SPARSE_DETECTIONS,
@@ -259,6 +266,7 @@ struct _GstTemplateTrack
   gchar *stats_location;
   gboolean post_messages;
   guint expiry;                 /* max-coast; "expiry" is its old name */
+  guint memory;
   guint confirm_hits, confirm_frames;
   gboolean sparse_detections;
   GstTemplateTrackSearch search_mode;
@@ -288,6 +296,7 @@ struct _GstTemplateTrack
   GArray *low;                  /* lt_tracker_detection: its "vehicle-low"
                                  * boxes, second pass only */
   guint tracker_max_coast;
+  guint tracker_memory;
   lt_format format;             /* of the frames: GRAY8 for YUV's luma */
   gint n, search;               /* template and search size in force */
   gint fps_n, fps_d;
@@ -362,6 +371,7 @@ gst_template_track_init (GstTemplateTrack * self)
   self->alpha = DEFAULT_ALPHA;
   self->max_score = DEFAULT_MAX_SCORE;
   self->expiry = DEFAULT_EXPIRY;
+  self->memory = DEFAULT_MEMORY;
   self->confirm_hits = DEFAULT_CONFIRM_HITS;
   self->confirm_frames = DEFAULT_CONFIRM_FRAMES;
   self->sparse_detections = DEFAULT_SPARSE_DETECTIONS;
@@ -401,6 +411,9 @@ gst_template_track_set_property (GObject * object, guint prop_id,
     case PROP_EXPIRY:
     case PROP_MAX_COAST:
       self->expiry = g_value_get_uint (value);
+      break;
+    case PROP_MEMORY:
+      self->memory = g_value_get_uint (value);
       break;
     case PROP_CONFIRM_HITS:
       self->confirm_hits = g_value_get_uint (value);
@@ -482,6 +495,9 @@ gst_template_track_get_property (GObject * object, guint prop_id,
     case PROP_EXPIRY:
     case PROP_MAX_COAST:
       g_value_set_uint (value, self->expiry);
+      break;
+    case PROP_MEMORY:
+      g_value_set_uint (value, self->memory);
       break;
     case PROP_CONFIRM_HITS:
       g_value_set_uint (value, self->confirm_hits);
@@ -897,7 +913,7 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   gchar *targets = NULL;
   lt_traffic_stats st;
   lt_image img;
-  guint max_coast;
+  guint max_coast, memory;
   gboolean sparse;
   GArray *swap;
   gint count, all, i, ret;
@@ -914,6 +930,7 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   alpha = self->alpha;
   max_score = self->max_score;
   max_coast = MIN (self->expiry, 1000000);
+  memory = MIN (self->memory, 1000000);
   sparse = self->sparse_detections;
   search = self->search_mode;
   mode = self->mode;
@@ -953,6 +970,10 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   if (max_coast != self->tracker_max_coast) {
     lt_tracker_set_max_coast (self->tracker, (gint) max_coast);
     self->tracker_max_coast = max_coast;
+  }
+  if (memory != self->tracker_memory) {
+    lt_tracker_set_memory (self->tracker, (gint) memory);
+    self->tracker_memory = memory;
   }
 
   /* Existing tracks move into this frame first, so that new targets are
@@ -1060,6 +1081,7 @@ make_tracker (GstTemplateTrack * self, gint width, gint height)
   cfg.search_mode = self->search_mode == GST_TEMPLATE_TRACK_SEARCH_PREDICTIVE ?
       LT_SEARCH_PREDICTIVE : LT_SEARCH_FULL;
   cfg.max_coast = (gint) MIN (self->expiry, 1000000);
+  cfg.memory = (gint) MIN (self->memory, 1000000);
   cfg.confirm_hits = (gint) MIN (self->confirm_hits, 1000);
   cfg.confirm_frames = (gint) MIN (self->confirm_frames, 1000);
   cfg.capacity = self->capacity;
@@ -1086,6 +1108,7 @@ make_tracker (GstTemplateTrack * self, gint width, gint height)
   self->tracker_search = cfg.search_mode == LT_SEARCH_PREDICTIVE ?
       GST_TEMPLATE_TRACK_SEARCH_PREDICTIVE : GST_TEMPLATE_TRACK_SEARCH_FULL;
   self->tracker_max_coast = (guint) cfg.max_coast;
+  self->tracker_memory = (guint) cfg.memory;
   GST_DEBUG_OBJECT (self, "tracker for %dx%d: template %d, search %d, "
       "%d targets", width, height, self->n, self->search, cfg.capacity);
   return TRUE;
@@ -1329,6 +1352,13 @@ gst_template_track_class_init (GstTemplateTrackClass * klass)
           "designated targets never end this way (above 1000000: "
           "1000000)", 0, G_MAXINT, DEFAULT_EXPIRY,
           rw | GST_PARAM_MUTABLE_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_MEMORY,
+      g_param_spec_uint ("memory", "Memory",
+          "Frames a confirmed track that leaves the view at a pixel a frame "
+          "or slower (a parked or queued vehicle the drifting view cuts) is "
+          "remembered, unreported: a vehicle detected where it left takes "
+          "its id back (0 = never; above 1000000: 1000000)", 0, G_MAXINT,
+          DEFAULT_MEMORY, rw | GST_PARAM_MUTABLE_PLAYING));
   g_object_class_install_property (gobject_class, PROP_CONFIRM_HITS,
       g_param_spec_uint ("confirm-hits", "Confirmation hits",
           "k: a track started by a detection is reported, drawn and "

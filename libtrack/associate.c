@@ -246,7 +246,7 @@ lt_tracker_associate_split(lt_tracker *tr, const lt_image *frame,
                            lt_assoc_stats *st)
 {
     static const char fn[] = "lt_tracker_associate";
-    lt_assoc_stats s = { 0, 0, 0, 0, 0, 0 };
+    lt_assoc_stats s = { 0, 0, 0, 0, 0, 0, 0 };
     const lt_tracker_config *c;
     int ret, kept = 0, high, count0;
 
@@ -397,7 +397,9 @@ lt_tracker_associate_split(lt_tracker *tr, const lt_image *frame,
     }
     s.ended = count0 - tr->count;
 
-    /* 5. New tentative targets, most confident first. */
+    /* 5. New tentative targets, most confident first, or remembered ones
+     * back. */
+    lt_tracker_forget(tr, false, LT_END_LEFT_VIEW);
     for (int j = 0; j < high; j++) {
         const lt_tracker_detection *d = &tr->dets[j];
         lt_slot *sl;
@@ -407,6 +409,10 @@ lt_tracker_associate_split(lt_tracker *tr, const lt_image *frame,
             continue;
         if (tr->count >= c->capacity) {
             s.dropped++;
+            continue;
+        }
+        if (lt_tracker_revive(tr, frame, d)) {
+            s.revived++;
             continue;
         }
         x = (int)floor(centre_x(&d->box));

@@ -37,6 +37,10 @@ typedef struct {
     double hx[LT_VELOCITY_DETECTIONS], hy[LT_VELOCITY_DETECTIONS];
     int64_t hf[LT_VELOCITY_DETECTIONS];
     int hn, hh;
+    /* Remembered (lt_tracker_config.memory): it left the view on the
+     * update of departed_at (lt_tracker.frame then); in no order. */
+    bool departed;
+    int64_t departed_at;
     bool whole;         /* some detection of it could confirm it (see
                          * lt_tracker_box_confirms()) */
     int streak;         /* frames with detections in a row that detected
@@ -146,6 +150,16 @@ void lt_tracker_extend(const lt_tracker *tr, const lt_slot *s,
  * axis on which the frame's edge does not cut d. */
 void lt_tracker_learn_size(const lt_tracker *tr, lt_slot *s,
                            const lt_box *d, const lt_box *b);
+
+/* Ends the remembered targets whose memory has passed (all: every one,
+ * with reason). */
+void lt_tracker_forget(lt_tracker *tr, bool all, lt_end_reason reason);
+
+/* Brings back the remembered target detection d (clipped) is of, by the
+ * rule of lt_tracker_associate()'s step 5, pulled to d; returns its slot,
+ * or NULL if there is none. */
+lt_slot *lt_tracker_revive(lt_tracker *tr, const lt_image *frame,
+                           const lt_tracker_detection *d);
 
 /* Recomputes the reported box and confidence of a slot. */
 void lt_tracker_refresh(const lt_tracker *tr, lt_slot *s);

@@ -30,6 +30,7 @@ lt_tracker_config_init(lt_tracker_config *cfg, int width, int height)
     cfg->max_coast = 30;
     cfg->high_confidence = 0.5;
     cfg->low_confidence = 0.1;
+    cfg->memory = 150;
 }
 
 int
@@ -103,6 +104,9 @@ check_config(const lt_tracker_config *cfg, lt_tracker_config *res)
     if (cfg->max_coast < 0 || cfg->max_coast > 1000000)
         return lt_fail(LT_ERROR_RANGE, "%s: max_coast %d is outside "
                        "0..1000000", fn, cfg->max_coast);
+    if (cfg->memory < 0 || cfg->memory > 1000000)
+        return lt_fail(LT_ERROR_RANGE, "%s: memory %d is outside "
+                       "0..1000000", fn, cfg->memory);
     if (!(cfg->low_confidence >= 0.0 &&
           cfg->low_confidence <= cfg->high_confidence &&
           cfg->high_confidence <= 1.0))
@@ -263,6 +267,19 @@ lt_tracker_set_max_coast(lt_tracker *tr, int max_coast)
         return lt_fail(LT_ERROR_RANGE, "lt_tracker_set_max_coast: %d is "
                        "outside 0..1000000", max_coast);
     tr->cfg.max_coast = max_coast;
+    return LT_OK;
+}
+
+int
+lt_tracker_set_memory(lt_tracker *tr, int memory)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_set_memory: tracker is "
+                       "NULL");
+    if (memory < 0 || memory > 1000000)
+        return lt_fail(LT_ERROR_RANGE, "lt_tracker_set_memory: %d is "
+                       "outside 0..1000000", memory);
+    tr->cfg.memory = memory;
     return LT_OK;
 }
 
@@ -567,6 +584,8 @@ lt_tracker_refresh(const lt_tracker *tr, lt_slot *sl)
     t->confidence = s * c;
 }
 
+static void forget_slot(lt_tracker *tr, slot *sl, lt_end_reason reason);
+
 int
 lt_tracker_start(lt_tracker *tr, const lt_image *frame, int x, int y, int id,
                  const lt_box *box, bool designated)
@@ -574,8 +593,21 @@ lt_tracker_start(lt_tracker *tr, const lt_image *frame, int x, int y, int id,
     int n = tr->cfg.template_size, s;
     slot *sl;
 
-    for (s = 0; tr->slots[s].active; s++)
+    /* A free slot; else (count < capacity) one is remembered: the one
+     * that left first ends. */
+    for (s = 0; s < tr->cfg.capacity && tr->slots[s].active; s++)
         ;
+    if (s == tr->cfg.capacity) {
+        int old = -1;
+
+        for (int i = 0; i < tr->cfg.capacity; i++)
+            if (tr->slots[i].departed &&
+                (old < 0 ||
+                 tr->slots[i].departed_at < tr->slots[old].departed_at))
+                old = i;
+        s = old;
+        forget_slot(tr, &tr->slots[s], LT_END_LEFT_VIEW);
+    }
     sl = &tr->slots[s];
     sl->active = true;
     sl->track.id = id;
@@ -725,17 +757,105 @@ lt_tracker_set_user(lt_tracker *tr, int id, void *user)
     return LT_OK;
 }
 
+/* A remembered slot ends for good. */
+static void
+forget_slot(lt_tracker *tr, slot *sl, lt_end_reason reason)
+{
+    sl->departed = false;
+    sl->active = false;
+    if (tr->end_cb)
+        tr->end_cb(&sl->track, reason, tr->end_data);
+}
+
 void
 lt_tracker_end_at(lt_tracker *tr, int k, lt_end_reason reason)
 {
     slot *sl = &tr->slots[tr->order[k]];
 
-    sl->active = false;
     for (int i = k + 1; i < tr->count; i++)
         tr->order[i - 1] = tr->order[i];
     tr->count--;
+    if (reason == LT_END_LEFT_VIEW && tr->cfg.memory > 0 &&
+        !sl->track.designated && sl->track.state == LT_TRACK_CONFIRMED &&
+        sl->fvx * sl->fvx + sl->fvy * sl->fvy <=
+            LT_MEMORY_SPEED * LT_MEMORY_SPEED) {
+        sl->departed = true;
+        sl->departed_at = tr->frame;
+        return;
+    }
+    sl->active = false;
     if (tr->end_cb)
         tr->end_cb(&sl->track, reason, tr->end_data);
+}
+
+void
+lt_tracker_forget(lt_tracker *tr, bool all, lt_end_reason reason)
+{
+    for (int i = 0; i < tr->cfg.capacity; i++) {
+        slot *sl = &tr->slots[i];
+
+        if (sl->departed &&
+            (all || tr->frame - sl->departed_at > tr->cfg.memory))
+            forget_slot(tr, sl, all ? reason : LT_END_LEFT_VIEW);
+    }
+}
+
+lt_slot *
+lt_tracker_revive(lt_tracker *tr, const lt_image *frame,
+                  const lt_tracker_detection *d)
+{
+    const lt_box *b = &d->box;
+    double bx = b->x + b->w / 2, by = b->y + b->h / 2, near = HUGE_VAL;
+    slot *sl = NULL;
+    int x, y;
+
+    for (int i = 0; i < tr->cfg.capacity; i++) {
+        slot *c = &tr->slots[i];
+        /* Its box as it was when it left: clipped to the frame. */
+        const lt_box *v = &c->track.box;
+        double dx, dy, e, r, q;
+
+        if (!c->departed)
+            continue;
+        dx = v->x + v->w / 2 - bx;
+        dy = v->y + v->h / 2 - by;
+        e = sqrt(dx * dx + dy * dy);
+        /* The distance it may have come back at grows from 0 to half its
+         * length over max_coast + 1 frames. */
+        q = (double)(tr->frame - c->departed_at) /
+            ((double)tr->cfg.max_coast + 1.0);
+        r = 0.5 * (c->box.w > c->box.h ? c->box.w : c->box.h) *
+            (q < 1 ? q : 1);
+        if ((e <= r || lt_box_iou(v, b) >= 0.3) && e < near) {
+            near = e;
+            sl = c;
+        }
+    }
+    if (!sl)
+        return NULL;
+    x = (int)floor(bx);
+    y = (int)floor(by);
+    x = x < 0 ? 0 : x >= frame->width ? frame->width - 1 : x;
+    y = y < 0 ? 0 : y >= frame->height ? frame->height - 1 : y;
+    sl->departed = false;
+    /* Its velocity starts again from this detection. */
+    sl->hn = sl->hh = 0;
+    sl->fvx = sl->fvy = 0;
+    lt_tracker_velocity(tr, sl, x, y);
+    sl->track.x = x;
+    sl->track.y = y;
+    sl->box = *b;
+    lt_tracker_cut(tr, frame, sl, x, y, b);
+    lt_tracker_learn_size(tr, sl, b, b);
+    sl->det_conf = d->confidence;
+    sl->track.coast = 0;
+    sl->track.hits++;
+    sl->streak = 1;
+    if (lt_tracker_box_confirms(tr, b))
+        sl->whole = true;
+    tr->order[tr->count++] = (int)(sl - tr->slots);
+    lt_tracker_refresh(tr, sl);
+    return sl;
 }
 
 static int
@@ -824,6 +944,7 @@ lt_tracker_clear(lt_tracker *tr)
     n = tr->count;
     while (tr->count > 0)
         lt_tracker_end_at(tr, tr->count - 1, LT_END_REMOVED);
+    lt_tracker_forget(tr, true, LT_END_REMOVED);
     return n;
 }
 
@@ -1264,6 +1385,7 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         k++;
     }
     tr->frame++;
+    lt_tracker_forget(tr, false, LT_END_LEFT_VIEW);
     return tr->count;
 }
 

@@ -98,6 +98,7 @@ new_tracker(int first_id, int max_coast, int capacity)
     assert_int_equal(cfg.confirm_hits, 3);
     assert_int_equal(cfg.confirm_frames, 5);
     assert_int_equal(cfg.max_coast, 30);
+    assert_int_equal(cfg.memory, 150);
     cfg.search_size = 32;
     cfg.first_id = first_id;
     cfg.max_coast = max_coast;
@@ -540,6 +541,9 @@ test_edge_coast_ends(void **state)
     int xs[3] = { -4, W - 12, -4 }, ys[3] = { 40, 70, 95 }, frame;
     ended e = { 0, 0, LT_END_REMOVED };
 
+    /* When it ends, not whether it is remembered (test_memory): the end
+     * callback at once. */
+    assert_int_equal(lt_tracker_set_memory(tr, 0), LT_OK);
     lt_tracker_set_end_callback(tr, on_end, &e);
     for (frame = 1; frame <= 16; frame++) {
         lt_tracker_detection d[3] = { det(0, ys[0], PW + xs[0], PH, 1.0),
@@ -592,6 +596,9 @@ test_edge_centre_out(void **state)
     int xs[4] = { 30, 60, W - 10, -10 }, ys[4] = { 20, 50, 80, 100 }, frame;
     ended e = { 0, 0, LT_END_REMOVED };
 
+    /* When it ends, not whether it is remembered (test_memory): the end
+     * callback at once. */
+    assert_int_equal(lt_tracker_set_memory(tr, 0), LT_OK);
     lt_tracker_set_end_callback(tr, on_end, &e);
     for (frame = 1; frame <= 16; frame++) {
         lt_tracker_detection d[4] = { det(xs[0], ys[0], PW, PH, 1.0),
@@ -642,6 +649,9 @@ test_edge_extent_centre_out(void **state)
     int xs[1] = { W - 34 }, ys[1] = { 50 }, frame;
     ended e = { 0, 0, LT_END_REMOVED };
 
+    /* When it ends, not whether it is remembered (test_memory): the end
+     * callback at once. */
+    assert_int_equal(lt_tracker_set_memory(tr, 0), LT_OK);
     lt_tracker_set_end_callback(tr, on_end, &e);
     for (frame = 1; frame <= 26; frame++) {
         double w = W - xs[0] < PW ? W - xs[0] : PW;
@@ -662,6 +672,191 @@ test_edge_extent_centre_out(void **state)
         xs[0]++;
     }
     lt_tracker_free(tr);
+}
+
+/* Every end callback, by id. */
+typedef struct {
+    int calls[16];
+    lt_end_reason reason[16];
+} ends;
+
+static void
+on_ends(const lt_track *t, lt_end_reason reason, void *data)
+{
+    ends *e = data;
+
+    if (t->id >= 0 && t->id < 16) {
+        e->calls[t->id]++;
+        e->reason[t->id] = reason;
+    }
+}
+
+/* Remembered targets (memory 20, max_coast 10).  A, at the west edge,
+ * moves out at a pixel a frame (its box's centre at half a pixel) and B,
+ * at the east edge, at 3 (1.5), each detected on frames 1-5, then not;
+ * C stays in the middle, detected on every frame.  Both leave the view
+ * (A on frame 8, as in test_edge_coast_ends); B's end callback comes at
+ * once, A's does not: A is remembered, no target (not counted, not found
+ * by id).  On frame 12, four frames after A left, a detection 10 pixels
+ * below A's last box (IoU < 0.3) is beyond the gate that grows from 0 to
+ * half A's length (12) over max_coast + 1 frames (here 12 x 4 / 11 < 10): a
+ * vehicle beside it, a new tentative target.  On frame 14 one on A's last
+ * box brings A back, confirmed, with its id and user data, its box the
+ * detection's.  Detected on frames 14-18 moving out again, it leaves
+ * again on frame 21 and, with nothing more, ends for good
+ * (LT_END_LEFT_VIEW) on the update memory + 1 frames after. */
+static void
+test_memory(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 10, 8);
+    int xs[3] = { -4, W - 22, 60 }, ys[3] = { 40, 80, 20 }, frame;
+    ends e;
+    int user = 7, left = 0, gone = 0;
+    lt_assoc_stats st;
+    lt_track t;
+
+    memset(&e, 0, sizeof e);
+    assert_int_equal(lt_tracker_set_memory(tr, 20), LT_OK);
+    lt_tracker_set_end_callback(tr, on_ends, &e);
+    for (frame = 1; frame <= 44; frame++) {
+        lt_tracker_detection d[3];
+        int n = 0, count;
+
+        if (frame <= 5) {
+            d[n++] = det(0, ys[0], PW + xs[0], PH, 1.0);
+            d[n++] = det(xs[1], ys[1], W - xs[1], PH, 1.0);
+        }
+        d[n++] = det(xs[2], ys[2], PW, PH, 1.0);
+        if (frame == 12)
+            d[n++] = det(0, ys[0] + 10, 14, PH, 0.9);
+        if (frame >= 14 && frame <= 18)
+            d[n++] = det(0, ys[0], 14 - (frame - 14), PH, 0.9);
+        draw(s, xs, ys, 3);
+        lt_tracker_update(tr, &s->img);
+        count = lt_tracker_associate(tr, &s->img, d, n, &st);
+        if (frame == 1)
+            assert_int_equal(lt_tracker_set_user(tr, 1, &user), LT_OK);
+        if (frame < 8) {
+            assert_int_equal(get(tr, 1).id, 1);
+        } else if (frame < 14) {
+            assert_int_equal(lt_tracker_lookup(tr, 1, &t), LT_ERROR_NOT_FOUND);
+            assert_int_equal(e.calls[1], 0);
+            assert_int_equal(e.calls[2], 1);
+            assert_int_equal(e.reason[2], LT_END_LEFT_VIEW);
+            /* C, and from frame 12 the tentative one beside A. */
+            assert_int_equal(count, frame < 12 ? 1 : 2);
+            if (frame == 12) {
+                assert_int_equal(st.started, 1);
+                assert_int_equal(st.revived, 0);
+            }
+        } else if (frame == 14) {
+            assert_int_equal(st.revived, 1);
+            assert_int_equal(st.started, 0);
+            t = get(tr, 1);
+            assert_int_equal(t.state, LT_TRACK_CONFIRMED);
+            assert_ptr_equal(t.user, &user);
+            assert_int_equal(t.coast, 0);
+            assert_box(&t, 0, ys[0], 14, PH);
+            assert_int_equal(e.calls[1], 0);
+        }
+        if (frame > 14 && !left && lt_tracker_lookup(tr, 1, &t) < 0)
+            left = frame;
+        if (!gone && e.calls[1] > 0)
+            gone = frame;
+        if (frame <= 5)
+            xs[0]--;
+        xs[1] += 3;
+    }
+    /* Detected on frames 14-18 moving out as on frames 1-5, it leaves as
+     * it did then, three frames after its last detection. */
+    assert_int_equal(left, 21);
+    assert_int_equal(gone, left + 20 + 1);
+    assert_int_equal(e.calls[1], 1);
+    assert_int_equal(e.reason[1], LT_END_LEFT_VIEW);
+    /* Only the first frame's three and the one beside A were started. */
+    assert_int_equal(lt_tracker_next_id(tr), 5);
+    lt_tracker_free(tr);
+}
+
+/* Frames 1-8 of a vehicle moving out by the west edge at a pixel a frame,
+ * detected on frames 1-5 (it leaves on frame 8, as A of test_memory), and
+ * one in the middle detected on every frame: xs[0] starts at -4, xs[1] and
+ * the ys stay. */
+static void
+leave_west(scene *s, lt_tracker *tr, int *xs, const int *ys)
+{
+    for (int frame = 1; frame <= 8; frame++) {
+        lt_tracker_detection d[2] = { det(0, ys[0], PW + xs[0], PH, 1.0),
+                                      det(xs[1], ys[1], PW, PH, 1.0) };
+
+        draw(s, xs, ys, 2);
+        lt_tracker_update(tr, &s->img);
+        lt_tracker_associate(tr, &s->img, frame <= 5 ? d : d + 1,
+                             frame <= 5 ? 2 : 1, NULL);
+        if (frame <= 5)
+            xs[0]--;
+    }
+}
+
+/* A remembered target gives its slot up when a new one needs it (the
+ * oldest to leave first, its end callback then), and lt_tracker_clear()
+ * ends it (LT_END_REMOVED) without counting it as a target.  memory is
+ * checked: -1 and 1000001 are refused by lt_tracker_new() and
+ * lt_tracker_set_memory(). */
+static void
+test_memory_slots(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 10, 2);
+    lt_tracker_config cfg;
+    int xs[2] = { -4, 60 }, ys[2] = { 40, 20 };
+    ends e;
+
+    memset(&e, 0, sizeof e);
+    lt_tracker_set_end_callback(tr, on_ends, &e);
+    leave_west(s, tr, xs, ys);
+    /* 1 remembered, 2 a target: both slots taken, one target. */
+    assert_int_equal(lt_tracker_count(tr), 1);
+    assert_int_equal(e.calls[1], 0);
+    {
+        lt_tracker_detection d[2] = { det(xs[1], ys[1], PW, PH, 1.0),
+                                      det(100, 80, PW, PH, 1.0) };
+        lt_assoc_stats st;
+
+        lt_tracker_update(tr, &s->img);
+        assert_int_equal(lt_tracker_associate(tr, &s->img, d, 2, &st), 2);
+        assert_int_equal(st.started, 1);
+        assert_int_equal(e.calls[1], 1);
+        assert_int_equal(e.reason[1], LT_END_LEFT_VIEW);
+    }
+    lt_tracker_free(tr);
+
+    /* Remembered, then cleared. */
+    tr = new_tracker(1, 10, 8);
+    memset(&e, 0, sizeof e);
+    xs[0] = -4;
+    lt_tracker_set_end_callback(tr, on_ends, &e);
+    leave_west(s, tr, xs, ys);
+    assert_int_equal(e.calls[1], 0);
+    assert_int_equal(lt_tracker_clear(tr), 1);
+    assert_int_equal(e.calls[1], 1);
+    assert_int_equal(e.reason[1], LT_END_REMOVED);
+    assert_int_equal(e.calls[2], 1);
+    assert_int_equal(e.reason[2], LT_END_REMOVED);
+    assert_int_equal(lt_tracker_set_memory(tr, -1), LT_ERROR_RANGE);
+    assert_int_equal(lt_tracker_set_memory(tr, 1000001), LT_ERROR_RANGE);
+    assert_int_equal(lt_tracker_set_memory(NULL, 1), LT_ERROR_NULL);
+    assert_int_equal(lt_tracker_set_memory(tr, 1000000), LT_OK);
+    lt_tracker_get_config(tr, &cfg);
+    assert_int_equal(cfg.memory, 1000000);
+    lt_tracker_free(tr);
+    tr = NULL;
+    cfg.memory = -1;
+    assert_int_equal(lt_tracker_new(&cfg, &tr), LT_ERROR_RANGE);
+    cfg.memory = 1000001;
+    assert_int_equal(lt_tracker_new(&cfg, &tr), LT_ERROR_RANGE);
+    assert_null(tr);
 }
 
 /* Ground the view cuts: a box at the frame's edge larger than the largest
@@ -1022,6 +1217,8 @@ main(void)
         cmocka_unit_test_setup_teardown(test_coast_gate, setup, teardown),
         cmocka_unit_test_setup_teardown(test_coast_velocity, setup,
                                         teardown),
+        cmocka_unit_test_setup_teardown(test_memory, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_memory_slots, setup, teardown),
         cmocka_unit_test_setup_teardown(test_ids, setup, teardown),
         cmocka_unit_test_setup_teardown(test_designated_priority, setup,
                                         teardown),

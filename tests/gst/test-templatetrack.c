@@ -164,7 +164,8 @@ test_property_docs_and_defaults (void **state)
     assert_true (strlen (g_param_spec_get_nick (specs[i])) > 2);
   }
   g_free (specs);
-  assert_int_equal (own, 20);  /* lines and metres-per-pixel since issue 12 */
+  /* lines and metres-per-pixel since issue 12, memory since issue 11 */
+  assert_int_equal (own, 21);
   /* Every frame is analysed, late or not. */
   g_object_get (e, "qos", &qos, NULL);
   assert_false (qos);
@@ -179,9 +180,13 @@ test_property_docs_and_defaults (void **state)
     guint coast, hits, frames;
     gboolean sparse;
 
+    guint memory;
+
     g_object_get (e, "max-coast", &coast, "confirm-hits", &hits,
-        "confirm-frames", &frames, "sparse-detections", &sparse, NULL);
+        "confirm-frames", &frames, "sparse-detections", &sparse,
+        "memory", &memory, NULL);
     assert_int_equal (coast, 30);
+    assert_int_equal (memory, 150);
     assert_int_equal (hits, 3);
     assert_int_equal (frames, 5);
     assert_true (sparse);

@@ -127,11 +127,23 @@ typedef struct {
                              * start targets */
     double low_confidence;  /* at or above (and below high): second pass
                              * only; below: ignored (0 <= low <= high <= 1) */
+    int memory;          /* a confirmed target that leaves the view at most
+                          * LT_MEMORY_SPEED pixels a frame is remembered
+                          * for this many frames, and a detection where it
+                          * left brings it back with its id
+                          * (lt_tracker_associate()); 0 = never
+                          * (0..1000000) */
 } lt_tracker_config;
+
+/* The fastest a target may leave the view and be remembered, pixels a
+ * frame (see lt_tracker_config.memory): a vehicle the drifting view of a
+ * hovering camera cuts, parked or queued, may come back into it; one
+ * driving out does not. */
+#define LT_MEMORY_SPEED 1.0
 
 /* Defaults for a width x height frame: the sizes above, a = 0.025, capacity
  * 64, max_score 0, LT_SEARCH_PREDICTIVE, first id 1, confirmation 3 of 5,
- * max_coast 30, confidences 0.5 and 0.1. */
+ * max_coast 30, confidences 0.5 and 0.1, memory 150 (5 s at 30 fps). */
 LT_API void lt_tracker_config_init(lt_tracker_config *cfg, int width,
                                    int height);
 
@@ -216,6 +228,10 @@ LT_API int lt_tracker_set_alpha(lt_tracker *tr, double alpha);
 LT_API int lt_tracker_set_max_score(lt_tracker *tr, double max_score);
 LT_API int lt_tracker_set_search_mode(lt_tracker *tr, lt_search_mode mode);
 LT_API int lt_tracker_set_max_coast(lt_tracker *tr, int max_coast);
+/* Changes memory (lt_tracker_config.memory) while running: the targets
+ * remembered longer than the new value end on the next
+ * lt_tracker_update() or lt_tracker_associate().  0 or LT_ERROR_RANGE. */
+LT_API int lt_tracker_set_memory(lt_tracker *tr, int memory);
 
 /* Frames given to lt_tracker_add() and lt_tracker_update() are the
  * tracker's size, GRAY8 (a grey image or a luma plane) or any RGB-family
@@ -278,6 +294,7 @@ typedef struct {
     int matched_low;     /* assigned in the second pass */
     int started;         /* tentative targets started */
     int ended;           /* targets ended */
+    int revived;         /* remembered targets brought back (step 5) */
 } lt_assoc_stats;
 
 /* Associates the detections of frame (the one of the last
@@ -333,7 +350,15 @@ typedef struct {
  *     vehicle entering is taken while partly in view); on the tracker's
  *     first call, as ByteTrack does on a stream's first frame, it is
  *     confirmed at once (those vehicles were there before the stream),
- *     unless it is such ground at the edge;
+ *     unless it is such ground at the edge; but first, if a remembered
+ *     target (see below) is there, it brings back the nearest such one,
+ *     confirmed, with its id and user data: one whose box (clipped, as it
+ *     was when it left) overlaps the detection's at IoU >= 0.3, or whose
+ *     centre is within L / 2 min(1, f / (max_coast + 1)) of the
+ *     detection's, L the longer side of its box and f the frames since it
+ *     left (so
+ *     that a vehicle beside it the detector only now sees does not take
+ *     its id);
  *  6. every other target coasts (except a designated one that no
  *     detection has matched yet: it is tracked by its template alone, as
  *     without detections): coast + 1; a tentative one that can no
@@ -352,6 +377,17 @@ typedef struct {
  *     m - k frames: a vehicle the edge cuts that the detector saw steadily
  *     and no longer sees is leaving, however slowly (one it saw only now
  *     and then coasts on).
+ * A confirmed, not designated target that ends because it left the view
+ * (here or in lt_tracker_update()) moving at most LT_MEMORY_SPEED pixels a
+ * frame is remembered for memory frames (lt_tracker_update() calls; it
+ * ends on the memory + 1-th after the frame it left on): it
+ * is no target meanwhile (not counted, reported or found by id), the end
+ * callback is called for it only when it ends for good (with
+ * LT_END_LEFT_VIEW: memory frames passed, or its slot was the oldest
+ * remembered one when a new target needed one), or with LT_END_REMOVED by
+ * lt_tracker_clear().  With a drifting view, a parked or queued vehicle it
+ * cuts leaves and comes back: ByteTrack keeps such a "lost" track for 30
+ * frames.
  * A coasting target is searched for around the place its velocity
  * predicts.  st, if not NULL, is filled in.  Returns the number of active
  * targets, or LT_ERROR_NULL, LT_ERROR_MISMATCH, ... (dets may be NULL when
@@ -389,7 +425,8 @@ LT_API int lt_tracker_confirm(lt_tracker *tr, int id);
 /* Removes a target by id: 0 or LT_ERROR_NOT_FOUND. */
 LT_API int lt_tracker_remove(lt_tracker *tr, int id);
 
-/* Removes every target; returns how many there were. */
+/* Removes every target, and ends the remembered ones (LT_END_REMOVED);
+ * returns how many targets there were. */
 LT_API int lt_tracker_clear(lt_tracker *tr);
 
 /* Id of the target nearest (x, y) whose centre is within max_dist pixels
