@@ -17,6 +17,15 @@ SCALE_RANGE = (0.35, 1.8)
 # (train/scenegen.py), as one kind more.
 KIND_WEIGHTS = {"kit-mos": 0.2, "kit-munichstreet": 0.2, "minsk-dji0005": 0.2,
                 "minsk-dji0013": 0.2, "minsk-photo": 0.2, "scenegen": 0.2}
+# Crops centred near a vehicle; of the others, on an image with hard
+# negatives (train/mine.py: where an earlier model fired with no vehicle),
+# this share is centred near one of them instead of anywhere.
+VEHICLE_SHARE = 0.7
+HARD_SHARE = 0.7
+# The vehicle a crop is centred near is drawn with this weight for a large
+# one (label classes 1-3: truck, bus, minibus; 63 of the 1346 training
+# labels) against 1 for a car (train.py --large-weight; 1: uniformly).
+LARGE_CLASSES = (1, 2, 3)
 
 
 class Image:
@@ -25,7 +34,7 @@ class Image:
         self.name = name
         self.kind = data.kind_of(name)
         h, w = rgb.shape[:2]
-        self.boxes = data.read_labels(txt, w, h)
+        self.boxes, self.classes = data.read_labels(txt, w, h, classes=True)
         self.base_scale = data.frame_scale(w, h)
         # Pyramid by area averaging, so that strong downscaling does not alias.
         self.levels = [rgb]
@@ -40,9 +49,27 @@ def load_training_images(data_dir=None, split=None, synthetic=None):
                                                  synthetic)]
 
 
+def load_hard_negatives(path):
+    """Image name -> array of hard negatives' centres (cx, cy), from a file of
+    train/mine.py."""
+    import json
+    with open(path) as f:
+        j = json.load(f)
+    return {n: np.array([v[:2] for v in rows], np.float64).reshape(-1, 2)
+            for n, rows in j["images"].items()}
+
+
 class Sampler:
-    def __init__(self, images, size, seed):
+    def __init__(self, images, size, seed, hard=None, large_weight=1.0):
         self.images = images
+        self.hard = hard or {}
+        # Per image, the cumulative weights of its vehicles (None: uniform).
+        self.box_cdf = {}
+        if large_weight != 1.0:
+            for im in images:
+                wt = np.where(np.isin(im.classes, LARGE_CLASSES), large_weight, 1.0)
+                if len(wt) and (wt != 1.0).any():
+                    self.box_cdf[im.name] = np.cumsum(wt) / wt.sum()
         self.size = size
         self.rng = np.random.default_rng(seed)
         kinds = sorted({im.kind for im in images})
@@ -62,11 +89,20 @@ class Sampler:
         theta = r.uniform(0, 2 * math.pi)
         flip = r.random() < 0.5
         h, w = im.levels[0].shape[:2]
-        if len(im.boxes) and r.random() < 0.7:
-            b = im.boxes[r.integers(len(im.boxes))]
-            j = self.size / 2 / s
+        hard = self.hard.get(im.name)
+        j = self.size / 2 / s
+        if len(im.boxes) and r.random() < VEHICLE_SHARE:
+            cdf = self.box_cdf.get(im.name)
+            if cdf is None:
+                b = im.boxes[r.integers(len(im.boxes))]
+            else:
+                b = im.boxes[min(int(np.searchsorted(cdf, r.random(), side="right")),
+                                 len(cdf) - 1)]
             c = np.array([(b[0] + b[2]) / 2 + r.uniform(-j, j),
                           (b[1] + b[3]) / 2 + r.uniform(-j, j)])
+        elif hard is not None and len(hard) and r.random() < HARD_SHARE:
+            p = hard[r.integers(len(hard))]
+            c = np.array([p[0] + r.uniform(-j, j), p[1] + r.uniform(-j, j)])
         else:
             c = np.array([r.uniform(0, w), r.uniform(0, h)])
         return s, theta, flip, c

@@ -74,9 +74,10 @@ def is_held_out(held, folder, name):
     return (folder, "*") in held or (folder, name) in held
 
 
-def read_labels(txt, width, height):
-    """Boxes of vehicles as an array of rows x0, y0, x1, y1 in pixels."""
-    boxes = []
+def read_labels(txt, width, height, classes=False):
+    """Boxes of vehicles as an array of rows x0, y0, x1, y1 in pixels; with
+    classes, also their label classes (an int array)."""
+    boxes, cls = [], []
     with open(txt) as f:
         for line in f:
             p = line.split()
@@ -88,7 +89,11 @@ def read_labels(txt, width, height):
             cx, cy, w, h = (float(v) for v in p[1:])
             boxes.append(((cx - w / 2) * width, (cy - h / 2) * height,
                           (cx + w / 2) * width, (cy + h / 2) * height))
-    return np.array(boxes, np.float32).reshape(-1, 4)
+            cls.append(c)
+    boxes = np.array(boxes, np.float32).reshape(-1, 4)
+    if classes:
+        return boxes, np.array(cls, np.int64)
+    return boxes
 
 
 def list_images(data_dir=None, which="train", split=None, synthetic=None):

@@ -101,6 +101,7 @@ def card(ck, onnx_path, height, width):
     # Trained on train/scenegen.py's frames too (their names say so).
     synthetic = any(n.startswith("scenegen-")
                     for n in info.get("training_images") or [])
+    hard = info.get("hard_negatives")
     return {
         "name": "libtrack vehicles",
         "file": os.path.basename(onnx_path),
@@ -159,11 +160,17 @@ def card(ck, onnx_path, height, width):
                               "steps", "batch", "size", "lr", "seed", "threads",
                               "workers"))
                           + tuple(arch.get(k) for k in ("c4", "c8", "c16"))
-                          + ((" --synthetic OUT/scenegen" if synthetic else ""),)),
+                          + ((" --synthetic OUT/scenegen" if synthetic else "")
+                             + (" --hard-negatives train/%s" % hard["file"]
+                                if hard else "")
+                             + (" --large-weight %g" % info["large_weight"]
+                                if info.get("large_weight", 1.0) != 1.0 else ""),)),
             "seed": info.get("seed"),
             "steps": info.get("steps"), "batch": info.get("batch"),
             "crop": info.get("size"), "threads": info.get("threads"),
             "workers": info.get("workers"), "arch": arch,
+            "hard_negatives": hard,
+            "large_weight": info.get("large_weight", 1.0),
             "wall_seconds": info.get("wall_s"), "cpu_seconds": info.get("cpu_s"),
             "framework": "PyTorch %s, ONNX opset 12 (TorchScript exporter)"
                          % info.get("torch"),

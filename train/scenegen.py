@@ -11,7 +11,11 @@ vehicle).  The clips use seeds SEEDS (never 1, the seed of every clip the
 project measures on: scripts/main.sh, bench/traffic-tracking.sh,
 bench/mot-peers.sh), both palettes, and varied camera motion, vehicle
 scale, noise and lighting; every STEP-th frame is kept.  A vehicle is a
-label when at least MIN_VISIBLE of it is in view and not under a tree.
+label when at least MIN_VISIBLE of it is in view and not under a tree; the
+others in view (less visible, or under a tree) go to a sidecar
+scenegen-...-hidden.txt in the same layout, which no training reads as
+labels: train/mine.py does not take a detection of one for a false
+positive.
 """
 import argparse
 import os
@@ -52,17 +56,18 @@ def read_truth(path):
     return out
 
 
-def write_labels(path_txt, boxes, w, h):
-    lab = []
+def write_labels(path_txt, path_hidden, boxes, w, h):
+    lab, hidden = [], []
     for left, top, bw, bh, vis in boxes:
         # scenegen's pixel i spans [i - 0.5, i + 0.5]; the labels' [i, i + 1).
         x0, y0 = left + 0.5, top + 0.5
         row = "%.6f %.6f %.6f %.6f" % ((x0 + bw / 2) / w, (y0 + bh / 2) / h,
                                        bw / w, bh / h)
-        if vis >= MIN_VISIBLE:
-            lab.append("0 " + row)
+        (lab if vis >= MIN_VISIBLE else hidden).append("0 " + row)
     with open(path_txt, "w") as f:
         f.write("".join(r + "\n" for r in lab))
+    with open(path_hidden, "w") as f:
+        f.write("".join(r + "\n" for r in hidden))
 
 
 def main():
@@ -85,7 +90,8 @@ def main():
             for f in range(STEP, FRAMES + 1, STEP):
                 stem = os.path.join(a.out, "scenegen-s%d-%s-f%03d" % (seed, palette, f))
                 cv2.imwrite(stem + ".png", cv2.cvtColor(raw[f - 1], cv2.COLOR_RGB2BGR))
-                write_labels(stem + ".txt", boxes.get(f, []), w, h)
+                write_labels(stem + ".txt", stem + "-hidden.txt", boxes.get(f, []),
+                             w, h)
                 n += 1
             os.remove(video)
             os.remove(truth)

@@ -16,6 +16,7 @@ while the net trains on this one: the same batches in the same order either
 way, so the same weights.
 """
 import argparse
+import hashlib
 import json
 import math
 import multiprocessing
@@ -105,6 +106,12 @@ def main():
     ap.add_argument("--data", default=None, help="the shared data folder")
     ap.add_argument("--synthetic", default=None,
                     help="a folder of train/scenegen.py's images, trained on too")
+    ap.add_argument("--hard-negatives", default=None,
+                    help="a file of train/mine.py: crops centred on its hard "
+                         "negatives too (augment.HARD_SHARE)")
+    ap.add_argument("--large-weight", type=float, default=1.0,
+                    help="weight of a truck, bus or minibus against a car's 1 "
+                         "in choosing the vehicle a crop is centred near")
     ap.add_argument("--steps", type=int, default=9000)
     ap.add_argument("--batch", type=int, default=16)
     ap.add_argument("--size", type=int, default=192, help="training crop side")
@@ -131,7 +138,17 @@ def main():
     print("training images: %d (%s)" % (len(images), ", ".join(
         "%s %d" % (k, sum(im.kind == k for im in images))
         for k in sorted({im.kind for im in images}))), flush=True)
-    sampler = augment.Sampler(images, a.size, a.seed)
+    hard = {}
+    if a.hard_negatives:
+        hard = augment.load_hard_negatives(a.hard_negatives)
+        names = {im.name for im in images}
+        unknown = sorted(set(hard) - names)
+        if unknown:
+            sys.exit("%s: %d images are no training image (%s ...)"
+                     % (a.hard_negatives, len(unknown), unknown[0]))
+        print("hard negatives: %d on %d images (%s)" % (
+            sum(len(v) for v in hard.values()), len(hard), a.hard_negatives), flush=True)
+    sampler = augment.Sampler(images, a.size, a.seed, hard, a.large_weight)
 
     arch = {"c4": a.width[0], "c8": a.width[1], "c16": a.width[2]}
     net = VehicleNet(**arch).to(memory_format=torch.channels_last)
@@ -177,6 +194,12 @@ def main():
     net.eval()
     info = {"steps": a.steps, "batch": a.batch, "size": a.size, "lr": a.lr, "seed": a.seed,
             "threads": a.threads, "workers": a.workers, "arch": arch,
+            "large_weight": a.large_weight,
+            "hard_negatives": (None if not a.hard_negatives else {
+                "file": os.path.basename(a.hard_negatives),
+                "md5": hashlib.md5(open(a.hard_negatives, "rb").read()).hexdigest(),
+                "images": len(hard), "points": int(sum(len(v) for v in hard.values())),
+                "vehicle_share": augment.VEHICLE_SHARE, "hard_share": augment.HARD_SHARE}),
             "wall_s": round(time.time() - t_wall, 1),
             "cpu_s": round(cpu_seconds() - t_cpu, 1), "torch": torch.__version__,
             "training_images": [im.name for im in images]}
