@@ -155,12 +155,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                          st.ignored + st.matched + st.matched_low <= n,
                      "stats %d %d %d of %d", st.ignored, st.matched,
                      st.matched_low, n);
-            /* Low ones never start a target. */
-            FZ_CHECK(st.started <= n - n_low &&
+            /* Low ones never start a target nor bring a remembered one
+             * back; one brought back keeps its id. */
+            FZ_CHECK(st.revived >= 0 &&
+                         st.started + st.revived <= n - n_low &&
                          lt_tracker_next_id(tr) - next0 == st.started &&
-                         ret == count0 + st.started - st.ended,
-                     "started %d of %d first-pass detections, ids %d -> %d, "
-                     "count %d -> %d, ended %d", st.started, n - n_low, next0,
+                         ret == count0 + st.started + st.revived - st.ended,
+                     "started %d and revived %d of %d first-pass "
+                     "detections, ids %d -> %d, count %d -> %d, ended %d",
+                     st.started, st.revived, n - n_low, next0,
                      lt_tracker_next_id(tr), count0, ret, st.ended);
         }
         check_tracker(tr, w, h, cfg.capacity);

@@ -202,6 +202,7 @@ pull(lt_tracker *tr, const lt_image *frame, lt_slot *sl,
     sl->track.hits++;
     sl->streak = sl->track.coast == 0 ? sl->streak + 1 : 1;
     sl->track.coast = 0;
+    sl->revived = false;
     if (lt_tracker_box_confirms(tr, &d->box))
         sl->whole = true;
     if (sl->track.state == LT_TRACK_TENTATIVE && sl->whole &&
@@ -370,8 +371,12 @@ lt_tracker_associate_split(lt_tracker *tr, const lt_image *frame,
             lt_tracker_end_at(tr, k, LT_END_TENTATIVE);
             continue;
         }
+        /* One brought back by a detection that no other follows within
+         * the m - k frames a tentative one may miss was not the vehicle
+         * that left (a lone false detection there): it ends. */
         if (!t->designated && t->state == LT_TRACK_CONFIRMED &&
-            t->coast > c->max_coast) {
+            (t->coast > c->max_coast ||
+             (sl->revived && t->coast > c->confirm_frames - c->confirm_hits))) {
             lt_tracker_end_at(tr, k, LT_END_UNDETECTED);
             continue;
         }

@@ -41,6 +41,7 @@ typedef struct {
      * update of departed_at (lt_tracker.frame then); in no order. */
     bool departed;
     int64_t departed_at;
+    bool revived;       /* brought back and not detected since */
     bool whole;         /* some detection of it could confirm it (see
                          * lt_tracker_box_confirms()) */
     int streak;         /* frames with detections in a row that detected

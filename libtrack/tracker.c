@@ -626,6 +626,7 @@ lt_tracker_start(lt_tracker *tr, const lt_image *frame, int x, int y, int id,
     sl->track.hits = designated ? 0 : 1;
     sl->track.coast = 0;
     sl->track.user = NULL;
+    sl->revived = false;
     sl->expiry = 0;
     sl->fvx = sl->fvy = 0;
     sl->hn = sl->hh = 0;
@@ -851,6 +852,7 @@ lt_tracker_revive(lt_tracker *tr, const lt_image *frame,
     sl->track.coast = 0;
     sl->track.hits++;
     sl->streak = 1;
+    sl->revived = true;
     if (lt_tracker_box_confirms(tr, b))
         sl->whole = true;
     tr->order[tr->count++] = (int)(sl - tr->slots);

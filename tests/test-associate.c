@@ -799,6 +799,44 @@ leave_west(scene *s, lt_tracker *tr, int *xs, const int *ys)
     }
 }
 
+/* A target brought back by a lone detection, which no other follows for
+ * more than m - k frames, ends then (LT_END_UNDETECTED), for good: the
+ * detection where it left was not the vehicle. */
+static void
+test_memory_probation(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 10, 8);
+    int xs[2] = { -4, 60 }, ys[2] = { 40, 20 };
+    ends e;
+
+    memset(&e, 0, sizeof e);
+    lt_tracker_set_end_callback(tr, on_ends, &e);
+    leave_west(s, tr, xs, ys);
+    for (int frame = 9; frame <= 16; frame++) {
+        lt_tracker_detection d[2] = { det(xs[1], ys[1], PW, PH, 1.0),
+                                      det(0, ys[0], 14, PH, 0.9) };
+        lt_assoc_stats st;
+        lt_track t;
+
+        draw(s, xs, ys, 2);
+        lt_tracker_update(tr, &s->img);
+        lt_tracker_associate(tr, &s->img, d, frame == 12 ? 2 : 1, &st);
+        if (frame == 12)
+            assert_int_equal(st.revived, 1);
+        if (frame >= 12 && frame < 15) {
+            assert_int_equal(get(tr, 1).coast, frame - 12);
+            assert_int_equal(e.calls[1], 0);
+        } else if (frame >= 15) {
+            assert_int_equal(lt_tracker_lookup(tr, 1, &t),
+                             LT_ERROR_NOT_FOUND);
+            assert_int_equal(e.calls[1], 1);
+            assert_int_equal(e.reason[1], LT_END_UNDETECTED);
+        }
+    }
+    lt_tracker_free(tr);
+}
+
 /* A remembered target gives its slot up when a new one needs it (the
  * oldest to leave first, its end callback then), and lt_tracker_clear()
  * ends it (LT_END_REMOVED) without counting it as a target.  memory is
@@ -1219,6 +1257,8 @@ main(void)
                                         teardown),
         cmocka_unit_test_setup_teardown(test_memory, setup, teardown),
         cmocka_unit_test_setup_teardown(test_memory_slots, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_memory_probation, setup,
+                                        teardown),
         cmocka_unit_test_setup_teardown(test_ids, setup, teardown),
         cmocka_unit_test_setup_teardown(test_designated_priority, setup,
                                         teardown),

@@ -358,7 +358,10 @@ typedef struct {
  *     detection's, L the longer side of its box and f the frames since it
  *     left (so
  *     that a vehicle beside it the detector only now sees does not take
- *     its id);
+ *     its id); one brought back that no detection matches for more than
+ *     m - k frames after ends (LT_END_UNDETECTED): a lone false
+ *     detection where a vehicle left does not bring back a target that
+ *     then coasts;
  *  6. every other target coasts (except a designated one that no
  *     detection has matched yet: it is tracked by its template alone, as
  *     without detections): coast + 1; a tentative one that can no
