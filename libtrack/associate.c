@@ -404,7 +404,6 @@ lt_tracker_associate_split(lt_tracker *tr, const lt_image *frame,
 
     /* 5. New tentative targets, most confident first, or remembered ones
      * back. */
-    lt_tracker_forget(tr, false, LT_END_LEFT_VIEW);
     for (int j = 0; j < high; j++) {
         const lt_tracker_detection *d = &tr->dets[j];
         lt_slot *sl;

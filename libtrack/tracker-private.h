@@ -152,9 +152,6 @@ void lt_tracker_extend(const lt_tracker *tr, const lt_slot *s,
 void lt_tracker_learn_size(const lt_tracker *tr, lt_slot *s,
                            const lt_box *d, const lt_box *b);
 
-/* Ends the remembered targets whose memory has passed (all: every one,
- * with reason). */
-void lt_tracker_forget(lt_tracker *tr, bool all, lt_end_reason reason);
 
 /* Brings back the remembered target detection d (clipped) is of, by the
  * rule of lt_tracker_associate()'s step 5, pulled to d; returns its slot,

@@ -789,15 +789,17 @@ lt_tracker_end_at(lt_tracker *tr, int k, lt_end_reason reason)
         tr->end_cb(&sl->track, reason, tr->end_data);
 }
 
-void
-lt_tracker_forget(lt_tracker *tr, bool all, lt_end_reason reason)
+/* Ends the remembered targets whose memory has passed (LT_END_LEFT_VIEW),
+ * or, all, every one (LT_END_REMOVED). */
+static void
+forget(lt_tracker *tr, bool all)
 {
     for (int i = 0; i < tr->cfg.capacity; i++) {
         slot *sl = &tr->slots[i];
 
         if (sl->departed &&
             (all || tr->frame - sl->departed_at > tr->cfg.memory))
-            forget_slot(tr, sl, all ? reason : LT_END_LEFT_VIEW);
+            forget_slot(tr, sl, all ? LT_END_REMOVED : LT_END_LEFT_VIEW);
     }
 }
 
@@ -946,7 +948,7 @@ lt_tracker_clear(lt_tracker *tr)
     n = tr->count;
     while (tr->count > 0)
         lt_tracker_end_at(tr, tr->count - 1, LT_END_REMOVED);
-    lt_tracker_forget(tr, true, LT_END_REMOVED);
+    forget(tr, true);
     return n;
 }
 
@@ -1387,7 +1389,7 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         k++;
     }
     tr->frame++;
-    lt_tracker_forget(tr, false, LT_END_LEFT_VIEW);
+    forget(tr, false);
     return tr->count;
 }
 

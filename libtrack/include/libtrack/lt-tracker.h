@@ -230,7 +230,7 @@ LT_API int lt_tracker_set_search_mode(lt_tracker *tr, lt_search_mode mode);
 LT_API int lt_tracker_set_max_coast(lt_tracker *tr, int max_coast);
 /* Changes memory (lt_tracker_config.memory) while running: the targets
  * remembered longer than the new value end on the next
- * lt_tracker_update() or lt_tracker_associate().  0 or LT_ERROR_RANGE. */
+ * lt_tracker_update().  0 or LT_ERROR_RANGE. */
 LT_API int lt_tracker_set_memory(lt_tracker *tr, int memory);
 
 /* Frames given to lt_tracker_add() and lt_tracker_update() are the
