@@ -37,6 +37,9 @@
 #                 aerial-cars-dev/DJI_0013-0036.jpg and
 #                 aerial-cars-dev/MOS81.png, all three held out from the
 #                 detector's training (train/split.txt).
+#   MOT_SEQUENCES which sequences: "all" (default), "scenegen" (the two
+#                 traffic clips only) or "hover" (the hover sequences only,
+#                 as when HOVER_LIST gives more photographs).
 #   HOVER_ARGS    tools/hover options, default "--width 640 --height 480
 #                 --frames 300 --seed 1".
 #   LT_DATA       the shared data (else ../shared/data, /work/shared/data);
@@ -197,8 +200,17 @@ echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 : >"$out/detectors.txt"
 te_agree=0
 te_differ=0
+seqs=${MOT_SEQUENCES:-all}
+case $seqs in
+all) palettes="saturated mixed" ;;
+scenegen) palettes="saturated mixed" ;;
+hover) palettes= ;;
+*)
+    echo "mot-peers: MOT_SEQUENCES is all, scenegen or hover, not '$seqs'" >&2
+    exit 1 ;;
+esac
 
-for palette in saturated mixed; do
+for palette in $palettes; do
     name=traffic-$palette
     if [ ! -s "$out/$name.rgb" ]; then
         "$build/tools/scenegen" --width 640 --height 480 --frames 300 \
@@ -210,7 +222,9 @@ for palette in saturated mixed; do
         scenegen "${DETECTOR:-vehicleextract min-width=16 min-height=16}"
 done
 
-if [ ! -d "$data" ]; then
+if [ "$seqs" = scenegen ]; then
+    :
+elif [ ! -d "$data" ]; then
     echo
     echo "mot-peers: no shared data at $data (set LT_DATA): the hover" \
          "sequences skipped"

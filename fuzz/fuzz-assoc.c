@@ -103,6 +103,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     cfg.first_id = fz_range(&r, 1, 1000);
     cfg.search_mode = fz_range(&r, 0, 1) ? LT_SEARCH_PREDICTIVE
                                          : LT_SEARCH_FULL;
+    cfg.min_relative_size = fz_double(&r, 0, 1);
     if (lt_tracker_new(&cfg, &tr) < 0)
         return 0;
     pixels = malloc((size_t)w * (size_t)h);
@@ -156,14 +157,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                      "stats %d %d %d of %d", st.ignored, st.matched,
                      st.matched_low, n);
             /* Low ones never start a target nor bring a remembered one
-             * back; one brought back keeps its id. */
-            FZ_CHECK(st.revived >= 0 &&
-                         st.started + st.revived <= n - n_low &&
+             * back, nor are judged too small to; one brought back keeps
+             * its id. */
+            FZ_CHECK(st.revived >= 0 && st.small >= 0 &&
+                         st.started + st.revived + st.small <= n - n_low &&
                          lt_tracker_next_id(tr) - next0 == st.started &&
                          ret == count0 + st.started + st.revived - st.ended,
-                     "started %d and revived %d of %d first-pass "
+                     "started %d, revived %d and small %d of %d first-pass "
                      "detections, ids %d -> %d, count %d -> %d, ended %d",
-                     st.started, st.revived, n - n_low, next0,
+                     st.started, st.revived, st.small, n - n_low, next0,
                      lt_tracker_next_id(tr), count0, ret, st.ended);
         }
         check_tracker(tr, w, h, cfg.capacity);

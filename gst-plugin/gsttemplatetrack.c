@@ -62,7 +62,11 @@
  * drifting view of a hovering camera cuts) is remembered for
  * #GstTemplateTrack:memory frames: a vehicle detected where it left takes
  * its id back (the total of distinct vehicles counts it once; its path
- * in the origin-destination table ended when it left).  A frame without any vehicle meta is
+ * in the origin-destination table ended when it left).  A vehicle meta
+ * wholly in view whose longer side is less than
+ * #GstTemplateTrack:min-relative-size of the scene's usual vehicle's (the
+ * lower median of two or more confirmed tracks') starts no track: a
+ * person or a sign beside vehicles seen from above.  A frame without any vehicle meta is
  * only searched (a detector that runs every few frames), unless
  * #GstTemplateTrack:sparse-detections is FALSE: then it counts as a frame
  * in which the detector saw nothing.  Designated targets (clicks, signals, the targets property)
@@ -180,6 +184,7 @@ GST_DEBUG_CATEGORY_STATIC (gst_template_track_debug);
  * crown at traffic speed, far shorter than a stale track would stay. */
 #define DEFAULT_EXPIRY 30
 #define DEFAULT_MEMORY 150
+#define DEFAULT_MIN_RELATIVE_SIZE 0.3
 #define DEFAULT_CONFIRM_HITS 3
 #define DEFAULT_CONFIRM_FRAMES 5
 #define DEFAULT_SPARSE_DETECTIONS TRUE
@@ -210,6 +215,7 @@ enum
   PROP_ROI,
   PROP_MAX_COAST,
   PROP_MEMORY,
+  PROP_MIN_RELATIVE_SIZE,
   PROP_CONFIRM_HITS,
   PROP_CONFIRM_FRAMES,
   PROP_SPARSE_DETECTIONS,
@@ -267,6 +273,7 @@ struct _GstTemplateTrack
   gboolean post_messages;
   guint expiry;                 /* max-coast; "expiry" is its old name */
   guint memory;
+  gdouble min_relative_size;
   guint confirm_hits, confirm_frames;
   gboolean sparse_detections;
   GstTemplateTrackSearch search_mode;
@@ -297,6 +304,7 @@ struct _GstTemplateTrack
                                  * boxes, second pass only */
   guint tracker_max_coast;
   guint tracker_memory;
+  gdouble tracker_min_relative_size;
   lt_format format;             /* of the frames: GRAY8 for YUV's luma */
   gint n, search;               /* template and search size in force */
   gint fps_n, fps_d;
@@ -372,6 +380,7 @@ gst_template_track_init (GstTemplateTrack * self)
   self->max_score = DEFAULT_MAX_SCORE;
   self->expiry = DEFAULT_EXPIRY;
   self->memory = DEFAULT_MEMORY;
+  self->min_relative_size = DEFAULT_MIN_RELATIVE_SIZE;
   self->confirm_hits = DEFAULT_CONFIRM_HITS;
   self->confirm_frames = DEFAULT_CONFIRM_FRAMES;
   self->sparse_detections = DEFAULT_SPARSE_DETECTIONS;
@@ -414,6 +423,9 @@ gst_template_track_set_property (GObject * object, guint prop_id,
       break;
     case PROP_MEMORY:
       self->memory = g_value_get_uint (value);
+      break;
+    case PROP_MIN_RELATIVE_SIZE:
+      self->min_relative_size = g_value_get_double (value);
       break;
     case PROP_CONFIRM_HITS:
       self->confirm_hits = g_value_get_uint (value);
@@ -498,6 +510,9 @@ gst_template_track_get_property (GObject * object, guint prop_id,
       break;
     case PROP_MEMORY:
       g_value_set_uint (value, self->memory);
+      break;
+    case PROP_MIN_RELATIVE_SIZE:
+      g_value_set_double (value, self->min_relative_size);
       break;
     case PROP_CONFIRM_HITS:
       g_value_set_uint (value, self->confirm_hits);
@@ -914,6 +929,7 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   lt_traffic_stats st;
   lt_image img;
   guint max_coast, memory;
+  gdouble min_size;
   gboolean sparse;
   GArray *swap;
   gint count, all, i, ret;
@@ -931,6 +947,7 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   max_score = self->max_score;
   max_coast = MIN (self->expiry, 1000000);
   memory = MIN (self->memory, 1000000);
+  min_size = self->min_relative_size;
   sparse = self->sparse_detections;
   search = self->search_mode;
   mode = self->mode;
@@ -974,6 +991,10 @@ gst_template_track_transform_frame_ip (GstVideoFilter * filter,
   if (memory != self->tracker_memory) {
     lt_tracker_set_memory (self->tracker, (gint) memory);
     self->tracker_memory = memory;
+  }
+  if (min_size != self->tracker_min_relative_size) {
+    lt_tracker_set_min_relative_size (self->tracker, min_size);
+    self->tracker_min_relative_size = min_size;
   }
 
   /* Existing tracks move into this frame first, so that new targets are
@@ -1082,6 +1103,7 @@ make_tracker (GstTemplateTrack * self, gint width, gint height)
       LT_SEARCH_PREDICTIVE : LT_SEARCH_FULL;
   cfg.max_coast = (gint) MIN (self->expiry, 1000000);
   cfg.memory = (gint) MIN (self->memory, 1000000);
+  cfg.min_relative_size = self->min_relative_size;
   cfg.confirm_hits = (gint) MIN (self->confirm_hits, 1000);
   cfg.confirm_frames = (gint) MIN (self->confirm_frames, 1000);
   cfg.capacity = self->capacity;
@@ -1109,6 +1131,7 @@ make_tracker (GstTemplateTrack * self, gint width, gint height)
       GST_TEMPLATE_TRACK_SEARCH_PREDICTIVE : GST_TEMPLATE_TRACK_SEARCH_FULL;
   self->tracker_max_coast = (guint) cfg.max_coast;
   self->tracker_memory = (guint) cfg.memory;
+  self->tracker_min_relative_size = cfg.min_relative_size;
   GST_DEBUG_OBJECT (self, "tracker for %dx%d: template %d, search %d, "
       "%d targets", width, height, self->n, self->search, cfg.capacity);
   return TRUE;
@@ -1359,6 +1382,15 @@ gst_template_track_class_init (GstTemplateTrackClass * klass)
           "remembered, unreported: a vehicle detected where it left takes "
           "its id back (0 = never; above 1000000: 1000000)", 0, G_MAXINT,
           DEFAULT_MEMORY, rw | GST_PARAM_MUTABLE_PLAYING));
+  g_object_class_install_property (gobject_class, PROP_MIN_RELATIVE_SIZE,
+      g_param_spec_double ("min-relative-size", "Minimum relative size",
+          "A vehicle meta wholly in view whose longer side is less than "
+          "this share of the scene's usual vehicle's (the lower median of "
+          "two or more confirmed tracks whose size is known) starts no "
+          "track: "
+          "seen from above, a person or a sign beside the vehicles "
+          "(0 = any size)", 0.0, 1.0, DEFAULT_MIN_RELATIVE_SIZE,
+          rw | GST_PARAM_MUTABLE_PLAYING));
   g_object_class_install_property (gobject_class, PROP_CONFIRM_HITS,
       g_param_spec_uint ("confirm-hits", "Confirmation hits",
           "k: a track started by a detection is reported, drawn and "

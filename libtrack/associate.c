@@ -247,9 +247,10 @@ lt_tracker_associate_split(lt_tracker *tr, const lt_image *frame,
                            lt_assoc_stats *st)
 {
     static const char fn[] = "lt_tracker_associate";
-    lt_assoc_stats s = { 0, 0, 0, 0, 0, 0, 0 };
+    lt_assoc_stats s = { 0, 0, 0, 0, 0, 0, 0, 0 };
     const lt_tracker_config *c;
     int ret, kept = 0, high, count0;
+    double least;
 
     ret = lt_tracker_check_frame(fn, tr, frame);
     if (ret < 0)
@@ -403,7 +404,10 @@ lt_tracker_associate_split(lt_tracker *tr, const lt_image *frame,
     s.ended = count0 - tr->count;
 
     /* 5. New tentative targets, most confident first, or remembered ones
-     * back. */
+     * back; none from a box wholly in view that is small beside the
+     * scene's usual vehicle (judged by the targets as they were before any
+     * of these). */
+    least = c->min_relative_size * lt_tracker_usual_long_side(tr);
     for (int j = 0; j < high; j++) {
         const lt_tracker_detection *d = &tr->dets[j];
         lt_slot *sl;
@@ -411,6 +415,11 @@ lt_tracker_associate_split(lt_tracker *tr, const lt_image *frame,
 
         if (tr->det_used[j] || taken(tr, d))
             continue;
+        if ((d->box.w > d->box.h ? d->box.w : d->box.h) < least &&
+            !lt_tracker_box_at_edge(tr, &d->box)) {
+            s.small++;
+            continue;
+        }
         if (tr->count >= c->capacity) {
             s.dropped++;
             continue;

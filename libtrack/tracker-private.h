@@ -79,6 +79,8 @@ struct lt_tracker {
                               * first */
     lt_tracker_detection *dets;      /* capacity: their clipped copies */
     bool *det_used;          /* capacity: kept detection assigned */
+    double *sides;           /* capacity: longer sides (lt_tracker_
+                              * usual_long_side()) */
     uint32_t *map;           /* SADs of an edge search's patches wholly
                               * in the frame: min(window, frame) on each
                               * axis */
@@ -127,6 +129,12 @@ bool lt_tracker_centre_out(const lt_tracker *tr, const lt_slot *s);
 /* The same judgement of box b (not clipped) as slot s's box. */
 bool lt_tracker_box_centre_out(const lt_tracker *tr, const lt_slot *s,
                                const lt_box *b);
+
+/* The scene's usual vehicle's longer side for step 5's size rule: the
+ * lower median ((n + 1) / 2-th smallest) of the longer sides of the n
+ * confirmed targets whose width and height are both known (full_w,
+ * full_h), or 0 when fewer than two are. */
+double lt_tracker_usual_long_side(lt_tracker *tr);
 
 /* Whether detection box b (clipped to the frame) can confirm a target:
  * wholly in view, or cut by the frame's edge (within a pixel of it) but no

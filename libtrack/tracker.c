@@ -31,6 +31,7 @@ lt_tracker_config_init(lt_tracker_config *cfg, int width, int height)
     cfg->high_confidence = 0.5;
     cfg->low_confidence = 0.1;
     cfg->memory = 150;
+    cfg->min_relative_size = 0.3;
 }
 
 int
@@ -107,6 +108,9 @@ check_config(const lt_tracker_config *cfg, lt_tracker_config *res)
     if (cfg->memory < 0 || cfg->memory > 1000000)
         return lt_fail(LT_ERROR_RANGE, "%s: memory %d is outside "
                        "0..1000000", fn, cfg->memory);
+    if (!(cfg->min_relative_size >= 0.0 && cfg->min_relative_size <= 1.0))
+        return lt_fail(LT_ERROR_RANGE, "%s: min_relative_size %g is "
+                       "outside [0, 1]", fn, cfg->min_relative_size);
     if (!(cfg->low_confidence >= 0.0 &&
           cfg->low_confidence <= cfg->high_confidence &&
           cfg->high_confidence <= 1.0))
@@ -158,6 +162,7 @@ lt_tracker_new(const lt_tracker_config *cfg, lt_tracker **out)
     tr->dets = calloc((size_t)res.capacity, sizeof *tr->dets);
     tr->det_used = calloc((size_t)res.capacity, sizeof *tr->det_used);
     tr->row_k = calloc((size_t)res.capacity, sizeof *tr->row_k);
+    tr->sides = calloc((size_t)res.capacity, sizeof *tr->sides);
     {
         /* An edge search's wholly-inside patches: at most the window's
          * and the frame's side on each axis. */
@@ -171,6 +176,7 @@ lt_tracker_new(const lt_tracker_config *cfg, lt_tracker **out)
     if (!tr->slots || !tr->order || !tr->acc_pool || !tr->pix_pool ||
         !tr->grey || !tr->cost || !tr->match || !tr->det_index ||
         !tr->dets || !tr->det_used || !tr->row_k || !tr->target_det ||
+        !tr->sides ||
         !tr->map ||
         lt_assigner_new(res.capacity, &tr->assigner) < 0) {
         lt_tracker_free(tr);
@@ -202,6 +208,7 @@ lt_tracker_free(lt_tracker *tr)
     free(tr->dets);
     free(tr->det_used);
     free(tr->row_k);
+    free(tr->sides);
     free(tr->map);
     free(tr->target_det);
     lt_assigner_free(tr->assigner);
@@ -280,6 +287,19 @@ lt_tracker_set_memory(lt_tracker *tr, int memory)
         return lt_fail(LT_ERROR_RANGE, "lt_tracker_set_memory: %d is "
                        "outside 0..1000000", memory);
     tr->cfg.memory = memory;
+    return LT_OK;
+}
+
+int
+lt_tracker_set_min_relative_size(lt_tracker *tr, double share)
+{
+    if (!tr)
+        return lt_fail(LT_ERROR_NULL, "lt_tracker_set_min_relative_size: "
+                       "tracker is NULL");
+    if (!(share >= 0.0 && share <= 1.0))
+        return lt_fail(LT_ERROR_RANGE, "lt_tracker_set_min_relative_size: "
+                       "%g is outside [0, 1]", share);
+    tr->cfg.min_relative_size = share;
     return LT_OK;
 }
 
@@ -510,6 +530,33 @@ lt_tracker_box_centre_out(const lt_tracker *tr, const lt_slot *sl,
     shrt /= sized;
     return (cx && centre_out_axis(b->w, b->h, n || s, lng, shrt)) ||
            (cy && centre_out_axis(b->h, b->w, w || e, lng, shrt));
+}
+
+static int
+compare_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+
+    return (x > y) - (x < y);
+}
+
+double
+lt_tracker_usual_long_side(lt_tracker *tr)
+{
+    int n = 0;
+
+    for (int k = 0; k < tr->count; k++) {
+        const lt_slot *o = &tr->slots[tr->order[k]];
+
+        if (!o->sized_w || !o->sized_h ||
+            o->track.state != LT_TRACK_CONFIRMED)
+            continue;
+        tr->sides[n++] = o->full_w > o->full_h ? o->full_w : o->full_h;
+    }
+    if (n < 2)
+        return 0.0;
+    qsort(tr->sides, (size_t)n, sizeof *tr->sides, compare_double);
+    return tr->sides[(n - 1) / 2];
 }
 
 /* One axis of lt_tracker_extend(). */

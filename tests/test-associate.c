@@ -897,6 +897,95 @@ test_memory_slots(void **state)
     assert_null(tr);
 }
 
+/* The size rule of step 5 (min_relative_size, 0.3 by default): with three
+ * confirmed vehicles of 24 x 16 (the usual longer side 24, so the least
+ * 7.2), a first-pass box wholly in view 7 px long starts no target
+ * (lt_assoc_stats.small) while one 8 px long does; one at the frame's
+ * edge starts however small; set to 0, nothing is judged.  Of two
+ * confirmed vehicles, 24 and 48 long, the lower median is the shorter's
+ * (a mean of 36 would refuse 10 px); one confirmed vehicle is not a
+ * scene's usual size.  The share is checked by lt_tracker_new() and
+ * lt_tracker_set_min_relative_size(). */
+static void
+test_small_boxes(void **state)
+{
+    scene *s = *state;
+    lt_tracker *tr = new_tracker(1, 30, 16);
+    int xs[3] = { 10, 60, 110 }, ys[3] = { 10, 30, 80 };
+    lt_tracker_detection d[6];
+    lt_tracker_config cfg;
+    lt_assoc_stats st;
+
+    lt_tracker_get_config(tr, &cfg);
+    assert_true(cfg.min_relative_size == 0.3);
+    draw(s, xs, ys, 3);
+    for (int i = 0; i < 3; i++)
+        d[i] = det(xs[i], ys[i], PW, PH, 1.0);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, d, 3, &st), 3);
+    assert_int_equal(st.started, 3);
+    /* A 7 x 7 box, a 4 x 6 one at the west edge: small, but cut; an 8 x 3
+     * one. */
+    d[3] = det(70, 100, 7, 7, 0.9);
+    d[4] = det(0, 60, 4, 6, 0.9);
+    d[5] = det(130, 10, 8, 3, 0.9);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, d, 6, &st), 5);
+    assert_int_equal(st.matched, 3);
+    assert_int_equal(st.small, 1);
+    assert_int_equal(st.started, 2);
+    assert_int_equal(lt_tracker_find_nearest(tr, 73, 103, 3),
+                     LT_ERROR_NOT_FOUND);
+    /* Off, the same box starts. */
+    assert_int_equal(lt_tracker_set_min_relative_size(tr, 0.0), LT_OK);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, d, 6, &st), 6);
+    assert_int_equal(st.small, 0);
+    assert_int_equal(st.started, 1);
+    assert_int_equal(lt_tracker_set_min_relative_size(tr, -0.1),
+                     LT_ERROR_RANGE);
+    assert_int_equal(lt_tracker_set_min_relative_size(tr, 1.01),
+                     LT_ERROR_RANGE);
+    assert_int_equal(lt_tracker_set_min_relative_size(tr, NAN),
+                     LT_ERROR_RANGE);
+    assert_int_equal(lt_tracker_set_min_relative_size(NULL, 0.3),
+                     LT_ERROR_NULL);
+    lt_tracker_free(tr);
+
+    /* Two confirmed vehicles, 24 and 48 long: 7 px is refused, 10 px
+     * taken. */
+    tr = new_tracker(1, 30, 16);
+    draw(s, xs, ys, 2);
+    d[1] = det(xs[1], ys[1], 48, PH, 1.0);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, d, 2, &st), 2);
+    d[2] = d[3];
+    d[3] = det(120, 90, 10, 6, 0.9);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, d, 4, &st), 3);
+    assert_int_equal(st.small, 1);
+    assert_int_equal(st.started, 1);
+    lt_tracker_free(tr);
+
+    /* One confirmed vehicle is not a scene's usual size. */
+    tr = new_tracker(1, 30, 16);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, d, 1, &st), 1);
+    d[1] = d[2];
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, d, 2, &st), 2);
+    assert_int_equal(st.small, 0);
+    assert_int_equal(st.started, 1);
+    lt_tracker_get_config(tr, &cfg);
+    lt_tracker_free(tr);
+    tr = NULL;
+    cfg.min_relative_size = 1.5;
+    assert_int_equal(lt_tracker_new(&cfg, &tr), LT_ERROR_RANGE);
+    cfg.min_relative_size = NAN;
+    assert_int_equal(lt_tracker_new(&cfg, &tr), LT_ERROR_RANGE);
+    assert_null(tr);
+}
+
 /* Ground the view cuts: a box at the frame's edge larger than the largest
  * vehicle template (4 N_t = 64 here) on a side.  Detected on every frame,
  * from the first on, such a box stays one tentative target (the first
@@ -1259,6 +1348,7 @@ main(void)
         cmocka_unit_test_setup_teardown(test_memory_slots, setup, teardown),
         cmocka_unit_test_setup_teardown(test_memory_probation, setup,
                                         teardown),
+        cmocka_unit_test_setup_teardown(test_small_boxes, setup, teardown),
         cmocka_unit_test_setup_teardown(test_ids, setup, teardown),
         cmocka_unit_test_setup_teardown(test_designated_priority, setup,
                                         teardown),

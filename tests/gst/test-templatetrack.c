@@ -164,8 +164,9 @@ test_property_docs_and_defaults (void **state)
     assert_true (strlen (g_param_spec_get_nick (specs[i])) > 2);
   }
   g_free (specs);
-  /* lines and metres-per-pixel since issue 12, memory since issue 11 */
-  assert_int_equal (own, 21);
+  /* lines and metres-per-pixel since issue 12, memory and
+   * min-relative-size since issue 11 */
+  assert_int_equal (own, 22);
   /* Every frame is analysed, late or not. */
   g_object_get (e, "qos", &qos, NULL);
   assert_false (qos);
@@ -179,14 +180,15 @@ test_property_docs_and_defaults (void **state)
   {
     guint coast, hits, frames;
     gboolean sparse;
-
     guint memory;
+    gdouble min_size;
 
     g_object_get (e, "max-coast", &coast, "confirm-hits", &hits,
         "confirm-frames", &frames, "sparse-detections", &sparse,
-        "memory", &memory, NULL);
+        "memory", &memory, "min-relative-size", &min_size, NULL);
     assert_int_equal (coast, 30);
     assert_int_equal (memory, 150);
+    assert_true (min_size == 0.3);
     assert_int_equal (hits, 3);
     assert_int_equal (frames, 5);
     assert_true (sparse);

@@ -133,6 +133,10 @@ typedef struct {
                           * left brings it back with its id
                           * (lt_tracker_associate()); 0 = never
                           * (0..1000000) */
+    double min_relative_size; /* a detection wholly in view whose longer
+                          * side is less than this share of the scene's
+                          * usual vehicle's starts no target (step 5 of
+                          * lt_tracker_associate()); 0 = any size, [0, 1] */
 } lt_tracker_config;
 
 /* The fastest a target may leave the view and be remembered, pixels a
@@ -143,7 +147,9 @@ typedef struct {
 
 /* Defaults for a width x height frame: the sizes above, a = 0.025, capacity
  * 64, max_score 0, LT_SEARCH_PREDICTIVE, first id 1, confirmation 3 of 5,
- * max_coast 30, confidences 0.5 and 0.1, memory 150 (5 s at 30 fps). */
+ * max_coast 30, confidences 0.5 and 0.1, memory 150 (5 s at 30 fps),
+ * min_relative_size 0.3 (a motorcycle seen from above is about 0.45 of
+ * a car's length, a person about 0.1 to 0.2). */
 LT_API void lt_tracker_config_init(lt_tracker_config *cfg, int width,
                                    int height);
 
@@ -232,6 +238,9 @@ LT_API int lt_tracker_set_max_coast(lt_tracker *tr, int max_coast);
  * remembered longer than the new value end on the next
  * lt_tracker_update().  0 or LT_ERROR_RANGE. */
 LT_API int lt_tracker_set_memory(lt_tracker *tr, int memory);
+/* Changes min_relative_size while running (from the next
+ * lt_tracker_associate()).  0 or LT_ERROR_RANGE. */
+LT_API int lt_tracker_set_min_relative_size(lt_tracker *tr, double share);
 
 /* Frames given to lt_tracker_add() and lt_tracker_update() are the
  * tracker's size, GRAY8 (a grey image or a luma plane) or any RGB-family
@@ -295,6 +304,8 @@ typedef struct {
     int started;         /* tentative targets started */
     int ended;           /* targets ended */
     int revived;         /* remembered targets brought back (step 5) */
+    int small;           /* first-pass detections left over that were too
+                          * small to start a target (step 5) */
 } lt_assoc_stats;
 
 /* Associates the detections of frame (the one of the last
@@ -361,7 +372,15 @@ typedef struct {
  *     its id); one brought back that no detection matches for more than
  *     m - k frames after ends (LT_END_UNDETECTED): a lone false
  *     detection where a vehicle left does not bring back a target that
- *     then coasts;
+ *     then coasts; and a detection wholly in view (not within a pixel of
+ *     the frame's edge) whose longer side is less than min_relative_size
+ *     times the scene's usual vehicle's longer side (the lower median of
+ *     the longer sides of the confirmed targets whose size is known, when
+ *     there are two or more: of a car and a bus, the car's) neither starts
+ *     nor brings back a target:
+ *     seen from above, the vehicles of one scene are of one scale, and a
+ *     box a fraction of theirs is a person, a sign or a speck (a vehicle
+ *     cut by the edge may look that small, and is not judged);
  *  6. every other target coasts (except a designated one that no
  *     detection has matched yet: it is tracked by its template alone, as
  *     without detections): coast + 1; a tentative one that can no
