@@ -56,8 +56,15 @@ def fold_bn(net):
     return net
 
 
-def load(path):
+def load(path, raw=False):
+    """The net of a checkpoint: its model (the moving average of the weights
+    when trained with --ema), or with raw the last step's weights."""
     ck = torch.load(path, map_location="cpu", weights_only=False)
+    if raw:
+        if "model_raw" not in ck:
+            sys.exit("%s: no model_raw (not trained with --ema)" % path)
+        ck = dict(ck, model=ck["model_raw"],
+                  info=dict(ck.get("info", {}), ema=0.0))
     net = VehicleNet(**ck.get("arch", {}))
     net.load_state_dict(ck["model"])
     net.eval()
@@ -164,13 +171,16 @@ def card(ck, onnx_path, height, width):
                              + (" --hard-negatives train/%s" % hard["file"]
                                 if hard else "")
                              + (" --large-weight %g" % info["large_weight"]
-                                if info.get("large_weight", 1.0) != 1.0 else ""),)),
+                                if info.get("large_weight", 1.0) != 1.0 else "")
+                             + (" --ema %g" % info["ema"]
+                                if info.get("ema") else ""),)),
             "seed": info.get("seed"),
             "steps": info.get("steps"), "batch": info.get("batch"),
             "crop": info.get("size"), "threads": info.get("threads"),
             "workers": info.get("workers"), "arch": arch,
             "hard_negatives": hard,
             "large_weight": info.get("large_weight", 1.0),
+            "ema": info.get("ema", 0.0),
             "wall_seconds": info.get("wall_s"), "cpu_seconds": info.get("cpu_s"),
             "framework": "PyTorch %s, ONNX opset 12 (TorchScript exporter)"
                          % info.get("torch"),
@@ -186,9 +196,12 @@ def main():
     ap.add_argument("out")
     ap.add_argument("--width", type=int, default=960)
     ap.add_argument("--height", type=int, default=544)
+    ap.add_argument("--raw", action="store_true",
+                    help="export the last step's weights of a checkpoint "
+                         "trained with --ema, not their moving average")
     a = ap.parse_args()
     torch.set_num_threads(2)
-    net, ck = load(a.checkpoint)
+    net, ck = load(a.checkpoint, a.raw)
     model = export(net, a.out, a.height, a.width)
     print("wrote", a.out, os.path.getsize(a.out), "bytes")
     cpath = os.path.splitext(a.out)[0] + ".json"

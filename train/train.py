@@ -4,7 +4,7 @@ images), and with --synthetic on train/scenegen.py's frames too, and writes a
 checkpoint.
 
     python train/train.py --out /work/train-out/vehicles.pt [--synthetic DIR]
-        [--steps N] [--seed S]
+        [--steps N] [--seed S] [--ema DECAY]
 
 Deterministic: a fixed seed for numpy and torch, one torch thread
 (--threads; on this 2-core machine shared with other work a step cost 0.22
@@ -14,6 +14,13 @@ one sampler in a fixed order, either in the main process (--workers 0) or in
 one worker process (--workers 1, the default) that makes the next batches
 while the net trains on this one: the same batches in the same order either
 way, so the same weights.
+
+With --ema the checkpoint's model is an exponential moving average of the
+weights over the run (Polyak averaging, as YOLOv5's and YOLOX's trainers
+keep one), the last step's weights kept beside it as model_raw
+(export.py --raw): the average only reads the net, so both come from the
+same run and model_raw is exactly the model the same run without --ema
+writes.
 """
 import argparse
 import hashlib
@@ -91,6 +98,21 @@ def batches(sampler, n, size, steps, workers):
             proc.join()
 
 
+def ema_update(ema, net, decay, step):
+    """One step of the moving average: the decay ramps up from 0.5 over the
+    first steps ((1 + step) / (10 + step)) so that the random start is soon
+    forgotten; running statistics are averaged as the weights are, the
+    batch counter copied.  It reads the net and changes only ema, so training
+    follows the same path with or without it."""
+    d = min(decay, (1.0 + step) / (10.0 + step))
+    with torch.no_grad():
+        for k, v in net.state_dict().items():
+            if v.dtype.is_floating_point:
+                ema[k].mul_(d).add_(v.detach(), alpha=1.0 - d)
+            else:
+                ema[k].copy_(v)
+
+
 def cpu_seconds():
     """CPU seconds of this process and of its finished worker."""
     t = 0.0
@@ -117,6 +139,10 @@ def main():
     ap.add_argument("--size", type=int, default=192, help="training crop side")
     ap.add_argument("--lr", type=float, default=4e-3)
     ap.add_argument("--seed", type=int, default=20261217)
+    ap.add_argument("--ema", type=float, default=0.0,
+                    help="decay of an exponential moving average of the weights "
+                         "(and batch-norm statistics), written as the model, the "
+                         "last step's weights beside it as model_raw; 0: none")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--workers", type=int, default=1, choices=(0, 1),
                     help="sampler processes beside the training one")
@@ -164,6 +190,12 @@ def main():
         q = (step - warm) / max(1, a.steps - warm)
         return a.lr * (0.02 + 0.98 * 0.5 * (1 + math.cos(math.pi * q)))
 
+    ema = None
+    if a.ema:
+        if not 0.0 < a.ema < 1.0:
+            sys.exit("--ema: a decay in (0, 1), not %g" % a.ema)
+        ema = {k: v.detach().clone() for k, v in net.state_dict().items()}
+
     net.train()
     log = []
     run = None
@@ -181,6 +213,8 @@ def main():
         loss.backward()
         torch.nn.utils.clip_grad_norm_(net.parameters(), 10.0)
         opt.step()
+        if ema is not None:
+            ema_update(ema, net, a.ema, step)
         v = np.array([loss.item(), l_hm.item(), l_off.item(), l_sz.item()])
         run = v if run is None else 0.98 * run + 0.02 * v
         if step % 20 == 0 or step == a.steps - 1:
@@ -194,7 +228,7 @@ def main():
     net.eval()
     info = {"steps": a.steps, "batch": a.batch, "size": a.size, "lr": a.lr, "seed": a.seed,
             "threads": a.threads, "workers": a.workers, "arch": arch,
-            "large_weight": a.large_weight,
+            "large_weight": a.large_weight, "ema": a.ema,
             "hard_negatives": (None if not a.hard_negatives else {
                 "file": os.path.basename(a.hard_negatives),
                 "md5": hashlib.md5(open(a.hard_negatives, "rb").read()).hexdigest(),
@@ -204,7 +238,10 @@ def main():
             "cpu_s": round(cpu_seconds() - t_cpu, 1), "torch": torch.__version__,
             "training_images": [im.name for im in images]}
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
-    torch.save({"model": net.state_dict(), "arch": arch, "info": info, "log": log}, a.out)
+    ck = {"model": net.state_dict(), "arch": arch, "info": info, "log": log}
+    if ema is not None:
+        ck["model_raw"], ck["model"] = ck["model"], ema
+    torch.save(ck, a.out)
     print(json.dumps({k: v for k, v in info.items() if k != "training_images"}), flush=True)
 
 
