@@ -58,10 +58,11 @@
  * waits, unreported, until it comes wholly into view.  A track no vehicle
  * matches coasts on the template search and its velocity for up to #GstTemplateTrack:max-coast
  * frames with detections, then ends.  A confirmed track that leaves the
- * view at a pixel a frame or slower (a parked or queued vehicle that the
- * drifting view of a hovering camera cuts) is remembered for
- * #GstTemplateTrack:memory frames: a vehicle detected where it left takes
- * its id back (the total of distinct vehicles counts it once; its path
+ * view at a pixel a frame or slower, or moving as the scene does (the
+ * median motion of three or more other tracks: a parked or queued vehicle
+ * that the drifting or panning view of a hovering camera cuts), is
+ * remembered for #GstTemplateTrack:memory frames, its box moved with the
+ * scene: a vehicle detected where that puts it takes its id back (the total of distinct vehicles counts it once; its path
  * in the origin-destination table ended when it left).  A vehicle meta
  * wholly in view whose longer side is less than
  * #GstTemplateTrack:min-relative-size of the scene's usual vehicle's (the
@@ -1378,9 +1379,10 @@ gst_template_track_class_init (GstTemplateTrackClass * klass)
   g_object_class_install_property (gobject_class, PROP_MEMORY,
       g_param_spec_uint ("memory", "Memory",
           "Frames a confirmed track that leaves the view at a pixel a frame "
-          "or slower (a parked or queued vehicle the drifting view cuts) is "
-          "remembered, unreported: a vehicle detected where it left takes "
-          "its id back (0 = never; above 1000000: 1000000)", 0, G_MAXINT,
+          "or slower, or as the scene moves (a parked or queued vehicle the "
+          "drifting view cuts), is remembered, unreported, moved with the "
+          "scene: a vehicle detected where that puts it takes its id back "
+          "(0 = never; above 1000000: 1000000)", 0, G_MAXINT,
           DEFAULT_MEMORY, rw | GST_PARAM_MUTABLE_PLAYING));
   g_object_class_install_property (gobject_class, PROP_MIN_RELATIVE_SIZE,
       g_param_spec_double ("min-relative-size", "Minimum relative size",

@@ -185,6 +185,8 @@ pull(lt_tracker *tr, const lt_image *frame, lt_slot *sl,
     /* The displacement over the frame is the detection's, not the
      * search's. */
     lt_tracker_velocity(tr, sl, x, y);
+    sl->ex[sl->hh] = centre_x(&e);
+    sl->ey[sl->hh] = centre_y(&e);
     if (good) {
         lt_tracker_cut(tr, frame, sl, x, y, &d->box);
     } else {
@@ -358,6 +360,9 @@ lt_tracker_associate_split(lt_tracker *tr, const lt_image *frame,
             sl->track.coast++;
         }
     }
+    /* The scene's motion, for the targets that leave now and those
+     * remembered (lt_tracker_update() moves them with it). */
+    lt_tracker_scene_motion(tr);
     count0 = tr->count;
     for (int k = 0; k < tr->count;) {
         lt_slot *sl = &tr->slots[tr->order[k]];

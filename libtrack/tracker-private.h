@@ -15,6 +15,10 @@
 #define LT_VELOCITY_DETECTIONS 8
 #define LT_VELOCITY_FRAMES 8
 
+/* The weight of each new frame in a target's motion relative to the scene
+ * (lt_slot.rvx, rvy): an exponential average over about 8 frames. */
+#define LT_RELATIVE_RATE 0.125
+
 typedef struct {
     bool active;
     int expiry;         /* lt_tracker_set_expiry(); 0 = never */
@@ -36,11 +40,25 @@ typedef struct {
      * the update of their frame), a ring; hn of them, the newest at hh. */
     double hx[LT_VELOCITY_DETECTIONS], hy[LT_VELOCITY_DETECTIONS];
     int64_t hf[LT_VELOCITY_DETECTIONS];
+    /* The same detections' extents' centres (the box extended to the
+     * vehicle's known size where the edge cuts it, step 4 of
+     * lt_tracker_associate(); else hx, hy): they move as the whole
+     * vehicle does when the edge cuts it, where hx, hy move half as
+     * fast. */
+    double ex[LT_VELOCITY_DETECTIONS], ey[LT_VELOCITY_DETECTIONS];
+    /* Its motion relative to the scene's (lt_tracker_scene_motion()),
+     * pixels a frame, averaged over the rn (at most
+     * LT_VELOCITY_DETECTIONS) frames it measured the scene on while wholly
+     * in view and after. */
+    double rvx, rvy;
+    int rn;
     int hn, hh;
     /* Remembered (lt_tracker_config.memory): it left the view on the
      * update of departed_at (lt_tracker.frame then); in no order. */
     bool departed;
     int64_t departed_at;
+    double mx, my;      /* the scene's motion since it left (lt_tracker.
+                         * gvx, gvy summed over the updates since) */
     bool revived;       /* brought back and not detected since */
     bool whole;         /* some detection of it could confirm it (see
                          * lt_tracker_box_confirms()) */
@@ -67,6 +85,11 @@ struct lt_tracker {
     uint8_t *grey;           /* width x height: luma of RGB frames, converted
                               * only where the searches and templates read */
     int64_t associated;      /* lt_tracker_associate() calls */
+    /* The scene's motion, pixels a frame, as the last
+     * lt_tracker_associate() measured it (lt_tracker_scene_motion()):
+     * its step on the last frame, and smoothed as the targets' velocities
+     * are. */
+    double gvx, gvy;
     lt_end_callback end_cb;
     void *end_data;
     /* Association's scratch, allocated with the tracker. */
@@ -129,6 +152,18 @@ bool lt_tracker_centre_out(const lt_tracker *tr, const lt_slot *s);
 /* The same judgement of box b (not clipped) as slot s's box. */
 bool lt_tracker_box_centre_out(const lt_tracker *tr, const lt_slot *s,
                                const lt_box *b);
+
+/* Measures the scene's motion (gvx, gvy): over the confirmed, not
+ * designated targets a detection matched on this frame after an earlier
+ * one, when there are three or more (else 0), on each axis the median of
+ * their extents' steps since their detection before, per frame: what moves
+ * the remembered targets' boxes on each update (a step, not a smoothed
+ * velocity, which would lag when the camera turns).  Seen from a drifting
+ * camera, the vehicles parked or queued move with the view.  Then, when
+ * measured, adds each such target's step less the scene's to its relative
+ * motion (rvx, rvy), if its box is wholly in view (at the edge its
+ * detections show a part of it that moves otherwise). */
+void lt_tracker_scene_motion(lt_tracker *tr);
 
 /* The scene's usual vehicle's longer side for step 5's size rule: the
  * lower median ((n + 1) / 2-th smallest) of the longer sides of the n

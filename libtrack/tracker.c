@@ -406,32 +406,41 @@ lt_tracker_cut(lt_tracker *tr, const lt_image *frame, lt_slot *sl, int x,
     sl->recent = 0;
 }
 
+/* The detection a velocity is measured from (sl->hn >= 2): the oldest
+ * within LT_VELOCITY_FRAMES frames of the newest, else the one before the
+ * newest: the displacement over a few frames, not one (a box's edges
+ * jitter by a pixel, which over one frame is a pixel a frame of velocity,
+ * and 30 pixels after max_coast frames). */
+static int
+velocity_base(const lt_slot *sl)
+{
+    int old = (sl->hh + LT_VELOCITY_DETECTIONS - 1) % LT_VELOCITY_DETECTIONS;
+
+    for (int k = 2; k <= sl->hn; k++) {
+        int i = (sl->hh + LT_VELOCITY_DETECTIONS - (k - 1)) %
+                LT_VELOCITY_DETECTIONS;
+
+        if (sl->hf[sl->hh] - sl->hf[i] > LT_VELOCITY_FRAMES)
+            break;
+        old = i;
+    }
+    return old;
+}
+
 void
 lt_tracker_velocity(const lt_tracker *tr, lt_slot *sl, double x, double y)
 {
-    int old, k;
+    int old;
 
     sl->hh = sl->hn == 0 ? 0 : (sl->hh + 1) % LT_VELOCITY_DETECTIONS;
-    sl->hx[sl->hh] = x;
-    sl->hy[sl->hh] = y;
+    sl->hx[sl->hh] = sl->ex[sl->hh] = x;
+    sl->hy[sl->hh] = sl->ey[sl->hh] = y;
     sl->hf[sl->hh] = tr->frame;
     if (sl->hn < LT_VELOCITY_DETECTIONS)
         sl->hn++;
     if (sl->hn < 2)
         return;
-    /* The oldest detection within LT_VELOCITY_FRAMES frames, else the
-     * one before this: the displacement over a few frames, not one (a
-     * box's edges jitter by a pixel, which over one frame is a pixel a
-     * frame of velocity, and 30 pixels after max_coast frames). */
-    old = (sl->hh + LT_VELOCITY_DETECTIONS - 1) % LT_VELOCITY_DETECTIONS;
-    for (k = 2; k <= sl->hn; k++) {
-        int i = (sl->hh + LT_VELOCITY_DETECTIONS - (k - 1)) %
-                LT_VELOCITY_DETECTIONS;
-
-        if (tr->frame - sl->hf[i] > LT_VELOCITY_FRAMES)
-            break;
-        old = i;
-    }
+    old = velocity_base(sl);
     if (tr->frame > sl->hf[old]) {
         sl->fvx = (x - sl->hx[old]) / (double)(tr->frame - sl->hf[old]);
         sl->fvy = (y - sl->hy[old]) / (double)(tr->frame - sl->hf[old]);
@@ -538,6 +547,76 @@ compare_double(const void *a, const void *b)
     double x = *(const double *)a, y = *(const double *)b;
 
     return (x > y) - (x < y);
+}
+
+/* The median of the n values of v (sorted). */
+static double
+median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, compare_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* Of a target detected two or more times, on axis 0 (x) or 1 (y): its
+ * extent's step from the detection before its last, per frame. */
+static double
+extent_step(const lt_slot *o, int axis)
+{
+    int p = (o->hh + LT_VELOCITY_DETECTIONS - 1) % LT_VELOCITY_DETECTIONS;
+    double dt = (double)(o->hf[o->hh] - o->hf[p]);
+
+    if (!(dt > 0))
+        return 0.0;
+    return (axis == 0 ? o->ex[o->hh] - o->ex[p] : o->ey[o->hh] - o->ey[p]) /
+           dt;
+}
+
+/* Whether o was matched on this frame after an earlier detection, and
+ * measures the scene. */
+static bool
+measures_scene(const lt_tracker *tr, const lt_slot *o)
+{
+    return o->track.state == LT_TRACK_CONFIRMED && o->track.coast == 0 &&
+           !o->track.designated && o->hn >= 2 && o->hf[o->hh] == tr->frame;
+}
+
+void
+lt_tracker_scene_motion(lt_tracker *tr)
+{
+    int n = 0;
+
+    for (int axis = 0; axis < 2; axis++) {
+        n = 0;
+        for (int k = 0; k < tr->count; k++) {
+            const lt_slot *o = &tr->slots[tr->order[k]];
+
+            if (measures_scene(tr, o))
+                tr->sides[n++] = extent_step(o, axis);
+        }
+        *(axis == 0 ? &tr->gvx : &tr->gvy) = n < 3 ? 0.0
+                                                  : median(tr->sides, n);
+    }
+    if (n < 3)
+        return;
+    /* Each one wholly in view: its motion against the scene's. */
+    for (int k = 0; k < tr->count; k++) {
+        lt_slot *o = &tr->slots[tr->order[k]];
+        double rx, ry;
+
+        if (!measures_scene(tr, o) || lt_tracker_box_at_edge(tr, &o->box))
+            continue;
+        rx = extent_step(o, 0) - tr->gvx;
+        ry = extent_step(o, 1) - tr->gvy;
+        if (o->rn == 0) {
+            o->rvx = rx;
+            o->rvy = ry;
+        } else {
+            o->rvx += LT_RELATIVE_RATE * (rx - o->rvx);
+            o->rvy += LT_RELATIVE_RATE * (ry - o->rvy);
+        }
+        if (o->rn < LT_VELOCITY_DETECTIONS)
+            o->rn++;
+    }
 }
 
 double
@@ -677,6 +756,8 @@ lt_tracker_start(lt_tracker *tr, const lt_image *frame, int x, int y, int id,
     sl->expiry = 0;
     sl->fvx = sl->fvy = 0;
     sl->hn = sl->hh = 0;
+    sl->rn = 0;
+    sl->rvx = sl->rvy = 0;
     sl->streak = designated ? 0 : 1;
     if (!designated)
         lt_tracker_velocity(tr, sl, x, y);
@@ -815,6 +896,18 @@ forget_slot(lt_tracker *tr, slot *sl, lt_end_reason reason)
         tr->end_cb(&sl->track, reason, tr->end_data);
 }
 
+/* Whether slot sl, leaving, moves as the scene does: measured against the
+ * scene on LT_VELOCITY_DETECTIONS frames or more while wholly in view, its
+ * mean motion relative to it within LT_MEMORY_SPEED (a vehicle parked or
+ * queued that the camera's drift takes out of view). */
+static bool
+moves_with_scene(const slot *sl)
+{
+    return sl->rn >= LT_VELOCITY_DETECTIONS &&
+           sl->rvx * sl->rvx + sl->rvy * sl->rvy <=
+               LT_MEMORY_SPEED * LT_MEMORY_SPEED;
+}
+
 void
 lt_tracker_end_at(lt_tracker *tr, int k, lt_end_reason reason)
 {
@@ -825,10 +918,12 @@ lt_tracker_end_at(lt_tracker *tr, int k, lt_end_reason reason)
     tr->count--;
     if (reason == LT_END_LEFT_VIEW && tr->cfg.memory > 0 &&
         !sl->track.designated && sl->track.state == LT_TRACK_CONFIRMED &&
-        sl->fvx * sl->fvx + sl->fvy * sl->fvy <=
-            LT_MEMORY_SPEED * LT_MEMORY_SPEED) {
+        (sl->fvx * sl->fvx + sl->fvy * sl->fvy <=
+             LT_MEMORY_SPEED * LT_MEMORY_SPEED ||
+         moves_with_scene(sl))) {
         sl->departed = true;
         sl->departed_at = tr->frame;
+        sl->mx = sl->my = 0;
         return;
     }
     sl->active = false;
@@ -861,14 +956,19 @@ lt_tracker_revive(lt_tracker *tr, const lt_image *frame,
 
     for (int i = 0; i < tr->cfg.capacity; i++) {
         slot *c = &tr->slots[i];
-        /* Its box as it was when it left: clipped to the frame. */
-        const lt_box *v = &c->track.box;
+        /* Its extent as it was last reported, moved with the scene since
+         * it left (in view or not), against the detection laid out to
+         * its known size where the edge cuts it: the whole vehicle's
+         * place against the whole vehicle's. */
+        lt_box m = { c->track.extent.x + c->mx, c->track.extent.y + c->my,
+                     c->track.extent.w, c->track.extent.h }, w;
         double dx, dy, e, r, q;
 
         if (!c->departed)
             continue;
-        dx = v->x + v->w / 2 - bx;
-        dy = v->y + v->h / 2 - by;
+        lt_tracker_extend(tr, c, b, &w);
+        dx = m.x + m.w / 2 - (w.x + w.w / 2);
+        dy = m.y + m.h / 2 - (w.y + w.h / 2);
         e = sqrt(dx * dx + dy * dy);
         /* The distance it may have come back at grows from 0 to half its
          * length over max_coast + 1 frames. */
@@ -876,7 +976,7 @@ lt_tracker_revive(lt_tracker *tr, const lt_image *frame,
             ((double)tr->cfg.max_coast + 1.0);
         r = 0.5 * (c->box.w > c->box.h ? c->box.w : c->box.h) *
             (q < 1 ? q : 1);
-        if ((e <= r || lt_box_iou(v, b) >= 0.3) && e < near) {
+        if ((e <= r || lt_box_iou(&m, &w) >= 0.3) && e < near) {
             near = e;
             sl = c;
         }
@@ -1436,6 +1536,11 @@ lt_tracker_update(lt_tracker *tr, const lt_image *frame)
         k++;
     }
     tr->frame++;
+    for (int i = 0; i < tr->cfg.capacity; i++)
+        if (tr->slots[i].departed) {
+            tr->slots[i].mx += tr->gvx;
+            tr->slots[i].my += tr->gvy;
+        }
     forget(tr, false);
     return tr->count;
 }

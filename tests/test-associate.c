@@ -779,6 +779,80 @@ test_memory(void **state)
     lt_tracker_free(tr);
 }
 
+/* The camera pans: four parked vehicles move with the view, 3 pixels a
+ * frame west on frames 1-29, then back east, and 3 pixels a frame south
+ * on frames 31-36, so that A comes back 18 pixels below where it left,
+ * further than the gate reaches (each detected while any of it is in
+ * view).  A, wholly in view on frames 1-14, then cut by the west edge,
+ * leaves the view at the scene's speed, three times LT_MEMORY_SPEED: it
+ * moved with the scene (B, C and D measure it) while wholly in view, so it
+ * is remembered, its box moved with the scene while it is out; when the
+ * view brings it back it takes its id back on its first detection, and no
+ * new target is started.  Alone (nothing to measure the scene's motion
+ * by), A leaving at 3 pixels a frame is a vehicle driving out: it ends at
+ * once and does not come back. */
+static void
+test_memory_scene_motion(void **state)
+{
+    scene *s = *state;
+
+    for (int alone = 0; alone <= 1; alone++) {
+        lt_tracker *tr = new_tracker(1, 10, 8);
+        int xs[4] = { 40, 100, 120, 130 }, ys[4] = { 40, 10, 50, 85 };
+        int nv = alone ? 1 : 4, out = 0, back = 0;
+        ends e;
+
+        memset(&e, 0, sizeof e);
+        assert_int_equal(lt_tracker_set_memory(tr, 40), LT_OK);
+        lt_tracker_set_end_callback(tr, on_ends, &e);
+        for (int frame = 1; frame <= 50; frame++) {
+            lt_tracker_detection d[4];
+            lt_assoc_stats st;
+            lt_track t;
+            int n = 0;
+
+            for (int i = 0; i < nv; i++)
+                if (xs[i] > -PW)
+                    d[n++] = det(xs[i], ys[i], PW, PH, 1.0);
+            draw(s, xs, ys, nv);
+            lt_tracker_update(tr, &s->img);
+            lt_tracker_associate(tr, &s->img, d, n, &st);
+            if (lt_tracker_lookup(tr, 1, &t) < 0) {
+                if (!out)
+                    out = frame;
+            } else if (out && !back) {
+                back = frame;
+                assert_int_equal(st.revived, 1);
+            }
+            for (int i = 0; i < nv; i++) {
+                xs[i] += frame < 30 ? -3 : 3;
+                ys[i] += frame >= 31 && frame <= 36 ? 3 : 0;
+            }
+        }
+        /* A leaves while its centre goes out (x + 12 < 0: frame 8) and
+         * is back in view from frame 21 (x > -24). */
+        /* Alone, the edge rules end A on frame 21 (x = -20, 4 pixels of
+         * it in view), for good; what is detected there after is new.
+         * With the scene's motion known, it is lost once nothing of it is
+         * detected (x = -26, frame 23), and comes back on its first
+         * detection (x = -23, one pixel of it in view, frame 38). */
+        assert_int_equal(out, alone ? 21 : 23);
+        if (!alone) {
+            assert_int_equal(e.calls[1], 0);
+            assert_int_equal(back, 38);
+            assert_int_equal(get(tr, 1).state, LT_TRACK_CONFIRMED);
+            assert_int_equal(lt_tracker_next_id(tr), 5);
+        } else {
+            assert_int_equal(e.calls[1], 1);
+            assert_int_equal(e.reason[1], LT_END_LEFT_VIEW);
+            assert_int_equal(back, 0);
+            assert_true(lt_tracker_find_nearest(tr, xs[0] + 12, ys[0] + 8,
+                                                12) > 1);
+        }
+        lt_tracker_free(tr);
+    }
+}
+
 /* Frames 1-8 of a vehicle moving out by the west edge at a pixel a frame,
  * detected on frames 1-5 (it leaves on frame 8, as A of test_memory), and
  * one in the middle detected on every frame: xs[0] starts at -4, xs[1] and
@@ -1347,6 +1421,8 @@ main(void)
         cmocka_unit_test_setup_teardown(test_memory, setup, teardown),
         cmocka_unit_test_setup_teardown(test_memory_slots, setup, teardown),
         cmocka_unit_test_setup_teardown(test_memory_probation, setup,
+                                        teardown),
+        cmocka_unit_test_setup_teardown(test_memory_scene_motion, setup,
                                         teardown),
         cmocka_unit_test_setup_teardown(test_small_boxes, setup, teardown),
         cmocka_unit_test_setup_teardown(test_ids, setup, teardown),

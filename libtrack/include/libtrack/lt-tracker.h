@@ -140,9 +140,10 @@ typedef struct {
 } lt_tracker_config;
 
 /* The fastest a target may leave the view and be remembered, pixels a
- * frame (see lt_tracker_config.memory): a vehicle the drifting view of a
- * hovering camera cuts, parked or queued, may come back into it; one
- * driving out does not. */
+ * frame, or the most its velocity may differ from the scene's (see
+ * lt_tracker_config.memory and lt_tracker_associate()): a vehicle the
+ * drifting view of a hovering camera cuts, parked or queued, may come back
+ * into it; one driving out does not. */
 #define LT_MEMORY_SPEED 1.0
 
 /* Defaults for a width x height frame: the sizes above, a = 0.025, capacity
@@ -363,11 +364,12 @@ typedef struct {
  *     confirmed at once (those vehicles were there before the stream),
  *     unless it is such ground at the edge; but first, if a remembered
  *     target (see below) is there, it brings back the nearest such one,
- *     confirmed, with its id and user data: one whose box (clipped, as it
- *     was when it left) overlaps the detection's at IoU >= 0.3, or whose
- *     centre is within L / 2 min(1, f / (max_coast + 1)) of the
- *     detection's, L the longer side of its box and f the frames since it
- *     left (so
+ *     confirmed, with its id and user data: one whose extent as last
+ *     reported, moved with the scene since (below), in view or not,
+ *     overlaps the detection's box laid out to its known size as in step
+ *     4 at IoU >= 0.3, or whose centre is within
+ *     L / 2 min(1, f / (max_coast + 1)) of that box's, L the longer side
+ *     of its box and f the frames since it left (so
  *     that a vehicle beside it the detector only now sees does not take
  *     its id); one brought back that no detection matches for more than
  *     m - k frames after ends (LT_END_UNDETECTED): a lone false
@@ -401,7 +403,9 @@ typedef struct {
  *     and then coasts on).
  * A confirmed, not designated target that ends because it left the view
  * (here or in lt_tracker_update()) moving at most LT_MEMORY_SPEED pixels a
- * frame is remembered for memory frames (lt_tracker_update() calls; it
+ * frame, or moving as the scene does (below), is remembered for memory
+ * frames
+ * (lt_tracker_update() calls; it
  * ends on the memory + 1-th after the frame it left on): it
  * is no target meanwhile (not counted, reported or found by id), the end
  * callback is called for it only when it ends for good (with
@@ -409,7 +413,19 @@ typedef struct {
  * remembered one when a new target needed one), or with LT_END_REMOVED by
  * lt_tracker_clear().  With a drifting view, a parked or queued vehicle it
  * cuts leaves and comes back: ByteTrack keeps such a "lost" track for 30
- * frames.
+ * frames.  The scene's motion is measured on every call, over the
+ * confirmed, not designated targets matched on this frame after an
+ * earlier detection, when there are three or more (else it is taken as
+ * still): on each axis the median of their extents' steps since their
+ * detection before, per frame.  It moves each remembered target's extent
+ * on every lt_tracker_update() until the next call (a camera that pans
+ * away and back brings back a parked vehicle where it is now, not where
+ * it left); and each of those targets whose box is wholly in view adds
+ * its own step less the scene's to an exponential average (each frame
+ * weighing 1/8): one that leaves after 8 or more such frames, this average
+ * within LT_MEMORY_SPEED, moves as the scene does, however fast the view
+ * takes it out.  The extent is the box extended to the vehicle's known
+ * size where the edge cuts it (step 4).
  * A coasting target is searched for around the place its velocity
  * predicts.  st, if not NULL, is filled in.  Returns the number of active
  * targets, or LT_ERROR_NULL, LT_ERROR_MISMATCH, ... (dets may be NULL when
