@@ -37,6 +37,7 @@
 #                 aerial-cars-dev/DJI_0013-0036.jpg and
 #                 aerial-cars-dev/MOS81.png, all three held out from the
 #                 detector's training (train/split.txt).
+#                 bench/hover-held-out.txt lists 11 more held out.
 #   MOT_SEQUENCES which sequences: "all" (default), "scenegen" (the two
 #                 traffic clips only) or "hover" (the hover sequences only,
 #                 as when HOVER_LIST gives more photographs).
