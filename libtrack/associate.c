@@ -379,10 +379,16 @@ lt_tracker_associate_split(lt_tracker *tr, const lt_image *frame,
         }
         /* One brought back by a detection that no other follows within
          * the m - k frames a tentative one may miss was not the vehicle
-         * that left (a lone false detection there): it ends. */
+         * that left (a lone false detection there), or the vehicle is
+         * not yet back (a glimpse of it at the edge): it is remembered
+         * again, and does not coast. */
         if (!t->designated && t->state == LT_TRACK_CONFIRMED &&
-            (t->coast > c->max_coast ||
-             (sl->revived && t->coast > c->confirm_frames - c->confirm_hits))) {
+            sl->revived && t->coast > c->confirm_frames - c->confirm_hits) {
+            lt_tracker_forget_again(tr, k);
+            continue;
+        }
+        if (!t->designated && t->state == LT_TRACK_CONFIRMED &&
+            t->coast > c->max_coast) {
             lt_tracker_end_at(tr, k, LT_END_UNDETECTED);
             continue;
         }

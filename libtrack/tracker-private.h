@@ -128,6 +128,12 @@ int lt_tracker_start(lt_tracker *tr, const lt_image *frame, int x, int y,
 void lt_tracker_cut(lt_tracker *tr, const lt_image *frame, lt_slot *s, int x,
                     int y, const lt_box *box);
 
+/* Takes the target at position k of the order, brought back from memory
+ * (lt_tracker_revive()), back into memory, without telling the callback:
+ * its memory runs on from when it first left, its extent (as last
+ * reported) moving with the scene from now. */
+void lt_tracker_forget_again(lt_tracker *tr, int k);
+
 /* Ends the target at position k of the order, telling the callback. */
 void lt_tracker_end_at(lt_tracker *tr, int k, lt_end_reason reason);
 

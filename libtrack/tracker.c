@@ -931,6 +931,21 @@ lt_tracker_end_at(lt_tracker *tr, int k, lt_end_reason reason)
         tr->end_cb(&sl->track, reason, tr->end_data);
 }
 
+void
+lt_tracker_forget_again(lt_tracker *tr, int k)
+{
+    slot *sl = &tr->slots[tr->order[k]];
+
+    for (int i = k + 1; i < tr->count; i++)
+        tr->order[i - 1] = tr->order[i];
+    tr->count--;
+    sl->departed = true;
+    sl->revived = false;
+    /* Moved with the scene from its extent now; its memory still runs
+     * from when it first left. */
+    sl->mx = sl->my = 0;
+}
+
 /* Ends the remembered targets whose memory has passed (LT_END_LEFT_VIEW),
  * or, all, every one (LT_END_REMOVED). */
 static void

@@ -874,40 +874,48 @@ leave_west(scene *s, lt_tracker *tr, int *xs, const int *ys)
 }
 
 /* A target brought back by a lone detection, which no other follows for
- * more than m - k frames, ends then (LT_END_UNDETECTED), for good: the
- * detection where it left was not the vehicle. */
+ * more than m - k frames, is remembered again then (no end callback, no
+ * coasting): the detection where it left was a false one, or a glimpse of
+ * the vehicle.  A detection there later brings it back again; and its
+ * memory (20) runs from when it first left (frame 8), not from its return
+ * to memory: it ends for good (LT_END_LEFT_VIEW) on the update of frame
+ * 8 + 20 + 1. */
 static void
 test_memory_probation(void **state)
 {
     scene *s = *state;
     lt_tracker *tr = new_tracker(1, 10, 8);
-    int xs[2] = { -4, 60 }, ys[2] = { 40, 20 };
+    int xs[2] = { -4, 60 }, ys[2] = { 40, 20 }, gone = 0;
     ends e;
 
     memset(&e, 0, sizeof e);
+    assert_int_equal(lt_tracker_set_memory(tr, 20), LT_OK);
     lt_tracker_set_end_callback(tr, on_ends, &e);
     leave_west(s, tr, xs, ys);
-    for (int frame = 9; frame <= 16; frame++) {
+    for (int frame = 9; frame <= 40; frame++) {
         lt_tracker_detection d[2] = { det(xs[1], ys[1], PW, PH, 1.0),
                                       det(0, ys[0], 14, PH, 0.9) };
+        bool lone = frame == 12 || frame == 18;
         lt_assoc_stats st;
         lt_track t;
 
         draw(s, xs, ys, 2);
         lt_tracker_update(tr, &s->img);
-        lt_tracker_associate(tr, &s->img, d, frame == 12 ? 2 : 1, &st);
-        if (frame == 12)
+        lt_tracker_associate(tr, &s->img, d, lone ? 2 : 1, &st);
+        if (lone)
             assert_int_equal(st.revived, 1);
-        if (frame >= 12 && frame < 15) {
-            assert_int_equal(get(tr, 1).coast, frame - 12);
-            assert_int_equal(e.calls[1], 0);
+        if ((frame >= 12 && frame < 15) || (frame >= 18 && frame < 21)) {
+            assert_int_equal(get(tr, 1).coast, frame - (frame < 18 ? 12 : 18));
         } else if (frame >= 15) {
             assert_int_equal(lt_tracker_lookup(tr, 1, &t),
                              LT_ERROR_NOT_FOUND);
-            assert_int_equal(e.calls[1], 1);
-            assert_int_equal(e.reason[1], LT_END_UNDETECTED);
         }
+        if (!gone && e.calls[1] > 0)
+            gone = frame;
     }
+    assert_int_equal(gone, 8 + 20 + 1);
+    assert_int_equal(e.calls[1], 1);
+    assert_int_equal(e.reason[1], LT_END_LEFT_VIEW);
     lt_tracker_free(tr);
 }
 

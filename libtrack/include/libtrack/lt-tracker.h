@@ -372,9 +372,10 @@ typedef struct {
  *     of its box and f the frames since it left (so
  *     that a vehicle beside it the detector only now sees does not take
  *     its id); one brought back that no detection matches for more than
- *     m - k frames after ends (LT_END_UNDETECTED): a lone false
- *     detection where a vehicle left does not bring back a target that
- *     then coasts; and a detection wholly in view (not within a pixel of
+ *     m - k frames after is remembered again, its memory running on from
+ *     when it first left (no end callback): a lone false detection where
+ *     a vehicle left, or a glimpse of the vehicle at the edge, does not
+ *     bring back a target that then coasts; and a detection wholly in view (not within a pixel of
  *     the frame's edge) whose longer side is less than min_relative_size
  *     times the scene's usual vehicle's longer side (the lower median of
  *     the longer sides of the confirmed targets whose size is known, when
