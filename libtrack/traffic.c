@@ -46,7 +46,8 @@ typedef struct {
 typedef struct {
     int x1, y1, x2, y2;
     int64_t pos, neg, speeds;
-    double speed_sum;
+    double speed_mean;          /* of the speeds, kept as a running mean:
+                                 * a sum of finite speeds may overflow */
 } count_line;
 
 /* The tracks that ended in frames whose last-seen timestamp was time. */
@@ -185,7 +186,7 @@ clear_state(lt_traffic *tr)
     memset(tr->od, 0, sizeof tr->od);
     for (int k = 0; k < tr->n_lines; k++) {
         tr->lines[k].pos = tr->lines[k].neg = tr->lines[k].speeds = 0;
-        tr->lines[k].speed_sum = 0.0;
+        tr->lines[k].speed_mean = 0.0;
     }
 }
 
@@ -554,7 +555,7 @@ advance_track(lt_traffic *tr, open_track *o, double now)
                     l->neg++;
                 if (known) {
                     l->speeds++;
-                    l->speed_sum += kmh;
+                    l->speed_mean += (kmh - l->speed_mean) / (double)l->speeds;
                 }
             }
         }
@@ -824,7 +825,7 @@ lt_traffic_get_line(const lt_traffic *tr, int index,
     out->pos = l->pos;
     out->neg = l->neg;
     out->speeds = l->speeds;
-    out->mean_kmh = l->speeds > 0 ? l->speed_sum / (double)l->speeds : 0.0;
+    out->mean_kmh = l->speed_mean;
     return LT_OK;
 }
 

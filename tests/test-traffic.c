@@ -2,6 +2,7 @@
  * origin-destination table, vehicles in view, distinct totals with ids that
  * come back, the flow over its window, the end of a stream, capacities, a
  * seeded random run against a plain model, and every argument check. */
+#include <float.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -1094,6 +1095,30 @@ test_line_crossings(void **state)
     lt_traffic_free(tr);
 }
 
+/* A line's mean speed stays finite when its speeds are finite but their
+ * sum is not (an absurd scale; fuzz-traffic found the mean infinite): two
+ * tracks cross at 40 px a second with 1e306 m a pixel, 1.44e308 km/h
+ * each. */
+static void
+test_speed_mean_huge(void **state)
+{
+    lt_traffic *tr = new_traffic(8, 60.0, 64, 64);
+    double kmh;
+
+    (void) state;
+    assert_int_equal(lt_traffic_add_line(tr, 30, 0, 30, 79), 0);
+    assert_int_equal(lt_traffic_set_scale(tr, 1e306), LT_OK);
+    feed(tr, 1, 0.0, 200, FH, 2, 1, 0, 20, 2, 10, 60);
+    feed(tr, 2, 1.0, 200, FH, 2, 1, 40, 20, 2, 50, 60);
+    assert_int_equal(lt_traffic_get_speed(tr, 1, &kmh), 1);
+    assert_true(isfinite(kmh) && kmh > DBL_MAX / 2);
+    assert_int_equal(line_of(tr, 0).speeds, 2);
+    assert_true(isfinite(line_of(tr, 0).mean_kmh));
+    assert_true(fabs(line_of(tr, 0).mean_kmh / (40 * 1e306 * 3.6) - 1) <
+                1e-12);
+    lt_traffic_free(tr);
+}
+
 /* Speeds over the window of the last 8 positions, at 0.25 m a pixel and
  * 4 frames a second (all exact in binary), and the lines' means. */
 static void
@@ -1313,6 +1338,7 @@ main(void)
         cmocka_unit_test(test_argument_checks),
         cmocka_unit_test(test_line_crossings),
         cmocka_unit_test(test_speed),
+        cmocka_unit_test(test_speed_mean_huge),
         cmocka_unit_test(test_speed_short_span),
         cmocka_unit_test(test_line_checks),
     };
