@@ -47,9 +47,9 @@ typedef struct {
      * fast. */
     double ex[LT_VELOCITY_DETECTIONS], ey[LT_VELOCITY_DETECTIONS];
     /* Its motion relative to the scene's (lt_tracker_scene_motion()),
-     * pixels a frame, averaged over the rn (at most
-     * LT_VELOCITY_DETECTIONS) frames it measured the scene on while wholly
-     * in view and after. */
+     * pixels a frame: an exponential average (LT_RELATIVE_RATE) over the
+     * frames it measured the scene on while wholly in view; rn counts
+     * those frames, up to LT_VELOCITY_DETECTIONS. */
     double rvx, rvy;
     int rn;
     int hn, hh;
@@ -85,10 +85,8 @@ struct lt_tracker {
     uint8_t *grey;           /* width x height: luma of RGB frames, converted
                               * only where the searches and templates read */
     int64_t associated;      /* lt_tracker_associate() calls */
-    /* The scene's motion, pixels a frame, as the last
-     * lt_tracker_associate() measured it (lt_tracker_scene_motion()):
-     * its step on the last frame, and smoothed as the targets' velocities
-     * are. */
+    /* The scene's motion, pixels a frame: its step on the frame of the
+     * last lt_tracker_associate() (lt_tracker_scene_motion()). */
     double gvx, gvy;
     lt_end_callback end_cb;
     void *end_data;
@@ -102,8 +100,9 @@ struct lt_tracker {
                               * first */
     lt_tracker_detection *dets;      /* capacity: their clipped copies */
     bool *det_used;          /* capacity: kept detection assigned */
-    double *sides;           /* capacity: longer sides (lt_tracker_
-                              * usual_long_side()) */
+    double *sides;           /* capacity: the values a median is taken
+                              * of (lt_tracker_scene_motion(),
+                              * lt_tracker_usual_long_side()) */
     uint32_t *map;           /* SADs of an edge search's patches wholly
                               * in the frame: min(window, frame) on each
                               * axis */
