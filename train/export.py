@@ -3,6 +3,10 @@ graph, YOLOv8 layout) and writes the reference outputs that check-onnx.py
 compares OpenCV's result against.
 
     python train/export.py CHECKPOINT.pt models/vehicles.onnx
+    python train/export.py A.pt B.pt models/vehicles.onnx   (an ensemble)
+
+Given several checkpoints the graph is an ensemble: every member runs on the
+input and the output is the mean of theirs (model.Exported).
 """
 import argparse
 import json
@@ -71,9 +75,12 @@ def load(path, raw=False):
     return net, ck
 
 
-def export(net, out, height, width):
-    folded = fold_bn(net).eval()
-    model = Exported(folded, height, width).eval()
+def export(nets, out, height, width):
+    """nets: one net, or a list of them for an ensemble."""
+    if not isinstance(nets, (list, tuple)):
+        nets = [nets]
+    folded = [fold_bn(n).eval() for n in nets]
+    model = Exported(folded if len(folded) > 1 else folded[0], height, width).eval()
     x = torch.zeros(1, 3, height, width)
     torch.onnx.export(model, (x,), out, dynamo=False, opset_version=12,
                       do_constant_folding=True, input_names=["images"],
@@ -98,18 +105,50 @@ def write_reference(model, onnx_path, height, width):
     return path
 
 
-def card(ck, onnx_path, height, width):
+def train_args(info, synthetic):
+    """train.py's arguments that made a checkpoint, from its info."""
+    arch = info.get("arch", {})
+    hard = info.get("hard_negatives")
+    return ("--steps %s --batch %s --size %s --lr %s --seed %s --threads %s "
+            "--workers %s --width %s %s %s" % (
+                tuple(info.get(k) for k in ("steps", "batch", "size", "lr", "seed",
+                                            "threads", "workers"))
+                + tuple(arch.get(k) for k in ("c4", "c8", "c16")))
+            + (" --synthetic OUT/scenegen" if synthetic else "")
+            + (" --hard-negatives train/%s" % hard["file"] if hard else "")
+            + (" --large-weight %g" % info["large_weight"]
+               if info.get("large_weight", 1.0) != 1.0 else "")
+            + (" --ema %g" % info["ema"] if info.get("ema") else ""))
+
+
+def card(cks, onnx_path, height, width):
     """The model card beside the model: the contract the element codes
     against, the rule for feeding frames, and how the model was made.
     card.py adds the confidence chosen on the training images and the
-    held-out figures."""
+    held-out figures.  cks: the checkpoints of the members, one for a
+    single net."""
+    ck = cks[0]
     info = ck.get("info", {})
     arch = info.get("arch", {})
     # Trained on train/scenegen.py's frames too (their names say so).
     synthetic = any(n.startswith("scenegen-")
                     for n in info.get("training_images") or [])
     hard = info.get("hard_negatives")
-    return {
+    scenegen = ("python train/scenegen.py --scenegen BUILD/tools/scenegen "
+                "--out OUT/scenegen, then " if synthetic else "")
+    if len(cks) == 1:
+        command = ("train/train.sh, which runs %spython train/train.py %s "
+                   "--out OUT/vehicles.pt, then train/export.py OUT/vehicles.pt "
+                   "models/vehicles.onnx" % (scenegen, train_args(info, synthetic)))
+    else:
+        command = ("train/train.sh, which runs %s%s, then train/export.py %s "
+                   "models/vehicles.onnx" % (
+                       scenegen,
+                       ", ".join("python train/train.py %s --out OUT/vehicles-%d.pt"
+                                 % (train_args(c.get("info", {}), synthetic), k + 1)
+                                 for k, c in enumerate(cks)),
+                       " ".join("OUT/vehicles-%d.pt" % (k + 1) for k in range(len(cks)))))
+    out = {
         "name": "libtrack vehicles",
         "file": os.path.basename(onnx_path),
         "licence": "CC-BY-SA 4.0 (see LICENSE.md)",
@@ -156,24 +195,7 @@ def card(ck, onnx_path, height, width):
             "nms_iou": 0.5,
             "nms_ios": 1.0},
         "training": {
-            "command": "train/train.sh, which runs %spython train/train.py --steps %s "
-                       "--batch %s --size %s --lr %s --seed %s --threads %s "
-                       "--workers %s --width %s %s %s%s --out OUT/vehicles.pt, then "
-                       "train/export.py OUT/vehicles.pt models/vehicles.onnx"
-                       % ((("python train/scenegen.py --scenegen "
-                            "BUILD/tools/scenegen --out OUT/scenegen, then "
-                            if synthetic else ""),)
-                          + tuple(info.get(k) for k in (
-                              "steps", "batch", "size", "lr", "seed", "threads",
-                              "workers"))
-                          + tuple(arch.get(k) for k in ("c4", "c8", "c16"))
-                          + ((" --synthetic OUT/scenegen" if synthetic else "")
-                             + (" --hard-negatives train/%s" % hard["file"]
-                                if hard else "")
-                             + (" --large-weight %g" % info["large_weight"]
-                                if info.get("large_weight", 1.0) != 1.0 else "")
-                             + (" --ema %g" % info["ema"]
-                                if info.get("ema") else ""),)),
+            "command": command,
             "seed": info.get("seed"),
             "steps": info.get("steps"), "batch": info.get("batch"),
             "crop": info.get("size"), "threads": info.get("threads"),
@@ -188,11 +210,32 @@ def card(ck, onnx_path, height, width):
             "images": sorted(info.get("training_images") or []),
             "shipped": "this model is the one trained without the held-out images"},
     }
+    if len(cks) > 1:
+        t = out["training"]
+        t["ensemble"] = {
+            "rule": "the graph runs every member on the input and writes the "
+                    "mean of their decoded outputs (cx, cy, w, h, score), cell "
+                    "by cell; the cost is the members' together",
+            "members": [{"seed": c.get("info", {}).get("seed"),
+                         "hard_negatives": c.get("info", {}).get("hard_negatives"),
+                         "large_weight": c.get("info", {}).get("large_weight", 1.0),
+                         "ema": c.get("info", {}).get("ema", 0.0),
+                         "wall_seconds": c.get("info", {}).get("wall_s"),
+                         "cpu_seconds": c.get("info", {}).get("cpu_s")} for c in cks]}
+        t["seed"] = [m["seed"] for m in t["ensemble"]["members"]]
+        for k in ("wall_seconds", "cpu_seconds"):
+            t[k] = round(sum(m[k] or 0 for m in t["ensemble"]["members"]), 1)
+        names = [sorted(c.get("info", {}).get("training_images") or []) for c in cks]
+        if any(n != names[0] for n in names):
+            sys.exit("the members were trained on different images")
+    return out
 
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("checkpoint")
+    ap.add_argument("checkpoints", nargs="+", metavar="checkpoint",
+                    help="one checkpoint, or several for an ensemble (the "
+                         "mean of their outputs)")
     ap.add_argument("out")
     ap.add_argument("--width", type=int, default=960)
     ap.add_argument("--height", type=int, default=544)
@@ -201,12 +244,12 @@ def main():
                          "trained with --ema, not their moving average")
     a = ap.parse_args()
     torch.set_num_threads(2)
-    net, ck = load(a.checkpoint, a.raw)
-    model = export(net, a.out, a.height, a.width)
+    members = [load(p, a.raw) for p in a.checkpoints]
+    model = export([n for n, _ in members], a.out, a.height, a.width)
     print("wrote", a.out, os.path.getsize(a.out), "bytes")
     cpath = os.path.splitext(a.out)[0] + ".json"
     with open(cpath, "w") as f:
-        json.dump(card(ck, a.out, a.height, a.width), f, indent=1)
+        json.dump(card([c for _, c in members], a.out, a.height, a.width), f, indent=1)
         f.write("\n")
     print("wrote", cpath)
     print("wrote", write_reference(model, a.out, a.height, a.width))

@@ -81,11 +81,21 @@ class VehicleNet(nn.Module):
 
 
 class Exported(nn.Module):
-    """VehicleNet with its decoding, for a fixed input of height x width."""
+    """VehicleNet with its decoding, for a fixed input of height x width.
+
+    Given several nets (an ensemble), the graph runs each on the input and
+    writes the mean of their decoded outputs, cell by cell: the boxes and
+    the scores of the members averaged, so that what one member alone takes
+    for a vehicle is scored half as high.  The members must share the
+    architecture's stride; the grid is one constant tensor for all."""
 
     def __init__(self, net, height, width):
         super().__init__()
-        self.net = net
+        nets = list(net) if isinstance(net, (list, tuple)) else [net]
+        if len(nets) == 1:
+            self.net = nets[0]
+        else:
+            self.nets = nn.ModuleList(nets)
         gh, gw = height // STRIDE, width // STRIDE
         ys, xs = np.meshgrid(np.arange(gh, dtype=np.float32),
                              np.arange(gw, dtype=np.float32), indexing="ij")
@@ -93,10 +103,19 @@ class Exported(nn.Module):
         self.register_buffer("grid", torch.from_numpy(grid * STRIDE))
         self.n = gh * gw
 
-    def forward(self, x):
-        logit, offset, logsize = self.net(x)
+    def decode(self, net, x):
+        logit, offset, logsize = net(x)
         centre = offset * STRIDE + self.grid
         size = torch.exp(logsize) * STRIDE
         score = torch.sigmoid(logit)
-        out = torch.cat([centre, size, score], 1)
+        return torch.cat([centre, size, score], 1)
+
+    def forward(self, x):
+        if hasattr(self, "net"):
+            out = self.decode(self.net, x)
+        else:
+            out = self.decode(self.nets[0], x)
+            for net in self.nets[1:]:
+                out = out + self.decode(net, x)
+            out = out * (1.0 / len(self.nets))
         return out.reshape(1, 5, self.n)
