@@ -66,7 +66,8 @@
  * in the origin-destination table ended when it left).  A vehicle meta
  * wholly in view whose longer side is less than
  * #GstTemplateTrack:min-relative-size of the scene's usual vehicle's (the
- * lower median of two or more confirmed tracks') starts no track: a
+ * lower median of two or more confirmed tracks', by their whole size where
+ * known, else by their part in view) starts no track: a
  * person or a sign beside vehicles seen from above.  A frame without any vehicle meta is
  * only searched (a detector that runs every few frames), unless
  * #GstTemplateTrack:sparse-detections is FALSE: then it counts as a frame
@@ -1388,7 +1389,8 @@ gst_template_track_class_init (GstTemplateTrackClass * klass)
       g_param_spec_double ("min-relative-size", "Minimum relative size",
           "A vehicle meta wholly in view whose longer side is less than "
           "this share of the scene's usual vehicle's (the lower median of "
-          "two or more confirmed tracks whose size is known) starts no "
+          "two or more confirmed tracks, by their whole size where known, "
+          "else by their part in view) starts no "
           "track: "
           "seen from above, a person or a sign beside the vehicles "
           "(0 = any size)", 0.0, 1.0, DEFAULT_MIN_RELATIVE_SIZE,

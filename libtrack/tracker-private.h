@@ -173,7 +173,9 @@ void lt_tracker_scene_motion(lt_tracker *tr);
 /* The scene's usual vehicle's longer side for step 5's size rule: the
  * lower median ((n + 1) / 2-th smallest) of the longer sides of the n
  * confirmed targets whose width and height are both known (full_w,
- * full_h), or 0 when fewer than two are. */
+ * full_h); while fewer than two are known, of the longer sides of all the
+ * confirmed targets' extents (a lower bound where the edge cuts one); 0
+ * when fewer than two are confirmed. */
 double lt_tracker_usual_long_side(lt_tracker *tr);
 
 /* Whether detection box b (clipped to the frame) can confirm a target:

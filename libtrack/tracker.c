@@ -632,6 +632,20 @@ lt_tracker_usual_long_side(lt_tracker *tr)
             continue;
         tr->sides[n++] = o->full_w > o->full_h ? o->full_w : o->full_h;
     }
+    if (n < 2) {
+        /* Fewer than two known: the extents of all the confirmed targets,
+         * a vehicle the edge cuts being at least as long as its part in
+         * view, so that the estimate can only be short. */
+        n = 0;
+        for (int k = 0; k < tr->count; k++) {
+            const lt_slot *o = &tr->slots[tr->order[k]];
+            const lt_box *e = &o->track.extent;
+
+            if (o->track.state != LT_TRACK_CONFIRMED)
+                continue;
+            tr->sides[n++] = e->w > e->h ? e->w : e->h;
+        }
+    }
     if (n < 2)
         return 0.0;
     qsort(tr->sides, (size_t)n, sizeof *tr->sides, compare_double);

@@ -1058,6 +1058,23 @@ test_small_boxes(void **state)
     assert_int_equal(lt_tracker_associate(tr, &s->img, d, 2, &st), 2);
     assert_int_equal(st.small, 0);
     assert_int_equal(st.started, 1);
+    lt_tracker_free(tr);
+
+    /* One vehicle wholly in view, 48 long, and one that the west edge cuts,
+     * 24 of it in view: one known size, but the cut one is at least 24
+     * long, so a 7 x 7 box is refused (it starts with two known sizes
+     * needed). */
+    tr = new_tracker(1, 30, 16);
+    d[0] = det(60, 30, 48, PH, 1.0);
+    d[1] = det(0, 80, PW, PH, 1.0);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, d, 2, &st), 2);
+    d[2] = det(120, 90, 7, 7, 0.9);
+    lt_tracker_update(tr, &s->img);
+    assert_int_equal(lt_tracker_associate(tr, &s->img, d, 3, &st), 2);
+    assert_int_equal(st.matched, 2);
+    assert_int_equal(st.small, 1);
+    assert_int_equal(st.started, 0);
     lt_tracker_get_config(tr, &cfg);
     lt_tracker_free(tr);
     tr = NULL;

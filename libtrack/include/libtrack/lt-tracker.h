@@ -379,7 +379,9 @@ typedef struct {
  *     the frame's edge) whose longer side is less than min_relative_size
  *     times the scene's usual vehicle's longer side (the lower median of
  *     the longer sides of the confirmed targets whose size is known, when
- *     there are two or more: of a car and a bus, the car's) neither starts
+ *     there are two or more: of a car and a bus, the car's; while fewer
+ *     are known, of the longer sides of all the confirmed targets'
+ *     extents, which the edge can only shorten) neither starts
  *     nor brings back a target:
  *     seen from above, the vehicles of one scene are of one scale, and a
  *     box a fraction of theirs is a person, a sign or a speck (a vehicle
