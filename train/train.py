@@ -134,7 +134,7 @@ def main():
     ap.add_argument("--large-weight", type=float, default=1.0,
                     help="weight of a truck, bus or minibus against a car's 1 "
                          "in choosing the vehicle a crop is centred near")
-    ap.add_argument("--steps", type=int, default=9000)
+    ap.add_argument("--steps", type=int, default=18000)
     ap.add_argument("--batch", type=int, default=16)
     ap.add_argument("--size", type=int, default=192, help="training crop side")
     ap.add_argument("--lr", type=float, default=4e-3)
