@@ -141,7 +141,8 @@ def card(cks, onnx_path, height, width):
                    "--out OUT/vehicles.pt, then train/export.py OUT/vehicles.pt "
                    "models/vehicles.onnx" % (scenegen, train_args(info, synthetic)))
     else:
-        command = ("train/train.sh, which runs %s%s, then train/export.py %s "
+        # train.sh makes one member; an ensemble's are trained one by one.
+        command = ("%s%s, then train/export.py %s "
                    "models/vehicles.onnx" % (
                        scenegen,
                        ", ".join("python train/train.py %s --out OUT/vehicles-%d.pt"
