@@ -217,18 +217,16 @@ def card(cks, onnx_path, height, width):
             "rule": "the graph runs every member on the input and writes the "
                     "mean of their decoded outputs (cx, cy, w, h, score), cell "
                     "by cell; the cost is the members' together",
-            "members": [{"seed": c.get("info", {}).get("seed"),
-                         "hard_negatives": c.get("info", {}).get("hard_negatives"),
-                         "large_weight": c.get("info", {}).get("large_weight", 1.0),
-                         "ema": c.get("info", {}).get("ema", 0.0),
-                         "wall_seconds": c.get("info", {}).get("wall_s"),
-                         "cpu_seconds": c.get("info", {}).get("cpu_s")} for c in cks]}
+            "members": [{"seed": i.get("seed"),
+                         "hard_negatives": i.get("hard_negatives"),
+                         "large_weight": i.get("large_weight", 1.0),
+                         "ema": i.get("ema", 0.0),
+                         "wall_seconds": i.get("wall_s"),
+                         "cpu_seconds": i.get("cpu_s")}
+                        for i in (c.get("info", {}) for c in cks)]}
         t["seed"] = [m["seed"] for m in t["ensemble"]["members"]]
         for k in ("wall_seconds", "cpu_seconds"):
             t[k] = round(sum(m[k] or 0 for m in t["ensemble"]["members"]), 1)
-        names = [sorted(c.get("info", {}).get("training_images") or []) for c in cks]
-        if any(n != names[0] for n in names):
-            sys.exit("the members were trained on different images")
     return out
 
 
@@ -246,6 +244,11 @@ def main():
     a = ap.parse_args()
     torch.set_num_threads(2)
     members = [load(p, a.raw) for p in a.checkpoints]
+    # One card describes them all: checked before anything is written.
+    names = [sorted(c.get("info", {}).get("training_images") or [])
+             for _, c in members]
+    if any(n != names[0] for n in names):
+        sys.exit("the members were trained on different images")
     model = export([n for n, _ in members], a.out, a.height, a.width)
     print("wrote", a.out, os.path.getsize(a.out), "bytes")
     cpath = os.path.splitext(a.out)[0] + ".json"
